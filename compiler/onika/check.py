@@ -1,0 +1,285 @@
+"""The workspace: loads documents along the search path, once each, and
+checks them, handing back the checked model.
+
+It is the only place that knows about files; the rules (rules/) see
+declarations and lookups.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+from typing import Optional, Union
+
+from . import documents, schema
+from .diagnostics import Note, Pos, Reporter, suggest
+from .model import AppDecl, Application, Gap, Job, JobDecl, Module, ObjectType
+from .rules import apps as app_rules
+from .rules import jobs as job_rules
+from .rules import modules as module_rules
+from .search import (SearchDir, build_search_path, describe, find_project_file, kind_of_file, scan)
+from .source import SourceFile, load_file
+
+Decl = Union[Module, tuple, JobDecl, AppDecl, None]
+
+KIND_WORDS = {"module": "module", "job": "job", "application": "application", "types": "object type"}
+
+
+@dataclasses.dataclass
+class Loaded:
+    source: SourceFile
+    kind: Optional[str]
+    decl: Decl         # Module, tuple[ObjectType], JobDecl, AppDecl; None if it could not be read
+
+
+class Workspace:
+    def __init__(self, inputs: list[Path], env: Optional[dict] = None, cwd: Optional[Path] = None):
+        env = os.environ if env is None else env
+        self.cwd = (cwd or Path.cwd()).resolve()
+        self.rep = Reporter()
+        self._loaded: dict[Path, Loaded] = {}
+        self._shown: dict[str, SourceFile] = {}
+        self._index: Optional[dict] = None
+        self._types: Optional[dict[str, list[tuple[ObjectType, Path]]]] = None
+        self._modules: dict[Path, Optional[Module]] = {}
+        self._jobs: dict[Path, Optional[Job]] = {}
+        self._apps: dict[Path, Optional[Application]] = {}
+        self.project_file = find_project_file(inputs[0] if inputs else self.cwd)
+        project_dirs = self._project_dirs()
+        self.search_dirs: tuple[SearchDir, ...] = build_search_path(inputs, project_dirs, env.get("ONIKA_PATH"))
+
+    # --- files ---------------------------------------------------------------
+
+    def shown(self, path: Path) -> str:
+        """A path as printed: relative to the current folder when under it."""
+        try:
+            rel = os.path.relpath(path, self.cwd)
+        except ValueError:
+            return str(path)
+        return rel if not rel.startswith("..") else str(path)
+
+    def line(self, shown: str, n: int) -> Optional[str]:
+        src = self._shown.get(shown)
+        return src.line(n) if src else None
+
+    def _project_dirs(self) -> list[Path]:
+        if self.project_file is None:
+            return []
+        loaded = self.load(self.project_file, expected="project")
+        root = loaded.source.root
+        if loaded.kind != "project" or root is None:
+            return []
+        return [self.project_file.parent / n.value for n in root.get("search").value]
+
+    def load(self, path: Path, expected: Optional[str] = None) -> Loaded:
+        path = path.resolve()
+        if path in self._loaded:
+            return self._loaded[path]
+        shown = self.shown(path)
+        errors_before = self.rep.error_count
+        src = load_file(str(path), shown, self.rep)
+        self._shown[shown] = src
+        kind, decl = None, None
+        if src.root is not None:
+            kind = schema.document_kind(src.root, self.rep, expected)
+            if kind is not None and schema.validate(kind, src.root, self.rep):
+                decl = self._read(kind, src, path)
+        elif self.rep.error_count == errors_before:
+            self.rep.error("E002", Pos(shown, 1, 1), "file is empty (or holds only comments)",
+                           help="an Onika document starts with 'kind: module', 'kind: types', 'kind: job' "
+                                "or 'kind: application'")
+        loaded = Loaded(src, kind, decl)
+        self._loaded[path] = loaded
+        if kind in ("module", "job", "application") and decl is not None:
+            documents.check_file_name(kind, src.root.get("name"), shown, self.rep)
+        return loaded
+
+    def _read(self, kind: str, src: SourceFile, path: Path) -> Decl:
+        if kind == "module":
+            return documents.read_module(src.root, src.path, self.rep)
+        if kind == "types":
+            return documents.read_types(src.root)
+        if kind == "job":
+            return documents.read_job(src.root, src.path, src.line, self.rep)
+        if kind == "application":
+            return documents.read_app(src.root, src.path)
+        return None
+
+    # --- names ---------------------------------------------------------------
+
+    def index(self) -> dict:
+        if self._index is None:
+            self._index = scan(self.search_dirs)
+        return self._index
+
+    def _where_looked(self) -> str:
+        return "searched " + describe(self.search_dirs, self.shown)
+
+    def resolve(self, kind: str, name: str, pos: Optional[Pos]) -> Optional[Path]:
+        """The one file that defines this name, or None (reporting E010 or E011)."""
+        files = self.index().get((kind, name), [])
+        if len(files) == 1:
+            return files[0]
+        if not files:
+            names = [n for (k, n) in self.index() if k == kind]
+            self.rep.error("E010", pos, f"no {KIND_WORDS[kind]} named '{name}'{suggest(name, names)}",
+                           help=self._where_looked() + f" for '{documents.expected_file_name(kind, name)}'")
+            return None
+        self.rep.error("E011", pos, f"{KIND_WORDS[kind]} name '{name}' is ambiguous: {len(files)} files define it",
+                       notes=[Note(Pos(self.shown(f), 1, 1), "defined here") for f in files],
+                       help="rename one of them, or take one folder off the search path (onika.yaml, ONIKA_PATH)")
+        return None
+
+    def types(self) -> dict[str, list[tuple[ObjectType, Path]]]:
+        if self._types is None:
+            self._types = {}
+            for f in self.index().get(("types", "*"), []):
+                loaded = self.load(f)
+                if loaded.kind == "types" and loaded.decl is not None:
+                    module_rules.object_types(loaded.decl, self.rep)
+                    for t in loaded.decl:
+                        lst = self._types.setdefault(t.name, [])
+                        if not any(p == f for _, p in lst):
+                            lst.append((t, f))
+        return self._types
+
+    def object_type(self, name: str, pos: Optional[Pos]) -> Optional[ObjectType]:
+        found = self.types().get(name, [])
+        if len(found) == 1:
+            return found[0][0]
+        if not found:
+            self.rep.error("E010", pos, f"no object type named '{name}'{suggest(name, self.types())}",
+                           help=self._where_looked() + " (object types are read from every *.types.yaml file)")
+            return None
+        self.rep.error("E011", pos, f"object type name '{name}' is ambiguous: {len(found)} type files define it",
+                       notes=[Note(t.pos, "defined here") for t, _ in found],
+                       help="rename one of them, or take one folder off the search path (onika.yaml, ONIKA_PATH)")
+        return None
+
+    # --- checked documents -------------------------------------------------
+
+    def module_at(self, path: Path) -> Optional[Module]:
+        path = path.resolve()
+        if path in self._modules:
+            return self._modules[path]
+        self._modules[path] = None
+        loaded = self.load(path)
+        m = loaded.decl if loaded.kind == "module" else None
+        if m is None:
+            if loaded.kind not in (None, "module"):
+                self._wrong_kind(loaded, "module")
+            return None
+        before = self.rep.error_count
+        for rule in module_rules.MODULE_RULES:
+            rule(m, self.rep)
+        m = self._with_object_types(m)
+        ok = m is not None and self.rep.error_count == before
+        self._modules[path] = m if ok else None
+        return self._modules[path]
+
+    def _with_object_types(self, m: Module) -> Optional[Module]:
+        """Object-filled modifiers take their element type and shape from the object type."""
+        mods = []
+        for mod in m.modifiers:
+            if mod.object_type:
+                t = self.object_type(mod.object_type, mod.pos)
+                if t is None:
+                    return None
+                mod = dataclasses.replace(mod, type=t.element, shape=t.shape, min=t.min, max=t.max, unit=t.unit)
+            mods.append(mod)
+        return dataclasses.replace(m, modifiers=tuple(mods))
+
+    def _wrong_kind(self, loaded: Loaded, want: str) -> None:
+        self.rep.error("E002", loaded.source.root.get("kind").pos if loaded.source.root is not None else None,
+                       f"this file is found as a {want} by its name, but its kind is '{loaded.kind}'",
+                       help=f"set 'kind: {want}', or rename the file")
+
+    def module(self, name: str, pos: Optional[Pos]) -> Optional[Module]:
+        path = self.resolve("module", name, pos)
+        return self.module_at(path) if path else None
+
+    def job_at(self, path: Path) -> Optional[Job]:
+        path = path.resolve()
+        if path in self._jobs:
+            return self._jobs[path]
+        self._jobs[path] = None
+        loaded = self.load(path)
+        if loaded.kind != "job" or loaded.decl is None:
+            if loaded.kind not in (None, "job"):
+                self._wrong_kind(loaded, "job")
+            return None
+        self._jobs[path] = job_rules.check_job(loaded.decl, self.module, self.rep)
+        return self._jobs[path]
+
+    def job(self, name: str, pos: Optional[Pos]) -> Optional[Job]:
+        path = self.resolve("job", name, pos)
+        return self.job_at(path) if path else None
+
+    def app_at(self, path: Path, chain: tuple = ()) -> Optional[Application]:
+        path = path.resolve()
+        if path in self._apps:
+            return self._apps[path]
+        loaded = self.load(path)
+        if loaded.kind != "application" or loaded.decl is None:
+            if loaded.kind not in (None, "application"):
+                self._wrong_kind(loaded, "application")
+            self._apps[path] = None
+            return None
+        self._apps[path] = None  # while checking: a re-entry is a nesting cycle, caught by the chain
+        result = app_rules.check_app(loaded.decl, self.job, self.object_type, self.app, chain, self.rep)
+        self._apps[path] = result
+        return result
+
+    def app(self, name: str, pos: Optional[Pos], chain: tuple) -> Optional[Application]:
+        if app_rules.nesting_cycle(name, pos, chain, self.rep):
+            return None
+        path = self.resolve("application", name, pos)
+        return self.app_at(path, chain) if path else None
+
+    # --- top level ------------------------------------------------------------
+
+    def check_file(self, path: Path) -> Union[Module, Job, Application, tuple, None]:
+        """Check one document named by the user, with everything it uses."""
+        loaded = self.load(path)
+        if loaded.decl is None:
+            return None
+        if loaded.kind == "module":
+            return self.module_at(path)
+        if loaded.kind == "types":
+            self.types()
+            module_rules.object_types(loaded.decl, self.rep)
+            return loaded.decl
+        if loaded.kind == "job":
+            return self.job_at(path)
+        if loaded.kind == "application":
+            app = self.app_at(path)
+            if app is not None:
+                self.report_gaps(app)
+            return app
+        return None
+
+    def report_gaps(self, app: Application) -> None:
+        """W001 for each gap of an application the user named."""
+        for g in app.gaps:
+            self.rep.warning("W001", g.pos, f"gap: '{g.action}' needs a '{g.type}' object after it",
+                             help=f"application '{app.name}' is incomplete: it can be used as an icon in another "
+                                  "application, but not built, until an object fills each gap")
+
+
+def collect_inputs(args: list[str]) -> tuple[list[Path], list[str]]:
+    """Files named on the command line; folders stand for the documents in them.
+    Returns (files, missing)."""
+    files: list[Path] = []
+    missing: list[str] = []
+    for a in args:
+        p = Path(a)
+        if p.is_dir():
+            for top, dirs, names in os.walk(p):
+                dirs[:] = sorted(d for d in dirs if not d.startswith(".") and d not in ("build", "__pycache__"))
+                files.extend(Path(top) / n for n in sorted(names) if kind_of_file(n))
+        elif p.is_file():
+            files.append(p)
+        else:
+            missing.append(a)
+    return files, missing

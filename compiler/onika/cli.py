@@ -1,0 +1,133 @@
+"""The command line: the only layer that reads arguments, prints and exits.
+
+    onika check FILE|DIR...   check documents and everything they use
+    onika explain [CODE]      what a diagnostic code means, and how to fix it
+    onika lexicon JOB         the modules that can be added to a job, and why not the others
+
+Exit status: 0 valid (warnings allowed), 1 errors found, 2 usage error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Optional
+
+from . import __version__
+from .codes import CODES, explain
+from .diagnostics import render_text, summary, to_json, did_you_mean
+from .check import Workspace, collect_inputs
+
+EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # usage errors exit 2, with the usage line
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_USAGE, f"onika: error: {message}\n")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="onika", description="Check Onika documents (modules, types, jobs, applications).")
+    p.add_argument("--version", action="version", version=f"onika {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    c = sub.add_parser("check", help="check documents and everything they use")
+    c.add_argument("files", nargs="+", metavar="FILE", help="documents, or folders of documents")
+    c.add_argument("--format", choices=("text", "json"), default="text", help="output format (default: text)")
+    e = sub.add_parser("explain", help="explain a diagnostic code")
+    e.add_argument("code", nargs="?", metavar="CODE", help="for example E030; without it, list every code")
+    lx = sub.add_parser("lexicon", help="list the modules that can be added to a job")
+    lx.add_argument("job", metavar="JOB", help="a job file, or a job name on the search path")
+    return p
+
+
+def _print_diagnostics(ws: Workspace, fmt: str) -> int:
+    diags = ws.rep.sorted()
+    if fmt == "json":
+        sys.stdout.write(to_json(diags))
+    else:
+        sys.stderr.write(render_text(diags, ws.line))
+        s = summary(diags)
+        if s:
+            sys.stderr.write(f"onika: {s}\n")
+    return EXIT_ERRORS if ws.rep.error_count else EXIT_OK
+
+
+def cmd_check(args) -> int:
+    files, missing = collect_inputs(args.files)
+    if missing:
+        sys.stderr.write("".join(f"onika: error: no such file or folder: {m}\n" for m in missing))
+        return EXIT_USAGE
+    if not files:
+        sys.stderr.write("onika: error: no Onika documents (*.module.yaml, *.types.yaml, *.job.yaml, *.app.yaml) "
+                         "in the folders given\n")
+        return EXIT_USAGE
+    ws = Workspace(files)
+    for f in files:
+        ws.check_file(f)
+    status = _print_diagnostics(ws, args.format)
+    if status == EXIT_OK and args.format == "text":
+        sys.stderr.write(f"onika: {len(files)} document{'s' if len(files) != 1 else ''} checked, no errors\n")
+    return status
+
+
+def cmd_explain(args) -> int:
+    if args.code is None:
+        width = max(len(c) for c in CODES)
+        sys.stdout.write("".join(f"{c.code.ljust(width)}  {c.title}\n" for c in CODES.values()))
+        return EXIT_OK
+    code = args.code.strip().upper()
+    if code not in CODES:
+        m = did_you_mean(code, CODES)
+        sys.stderr.write(f"onika: error: no code '{args.code}'{f'; did you mean {m}?' if m else ''} "
+                         "('onika explain' lists them)\n")
+        return EXIT_USAGE
+    sys.stdout.write(explain(code))
+    return EXIT_OK
+
+
+def cmd_lexicon(args) -> int:
+    from .lexicon import lexicon, render
+    p = Path(args.job)
+    ws = Workspace([p] if p.exists() else [])
+    if p.is_file():
+        path: Optional[Path] = p
+    elif p.exists():
+        sys.stderr.write(f"onika: error: {args.job} is a folder; give a job file or a job name\n")
+        return EXIT_USAGE
+    else:
+        path = ws.resolve("job", args.job, None)
+    loaded = ws.load(path) if path else None
+    if loaded is None or loaded.kind != "job" or loaded.decl is None:
+        if loaded is not None and loaded.kind not in (None, "job"):
+            sys.stderr.write(f"onika: error: {args.job} is a {loaded.kind}, not a job\n")
+            return EXIT_USAGE
+        return _print_diagnostics(ws, "text") or EXIT_ERRORS
+    modules = []
+    for (kind, name), paths in sorted(ws.index().items()):
+        if kind == "module" and len(paths) == 1:
+            m = ws.module_at(paths[0])
+            if m is not None:
+                modules.append(m)
+    entries = lexicon(loaded.decl, modules, ws.module)
+    sys.stdout.write(render(loaded.decl.name, entries))
+    return EXIT_OK
+
+
+def main(argv: Optional[list[str]] = None) -> int:
+    args = _parser().parse_args(argv)
+    if args.command is None:
+        _parser().print_help(sys.stderr)
+        return EXIT_USAGE
+    try:
+        return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon}[args.command](args)
+    except BrokenPipeError:
+        return EXIT_OK
+    except KeyboardInterrupt:
+        sys.stderr.write("onika: interrupted\n")
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

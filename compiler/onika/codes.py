@@ -1,0 +1,241 @@
+"""Every diagnostic code: its title, and what it means and how to fix it.
+
+`onika explain CODE` prints these. Codes are stable: a code is never reused
+for another rule. The rule that reports a code is found by grepping for it
+under compiler/onika/.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Code:
+    code: str
+    title: str
+    explanation: str
+
+
+_CODES = [
+    Code("E001", "YAML syntax error", """
+The file is not valid YAML: a bracket is not closed, indentation is off, a
+quote is unterminated, or the file holds more than one document ('---').
+The position is where the YAML parser gave up; the mistake is often just
+before it. Fix the YAML; an editor with yaml-language-server shows these
+as you type."""),
+    Code("E002", "unknown document kind", """
+Every Onika document is a YAML mapping whose 'kind' key says what it is:
+  kind: module        a module descriptor (NAME.module.yaml)
+  kind: types         a type file of object types (NAME.types.yaml)
+  kind: job           a job (NAME.job.yaml)
+  kind: application   an application (NAME.app.yaml)
+Add or correct the 'kind' key."""),
+    Code("E003", "unknown key", """
+The mapping has a key its schema does not define, often a misspelling.
+Onika refuses unknown keys rather than ignoring them, so that a typo such as
+'frequncy' is not silently dropped. The message suggests the nearest
+valid key; the schemas in schemas/ list them all."""),
+    Code("E004", "missing required key", """
+A key that this kind of mapping must have is missing, for example a task
+without 'module', or a job without 'post'. Add it; the help line
+describes what it holds."""),
+    Code("E005", "wrong type or value", """
+A value has the wrong type or form: a string where a number belongs, a
+negative frequency, a name that is not a valid identifier, a YAML tag, a
+non-string key, or a non-finite number (.nan, .inf), which Onika never
+passes to a control program. Names must start with a letter and contain
+only letters, digits and '_' (they become C identifiers)."""),
+    Code("E006", "duplicate key", """
+A mapping has the same key twice. YAML parsers usually keep the last one
+and drop the first without a word; Onika refuses the document instead.
+Remove one of the two (the note shows the first)."""),
+    Code("E007", "unreadable file", """
+The file cannot be read as a document: it cannot be opened, is not UTF-8
+text, contains NUL bytes (binary data), is larger than 4 MiB, is nested more
+than 64 levels deep, or expands (through YAML aliases) to more than 200000
+values. Onika documents are small, so these limits only catch accidents
+and attacks."""),
+    Code("E008", "file name does not match the name", """
+Modules, jobs and applications are found by name along the search path, by
+their file names: module M is in M.module.yaml, job J in J.job.yaml and
+application A in A.app.yaml. Rename the file, or change its 'name'."""),
+    Code("E010", "unknown name", """
+A module, object type, job or application is named but is not on the search
+path. The search path is: the folder of each file given to onika, the
+folders listed under 'search' in the project's onika.yaml, the folders of
+the ONIKA_PATH environment variable (':'-separated, searched with their
+subfolders), and Onika's own modules/. The message says where Onika
+looked and suggests a near name. Fix the name, or add the folder that
+holds the document to onika.yaml or ONIKA_PATH."""),
+    Code("E011", "ambiguous name", """
+Two files on the search path define the same name, so Onika cannot tell
+which one is meant. Nothing on the search path silently shadows anything
+else. Rename one of them, or take one folder off the search path."""),
+    Code("E014", "unknown modifier", """
+A task sets a modifier that its module does not declare. The message lists
+the module's modifiers and suggests the nearest one."""),
+    Code("E015", "rename of an unknown port", """
+A task's 'rename' maps PORT: VARIABLE, and PORT must be the state variable
+name of one of the module's ports (as written in its descriptor)."""),
+    Code("E016", "modifier value of the wrong type or shape", """
+A value under 'set:' does not have the modifier's element type or shape:
+for example a string for a double, or 2 values for a modifier of length 3.
+A single number may fill a modifier whose length is symbolic (such as
+[NDOF]): every element gets that number."""),
+    Code("E017", "modifier value out of range", """
+A value under 'set:' is below the modifier's 'min' or above its 'max', as
+declared in the module descriptor (the note points there)."""),
+    Code("E018", "modifier not set", """
+A modifier without a default must be set by every job that uses the module
+(under the task's 'set:'), unless an application object fills it
+('object:' in the descriptor)."""),
+    Code("E020", "two ports on one state variable in a module", """
+A module descriptor declares two ports on the same state variable. A value
+read at Init and every cycle is one port of mode in-both (or out-both for
+one that is written at Init and every cycle)."""),
+    Code("E021", "duplicate modifier", """
+A module descriptor declares two modifiers with the same name."""),
+    Code("E022", "invalid modifier declaration", """
+A modifier is either typed ('type', with an optional 'shape', 'default',
+'min', 'max' and 'unit') or filled by an object ('object: TYPE', which gives
+its type and shape, with no default). This reports a modifier without a
+type, with both 'object' and a type or default, with min above max, or with
+a default of the wrong type, shape or range."""),
+    Code("E024", "inconsistent timing", """
+A periodic module is woken by the clock: it has a default 'frequency' and
+no 'event'. An aperiodic module is woken by an event: it has an 'event'
+naming one of its in-var or in-both ports, whose change of value wakes the
+task, and no frequency. (seed 3.1)"""),
+    Code("E025", "invalid object type", """
+A type file defines the same object type twice, or a type whose 'min' is
+above its 'max'."""),
+    Code("E030", "two writers of one state variable", """
+No output may share a state variable with another output (seed 4.3.2): with
+two writers, the value in the table would depend on which task ran last.
+This holds for every pair of output modes (out-const, out-var, out-both).
+Inputs of any mode may share a variable, and one output may feed any number
+of inputs. To combine two sources, add a task that reads both and writes
+the sum (for torques: a summer module), or rename one output with
+'rename:'."""),
+    Code("E031", "input needs an initial value that its writer does not give", """
+An in-const input reads its value once, at Init, so it needs a writer that
+gives one then: an out-const, or an out-both (which writes an initial value
+at Init and changes it later). An out-var writes nothing until its first
+Cycle, so it cannot feed an in-const (seed 4.3.2).
+
+in-both follows the same rule: it also reads an initial value at Init
+(seed 4.3.2: 'both' reads an initial value, then changes), so it cannot be
+fed by an out-var either. in-var reads only in Cycle and may take any writer.
+
+The full table, reader (rows) by writer (columns):
+              out-const  out-var  out-both
+  in-const    ok         E031     ok
+  in-var      ok         ok       ok
+  in-both     ok         E031     ok
+Two outputs on one variable are E030; two inputs are always fine."""),
+    Code("E032", "a task connected to itself", """
+Two ports of one task are connected (through 'rename:') to the same state
+variable. A task does not talk to itself through the table; use a port of
+mode in-both or out-both, or rename one port to another variable."""),
+    Code("E033", "input not connected", """
+Every state variable used in a job has exactly one writer (seed 4.3.3): an
+input whose variable no task in the job writes would read nothing. Add a
+task whose module writes the variable, or rename the port (or the writer's
+port) so that the names meet; connection is by state variable name."""),
+    Code("E034", "element types disagree", """
+All ports on one state variable must have the same element type (double,
+float, int32, int64, uint32 or bool). The message names the two ports that
+disagree."""),
+    Code("E035", "shapes disagree", """
+All ports on one state variable must have the same shape: all scalar, all
+the same fixed length, or all the same symbolic length (such as [NDOF])."""),
+    Code("E036", "symbolic length not provided", """
+A port whose length is symbolic, such as [NDOF], takes its length at
+start-up from the state variable of that name. Some task in the job must
+provide it as a scalar integer out-const (seed 3.4: the robot interface
+supplies NDOF); it is then initialized before every task that uses the
+length."""),
+    Code("E040", "duplicate task name", """
+Task (instance) names identify tasks, so they are unique within a job
+(seed 4.3.2: a task with a name conflict is 'unplaceable')."""),
+    Code("E041", "module used twice", """
+A module appears at most once in a job (seed 4.3.2): running it twice
+concurrently would be redundant. One task can feed any number of readers."""),
+    Code("E042", "const ordering cycle", """
+Tasks initialize in an order that follows from their consts (seed 3.4): a
+task that gives an initial value (out-const, out-both) initializes before
+every task that reads it at Init (in-const, in-both), and a task that
+provides a symbolic length (such as NDOF) before every task with a port of
+that length. Where this leaves a choice, tasks initialize in the order the
+job lists them. A cycle in these dependencies means no task can go first;
+the message prints the cycle and each note gives one dependency. Break it
+by making one of the inputs an in-var."""),
+    Code("E051", "rates admit no common base tick", """
+All periodic tasks of a subsystem run on one base tick. Onika chooses the
+base tick as the least common multiple of the task frequencies (taken as
+exact decimals), so every task runs every (tick / frequency) ticks. The
+base tick must be at most 10000 Hz (a period of at least 100 us): 500 and
+333 Hz, whose common multiple is 166500 Hz, are refused. Choose rates that
+divide a common rate, such as 1000, 500, 250 and 100 Hz. All tasks of every
+job in a subsystem count, since a dynamic reconfiguration creates them all.
+Frequencies are positive (E005)."""),
+    Code("E052", "frequency for an aperiodic task", """
+An aperiodic task is woken by its event, not by the clock, so a job cannot
+give it a frequency."""),
+    Code("E060", "job needs objects of several types", """
+A job whose tasks have modifiers filled by objects is an 'action requiring
+an object' (seed 4.3.3), and in an application it is followed by exactly one
+object, which fills all of those modifiers. So they must all be of one
+type. Set the others in the job ('set:'), or split the job."""),
+    Code("E061", "misplaced object", """
+An object icon must directly follow an action that requires an object
+(seed 4.4.1): a job with object modifiers, or an incomplete application
+used as an icon. An object at the start of a subsystem, after an action
+that requires none, or after another object, is an error."""),
+    Code("E062", "object of the wrong type", """
+The object after an action requiring an object must be of the type that
+the action requires. The note shows the action."""),
+    Code("E063", "object value does not fit its type", """
+An object's value must have its type's element type and shape (as declared
+in the type file), and lie within its min and max. A symbolic length (such
+as NDOF) is checked when the program starts, against the robot."""),
+    Code("E064", "incomplete application with gaps of several types", """
+An incomplete application (one with gaps) can be used as an icon in another
+application, where it acts as an action requiring an object; the object
+that follows fills every gap. This works only when all of its gaps are of
+one type (seed 4.4.2). Fill gaps in the inner application until they are."""),
+    Code("E066", "application contains itself", """
+An application used as an icon is expanded in place, so an application
+that contains itself, directly or through others, would never end. The
+message prints the chain."""),
+    Code("E068", "duplicate subsystem name", """
+Subsystem names are unique within an application."""),
+    Code("E070", "unreadable post-condition", """
+A job's 'until' is one of:
+  until: done              a bool state variable becomes true
+  until: err < 0.01        a scalar state variable compared with a number
+  until: ready == false    a bool compared with true or false
+with the operators == != < <= > >=. The job ends when it holds; 'timeout'
+(seconds) bounds how long that may take."""),
+    Code("E071", "post-condition on an unknown variable", """
+The post-condition names a state variable that no task of the job writes."""),
+    Code("E072", "post-condition of the wrong type", """
+A bare name in 'until' must be a scalar bool; a comparison with a number
+needs a scalar number; a bool compares only with == or != and true or
+false."""),
+    Code("W001", "gap: missing object", """
+An action requiring an object is not followed by an object of its type: the
+application has a gap (seed 4.4.2). An application with gaps is a valid
+document and can be used as an icon in another application, where the
+object that follows it fills every gap (if they are all of one type), but it
+cannot be built into a program. Add an object of the named type after the
+action."""),
+]
+
+CODES: dict[str, Code] = {c.code: c for c in _CODES}
+
+
+def explain(code: str) -> str:
+    c = CODES[code]
+    return f"{c.code}: {c.title}\n{c.explanation.rstrip()}\n"

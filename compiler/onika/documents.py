@@ -1,0 +1,171 @@
+"""Stage 3: schema-valid Node trees -> document declarations (model.py).
+
+The schema has already checked the structure, so reading here is direct.
+What the schema cannot say is checked by the rules (rules/); the only checks
+here are the ones about reading itself: the file name (E008) and the
+post-condition's syntax (E070).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from typing import Optional
+
+from .diagnostics import Pos, Reporter
+from .model import (SCALAR, AppDecl, Condition, IconDecl, JobDecl, Modifier, Module,
+                    ObjectType, Port, Rename, Setting, Shape, SubsystemDecl, TaskDecl, Value)
+from .schema import KINDS
+from .source import Node
+
+
+def shape_of(node: Optional[Node]) -> Shape:
+    if node is None or node.value == "scalar":
+        return SCALAR
+    if isinstance(node.value, int) and not isinstance(node.value, bool):
+        return Shape("fixed", node.value)
+    return Shape("symbolic", 1, node.value)
+
+
+def value_of(node: Node) -> Value:
+    if node.is_seq:
+        return Value(tuple(n.value for n in node.value), node.pos)
+    return Value(node.value, node.pos)
+
+
+def _text(node: Optional[Node]) -> str:
+    return node.value if node is not None and isinstance(node.value, str) else ""
+
+
+def _num(node: Optional[Node]) -> Optional[float]:
+    if node is None or isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
+        return None
+    return node.value
+
+
+def expected_file_name(kind: str, name: str) -> str:
+    return name + KINDS[kind][1]
+
+
+def check_file_name(kind: str, name_node: Node, path: str, rep: Reporter) -> None:
+    """E008: a module, job or application is found by name, so its file is NAME.<kind>.yaml."""
+    want = expected_file_name(kind, name_node.value)
+    base = os.path.basename(path)
+    if base != want and base != want[:-5] + ".yml":
+        rep.error("E008", name_node.pos,
+                  f"{'application' if kind == 'application' else kind} '{name_node.value}' is in a file named '{base}'",
+                  help=f"rename the file to '{want}' (documents are found by name), or change 'name' to match the file")
+
+
+def read_module(root: Node, path: str, rep: Reporter) -> Module:
+    ports = tuple(Port(var=p.get("var").value, type=p.get("type").value, shape=shape_of(p.get("shape")),
+                       mode=p.get("mode").value, summary=_text(p.get("summary")), pos=p.get("var").pos)
+                  for p in root.get("ports").value)
+    mods = []
+    for m in (root.get("modifiers").value if root.get("modifiers") else ()):
+        d = m.get("default")
+        mods.append(Modifier(name=m.get("name").value, type=_text(m.get("type")), shape=shape_of(m.get("shape")),
+                             default=value_of(d) if d is not None else None,
+                             min=_num(m.get("min")), max=_num(m.get("max")), unit=_text(m.get("unit")),
+                             object_type=m.get("object").value if m.get("object") else None,
+                             summary=_text(m.get("summary")), pos=m.get("name").pos))
+    build = root.get("build")
+
+    def strings(key: str) -> tuple[str, ...]:
+        n = build.get(key) if build else None
+        return tuple(x.value for x in n.value) if n else ()
+
+    res = root.get("resources")
+    return Module(name=root.get("name").value, summary=_text(root.get("summary")), timing=root.get("timing").value,
+                  frequency=_num(root.get("frequency")),
+                  event=root.get("event").value if root.get("event") else None,
+                  critical=bool(root.get("critical").value) if root.get("critical") else False,
+                  ports=ports, modifiers=tuple(mods),
+                  resources=tuple((r.get("name").value, _text(r.get("summary"))) for r in res.value) if res else (),
+                  sources=strings("sources"), libraries=strings("libraries"), pkg_config=strings("pkg-config"),
+                  path=path, pos=root.get("name").pos)
+
+
+def read_types(root: Node) -> tuple[ObjectType, ...]:
+    return tuple(ObjectType(name=t.get("name").value, summary=_text(t.get("summary")), element=t.get("element").value,
+                            shape=shape_of(t.get("shape")), unit=_text(t.get("unit")),
+                            min=_num(t.get("min")), max=_num(t.get("max")), pos=t.get("name").pos)
+                 for t in root.get("types").value)
+
+
+_COND = re.compile(r"\s*(?P<var>[A-Za-z][A-Za-z0-9_]*)\s*(?:(?P<op>==|!=|<=|>=|<|>)\s*(?P<val>\S+)\s*)?$")
+_NUMBER = re.compile(r"[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?$")
+
+
+def _inner_pos(node: Node, source_line: Optional[str], offset: int, length: int) -> Pos:
+    """The position of character offset inside a scalar string node."""
+    col = node.pos.col
+    if source_line is not None and 0 < col <= len(source_line) and source_line[col - 1] in "\"'":
+        col += 1
+    return Pos(node.pos.file, node.pos.line, col + offset, max(1, length))
+
+
+def read_condition(node: Node, line: Optional[str], rep: Reporter) -> Optional[Condition]:
+    """E070: 'until' is VAR, or VAR OP NUMBER, or VAR == true|false."""
+    text = node.value
+    m = _COND.match(text)
+    val: Optional[float | bool] = None
+    if m and m.group("op"):
+        raw = m.group("val")
+        if raw in ("true", "false"):
+            val = raw == "true"
+        elif _NUMBER.match(raw):
+            val = float(raw)
+        else:
+            rep.error("E070", _inner_pos(node, line, m.start("val"), len(raw)),
+                      f"post-condition compares with {raw!r}, which is not a number",
+                      help="write 'until: VAR', or 'until: VAR OP NUMBER' with OP one of == != < <= > >=")
+            return None
+    if not m:
+        bad = next((i for i, c in enumerate(text) if not c.isspace()), 0)
+        ident = re.match(r"\s*[A-Za-z][A-Za-z0-9_]*\s*", text)
+        if ident:
+            bad = ident.end()
+        rep.error("E070", _inner_pos(node, line, bad, 1), f"cannot read post-condition {text!r}",
+                  help="write 'until: VAR' for a bool state variable, or 'until: VAR OP NUMBER' "
+                       "with OP one of == != < <= > >= (for example 'until: err < 0.01')")
+        return None
+    var = m.group("var")
+    return Condition(var=var, op=m.group("op"), value=val, text=text.strip(),
+                     pos=_inner_pos(node, line, m.start("var"), len(var)))
+
+
+def read_job(root: Node, path: str, line_of, rep: Reporter) -> JobDecl:
+    tasks = []
+    for t in root.get("tasks").value:
+        s = t.get("set")
+        r = t.get("rename")
+        tasks.append(TaskDecl(
+            name=t.get("task").value, module=t.get("module").value,
+            frequency=_num(t.get("frequency")),
+            settings=tuple(Setting(k, value_of(v), s.key_pos(k)) for k, v in s.value.items()) if s else (),
+            renames=tuple(Rename(k, v.value, r.key_pos(k), v.pos) for k, v in r.value.items()) if r else (),
+            pos=t.get("task").pos, module_pos=t.get("module").pos,
+            frequency_pos=t.get("frequency").pos if t.get("frequency") else None))
+    post = root.get("post")
+    until = post.get("until")
+    cond = read_condition(until, line_of(until.pos.line), rep)
+    return JobDecl(name=root.get("name").value, summary=_text(root.get("summary")), tasks=tuple(tasks),
+                   until=cond, timeout=float(post.get("timeout").value), path=path,
+                   pos=root.get("name").pos, until_pos=until.pos)
+
+
+def read_app(root: Node, path: str) -> AppDecl:
+    subs = []
+    for s in root.get("subsystems").value:
+        icons = []
+        for i in s.get("icons").value:
+            for kind in ("job", "app", "object"):
+                n = i.get(kind)
+                if n is not None:
+                    v = i.get("value")
+                    icons.append(IconDecl(kind, n.value, value_of(v) if v is not None else None, n.pos))
+                    break
+        subs.append(SubsystemDecl(s.get("name").value, tuple(icons), s.get("name").pos))
+    return AppDecl(name=root.get("name").value, summary=_text(root.get("summary")),
+                   subsystems=tuple(subs), path=path, pos=root.get("name").pos)

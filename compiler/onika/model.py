@@ -1,0 +1,308 @@
+"""The model: frozen dataclasses for documents as written (…Decl, Module,
+ObjectType) and for the checked model that the back end consumes (Job,
+Application and their parts). Every element keeps its source position.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Optional, Union
+
+from .diagnostics import Pos
+
+# --- port modes (seed 4.3.2) -----------------------------------------------
+
+MODES = ("in-const", "out-const", "in-var", "out-var", "in-both", "out-both")
+INPUTS = frozenset({"in-const", "in-var", "in-both"})
+OUTPUTS = frozenset({"out-const", "out-var", "out-both"})
+# Inputs that read a value at Init and so need one there: in-const reads
+# only then; in-both reads an initial value then, and every cycle after.
+NEEDS_INITIAL = frozenset({"in-const", "in-both"})
+# Outputs that write a value at Init: out-const (once) and out-both (at Init,
+# then every cycle). out-var writes only after its first Cycle.
+GIVES_INITIAL = frozenset({"out-const", "out-both"})
+
+ELEMENTS = ("double", "float", "int32", "int64", "uint32", "bool")
+INTEGER_ELEMENTS = frozenset({"int32", "int64", "uint32"})
+NUMERIC_ELEMENTS = frozenset({"double", "float", "int32", "int64", "uint32"})
+
+Scalar = Union[float, int, bool, str]
+
+
+@dataclass(frozen=True)
+class Shape:
+    """scalar; fixed (length); or symbolic (length given at start-up by the
+    integer const state variable named symbol, such as NDOF)."""
+
+    kind: str = "scalar"
+    length: int = 1
+    symbol: str = ""
+
+    def __str__(self) -> str:
+        if self.kind == "scalar":
+            return "scalar"
+        if self.kind == "fixed":
+            return f"[{self.length}]"
+        return f"[{self.symbol}]"
+
+
+SCALAR = Shape()
+
+
+@dataclass(frozen=True)
+class Value:
+    """A value written in a document: a scalar or a tuple of scalars."""
+
+    data: Union[Scalar, tuple]
+    pos: Pos
+
+
+# --- module descriptors and object types ------------------------------------
+
+@dataclass(frozen=True)
+class Port:
+    var: str
+    type: str
+    shape: Shape
+    mode: str
+    summary: str
+    pos: Pos
+
+
+@dataclass(frozen=True)
+class Modifier:
+    name: str
+    type: str                 # element type, or "string"; for object modifiers, the object's element
+    shape: Shape
+    default: Optional[Value]
+    min: Optional[float]
+    max: Optional[float]
+    unit: str
+    object_type: Optional[str]  # filled by an application object of this type
+    summary: str
+    pos: Pos
+
+
+@dataclass(frozen=True)
+class Module:
+    name: str
+    summary: str
+    timing: str               # "periodic" or "aperiodic"
+    frequency: Optional[float]  # default, Hz (periodic only)
+    event: Optional[str]      # aperiodic: the in port whose change wakes it
+    critical: bool
+    ports: tuple[Port, ...]
+    modifiers: tuple[Modifier, ...]
+    resources: tuple[tuple[str, str], ...]
+    sources: tuple[str, ...]
+    libraries: tuple[str, ...]
+    pkg_config: tuple[str, ...]
+    path: str                 # descriptor file, as shown in diagnostics
+    pos: Pos                  # the 'name' value
+
+    def port(self, var: str) -> Optional[Port]:
+        return next((p for p in self.ports if p.var == var), None)
+
+    def modifier(self, name: str) -> Optional[Modifier]:
+        return next((m for m in self.modifiers if m.name == name), None)
+
+
+@dataclass(frozen=True)
+class ObjectType:
+    name: str
+    summary: str
+    element: str
+    shape: Shape
+    unit: str
+    min: Optional[float]
+    max: Optional[float]
+    pos: Pos
+
+
+# --- jobs and applications as written ----------------------------------------
+
+@dataclass(frozen=True)
+class Setting:
+    modifier: str
+    value: Value
+    pos: Pos                  # the key
+
+
+@dataclass(frozen=True)
+class Rename:
+    port: str
+    var: str
+    pos: Pos                  # the key (port)
+    var_pos: Pos
+
+
+@dataclass(frozen=True)
+class TaskDecl:
+    name: str
+    module: str
+    frequency: Optional[float]
+    settings: tuple[Setting, ...]
+    renames: tuple[Rename, ...]
+    pos: Pos                  # the instance name
+    module_pos: Pos
+    frequency_pos: Optional[Pos]
+
+
+@dataclass(frozen=True)
+class Condition:
+    """The post-condition: var (a bool) holds, or var OP number."""
+
+    var: str
+    op: Optional[str]         # None, "==", "!=", "<", "<=", ">", ">="
+    value: Optional[Union[float, bool]]
+    text: str
+    pos: Pos                  # the variable inside the 'until' string
+
+
+@dataclass(frozen=True)
+class JobDecl:
+    name: str
+    summary: str
+    tasks: tuple[TaskDecl, ...]
+    until: Optional[Condition]   # None when 'until' could not be read
+    timeout: float
+    path: str
+    pos: Pos                  # the 'name' value
+    until_pos: Pos
+
+
+@dataclass(frozen=True)
+class IconDecl:
+    kind: str                 # "job", "app" or "object"
+    name: str                 # job, application or object type name
+    value: Optional[Value]    # objects only
+    pos: Pos                  # the name
+
+
+@dataclass(frozen=True)
+class SubsystemDecl:
+    name: str
+    icons: tuple[IconDecl, ...]
+    pos: Pos
+
+
+@dataclass(frozen=True)
+class AppDecl:
+    name: str
+    summary: str
+    subsystems: tuple[SubsystemDecl, ...]
+    path: str
+    pos: Pos
+
+
+# --- the checked model -------------------------------------------------------
+
+@dataclass(frozen=True)
+class Endpoint:
+    """One port of one task, connected to a state variable."""
+
+    task: str
+    port: Port
+    pos: Pos                  # where the connection is made in the job (task or rename)
+
+
+@dataclass(frozen=True)
+class StateVar:
+    name: str
+    type: str
+    shape: Shape
+    writer: Endpoint
+    readers: tuple[Endpoint, ...]
+
+    @property
+    def is_const(self) -> bool:
+        return self.writer.port.mode == "out-const"
+
+
+@dataclass(frozen=True)
+class ModifierValue:
+    modifier: Modifier
+    value: Optional[Value]    # None for an object modifier filled by the application
+    origin: str               # "job", "default" or "object"
+
+
+@dataclass(frozen=True)
+class Task:
+    name: str
+    module: Module
+    frequency: Optional[float]  # Hz; None for aperiodic tasks
+    modifiers: tuple[ModifierValue, ...]
+    ports: tuple[tuple[Port, str], ...]  # each port with its state variable
+    pos: Pos
+
+
+@dataclass(frozen=True)
+class Job:
+    decl: JobDecl
+    name: str
+    tasks: tuple[Task, ...]            # in declaration order
+    variables: tuple[StateVar, ...]    # sorted by name
+    init_order: tuple[str, ...]        # task names: const producers before their readers
+    object_type: Optional[str]         # an action requiring an object of this type, or None
+    object_slots: tuple[tuple[str, str], ...]  # (task, modifier) pairs the object fills
+    until: Condition
+    timeout: float
+    base_tick: Fraction                # Hz: the least common multiple of the periodic rates
+
+    def task(self, name: str) -> Optional[Task]:
+        return next((t for t in self.tasks if t.name == name), None)
+
+    def var(self, name: str) -> Optional[StateVar]:
+        return next((v for v in self.variables if v.name == name), None)
+
+
+@dataclass(frozen=True)
+class ObjectValue:
+    type: ObjectType
+    value: Value
+
+
+@dataclass(frozen=True)
+class Gap:
+    """A missing object: the action at pos needs an object of this type."""
+
+    type: str
+    pos: Pos
+    action: str               # the job or application that needs the object
+
+
+@dataclass(frozen=True)
+class Step:
+    """One icon of a subsystem with the object it receives (or None)."""
+
+    kind: str                          # "job" or "app"
+    job: Optional[Job]
+    app: Optional["Application"]
+    object: Optional[ObjectValue]
+    pos: Pos
+
+
+@dataclass(frozen=True)
+class Subsystem:
+    name: str
+    steps: tuple[Step, ...]
+    gaps: tuple[Gap, ...]
+    base_tick: Fraction                # Hz, over every job the subsystem may run
+    pos: Pos
+
+
+@dataclass(frozen=True)
+class Application:
+    decl: AppDecl
+    name: str
+    subsystems: tuple[Subsystem, ...]
+    gaps: tuple[Gap, ...]
+
+    @property
+    def complete(self) -> bool:
+        return not self.gaps
+
+    @property
+    def gap_types(self) -> tuple[str, ...]:
+        return tuple(sorted({g.type for g in self.gaps}))

@@ -1,0 +1,174 @@
+"""Rules for applications (seed 3.1, 4.4): icon sequences, objects, gaps,
+nested applications and subsystem rates.
+
+check_app() returns the checked Application (which may have gaps: an
+incomplete application is a valid document), or None on any error.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Callable, Optional
+
+from ..diagnostics import Note, Pos, Reporter
+from ..model import (AppDecl, Application, Gap, IconDecl, Job, ObjectType, ObjectValue, Step, Subsystem)
+from .jobs import rates
+from .values import range_problem, type_problem
+
+JobLookup = Callable[[str, Pos], Optional[Job]]
+TypeLookup = Callable[[str, Pos], Optional[ObjectType]]
+AppLookup = Callable[[str, Pos, tuple], Optional[Application]]  # (name, pos, chain of (app, pos))
+
+
+def unique_subsystems(app: AppDecl, rep: Reporter) -> None:
+    """E068: subsystem names are unique in an application."""
+    seen = {}
+    for s in app.subsystems:
+        if s.name in seen:
+            rep.error("E068", s.pos, f"two subsystems of '{app.name}' are named '{s.name}'",
+                      notes=[Note(seen[s.name], "the first is here")])
+        else:
+            seen[s.name] = s.pos
+
+
+def object_value(icon: IconDecl, t: ObjectType, rep: Reporter) -> bool:
+    """E063: an object's value has its type's element, shape and range."""
+    why = type_problem(icon.value, t.element, t.shape, broadcast=False) or range_problem(icon.value, t.min, t.max)
+    if why:
+        rep.error("E063", icon.value.pos, f"value of '{t.name}' object: {why}",
+                  notes=[Note(t.pos, f"type '{t.name}' is {t.element} {t.shape}"
+                                     f"{f' in [{t.min!r}, {t.max!r}]' if t.min is not None or t.max is not None else ''}")])
+        return False
+    return True
+
+
+def misplaced_object(icon: IconDecl, prev: Optional[IconDecl], rep: Reporter) -> None:
+    """E061: an object follows an action that requires an object, and nothing else."""
+    if prev is None:
+        rep.error("E061", icon.pos, f"'{icon.name}' object starts the subsystem; an object must follow "
+                  "the action that requires it", help="move the object after its job")
+    elif prev.kind == "object":
+        rep.error("E061", icon.pos, f"a second object ('{icon.name}') follows the same action; "
+                  "an action requiring an object takes exactly one",
+                  notes=[Note(prev.pos, "the first object is here")], help="remove one of the two objects")
+    else:
+        rep.error("E061", icon.pos, f"'{icon.name}' object follows {prev.kind} '{prev.name}', which requires no object",
+                  notes=[Note(prev.pos, f"{prev.kind} '{prev.name}' is an action without an object")],
+                  help="remove the object, or put it after the action that needs it")
+
+
+def wrong_object(icon: IconDecl, action: IconDecl, want: str, rep: Reporter) -> None:
+    """E062: the object after an action requiring an object is of that type."""
+    rep.error("E062", icon.pos, f"{action.kind} '{action.name}' requires a '{want}' object, not a '{icon.name}'",
+              notes=[Note(action.pos, f"{action.kind} '{action.name}' requires a '{want}'")],
+              help=f"give a '{want}' object here")
+
+
+def mixed_gaps(icon: IconDecl, sub: Application, rep: Reporter) -> None:
+    """E064: an incomplete application can be used as an icon only if all of
+    its gaps are of one type (seed 4.4.2); it then requires one object of that type."""
+    rep.error("E064", icon.pos, f"application '{icon.name}' has gaps of {len(sub.gap_types)} types "
+              f"({', '.join(sub.gap_types)}), so it cannot be used as an icon",
+              notes=[Note(g.pos, f"gap: needs a '{g.type}'") for g in sub.gaps],
+              help="fill the gaps in that application until the remaining ones are all of one type")
+
+
+def _jobs_of(step: Step):
+    if step.job is not None:
+        yield step.job
+    elif step.app is not None:
+        for s in step.app.subsystems:
+            for st in s.steps:
+                yield from _jobs_of(st)
+
+
+def subsystem_rates(name: str, pos: Pos, steps: list[Step], rep: Reporter) -> Optional[Fraction]:
+    """E051 for a subsystem: the rates of every task it may run admit one base tick."""
+    freqs = []
+    seen = set()
+    for st in steps:
+        for job in _jobs_of(st):
+            for t in job.tasks:
+                if t.frequency is not None and (t.name, t.frequency) not in seen:
+                    seen.add((t.name, t.frequency))
+                    freqs.append((f"{job.name}.{t.name}", t.frequency, t.pos))
+    return rates(f"subsystem '{name}'", pos, freqs, rep)
+
+
+def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup, chain: tuple,
+              rep: Reporter) -> Optional[Application]:
+    before = rep.error_count
+    unique_subsystems(app, rep)
+    subsystems = []
+    all_gaps: list[Gap] = []
+    for sub in app.subsystems:
+        steps: list[Step] = []
+        gaps: list[Gap] = []
+        pending: Optional[tuple[IconDecl, str, int]] = None  # (action icon, type needed, index in steps)
+        prev: Optional[IconDecl] = None
+        unknown_prev = False  # the previous icon did not resolve: do not judge the object after it
+        for icon in sub.icons:
+            if icon.kind == "object":
+                t = types(icon.name, icon.pos)
+                if unknown_prev:
+                    pass
+                elif pending is None:
+                    misplaced_object(icon, prev, rep)
+                elif t is not None and t.name != pending[1]:
+                    wrong_object(icon, pending[0], pending[1], rep)
+                elif t is not None and object_value(icon, t, rep):
+                    i = pending[2]
+                    old = steps[i]
+                    steps[i] = Step(old.kind, old.job, old.app, ObjectValue(t, icon.value), old.pos)
+                pending = None
+                unknown_prev = False
+                prev = icon
+                continue
+            if pending is not None:
+                gaps.append(Gap(pending[1], pending[0].pos, pending[0].name))
+            pending = None
+            unknown_prev = False
+            need: Optional[str] = None
+            if icon.kind == "job":
+                job = jobs(icon.name, icon.pos)
+                if job is None:
+                    unknown_prev = True
+                else:
+                    steps.append(Step("job", job, None, None, icon.pos))
+                    need = job.object_type
+            else:
+                nested = apps(icon.name, icon.pos, chain + ((app.name, icon.pos),))
+                if nested is None:
+                    unknown_prev = True
+                else:
+                    steps.append(Step("app", None, nested, None, icon.pos))
+                    if len(nested.gap_types) > 1:
+                        mixed_gaps(icon, nested, rep)
+                        unknown_prev = True
+                    elif nested.gap_types:
+                        need = nested.gap_types[0]
+            if need is not None:
+                pending = (icon, need, len(steps) - 1)
+            prev = icon
+        if pending is not None:
+            gaps.append(Gap(pending[1], pending[0].pos, pending[0].name))
+        tick = subsystem_rates(sub.name, sub.pos, steps, rep)
+        subsystems.append(Subsystem(sub.name, tuple(steps), tuple(gaps), tick or Fraction(0), sub.pos))
+        all_gaps.extend(gaps)
+    if rep.error_count > before:
+        return None
+    return Application(decl=app, name=app.name, subsystems=tuple(subsystems), gaps=tuple(all_gaps))
+
+
+def nesting_cycle(name: str, pos: Pos, chain: tuple, rep: Reporter) -> bool:
+    """E066: an application may not contain itself, directly or through others.
+    chain holds (application, icon position) from the outermost one."""
+    names = [c[0] for c in chain]
+    if name not in names:
+        return False
+    start = names.index(name)
+    loop = names[start:] + [name]
+    rep.error("E066", pos, f"application '{name}' contains itself: {' -> '.join(loop)}",
+              notes=[Note(p, f"'{a}' uses '{b}' here") for (a, p), b in zip(chain[start:], loop[1:])],
+              help="an application cannot run itself; remove one of these icons")
+    return True

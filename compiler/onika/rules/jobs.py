@@ -1,0 +1,385 @@
+"""Rules for jobs (seed 3.4, 4.3.2, 4.3.3): tasks, modifiers, connections,
+completeness, types, const ordering, objects, post-condition and rates.
+
+check_job() runs them in order and returns the checked Job, or None when
+any rule reported an error.
+"""
+
+from __future__ import annotations
+
+import heapq
+from fractions import Fraction
+from typing import Callable, Optional
+
+from ..diagnostics import Note, Pos, Reporter, suggest
+from ..model import (GIVES_INITIAL, INPUTS, INTEGER_ELEMENTS, NEEDS_INITIAL, NUMERIC_ELEMENTS, OUTPUTS,
+                     Endpoint, Job, JobDecl, Module, ModifierValue, StateVar, Task, TaskDecl)
+from .values import range_problem, type_problem
+
+MAX_BASE_TICK_HZ = 10_000  # the common base tick must be at most this fast (period >= 100 us)
+
+ModuleLookup = Callable[[str, Pos], Optional[Module]]
+
+
+def unique_task_names(job: JobDecl, rep: Reporter) -> None:
+    """E040: instance names are unique in a job (seed 4.3.2: task names identify tasks)."""
+    seen: dict[str, TaskDecl] = {}
+    for t in job.tasks:
+        if t.name in seen:
+            rep.error("E040", t.pos, f"two tasks are named '{t.name}'",
+                      notes=[Note(seen[t.name].pos, "the first is here")],
+                      help="give each task its own instance name")
+        else:
+            seen[t.name] = t
+
+
+def module_once(job: JobDecl, rep: Reporter) -> None:
+    """E041: a module appears at most once in a job (seed 4.3.2: running a
+    module twice concurrently is redundant)."""
+    seen: dict[str, TaskDecl] = {}
+    for t in job.tasks:
+        if t.module in seen:
+            rep.error("E041", t.module_pos, f"module '{t.module}' appears twice in job '{job.name}' "
+                      f"(tasks '{seen[t.module].name}' and '{t.name}')",
+                      notes=[Note(seen[t.module].module_pos, "it is first used here")],
+                      help="use one task, and connect more readers to its outputs")
+        else:
+            seen[t.module] = t
+
+
+def modifier_settings(t: TaskDecl, m: Module, rep: Reporter) -> tuple[ModifierValue, ...]:
+    """E014 unknown modifier, E016 wrong type or shape, E017 out of range,
+    E018 a modifier without default that the job does not set."""
+    given = {}
+    for s in t.settings:
+        mod = m.modifier(s.modifier)
+        if mod is None:
+            names = [x.name for x in m.modifiers]
+            rep.error("E014", s.pos, f"module '{m.name}' has no modifier '{s.modifier}'{suggest(s.modifier, names)}",
+                      help=f"the modifiers of '{m.name}' are: {', '.join(names) or '(none)'}")
+            continue
+        why = type_problem(s.value, mod.type, mod.shape, broadcast=True)
+        if why:
+            rep.error("E016", s.value.pos, f"modifier '{t.name}.{s.modifier}': {why}")
+            continue
+        why = range_problem(s.value, mod.min, mod.max)
+        if why:
+            rep.error("E017", s.value.pos, f"modifier '{t.name}.{s.modifier}': {why}",
+                      notes=[Note(mod.pos, f"the range is declared in module '{m.name}'")])
+            continue
+        given[s.modifier] = s.value
+    out = []
+    for mod in m.modifiers:
+        if mod.name in given:
+            out.append(ModifierValue(mod, given[mod.name], "job"))
+        elif mod.object_type:
+            out.append(ModifierValue(mod, None, "object"))
+        elif mod.default is not None:
+            out.append(ModifierValue(mod, mod.default, "default"))
+        else:
+            rep.error("E018", t.pos, f"task '{t.name}' does not set modifier '{mod.name}', which has no default",
+                      notes=[Note(mod.pos, f"declared in module '{m.name}'")],
+                      help=f"add 'set: {{{mod.name}: VALUE}}' to task '{t.name}'")
+    return tuple(out)
+
+
+def renames(t: TaskDecl, m: Module, rep: Reporter) -> dict[str, str]:
+    """E015: a rename names a port of the module. E032: two ports of one
+    task may not end up on the same state variable."""
+    out = {}
+    for r in t.renames:
+        if m.port(r.port) is None:
+            vars_ = [p.var for p in m.ports]
+            rep.error("E015", r.pos, f"module '{m.name}' has no port '{r.port}' to rename{suggest(r.port, vars_)}",
+                      help=f"the ports of '{m.name}' are: {', '.join(vars_)}")
+        else:
+            out[r.port] = r.var
+    seen: dict[str, str] = {}
+    for p in m.ports:
+        v = out.get(p.var, p.var)
+        if v in seen:
+            pos = next((r.var_pos for r in t.renames if r.var == v), t.pos)
+            rep.error("E032", pos, f"task '{t.name}' connects two of its ports ('{seen[v]}' and '{p.var}') "
+                      f"to state variable '{v}'",
+                      help="a task cannot talk to itself through the table; rename one of the ports to another variable")
+        else:
+            seen[v] = p.var
+    return out
+
+
+def task_frequency(t: TaskDecl, m: Module, rep: Reporter) -> Optional[float]:
+    """E052: a frequency is given only for periodic tasks."""
+    if m.timing == "aperiodic":
+        if t.frequency is not None:
+            rep.error("E052", t.frequency_pos or t.pos, f"task '{t.name}' is aperiodic (module '{m.name}') "
+                      "and cannot have a frequency", help="remove 'frequency'; the task is woken by its event")
+        return None
+    return t.frequency if t.frequency is not None else m.frequency
+
+
+def _endpoint(t: TaskDecl, port, renamed: dict) -> Endpoint:
+    pos = next((r.var_pos for r in t.renames if r.port == port.var), t.pos)
+    return Endpoint(t.name, port, pos)
+
+
+def _describe(e: Endpoint) -> str:
+    return f"task '{e.task}' ({e.port.mode} {e.port.var})"
+
+
+def single_writer(var: str, writers: list[Endpoint], rep: Reporter) -> None:
+    """E030: no output may share a state variable with another output (seed 4.3.2)."""
+    for w in writers[1:]:
+        rep.error("E030", w.pos, f"state variable '{var}' has two writers: {_describe(writers[0])} and {_describe(w)}",
+                  notes=[Note(writers[0].pos, f"the first writer is {_describe(writers[0])}")],
+                  help="each state variable has exactly one writer: sum the values in one task "
+                       "(a summer module), or rename one of the outputs")
+
+
+def initial_values(var: str, writer: Endpoint, readers: list[Endpoint], rep: Reporter) -> None:
+    """E031: an in-const or in-both input reads a value at Init, so it cannot
+    take it from an out-var, which writes nothing until its first Cycle."""
+    if writer.port.mode != "out-var":
+        return
+    for r in readers:
+        if r.port.mode in NEEDS_INITIAL:
+            rep.error("E031", r.pos, f"{_describe(r)} needs an initial value, but '{var}' is written by "
+                      f"{_describe(writer)}, which gives none",
+                      notes=[Note(writer.pos, f"the writer is {_describe(writer)}")],
+                      help="make the writer out-const or out-both, or the reader in-var")
+
+
+def connected(var: str, readers: list[Endpoint], written: list[str], rep: Reporter) -> None:
+    """E033: every input is connected: some task in the job writes its state variable (seed 4.3.3)."""
+    first = readers[0]
+    others = [Note(r.pos, f"also read by {_describe(r)}") for r in readers[1:]]
+    rep.error("E033", first.pos, f"input '{var}' of task '{first.task}' is not connected: "
+              f"no task in the job writes state variable '{var}'{suggest(var, written)}",
+              notes=others, help="add a task whose module writes it, or rename the port to a variable that is written")
+
+
+def agree(var: str, ends: list[Endpoint], rep: Reporter) -> None:
+    """E034/E035: all ports on one state variable agree in element type and shape."""
+    ref = ends[0]
+    for e in ends[1:]:
+        if e.port.type != ref.port.type:
+            rep.error("E034", e.pos, f"state variable '{var}' is {e.port.type} for {_describe(e)} "
+                      f"but {ref.port.type} for {_describe(ref)}",
+                      notes=[Note(ref.pos, f"{_describe(ref)} has it as {ref.port.type}")],
+                      help="connect ports of the same element type, or rename one to another variable")
+        elif e.port.shape != ref.port.shape:
+            rep.error("E035", e.pos, f"state variable '{var}' has shape {e.port.shape} for {_describe(e)} "
+                      f"but {ref.port.shape} for {_describe(ref)}",
+                      notes=[Note(ref.pos, f"{_describe(ref)} has shape {ref.port.shape}")],
+                      help="connect ports of the same shape, or rename one to another variable")
+
+
+def symbolic_lengths(ends_by_var: dict[str, list[Endpoint]], writer_of: dict[str, Endpoint], rep: Reporter) -> None:
+    """E036: a symbolic length names a scalar integer out-const that the job provides."""
+    for var, ends in ends_by_var.items():
+        for e in ends:
+            s = e.port.shape
+            if s.kind != "symbolic":
+                continue
+            w = writer_of.get(s.symbol)
+            if w is None:
+                rep.error("E036", e.pos, f"the length of '{var}' for {_describe(e)} is '{s.symbol}', "
+                          f"but no task in the job provides '{s.symbol}'",
+                          help=f"add a task with an out-const port '{s.symbol}' (usually the robot interface)")
+            elif w.port.mode != "out-const" or w.port.type not in INTEGER_ELEMENTS or w.port.shape.kind != "scalar":
+                rep.error("E036", e.pos, f"the length of '{var}' is '{s.symbol}', which must be a scalar integer "
+                          f"out-const, but {_describe(w)} writes it as {w.port.type} {w.port.shape}",
+                          notes=[Note(w.pos, f"'{s.symbol}' is written here")])
+            break  # one report per variable and length
+
+
+def init_order(job: JobDecl, ends_by_var: dict[str, list[Endpoint]], writer_of: dict[str, Endpoint],
+               rep: Reporter) -> Optional[tuple[str, ...]]:
+    """E042: tasks that give initial values (out-const, out-both) initialize
+    before the tasks that read them at Init (in-const, in-both), and before
+    tasks whose ports take their length from them. The order is the
+    declaration order where the consts leave a choice; a cycle is an error."""
+    index = {t.name: i for i, t in enumerate(job.tasks)}
+    edges: dict[str, dict[str, str]] = {t.name: {} for t in job.tasks}  # before -> {after: why}
+    for var, ends in ends_by_var.items():
+        w = writer_of.get(var)
+        if w is None or w.port.mode not in GIVES_INITIAL:
+            continue
+        for r in ends:
+            if r.task != w.task and r.port.mode in NEEDS_INITIAL:
+                edges[w.task].setdefault(r.task, f"'{r.task}' reads {var} at Init")
+    for var, ends in ends_by_var.items():
+        for e in ends:
+            if e.port.shape.kind == "symbolic":
+                w = writer_of.get(e.port.shape.symbol)
+                if w is not None and w.task != e.task:
+                    edges[w.task].setdefault(e.task, f"'{e.task}' sizes {var} by {e.port.shape.symbol}")
+    indeg = {t: 0 for t in edges}
+    for a in edges:
+        for b in edges[a]:
+            indeg[b] += 1
+    ready = [(index[t], t) for t, d in indeg.items() if d == 0]
+    heapq.heapify(ready)
+    order = []
+    while ready:
+        _, t = heapq.heappop(ready)
+        order.append(t)
+        for b in sorted(edges[t], key=index.get):
+            indeg[b] -= 1
+            if indeg[b] == 0:
+                heapq.heappush(ready, (index[b], b))
+    if len(order) == len(edges):
+        return tuple(order)
+    cycle = _find_cycle({a: sorted(bs, key=index.get) for a, bs in edges.items() if indeg[a] > 0},
+                        sorted((t for t in edges if indeg[t] > 0), key=index.get))
+    pos = {t.name: t.pos for t in job.tasks}
+    chain = " -> ".join(cycle + [cycle[0]])
+    notes = [Note(pos[b], f"'{a}' must initialize before '{b}': {edges[a][b]}")
+             for a, b in zip(cycle, cycle[1:] + [cycle[0]])]
+    rep.error("E042", pos[cycle[0]], f"the tasks' consts form a cycle, so no task can initialize first: {chain}",
+              notes=notes, help="break the cycle: make one of these inputs an in-var, which needs no initial value")
+    return None
+
+
+def _find_cycle(edges: dict[str, list[str]], start_candidates: list[str]) -> list[str]:
+    """A cycle in a graph where every remaining node has an incoming edge."""
+    node = start_candidates[0]
+    path: list[str] = []
+    seen: dict[str, int] = {}
+    while node not in seen:
+        seen[node] = len(path)
+        path.append(node)
+        node = next(b for b in edges[node] if b in edges)
+    return path[seen[node]:]
+
+
+def one_object_type(job: JobDecl, tasks: list[Task], rep: Reporter) -> tuple[Optional[str], tuple]:
+    """E060: a job needs objects of at most one type: it is an action, or an
+    action requiring an object of exactly one type (seed 4.3.3)."""
+    slots = [(t, mv.modifier) for t in tasks for mv in t.modifiers if mv.origin == "object"]
+    types = sorted({m.object_type for _, m in slots})
+    if len(types) > 1:
+        rep.error("E060", job.pos, f"job '{job.name}' needs objects of {len(types)} types ({', '.join(types)}); "
+                  "an action can require only one object",
+                  notes=[Note(t.pos, f"task '{t.name}' needs a '{m.object_type}' for modifier '{m.name}'") for t, m in slots],
+                  help="set all but one of these modifiers in the job ('set:'), or split the job")
+        return None, ()
+    return (types[0] if types else None), tuple((t.name, m.name) for t, m in slots)
+
+
+def post_condition(job: JobDecl, variables: dict[str, StateVar], rep: Reporter) -> bool:
+    """E071: the post-condition names a state variable of the job. E072: a
+    bare name is a scalar bool; a comparison is on a scalar number (bools
+    compare only with == or != and true or false)."""
+    c = job.until
+    v = variables.get(c.var)
+    if v is None:
+        rep.error("E071", c.pos, f"post-condition names '{c.var}', which is not a state variable of job '{job.name}'"
+                  f"{suggest(c.var, variables)}",
+                  help="name a variable that a task of this job writes")
+        return False
+    where = Note(v.writer.pos, f"'{c.var}' is written by {_describe(v.writer)} as {v.type} {v.shape}")
+    if v.shape.kind != "scalar":
+        rep.error("E072", c.pos, f"post-condition variable '{c.var}' has shape {v.shape}; it must be a scalar",
+                  notes=[where])
+        return False
+    if c.op is None:
+        if v.type != "bool":
+            rep.error("E072", c.pos, f"post-condition '{c.text}' needs a bool, but '{c.var}' is {v.type}",
+                      notes=[where], help=f"compare it with a number, for example 'until: {c.var} < 0.01'")
+            return False
+    elif v.type == "bool":
+        if c.op not in ("==", "!=") or not isinstance(c.value, bool):
+            rep.error("E072", c.pos, f"'{c.var}' is a bool; compare it only with == or != and true or false",
+                      notes=[where])
+            return False
+    elif isinstance(c.value, bool):
+        rep.error("E072", c.pos, f"'{c.var}' is {v.type}; compare it with a number, not {str(c.value).lower()}",
+                  notes=[where])
+        return False
+    return True
+
+
+def base_tick(freqs: list[tuple[str, float, Pos]]) -> Fraction:
+    """The common base tick: the least common multiple of the rates (as
+    exact decimals). Every task then runs every (tick / its rate) ticks."""
+    tick = Fraction(0)
+    for _, f, _ in freqs:
+        q = Fraction(repr(float(f)))
+        tick = q if tick == 0 else Fraction(_lcm(tick.numerator * q.denominator, q.numerator * tick.denominator),
+                                            tick.denominator * q.denominator)
+    return tick
+
+
+def _lcm(a: int, b: int) -> int:
+    from math import gcd
+    return a // gcd(a, b) * b
+
+
+def rates(where: str, pos: Pos, freqs: list[tuple[str, float, Pos]], rep: Reporter) -> Optional[Fraction]:
+    """E051: the rates admit a common base tick no faster than MAX_BASE_TICK_HZ."""
+    if not freqs:
+        return Fraction(0)
+    tick = base_tick(freqs)
+    if tick > MAX_BASE_TICK_HZ:
+        rep.error("E051", pos, f"the rates of {where} have no common base tick at or below {MAX_BASE_TICK_HZ} Hz "
+                  f"(their least common multiple is {float(tick):.6g} Hz)",
+                  notes=[Note(p, f"task '{n}' runs at {f:g} Hz") for n, f, p in freqs],
+                  help="choose rates that divide a common rate, for example 1000, 500, 250 and 100 Hz")
+        return None
+    return tick
+
+
+def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job]:
+    before = rep.error_count
+    unique_task_names(job, rep)
+    module_once(job, rep)
+    tasks: list[Task] = []
+    decls: list[tuple[TaskDecl, Module, dict]] = []
+    freqs = []
+    broken = False
+    for t in job.tasks:
+        m = lookup(t.module, t.module_pos)
+        if m is None:
+            broken = True
+            continue
+        mods = modifier_settings(t, m, rep)
+        ren = renames(t, m, rep)
+        f = task_frequency(t, m, rep)
+        if f is not None:
+            freqs.append((t.name, f, t.frequency_pos or t.pos))
+        tasks.append(Task(t.name, m, f, mods, tuple((p, ren.get(p.var, p.var)) for p in m.ports), t.pos))
+        decls.append((t, m, ren))
+    if broken:
+        return None  # connections cannot be judged without every module
+
+    ends_by_var: dict[str, list[Endpoint]] = {}
+    for t, m, ren in decls:
+        for p in m.ports:
+            ends_by_var.setdefault(ren.get(p.var, p.var), []).append(_endpoint(t, p, ren))
+    writer_of: dict[str, Endpoint] = {}
+    written = [v for v, es in ends_by_var.items() if any(e.port.mode in OUTPUTS for e in es)]
+    for var in sorted(ends_by_var):
+        ends = ends_by_var[var]
+        writers = [e for e in ends if e.port.mode in OUTPUTS]
+        readers = [e for e in ends if e.port.mode in INPUTS]
+        if writers:
+            writer_of[var] = writers[0]
+            single_writer(var, writers, rep)
+            initial_values(var, writers[0], readers, rep)
+        elif readers:
+            connected(var, readers, written, rep)
+        agree(var, writers + readers, rep)
+    symbolic_lengths(ends_by_var, writer_of, rep)
+    order = init_order(job, ends_by_var, writer_of, rep)
+    obj_type, slots = one_object_type(job, tasks, rep)
+    variables = {v: StateVar(v, w.port.type, w.port.shape, w,
+                             tuple(e for e in ends_by_var[v] if e.port.mode in INPUTS))
+                 for v, w in sorted(writer_of.items())}
+    if job.until is not None:
+        post_condition(job, variables, rep)
+    tick = rates(f"job '{job.name}'", job.pos, freqs, rep)
+    if rep.error_count > before or order is None or tick is None or job.until is None:
+        return None
+    return Job(decl=job, name=job.name, tasks=tuple(tasks), variables=tuple(variables.values()),
+               init_order=order, object_type=obj_type, object_slots=slots, until=job.until,
+               timeout=job.timeout, base_tick=tick)

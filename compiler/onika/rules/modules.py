@@ -1,0 +1,95 @@
+"""Rules for module descriptors (E020-E024) and type files (E025)."""
+
+from __future__ import annotations
+
+from ..diagnostics import Note, Reporter
+from ..model import INPUTS, Module, ObjectType
+from .values import range_problem, type_problem
+
+
+def unique_ports(m: Module, rep: Reporter) -> None:
+    """E020: a module has at most one port on each state variable."""
+    seen = {}
+    for p in m.ports:
+        if p.var in seen:
+            rep.error("E020", p.pos, f"module '{m.name}' has two ports on state variable '{p.var}'",
+                      notes=[Note(seen[p.var].pos, "the first port is here")],
+                      help="use one port with mode in-both or out-both if the value is read at Init and every cycle")
+        else:
+            seen[p.var] = p
+
+
+def unique_modifiers(m: Module, rep: Reporter) -> None:
+    """E021: modifier names are unique in a module."""
+    seen = {}
+    for mod in m.modifiers:
+        if mod.name in seen:
+            rep.error("E021", mod.pos, f"module '{m.name}' has two modifiers named '{mod.name}'",
+                      notes=[Note(seen[mod.name].pos, "the first one is here")])
+        else:
+            seen[mod.name] = mod
+
+
+def modifier_declarations(m: Module, rep: Reporter) -> None:
+    """E022: each modifier is either typed (with a valid default, inside its
+    range) or filled by an object (with no type or default of its own)."""
+    for mod in m.modifiers:
+        if mod.object_type:
+            if mod.type or mod.default is not None:
+                rep.error("E022", mod.pos, f"modifier '{mod.name}' is filled by an object of type "
+                          f"'{mod.object_type}', so it takes its type and value from the object",
+                          help="remove 'type', 'shape' and 'default' from this modifier")
+            continue
+        if not mod.type:
+            rep.error("E022", mod.pos, f"modifier '{mod.name}' has no type",
+                      help="add 'type: double' (or float, int32, int64, uint32, bool, string), "
+                           "or 'object: TYPE' if an application object fills it")
+            continue
+        if mod.min is not None and mod.max is not None and mod.min > mod.max:
+            rep.error("E022", mod.pos, f"modifier '{mod.name}' has min {mod.min!r} above max {mod.max!r}")
+            continue
+        if mod.default is not None:
+            why = type_problem(mod.default, mod.type, mod.shape, broadcast=True) or \
+                range_problem(mod.default, mod.min, mod.max)
+            if why:
+                rep.error("E022", mod.default.pos, f"default of modifier '{mod.name}': {why}")
+
+
+def timing(m: Module, rep: Reporter) -> None:
+    """E024: a periodic module has a default frequency and no event; an
+    aperiodic one has an event, naming one of its in-var or in-both ports, and no frequency."""
+    if m.timing == "periodic":
+        if m.frequency is None:
+            rep.error("E024", m.pos, f"periodic module '{m.name}' has no default frequency",
+                      help="add 'frequency: HZ' (a job may still override it per task)")
+        if m.event:
+            rep.error("E024", m.pos, f"periodic module '{m.name}' names a wake-up event",
+                      help="remove 'event', or make the module 'timing: aperiodic'")
+        return
+    if m.frequency is not None:
+        rep.error("E024", m.pos, f"aperiodic module '{m.name}' has a frequency",
+                  help="an aperiodic task is woken by its event, not by the clock; remove 'frequency'")
+    if not m.event:
+        rep.error("E024", m.pos, f"aperiodic module '{m.name}' has no wake-up event",
+                  help="add 'event: VAR', naming the in-var port whose change wakes the task")
+        return
+    p = m.port(m.event)
+    if p is None or p.mode not in INPUTS or p.mode == "in-const":
+        rep.error("E024", m.pos, f"the event '{m.event}' of module '{m.name}' is not one of its in-var or in-both ports",
+                  help="the event is the name of an input port that changes while the task runs")
+
+
+MODULE_RULES = (unique_ports, unique_modifiers, modifier_declarations, timing)
+
+
+def object_types(types: tuple[ObjectType, ...], rep: Reporter) -> None:
+    """E025: type names are unique within a type file, and min <= max."""
+    seen = {}
+    for t in types:
+        if t.name in seen:
+            rep.error("E025", t.pos, f"object type '{t.name}' is defined twice in this file",
+                      notes=[Note(seen[t.name].pos, "the first definition is here")])
+        else:
+            seen[t.name] = t
+        if t.min is not None and t.max is not None and t.min > t.max:
+            rep.error("E025", t.pos, f"object type '{t.name}' has min {t.min!r} above max {t.max!r}")

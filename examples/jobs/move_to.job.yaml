@@ -1,0 +1,19 @@
+# yaml-language-server: $schema=../../schemas/job.schema.json
+# An action requiring an object: the goal of joint_traj is filled by the
+# joint_position object that follows this job in an application.
+kind: job
+name: move_to
+summary: Move the arm smoothly to a joint position.
+tasks:
+  - task: robot
+    module: robot_mujoco
+    set: {model: arm3.xml}
+  - task: traj
+    module: joint_traj
+    set: {duration: 1.5}
+  - task: pid
+    module: joint_pid
+    set: {kp: 400, kd: 40}
+post:
+  until: traj_done
+  timeout: 10

@@ -1,0 +1,22 @@
+# yaml-language-server: $schema=../../schemas/module.schema.json
+kind: module
+name: joint_pid
+summary: Joint-space PID controller with torque saturation; with ki = 0 (the default) it is a PD controller.
+timing: periodic
+frequency: 500
+ports:
+  - {var: NDOF, type: int32, mode: in-const}
+  - {var: q, type: double, shape: NDOF, mode: in-var}
+  - {var: qd, type: double, shape: NDOF, mode: in-var}
+  - {var: q_ref, type: double, shape: NDOF, mode: in-var}
+  - {var: qd_ref, type: double, shape: NDOF, mode: in-var}
+  - {var: tau, type: double, shape: NDOF, mode: out-var, summary: Commanded joint torques (N*m).}
+  - {var: q_err, type: double, mode: out-var, summary: Largest absolute joint error (rad).}
+modifiers:
+  - {name: kp, type: double, shape: NDOF, default: 100, min: 0, max: 100000, unit: N*m/rad}
+  - {name: kd, type: double, shape: NDOF, default: 10, min: 0, max: 10000, unit: N*m*s/rad}
+  - {name: ki, type: double, shape: NDOF, default: 0, min: 0, max: 100000, unit: N*m/(rad*s)}
+  - {name: tau_max, type: double, shape: NDOF, default: 50, min: 0, max: 10000, unit: N*m, summary: Saturation of each torque.}
+build:
+  sources: [joint_pid.c]
+  libraries: [m]

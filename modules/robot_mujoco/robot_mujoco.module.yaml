@@ -1,0 +1,25 @@
+# yaml-language-server: $schema=../../schemas/module.schema.json
+kind: module
+name: robot_mujoco
+summary: >-
+  Robot interface to a MuJoCo 2.2 model: loads the model, gives its joint count and limits,
+  applies the joint torques and steps the simulation once per cycle.
+timing: periodic
+frequency: 500
+critical: true   # holds the arm still (locally stable) while a reconfiguration takes more than a cycle
+ports:
+  - {var: NDOF, type: int32, mode: out-const, summary: Number of actuated joints.}
+  - {var: q_min, type: double, shape: NDOF, mode: out-const, summary: Lower joint limits (rad).}
+  - {var: q_max, type: double, shape: NDOF, mode: out-const, summary: Upper joint limits (rad).}
+  - {var: q, type: double, shape: NDOF, mode: out-both, summary: Measured joint positions (rad); the model's initial pose at Init.}
+  - {var: qd, type: double, shape: NDOF, mode: out-var, summary: Measured joint velocities (rad/s).}
+  - {var: tau, type: double, shape: NDOF, mode: in-var, summary: Joint torques to apply (N*m).}
+modifiers:
+  - {name: model, type: string, summary: The MJCF (or URDF) file of the robot.}
+  - {name: hold_kp, type: double, default: 200, min: 0, max: 100000, unit: N*m/rad, summary: Stiffness of the locally stable hold.}
+  - {name: hold_kd, type: double, default: 20, min: 0, max: 10000, unit: N*m*s/rad, summary: Damping of the locally stable hold.}
+resources:
+  - {name: simulation, summary: The MuJoCo model and data that the task owns and steps.}
+build:
+  sources: [robot_mujoco.c]
+  libraries: [mujoco, m]

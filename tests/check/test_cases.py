@@ -1,0 +1,64 @@
+"""One small invalid document per rule: each case folder under cases/ holds a
+document with a line
+
+    # expect: CODE at LINE:COL
+
+and the checker must report exactly that one diagnostic of that severity
+(errors for E codes, warnings for W codes), at exactly that place. A case
+may also say
+
+    # onika-path: DIR [DIR...]
+
+(folders relative to the case) to put on ONIKA_PATH.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+from onika.check import Workspace
+from onika.codes import CODES
+
+CASES = Path(__file__).parent / "cases"
+EXPECT = re.compile(r"#\s*expect:\s*([EW]\d{3})\s+at\s+(\d+):(\d+)")
+PATHS = re.compile(r"#\s*onika-path:\s*(.+)")
+
+
+def _targets():
+    out = []
+    for f in sorted(CASES.rglob("*.yaml")):
+        text = f.read_text(encoding="utf-8", errors="replace")
+        m = EXPECT.search(text)
+        if m:
+            out.append(pytest.param(f, m.group(1), int(m.group(2)), int(m.group(3)),
+                                    id=str(f.relative_to(CASES))))
+    return out
+
+
+TARGETS = _targets()
+
+
+@pytest.mark.parametrize("path,code,line,col", TARGETS)
+def test_case(path: Path, code: str, line: int, col: int, monkeypatch):
+    case_dir = path.parent
+    monkeypatch.chdir(case_dir)
+    text = path.read_text(encoding="utf-8")
+    m = PATHS.search(text)
+    env = {"ONIKA_PATH": os.pathsep.join(str(case_dir / d) for d in m.group(1).split()) if m else ""}
+    ws = Workspace([path], env=env)
+    ws.check_file(path)
+    severity = "error" if code.startswith("E") else "warning"
+    got = [(d.code, d.pos.file if d.pos else None, d.pos.line if d.pos else None, d.pos.col if d.pos else None)
+           for d in ws.rep.sorted() if d.severity == severity]
+    assert got == [(code, path.name, line, col)], "\n".join(f"{d.pos}: {d.code}: {d.message}" for d in ws.rep.sorted())
+
+
+def test_every_code_has_a_case():
+    """Each documented code is exercised by at least one invalid document."""
+    covered = {p.values[1] for p in TARGETS}
+    missing = sorted(set(CODES) - covered)
+    assert not missing, f"codes without a test case in tests/check/cases: {missing}"
