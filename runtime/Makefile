@@ -1,0 +1,55 @@
+# Onika runtime: static library + its own C unit tests (no compiler needed).
+#   make          build/libonika_rt.a
+#   make test     build and run the unit tests (prints "N passed, 0 failed")
+#   make asan-test  same, with -fsanitize=address,undefined (in build/asan)
+#   make demo     build/onk_demo: the stub program behind a generated-style main
+#   make clean
+AR      ?= ar
+OPT     ?= -O2
+# Always applied (a CFLAGS given on the command line adds to them):
+ALL_CFLAGS = -std=c11 -Wall -Wextra -Werror $(OPT) $(CFLAGS) -Iinclude
+LDLIBS  += -lpthread -lm
+
+BUILD   ?= build
+SRCS    := src/onk_rt.c src/onk_main.c
+OBJS    := $(SRCS:src/%.c=$(BUILD)/obj/%.o)
+LIB     := $(BUILD)/libonika_rt.a
+TSRCS   := tests/test_main.c tests/stub_modules.c tests/stub_program.c
+TOBJS   := $(TSRCS:tests/%.c=$(BUILD)/tobj/%.o)
+TBIN    := $(BUILD)/onk_tests
+HDRS    := include/onika.h src/onk_internal.h
+THDRS   := $(HDRS) tests/stub.h
+
+.PHONY: all test asan-test demo clean
+all: $(LIB)
+demo: $(DEMO)
+
+$(BUILD)/obj/%.o: src/%.c $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(LIB): $(OBJS)
+	@mkdir -p $(dir $@)
+	rm -f $@
+	$(AR) rcs $@ $(OBJS)
+
+$(BUILD)/tobj/%.o: tests/%.c $(THDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Isrc -c $< -o $@
+
+$(TBIN): $(TOBJS) $(LIB)
+	$(CC) $(ALL_CFLAGS) -o $@ $(TOBJS) $(LIB) $(LDFLAGS) $(LDLIBS)
+
+DEMO    := $(BUILD)/onk_demo
+$(DEMO): $(BUILD)/tobj/stub_main.o $(BUILD)/tobj/stub_modules.o $(BUILD)/tobj/stub_program.o $(LIB)
+	$(CC) $(ALL_CFLAGS) -o $@ $(filter %.o,$^) $(LIB) $(LDFLAGS) $(LDLIBS)
+
+test: $(TBIN) $(DEMO)
+	cd $(BUILD) && ./onk_tests
+
+asan-test:
+	$(MAKE) BUILD=build/asan OPT="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
+	  LDFLAGS="-fsanitize=address,undefined" test
+
+clean:
+	rm -rf build

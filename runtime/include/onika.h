@@ -1,0 +1,563 @@
+/*
+ * onika.h - the contract between the Onika compiler, the Onika runtime
+ * (libonika_rt.a, a small cyclic executive) and control modules.
+ *
+ * This is the only public header.  It lists:
+ *   1. the constant tables the generated code must define (section "TABLES"),
+ *   2. the module interface (section "MODULES"),
+ *   3. the functions the generated code calls (section "ENTRY POINTS"),
+ *   4. a step-by-step API used by the runtime's own tests (section "STEP API").
+ *
+ * Model (after Stewart, Gertz & Khosla's Chimera framework and the Onika HMI,
+ * 1993, sections 3.3-3.5):
+ *   - The compiler emits ONE `const onk_program` describing state variables,
+ *     tasks, jobs and each subsystem's icon sequence (steps).  It is never
+ *     written to ("constant model").
+ *   - The runtime allocates all mutable data ("data") once at start-up, sized
+ *     from those tables; nothing is allocated afterwards.
+ *
+ * Generated code must guard the contract:
+ *
+ *     #include "onika.h"
+ *     #if ONK_ABI_VERSION != 1
+ *     #error "this program was generated for Onika runtime ABI 1"
+ *     #endif
+ *     ...tables...
+ *     const onk_program onk_generated_program = { .abi_version = ONK_ABI_VERSION, ... };
+ *     int main(int argc, char **argv) { return onk_main(&onk_generated_program, argc, argv); }
+ *
+ * ---------------------------------------------------------------------------
+ * STATE VARIABLE TABLE (seed 3.3)
+ *   One global table per program: a byte buffer of `table_size` bytes laid
+ *   out by the compiler (each variable at `offset`, reserving `capacity`
+ *   elements, offset aligned to the element size).  It is protected by one
+ *   pthread mutex.  Each task has its own local table (a buffer allocated at
+ *   start-up, laid out by the runtime: one slot of `capacity` elements per
+ *   port, 8-byte aligned).  Transfers between the two are complete sets made
+ *   under the global lock, from flat copy lists (global offset, local offset,
+ *   bytes) built at start-up:
+ *
+ *     when                       global -> local          local -> global
+ *     before Init (creation)     in-const, in-both        -
+ *     after a successful Init    -                        out-const, out-both
+ *     before On                  in-var, in-both          -
+ *     before every Cycle         in-var, in-both          -
+ *     after every Cycle          -                        out-var, out-both
+ *     after a successful Off     -                        out-var, out-both
+ *
+ *   Symbolic lengths (e.g. q[NDOF]): a variable with `len_var >= 0` has as
+ *   element count the value of that integer const variable, read from the
+ *   global table when a task using it is created (so the producer of NDOF
+ *   must precede it in init order, which the compiler guarantees), and must
+ *   be 1..capacity (otherwise the creation fails).  The byte counts of the
+ *   copy lists are fixed at that moment.  Consequence: a task that produces
+ *   NDOF cannot itself have ports sized by NDOF unless NDOF has an initial
+ *   value in the table (onk_var.init).
+ *
+ * TASK STATES AND ERRORS (seed 3.4)
+ *   NOT_CREATED --Init ok--> CREATED --On--> ON --Off--> OFF --On--> ON ...
+ *   Init error: Kill is called at once, the task stays NOT_CREATED, and the
+ *   job that needed it fails (exit code ONK_EXIT_ERROR).
+ *   Error from On/Cycle/Off: Error is called.  If Error returns ONK_OK the
+ *   task is recovered and keeps its state (after a recovered Cycle error the
+ *   out-vars are still copied out: Error may have put safe values there);
+ *   otherwise it enters ERROR (not cycled, not turned Off) and a message
+ *   goes to job control, which at the end of that tick applies the current
+ *   job's `on_error` policy:
+ *     ONK_ON_ERROR_FAIL  (default) the subsystem's job fails with that
+ *                        message; the application shuts down with exit 1.
+ *     ONK_ON_ERROR_CLEAR job control calls Clear at the start of every
+ *                        following tick (standing in for the operator's
+ *                        clear signal).  While Clear fails the task stays in
+ *                        ERROR; when it passes the task returns to OFF and,
+ *                        if the current job needs it, is turned On again in
+ *                        that same tick.  The job timeout bounds the retries.
+ *   Kill is called on every created task (also one in ERROR) at shutdown.
+ *   Errors during the final shutdown are printed, and do not change the
+ *   exit code.
+ *
+ * SCHEDULING
+ *   Each subsystem has one base tick (`tick_ns`).  A periodic task
+ *   (`divisor` k >= 1) cycles on subsystem ticks n with n % k == 0 (phase 0).
+ *   An aperiodic task (`divisor` == 0) cycles only when woken, at most once
+ *   per tick, on the next tick of its subsystem after the event:
+ *     ONK_EV_JOB_START   a job that includes the task starts (the task has
+ *                        just been turned On, or stays On across a boundary);
+ *     ONK_EV_VAR_CHANGE  the bytes of state variable `event_var` in the
+ *                        global table differ from their value at the end of
+ *                        the previous tick (checked after all copy-outs of a
+ *                        tick).  Also woken at job start.
+ *   Within a tick, tasks run in the program's `init_order` (producers first),
+ *   each doing copy-in, Cycle, copy-out.
+ *
+ * JOBS, STEPS, RECONFIGURATION (seed 3.5)
+ *   A subsystem executes its steps (job + optional object) in order.  After
+ *   every tick (except a static reconfiguration tick, see below) the current
+ *   job's post-condition is evaluated on the global table, element `elem`
+ *   converted to double; when it holds the subsystem moves to the next step
+ *   (printed on stdout as
+ *   "[t=1.234000 s, cycle 617] arm: move_to -> hold"; t and cycle are those
+ *   of the tick where it held; the first line is "arm: start -> move_to",
+ *   the last "arm: hold -> done").  After the last step the subsystem is
+ *   done: its tasks are turned Off (reverse init order) and it stops
+ *   ticking; Kill comes at application end.  The application ends when
+ *   every subsystem is done.  A job whose ticks so far, times tick_ns,
+ *   exceed its `timeout_s` is an error (exit 3), checked when its
+ *   post-condition does not hold.
+ *   Objects: before the tasks of a step are turned On, the step's object
+ *   values are written into the modifier slots listed in the job's `sinks`.
+ *   A sink task that stays On across the boundary is turned Off and On again
+ *   so that its On routine sees the new object.
+ *   Modes (chosen with --mode, default `default_mode`):
+ *     dynamic  every task of every job of a subsystem is created at start-up
+ *              (in init order).  At a boundary (end of tick n) tasks not
+ *              needed are turned Off (reverse init order), objects are
+ *              delivered, needed tasks are turned On (init order); the new job
+ *              cycles at tick n+1: no cycle is lost.
+ *     static   only the current job's tasks exist.  A boundary at the end of
+ *              tick n raises the global reconfiguring flag.  Tick n+1 is the
+ *              reconfiguration tick: tasks not needed are turned Off and
+ *              Killed (reverse init order), objects delivered, new tasks
+ *              Initialized and turned On (init order); then only tasks with
+ *              `critical` set are cycled, and see onk_reconfiguring() true (so
+ *              they can hold a locally stable state).  The flag is cleared at
+ *              the end of tick n+1; the new job cycles fully from tick n+2.
+ *   The reconfiguring flag is global: nonzero while any subsystem is in a
+ *   reconfiguration tick.  Other subsystems keep cycling normally (their
+ *   tasks see the flag too).
+ *
+ * CLOCKS
+ *   Tick n of a subsystem is at time n * tick_ns.
+ *   simulated (default): as fast as possible; the plant is assumed to advance
+ *            by one base tick period per tick, so time is n * tick_ns.
+ *   --realtime: the executive sleeps with clock_nanosleep(CLOCK_MONOTONIC,
+ *            TIMER_ABSTIME) until start + n * tick_ns.  Lateness (wake-up time
+ *            minus scheduled time) is recorded in a fixed histogram (1 us
+ *            bins up to ONK_HIST_BINS us, plus overflow); an overrun is a
+ *            tick whose work ended after the next tick's scheduled time (that
+ *            tick then runs at once; no tick is skipped).  Mean, max and p99
+ *            lateness and the overrun count are printed at exit.  Reported
+ *            times (transitions, log, timeouts) are scheduled times.
+ *
+ * THREADS
+ *   This version steps all subsystems in one thread: at each step it runs
+ *   every subsystem whose next tick time is the earliest.  All per-subsystem
+ *   data is separate and every access to the global table goes through its
+ *   mutex, so a later version can give each subsystem its own thread without
+ *   changing the tables.  The reconfiguring flag is an atomic int.  The only
+ *   global variable of the runtime is the volatile sig_atomic_t flag that the
+ *   SIGINT/SIGTERM handler sets; the loop polls it every step (and a signal
+ *   interrupts the real-time sleep), then shuts down in order.
+ *
+ * COMMAND LINE (parsed by onk_main)
+ *   --duration SECONDS    stop after this much (simulated or real) time:
+ *                         only ticks scheduled at t < SECONDS run;
+ *                         stopping before every subsystem is done -> exit 5
+ *   --realtime            real-time clock (default: simulated)
+ *   --mode static|dynamic reconfiguration mode (default from the table)
+ *   --log FILE.csv        CSV log, one row per executive step (= every base
+ *                         tick with one subsystem): time,cycle,<columns>;
+ *                         "cycle" is the step count; a column per element
+ *                         ("name" for capacity-1 variables, else "name[i]",
+ *                         as many as the count resolved at start-up);
+ *                         time %.6f s; bool/ints as integers; f64 %.15g;
+ *                         f32 %.9g; flushed at exit
+ *   --log-vars a,b,c      variables to log (default: all)
+ *   --set TASK.MOD=V[,V]  override a task modifier before start-up; checked
+ *                         against the table (name, element count, min/max,
+ *                         integer/bool kind); one value is copied to every
+ *                         element; a string modifier takes the text as is;
+ *                         any error -> exit 2 before any task is
+ *                         initialized (a value count that disagrees with a
+ *                         symbolic length is found at creation: exit 1).
+ *                         May be repeated.
+ *   --help                usage, exit 0
+ *
+ * EXIT CODES: see ONK_EXIT_* below.
+ */
+#ifndef ONIKA_H
+#define ONIKA_H
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdatomic.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Version of this contract.  Bump on any change to the tables or the module
+ * interface.  Generated code checks it with #error and also stores it in
+ * onk_program.abi_version, which onk_main checks at run time. */
+#define ONK_ABI_VERSION 1
+
+/* ===================================================================== */
+/* EXIT CODES (returned by onk_main)                                      */
+/* ===================================================================== */
+#define ONK_EXIT_DONE      0   /* every subsystem completed its steps          */
+#define ONK_EXIT_ERROR     1   /* task error (init failure, unrecovered error
+                                  under policy FAIL) -> the job failed        */
+#define ONK_EXIT_USAGE     2   /* bad command line (incl. --set errors)        */
+#define ONK_EXIT_TIMEOUT   3   /* a job exceeded its timeout_s                 */
+#define ONK_EXIT_STARTUP   4   /* start-up error: invalid table, ABI mismatch,
+                                  out of memory, cannot open log, mutex...    */
+#define ONK_EXIT_DURATION  5   /* --duration elapsed before completion         */
+#define ONK_EXIT_SIGINT  130   /* stopped by SIGINT (orderly shutdown)         */
+#define ONK_EXIT_SIGTERM 143   /* stopped by SIGTERM (orderly shutdown)        */
+
+/* Return values of module routines. */
+#define ONK_OK   0
+#define ONK_ERR (-1)
+
+/* Returned by onk_rt_start / onk_rt_step while the application runs. */
+#define ONK_RUNNING (-1)
+
+/* Fixed sizes (no allocation while running). */
+#define ONK_ERRMSG_MAX 160     /* bytes of a task's error message, incl. NUL    */
+#define ONK_HIST_BINS 10000    /* real-time lateness histogram: 1 us bins       */
+
+/* ===================================================================== */
+/* TABLES (generated code defines these, all const)                       */
+/* ===================================================================== */
+
+/* Element type of a state variable. */
+typedef enum {
+    ONK_BOOL = 0,   /* uint8_t, 0 or 1 */
+    ONK_I32  = 1,   /* int32_t */
+    ONK_I64  = 2,   /* int64_t */
+    ONK_F32  = 3,   /* float   */
+    ONK_F64  = 4,   /* double  */
+    ONK_U32  = 5    /* uint32_t */
+} onk_type;
+
+/* One state variable of the global table. */
+typedef struct {
+    const char *name;     /* unique name, e.g. "q" (used by --log-vars)       */
+    onk_type type;        /* element type                                     */
+    uint32_t offset;      /* bytes from the start of the global table; a
+                             multiple of the element size                     */
+    uint32_t capacity;    /* elements reserved at offset (max count), >= 1    */
+    uint32_t count;       /* fixed element count (1..capacity); ignored when
+                             len_var >= 0                                     */
+    int32_t len_var;      /* -1, or index of an integer (I32/I64/U32)
+                             variable of count 1 whose value gives the count
+                             (symbolic length like NDOF), read when a user
+                             is created                                      */
+    const void *init;     /* NULL (zeros) or `capacity` elements of `type`:
+                             initial contents of the global table            */
+} onk_var;
+
+/* Port direction, as declared by the module (seed 4.3.2). */
+typedef enum {
+    ONK_IN_CONST = 0, ONK_OUT_CONST = 1,
+    ONK_IN_VAR   = 2, ONK_OUT_VAR   = 3,
+    ONK_IN_BOTH  = 4, ONK_OUT_BOTH  = 5
+} onk_dir;
+
+/* One port of a task, bound to a state variable.  A task's ports are listed
+ * in the order the module declares them: the module accesses port i as
+ * ctx->port[i]. */
+typedef struct {
+    uint32_t var;         /* index into onk_program.vars                     */
+    onk_dir dir;          /* transfer direction and frequency                */
+} onk_port;
+
+/* Kind of a modifier value.  Numeric kinds are stored as doubles. */
+typedef enum {
+    ONK_MOD_REAL   = 0,   /* any double in [min, max]                         */
+    ONK_MOD_INT    = 1,   /* integral double in [min, max]                    */
+    ONK_MOD_BOOL   = 2,   /* 0 or 1 ("true"/"false" accepted by --set)        */
+    ONK_MOD_STRING = 3    /* a string (e.g. a file name): onk_mod_str()       */
+} onk_mod_kind;
+
+/* One modifier slot of a task (seed 4.3.1: values in the parameter file,
+ * changeable by the user).  A module reads numeric slot i as
+ * onk_mod(ctx, i, j) for j < ctx->mod_len[i], string slot i as
+ * onk_mod_str(ctx, i).
+ * Lengths: with len_var = -1 the slot has exactly `count` elements; with a
+ * symbolic length (len_var >= 0, e.g. kp[NDOF]) `count` is the capacity and
+ * the length is read from that variable when the task is created (like
+ * ports).  A value list given by --set or an object has either 1 element
+ * (copied to every element) or exactly the slot's length. */
+typedef struct {
+    const char *name;     /* e.g. "kp" (used by --set TASK.kp=...)            */
+    onk_mod_kind kind;
+    uint32_t count;       /* elements (capacity if len_var >= 0), >= 1;
+                             1 for ONK_MOD_STRING                             */
+    int32_t len_var;      /* -1, or scalar integer variable giving the length */
+    const double *dflt;   /* `count` default values (NULL: zeros); the
+                             compiler repeats a scalar default               */
+    const char *str_dflt; /* ONK_MOD_STRING: default (NULL: "")               */
+    double min, max;      /* inclusive range for every element (numeric)      */
+} onk_modifier;
+
+/* Module routine: returns ONK_OK or ONK_ERR (after onk_fail()).
+ *   init   allocate state (ctx->state), read in-consts, write out-consts
+ *   on     put the task in a known state; may read inputs and modifiers
+ *   cycle  one period (periodic) or one event (aperiodic)
+ *   off    place final values on output ports
+ *   kill   free what init allocated (return value only reported)
+ *   error  after an error in on/cycle/off: ONK_OK = recovered, else not
+ *   clear  check the problem is fixed: ONK_OK = back to OFF, else stays ERROR
+ * A NULL routine is a no-op returning ONK_OK, except error (NULL = not
+ * recovered). */
+struct onk_ctx;
+typedef int (*onk_fn)(struct onk_ctx *ctx);
+
+/* The seven routines of a module NAME (seed 3.4).  Generated code emits one
+ * `const onk_module` per module, most easily with ONK_MODULE_TABLE(NAME). */
+typedef struct {
+    const char *name;     /* module name, e.g. "pid"                         */
+    onk_fn init, on, cycle, off, kill, error, clear;
+} onk_module;
+
+/* Declares the seven routines of module NAME (NAME_init ... NAME_clear). */
+#define ONK_MODULE_DECLARE(NAME)                                              \
+    int NAME##_init(struct onk_ctx *ctx);  int NAME##_on(struct onk_ctx *ctx); \
+    int NAME##_cycle(struct onk_ctx *ctx); int NAME##_off(struct onk_ctx *ctx);\
+    int NAME##_kill(struct onk_ctx *ctx);  int NAME##_error(struct onk_ctx *ctx);\
+    int NAME##_clear(struct onk_ctx *ctx)
+/* Initializer for the module table:  const onk_module m = ONK_MODULE_TABLE(pid); */
+#define ONK_MODULE_TABLE(NAME)                                                \
+    { #NAME, NAME##_init, NAME##_on, NAME##_cycle, NAME##_off, NAME##_kill,   \
+      NAME##_error, NAME##_clear }
+
+/* Aperiodic wake-up event (used when divisor == 0). */
+typedef enum {
+    ONK_EV_JOB_START  = 0, /* at the start of each job that includes it      */
+    ONK_EV_VAR_CHANGE = 1  /* when event_var changed (and at job start)       */
+} onk_event;
+
+/* One task: a module instance. */
+typedef struct {
+    const char *name;              /* unique task name, e.g. "pid"             */
+    const onk_module *module;      /* the module's routines                    */
+    uint32_t subsystem;            /* index into onk_program.subsystems         */
+    const onk_port *ports;         /* [n_ports], module's declaration order    */
+    uint32_t n_ports;
+    const onk_modifier *modifiers; /* [n_modifiers], module's order            */
+    uint32_t n_modifiers;
+    uint32_t divisor;              /* >= 1: periodic, every `divisor` base
+                                      ticks (phase 0); 0: aperiodic            */
+    onk_event event;               /* aperiodic only: wake-up event            */
+    int32_t event_var;             /* ONK_EV_VAR_CHANGE: variable index, else -1 */
+    uint8_t critical;              /* 1: cycled during a reconfiguration      */
+} onk_task;
+
+/* Post-condition operators: holds when `var[elem] OP value`. */
+typedef enum {
+    ONK_OP_TRUE = 0,   /* var[elem] != 0 (bool true); value ignored */
+    ONK_OP_EQ, ONK_OP_NE, ONK_OP_LT, ONK_OP_LE, ONK_OP_GT, ONK_OP_GE
+} onk_op;
+
+typedef struct {
+    int32_t var;       /* variable index; -1: never holds (job runs until
+                          timeout, --duration or a signal)                    */
+    uint32_t elem;     /* element index (0 for scalars)                       */
+    onk_op op;
+    double value;      /* constant compared with (element converted to double) */
+} onk_postcond;
+
+/* Where a step's object goes: modifier slot `modifier` of task `task`. */
+typedef struct {
+    uint32_t task;     /* index into onk_program.tasks (must be in the job)   */
+    uint32_t modifier; /* index into that task's modifiers; its count must
+                          equal the object's count                           */
+} onk_sink;
+
+typedef enum { ONK_ON_ERROR_FAIL = 0, ONK_ON_ERROR_CLEAR = 1 } onk_on_error;
+
+/* A job: the configuration of tasks of one subsystem. */
+typedef struct {
+    const char *name;          /* e.g. "move_to"                              */
+    const uint32_t *tasks;     /* [n_tasks] task indices (any order)          */
+    uint32_t n_tasks;
+    onk_postcond post;         /* when the job is complete                    */
+    double timeout_s;          /* seconds; 0: no timeout                      */
+    const onk_sink *sinks;     /* [n_sinks] where the step's object goes      */
+    uint32_t n_sinks;
+    onk_on_error on_error;     /* job control policy for task errors          */
+} onk_job;
+
+/* An object value (seed 4.4.1): modifier values given to a job. */
+typedef struct {
+    const char *name;          /* e.g. "home" (for messages)                  */
+    const double *values;      /* [count]                                     */
+    uint32_t count;
+} onk_object;
+
+/* One icon of a subsystem's sequence: a job and its optional object. */
+typedef struct {
+    uint32_t job;              /* index into the subsystem's jobs             */
+    int32_t object;            /* index into onk_program.objects, or -1       */
+} onk_step;
+
+typedef struct {
+    const char *name;          /* e.g. "arm"                                  */
+    uint64_t tick_ns;          /* base tick period, ns, > 0 (chosen by compiler) */
+    const onk_job *jobs;       /* [n_jobs]                                    */
+    uint32_t n_jobs;
+    const onk_step *steps;     /* [n_steps] >= 1, executed in order           */
+    uint32_t n_steps;
+} onk_subsystem;
+
+typedef enum { ONK_MODE_STATIC = 0, ONK_MODE_DYNAMIC = 1 } onk_mode;
+
+/* The whole generated program. */
+typedef struct {
+    uint32_t abi_version;              /* = ONK_ABI_VERSION                  */
+    const char *name;                  /* application name (messages)        */
+    const onk_var *vars;               /* [n_vars]                           */
+    uint32_t n_vars;
+    uint32_t table_size;               /* bytes of the global table          */
+    const onk_task *tasks;             /* [n_tasks]                          */
+    uint32_t n_tasks;
+    const uint32_t *init_order;        /* [n_tasks] permutation of task indices:
+                                          creation and cycle order; shutdown
+                                          runs it in reverse                 */
+    const onk_subsystem *subsystems;   /* [n_subsystems] >= 1                */
+    uint32_t n_subsystems;
+    const onk_object *objects;         /* [n_objects]                        */
+    uint32_t n_objects;
+    onk_mode default_mode;             /* mode when --mode is not given      */
+} onk_program;
+
+/* ===================================================================== */
+/* MODULES: the context passed to every routine                           */
+/* ===================================================================== */
+
+typedef enum {
+    ONK_TS_NOT_CREATED = 0, /* never initialized, init failed, or killed     */
+    ONK_TS_CREATED     = 1, /* Init done, never turned on (behaves as OFF)   */
+    ONK_TS_OFF         = 2, /* created, not executing                        */
+    ONK_TS_ON          = 3, /* executing                                     */
+    ONK_TS_ERROR       = 4  /* suspended after an unrecovered error          */
+} onk_task_state;
+
+typedef struct onk_ctx {
+    void *state;                    /* module's private state: set by init,
+                                       freed by kill; NULL before init       */
+    void *const *port;              /* [n_ports] port i in the local table   */
+    const uint32_t *port_len;       /* [n_ports] element counts, fixed at
+                                       creation (symbolic lengths resolved)  */
+    uint32_t n_ports;
+    const double *const *mod;       /* [n_mods] modifier slot i values       */
+    const uint32_t *mod_len;        /* [n_mods] element counts, fixed at
+                                       creation (symbolic lengths resolved) */
+    const char *const *mod_str;     /* [n_mods] string slots (else NULL)     */
+    uint32_t n_mods;
+    const onk_task *task;           /* this task's table row                 */
+    const atomic_int *reconfiguring;/* runtime's global flag, see below      */
+    uint64_t tick;                  /* subsystem tick of the current call    */
+    double time_s;                  /* tick * tick_ns, seconds               */
+    double dt_s;                    /* period: tick_ns * divisor, seconds
+                                       (tick_ns for aperiodic tasks)         */
+    char errmsg[ONK_ERRMSG_MAX];    /* set by onk_fail; read by job control  */
+} onk_ctx;
+
+/* Typed pointer to port i in the local table: ONK_PORT(ctx, 0, double)[k]. */
+#define ONK_PORT(ctx, i, T) ((T *)(ctx)->port[(i)])
+
+/* Element j of modifier slot i. */
+static inline double onk_mod(const onk_ctx *ctx, uint32_t i, uint32_t j)
+{
+    return ctx->mod[i][j];
+}
+
+/* String modifier slot i ("" if unset). */
+static inline const char *onk_mod_str(const onk_ctx *ctx, uint32_t i)
+{
+    return ctx->mod_str[i] ? ctx->mod_str[i] : "";
+}
+
+/* Nonzero while a reconfiguration that takes more than one cycle is in
+ * progress (static mode): critical tasks should ignore inputs and hold a
+ * locally stable state. */
+static inline int onk_reconfiguring(const onk_ctx *ctx)
+{
+    return atomic_load(ctx->reconfiguring);
+}
+
+/* Record an error message (printf format, truncated to ONK_ERRMSG_MAX) and
+ * return ONK_ERR, so a routine can `return onk_fail(ctx, "...", ...);`. */
+int onk_fail(onk_ctx *ctx, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+/* ===================================================================== */
+/* ENTRY POINTS (called by generated code)                                */
+/* ===================================================================== */
+
+/* Parse options, build the runtime, run the application, shut down in
+ * order; returns an ONK_EXIT_* code.  Messages go to stdout (transitions)
+ * and stderr (errors, statistics). */
+int onk_main(const onk_program *prog, int argc, char **argv);
+
+/* Same, with explicit output streams (used by the tests). */
+int onk_main_io(const onk_program *prog, int argc, char **argv,
+                FILE *out, FILE *err);
+
+/* ===================================================================== */
+/* STEP API (used by onk_main and by the runtime's tests)                 */
+/* ===================================================================== */
+
+#define ONK_MAX_SETS 64        /* max --set options                         */
+
+typedef struct {
+    double duration_s;         /* <= 0: unlimited                            */
+    int realtime;              /* 0: simulated clock, 1: real-time           */
+    onk_mode mode;
+    const char *log_path;      /* NULL: no CSV log                           */
+    const char *log_vars;      /* comma-separated names; NULL: all variables */
+    const char *sets[ONK_MAX_SETS]; /* "TASK.MOD=V[,V...]" strings          */
+    uint32_t n_sets;
+    int help;                  /* --help given                               */
+} onk_config;
+
+/* Fill *cfg from argv (argv[0] is skipped).  Returns 0 or ONK_EXIT_USAGE
+ * with a message on err. */
+int onk_parse_args(const onk_program *prog, int argc, char **argv,
+                   onk_config *cfg, FILE *err);
+
+typedef struct onk_rt onk_rt;  /* the runtime's mutable data (opaque)       */
+
+/* Validate the tables, allocate everything, apply --set and open the log.
+ * No task is initialized yet.  On failure returns NULL and *code gets
+ * ONK_EXIT_STARTUP or ONK_EXIT_USAGE (message on err). */
+onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg,
+                   FILE *out, FILE *err, int *code);
+
+/* Create and turn on the first jobs' tasks, write the log header.  Returns
+ * ONK_RUNNING, or an ONK_EXIT_* code if start-up failed (then call
+ * onk_rt_shutdown). */
+int onk_rt_start(onk_rt *rt);
+
+/* Run one executive step (every subsystem whose next tick is earliest; in
+ * real-time mode sleeps first) and write one log row.  Returns ONK_RUNNING,
+ * ONK_EXIT_DONE when every subsystem is done, or another ONK_EXIT_* code
+ * (error, timeout, duration, signal). */
+int onk_rt_step(onk_rt *rt);
+
+/* Orderly shutdown: Off then Kill in reverse init order, flush the log,
+ * print real-time statistics.  Idempotent. */
+void onk_rt_shutdown(onk_rt *rt);
+
+/* Free everything (calls onk_rt_shutdown if needed). */
+void onk_rt_free(onk_rt *rt);
+
+/* Inspection (read-only, for tests and tools). */
+onk_task_state onk_rt_task_state(const onk_rt *rt, uint32_t task);
+const onk_ctx *onk_rt_task_ctx(const onk_rt *rt, uint32_t task);
+const void *onk_rt_var(const onk_rt *rt, uint32_t var);   /* in global table */
+uint32_t onk_rt_var_count(const onk_rt *rt, uint32_t var); /* resolved count */
+uint64_t onk_rt_ticks(const onk_rt *rt, uint32_t subsystem); /* ticks run   */
+int32_t onk_rt_step_index(const onk_rt *rt, uint32_t subsystem); /* current
+                                         step; n_steps when done            */
+uint64_t onk_rt_cycles(const onk_rt *rt, uint32_t task);  /* Cycle calls     */
+int onk_rt_reconfiguring(const onk_rt *rt);
+int onk_postcond_holds(const onk_postcond *pc, double v);  /* pure helper  */
+const char *onk_task_state_name(onk_task_state s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* ONIKA_H */

@@ -1,0 +1,126 @@
+/*
+ * onk_internal.h - the runtime's mutable data (private to src/).
+ *
+ * Everything here is allocated by onk_rt_new (start-up) and freed by
+ * onk_rt_free; the tick path only reads and writes it.
+ */
+#ifndef ONK_INTERNAL_H
+#define ONK_INTERNAL_H
+
+#include "onika.h"
+
+#include <pthread.h>
+#include <signal.h>
+#include <time.h>
+
+/* One entry of a flat copy list between the global and a local table. */
+typedef struct {
+    uint32_t gofs;   /* bytes, offset in the global table (set at start-up)  */
+    uint32_t lofs;   /* bytes, offset in the local table (set at start-up)   */
+    uint32_t bytes;  /* bytes to copy (set when the task is created, from the
+                        resolved element count)                              */
+    uint32_t port;   /* port index, used only to compute `bytes`             */
+} onk_copy;
+
+/* The four copy lists of a task, as ranges of onk_task_rt.copies. */
+enum { ONK_L_INIT_IN = 0, ONK_L_INIT_OUT, ONK_L_CYC_IN, ONK_L_CYC_OUT, ONK_L_N };
+
+/* Mutable data of one task. */
+typedef struct {
+    const onk_task *def;            /* table row                              */
+    onk_task_state state;           /* while running                          */
+    onk_ctx ctx;                    /* passed to every routine                */
+    uint8_t *local;                 /* local state variable table (bytes:
+                                       local_size), start-up                  */
+    uint32_t local_size;            /* bytes                                  */
+    void **port_ptr;                /* [n_ports] into `local`, start-up       */
+    uint32_t *port_len;             /* [n_ports] elements, set at creation    */
+    const double **mod_ptr;         /* [n_modifiers] into rt->mod_values      */
+    uint32_t *mod_len;              /* [n_modifiers] elements; symbolic
+                                       lengths resolved at creation          */
+    const char **mod_str;           /* [n_modifiers] string slots, else NULL  */
+    uint32_t *mod_given;            /* [n_modifiers] values last given by
+                                       --set or an object (0: defaults)      */
+    onk_copy *copies;               /* [<= 2 * n_ports], start-up             */
+    uint32_t list_start[ONK_L_N];   /* first entry of each list in `copies`   */
+    uint32_t list_len[ONK_L_N];     /* entries of each list                   */
+    uint8_t *snapshot;              /* ONK_EV_VAR_CHANGE: capacity bytes of
+                                       event_var as of the last check         */
+    uint32_t snapshot_bytes;        /* bytes of snapshot                      */
+    uint64_t cycles;                /* Cycle calls so far                     */
+    int pending;                    /* aperiodic: woken, cycles next tick     */
+    int report;                     /* entered ERROR; job control not told yet */
+} onk_task_rt;
+
+/* Mutable data of one subsystem. */
+typedef struct {
+    const onk_subsystem *def;       /* table row                              */
+    uint32_t index;                 /* index in prog->subsystems              */
+    uint32_t step;                  /* current step; def->n_steps when done   */
+    uint64_t tick;                  /* ticks run so far = index of next tick  */
+    uint64_t job_start_tick;        /* first tick of the current job          */
+    int reconfig_pending;           /* static: reconfigure at the next tick   */
+    int in_reconfig;                /* this tick is a reconfiguration tick    */
+    int done;                       /* every step completed                   */
+    uint8_t *need;                  /* [n_tasks] 1 if the current job needs
+                                       the task (recomputed at boundaries)    */
+} onk_ss_rt;
+
+struct onk_rt {
+    const onk_program *prog;        /* constant model                         */
+    onk_config cfg;                 /* copy of the options                    */
+    FILE *out, *err;                /* transitions / errors and statistics    */
+
+    pthread_mutex_t lock;           /* protects `global` (one per table)      */
+    int lock_ok;                    /* lock initialized                       */
+    uint8_t *global;                /* global state variable table, table_size */
+    uint32_t *var_count;            /* [n_vars] resolved element counts       */
+
+    onk_task_rt *tasks;             /* [n_tasks]                              */
+    onk_ss_rt *ss;                  /* [n_subsystems]                         */
+    double *mod_values;             /* all modifier values of all tasks       */
+    atomic_int reconfiguring;       /* subsystems in a multi-tick
+                                       reconfiguration (flag = nonzero)      */
+
+    uint64_t steps;                 /* executive steps run                    */
+    uint64_t now_ns;                /* time of the current step, ns           */
+
+    /* CSV log */
+    FILE *log;                      /* NULL: no log                           */
+    char *log_iobuf;                /* stdio buffer for `log`                 */
+    uint32_t *log_vars;             /* [n_log_vars] variable indices          */
+    uint32_t *log_counts;           /* [n_log_vars] columns per variable      */
+    uint32_t n_log_vars;
+    uint8_t *log_snap;              /* table_size bytes, copy taken under lock */
+
+    /* real-time clock */
+    struct timespec t0;             /* CLOCK_MONOTONIC at the first step      */
+    int t0_set;
+    uint32_t *hist;                 /* [ONK_HIST_BINS + 1] lateness, 1 us bins */
+    uint64_t lat_n, lat_sum_ns, lat_max_ns; /* lateness samples, sum, max    */
+    uint64_t overruns;              /* ticks that ended after the next one's
+                                       scheduled time                         */
+
+    int started;                    /* onk_rt_start called                    */
+    int shut;                       /* onk_rt_shutdown done                   */
+};
+
+/* Signal flag set by the handler installed in onk_main (0: none). */
+extern volatile sig_atomic_t onk_signal_received;
+
+/* onk_rt.c */
+uint32_t onk_type_size(onk_type t);
+double onk_elem_as_double(onk_type t, const void *p, uint32_t i);
+int onk_validate(const onk_program *prog, FILE *err);
+int onk_apply_set(onk_rt *rt, const char *spec);
+
+/* onk_main.c */
+int onk_log_open(onk_rt *rt);            /* 0 or ONK_EXIT_USAGE/STARTUP */
+void onk_log_header(onk_rt *rt);
+void onk_log_row(onk_rt *rt);
+void onk_log_close(onk_rt *rt);
+void onk_rt_stats(onk_rt *rt);
+int onk_rt_wait(onk_rt *rt, uint64_t t_ns);
+void onk_rt_after_step(onk_rt *rt, uint64_t next_ns);
+
+#endif

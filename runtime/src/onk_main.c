@@ -1,0 +1,360 @@
+/*
+ * onk_main.c - the executable's front end: command line, signals, the CSV
+ * log and the real-time clock with its lateness statistics.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "onk_internal.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The only global of the runtime: a signal handler can reach nothing else. */
+volatile sig_atomic_t onk_signal_received = 0;
+
+static void on_signal(int sig) { onk_signal_received = sig; }
+
+/* ------------------------------------------------------------------ */
+/* command line                                                        */
+/* ------------------------------------------------------------------ */
+
+static void usage(FILE *f, const char *argv0, const onk_program *prog)
+{
+    fprintf(f,
+            "usage: %s [options]\n"
+            "Runs the Onika application '%s' (runtime ABI %d).\n"
+            "  --duration SECONDS     stop after this (simulated or real) time (exit 5 if not done)\n"
+            "  --realtime             real-time clock (default: simulated, as fast as possible)\n"
+            "  --mode static|dynamic  reconfiguration mode (default: %s)\n"
+            "  --log FILE.csv         write a CSV row of state variables every base tick\n"
+            "  --log-vars a,b,c       variables to log (default: all)\n"
+            "  --set TASK.MOD=V[,V]   override a task modifier (repeatable)\n"
+            "  --help                 this text\n"
+            "exit codes: 0 done, 1 task/job error, 2 usage, 3 job timeout, 4 start-up error,\n"
+            "            5 duration elapsed, 130 SIGINT, 143 SIGTERM\n",
+            argv0 ? argv0 : "onika", prog && prog->name ? prog->name : "?", ONK_ABI_VERSION,
+            prog && prog->default_mode == ONK_MODE_DYNAMIC ? "dynamic" : "static");
+}
+
+/* "--opt VALUE" or "--opt=VALUE": returns the value or NULL if absent. */
+static const char *opt_value(int argc, char **argv, int *i, const char *opt, int *matched)
+{
+    size_t n = strlen(opt);
+    const char *a = argv[*i];
+    *matched = 0;
+    if (strncmp(a, opt, n) != 0) return NULL;
+    if (a[n] == '=') { *matched = 1; return a + n + 1; }
+    if (a[n] != 0) return NULL;
+    *matched = 1;
+    if (*i + 1 >= argc) return NULL;
+    return argv[++*i];
+}
+
+int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *cfg, FILE *err)
+{
+    memset(cfg, 0, sizeof *cfg);
+    cfg->mode = prog ? prog->default_mode : ONK_MODE_STATIC;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v;
+        int m;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) { cfg->help = 1; continue; }
+        if (strcmp(a, "--realtime") == 0) { cfg->realtime = 1; continue; }
+        if ((v = opt_value(argc, argv, &i, "--duration", &m)) || m) {
+            char *end;
+            double d = v ? strtod(v, &end) : 0;
+            if (!v || end == v || *end || !(d > 0) || d > 1e9) {
+                fprintf(err, "onika: --duration needs a positive number of seconds\n");
+                return ONK_EXIT_USAGE;
+            }
+            cfg->duration_s = d;
+            continue;
+        }
+        if ((v = opt_value(argc, argv, &i, "--mode", &m)) || m) {
+            if (v && strcmp(v, "static") == 0) cfg->mode = ONK_MODE_STATIC;
+            else if (v && strcmp(v, "dynamic") == 0) cfg->mode = ONK_MODE_DYNAMIC;
+            else {
+                fprintf(err, "onika: --mode must be 'static' or 'dynamic'\n");
+                return ONK_EXIT_USAGE;
+            }
+            continue;
+        }
+        if ((v = opt_value(argc, argv, &i, "--log-vars", &m)) || m) {
+            if (!v || !*v) { fprintf(err, "onika: --log-vars needs a list of variables\n"); return ONK_EXIT_USAGE; }
+            cfg->log_vars = v;
+            continue;
+        }
+        if ((v = opt_value(argc, argv, &i, "--log", &m)) || m) {
+            if (!v || !*v) { fprintf(err, "onika: --log needs a file name\n"); return ONK_EXIT_USAGE; }
+            cfg->log_path = v;
+            continue;
+        }
+        if ((v = opt_value(argc, argv, &i, "--set", &m)) || m) {
+            if (!v) { fprintf(err, "onika: --set needs TASK.MODIFIER=VALUE\n"); return ONK_EXIT_USAGE; }
+            if (cfg->n_sets == ONK_MAX_SETS) {
+                fprintf(err, "onika: more than %d --set options\n", ONK_MAX_SETS);
+                return ONK_EXIT_USAGE;
+            }
+            cfg->sets[cfg->n_sets++] = v;
+            continue;
+        }
+        fprintf(err, "onika: unknown option '%s' (try --help)\n", a);
+        return ONK_EXIT_USAGE;
+    }
+    if (cfg->log_vars && !cfg->log_path) {
+        fprintf(err, "onika: --log-vars needs --log FILE.csv\n");
+        return ONK_EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* CSV log                                                             */
+/* ------------------------------------------------------------------ */
+
+#define ONK_LOG_IOBUF (64u * 1024u)
+
+static int find_var(const onk_program *p, const char *name, size_t len)
+{
+    for (uint32_t v = 0; v < p->n_vars; v++)
+        if (strlen(p->vars[v].name) == len && strncmp(p->vars[v].name, name, len) == 0)
+            return (int)v;
+    return -1;
+}
+
+int onk_log_open(onk_rt *rt)
+{
+    const onk_program *p = rt->prog;
+    if (!rt->cfg.log_path) return 0;
+    uint32_t cap = p->n_vars;
+    if (rt->cfg.log_vars) {
+        cap = 1;
+        for (const char *c = rt->cfg.log_vars; *c; c++)
+            cap += *c == ',';
+    }
+    rt->log_vars = calloc(cap ? cap : 1, sizeof *rt->log_vars);
+    rt->log_counts = calloc(cap ? cap : 1, sizeof *rt->log_counts);
+    rt->log_snap = calloc(p->table_size ? p->table_size : 8, 1);
+    rt->log_iobuf = malloc(ONK_LOG_IOBUF);
+    if (!rt->log_vars || !rt->log_counts || !rt->log_snap || !rt->log_iobuf) {
+        fprintf(rt->err, "onika: out of memory at start-up\n");
+        return ONK_EXIT_STARTUP;
+    }
+    if (rt->cfg.log_vars) {
+        const char *s = rt->cfg.log_vars;
+        while (*s) {
+            size_t len = strcspn(s, ",");
+            int v = find_var(p, s, len);
+            if (v < 0) {
+                fprintf(rt->err, "onika: --log-vars: unknown state variable '%.*s' (variables:", (int)len, s);
+                for (uint32_t w = 0; w < p->n_vars; w++)
+                    fprintf(rt->err, " %s", p->vars[w].name);
+                fprintf(rt->err, ")\n");
+                return ONK_EXIT_USAGE;
+            }
+            rt->log_vars[rt->n_log_vars++] = (uint32_t)v;
+            s += len;
+            if (*s == ',') s++;
+        }
+    } else {
+        for (uint32_t v = 0; v < p->n_vars; v++)
+            rt->log_vars[rt->n_log_vars++] = v;
+    }
+    rt->log = fopen(rt->cfg.log_path, "w");
+    if (!rt->log) {
+        fprintf(rt->err, "onika: cannot open log file %s: %s\n", rt->cfg.log_path, strerror(errno));
+        return ONK_EXIT_STARTUP;
+    }
+    setvbuf(rt->log, rt->log_iobuf, _IOFBF, ONK_LOG_IOBUF);
+    return 0;
+}
+
+/* Written once at the end of start-up, when symbolic lengths are known. */
+void onk_log_header(onk_rt *rt)
+{
+    if (!rt->log) return;
+    const onk_program *p = rt->prog;
+    fputs("time,cycle", rt->log);
+    for (uint32_t i = 0; i < rt->n_log_vars; i++) {
+        const onk_var *v = &p->vars[rt->log_vars[i]];
+        uint32_t n = rt->var_count[rt->log_vars[i]];
+        if (v->len_var >= 0) {
+            const onk_var *lv = &p->vars[v->len_var];
+            double d = onk_elem_as_double(lv->type, rt->global + lv->offset, 0);
+            n = d >= 1 && d <= v->capacity ? (uint32_t)d : v->capacity;
+        }
+        rt->log_counts[i] = n;
+        if (v->capacity == 1)
+            fprintf(rt->log, ",%s", v->name);
+        else
+            for (uint32_t e = 0; e < n; e++)
+                fprintf(rt->log, ",%s[%u]", v->name, e);
+    }
+    fputc('\n', rt->log);
+}
+
+void onk_log_row(onk_rt *rt)
+{
+    if (!rt->log) return;
+    const onk_program *p = rt->prog;
+    pthread_mutex_lock(&rt->lock);
+    memcpy(rt->log_snap, rt->global, p->table_size);
+    pthread_mutex_unlock(&rt->lock);
+    fprintf(rt->log, "%.6f,%llu", (double)rt->now_ns / 1e9, (unsigned long long)rt->steps);
+    for (uint32_t i = 0; i < rt->n_log_vars; i++) {
+        const onk_var *v = &p->vars[rt->log_vars[i]];
+        const uint8_t *base = rt->log_snap + v->offset;
+        for (uint32_t e = 0; e < rt->log_counts[i]; e++) {
+            double d = onk_elem_as_double(v->type, base, e);
+            switch (v->type) {
+            case ONK_BOOL: case ONK_I32: case ONK_U32: fprintf(rt->log, ",%.0f", d); break;
+            case ONK_I64: { int64_t x; memcpy(&x, base + 8u * e, 8); fprintf(rt->log, ",%lld", (long long)x); break; }
+            case ONK_F32: fprintf(rt->log, ",%.9g", d); break;
+            case ONK_F64: fprintf(rt->log, ",%.15g", d); break;
+            }
+        }
+    }
+    fputc('\n', rt->log);
+}
+
+void onk_log_close(onk_rt *rt)
+{
+    if (rt->log) {
+        fclose(rt->log);
+        rt->log = NULL;
+    }
+    free(rt->log_iobuf);
+    free(rt->log_vars);
+    free(rt->log_counts);
+    free(rt->log_snap);
+    rt->log_iobuf = NULL;
+    rt->log_vars = rt->log_counts = NULL;
+    rt->log_snap = NULL;
+}
+
+/* ------------------------------------------------------------------ */
+/* real-time clock                                                     */
+/* ------------------------------------------------------------------ */
+
+static struct timespec ts_add(struct timespec a, uint64_t ns)
+{
+    uint64_t total = (uint64_t)a.tv_nsec + ns % 1000000000u;
+    a.tv_sec += (time_t)(ns / 1000000000u + total / 1000000000u);
+    a.tv_nsec = (long)(total % 1000000000u);
+    return a;
+}
+
+static int64_t ts_diff_ns(struct timespec a, struct timespec b) /* a - b */
+{
+    return (int64_t)(a.tv_sec - b.tv_sec) * 1000000000 + (a.tv_nsec - b.tv_nsec);
+}
+
+/* Sleep until start + t_ns; record lateness.  Returns -1 on a signal. */
+int onk_rt_wait(onk_rt *rt, uint64_t t_ns)
+{
+    if (!rt->t0_set) {
+        clock_gettime(CLOCK_MONOTONIC, &rt->t0);
+        rt->t0_set = 1;
+    }
+    struct timespec target = ts_add(rt->t0, t_ns), now;
+    int r;
+    while ((r = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &target, NULL)) == EINTR)
+        if (onk_signal_received) return -1;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    int64_t late = ts_diff_ns(now, target);
+    if (late < 0) late = 0;
+    uint64_t bin = (uint64_t)late / 1000u;
+    rt->hist[bin < ONK_HIST_BINS ? bin : ONK_HIST_BINS]++;
+    rt->lat_n++;
+    rt->lat_sum_ns += (uint64_t)late;
+    if ((uint64_t)late > rt->lat_max_ns) rt->lat_max_ns = (uint64_t)late;
+    return 0;
+}
+
+/* After a step: an overrun if the work ended after the next tick's time. */
+void onk_rt_after_step(onk_rt *rt, uint64_t next_ns)
+{
+    struct timespec now, next = ts_add(rt->t0, next_ns);
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if (ts_diff_ns(now, next) > 0) rt->overruns++;
+}
+
+void onk_rt_stats(onk_rt *rt)
+{
+    if (rt->lat_n == 0) {
+        fprintf(rt->err, "onika: realtime: no tick run\n");
+        return;
+    }
+    uint64_t want = (rt->lat_n * 99 + 99) / 100, cum = 0; /* ceil(0.99 n) */
+    uint32_t b;
+    for (b = 0; b < ONK_HIST_BINS; b++) {
+        cum += rt->hist[b];
+        if (cum >= want) break;
+    }
+    char p99[48];
+    if (b < ONK_HIST_BINS)
+        snprintf(p99, sizeof p99, "%u us", b + 1);
+    else
+        snprintf(p99, sizeof p99, ">%u us", ONK_HIST_BINS);
+    fprintf(rt->err,
+            "onika: realtime: %llu ticks, %llu overruns, lateness mean %.1f us, p99 %s, max %.1f us\n",
+            (unsigned long long)rt->lat_n, (unsigned long long)rt->overruns,
+            (double)rt->lat_sum_ns / (double)rt->lat_n / 1e3, p99, (double)rt->lat_max_ns / 1e3);
+}
+
+/* ------------------------------------------------------------------ */
+/* entry points                                                        */
+/* ------------------------------------------------------------------ */
+
+static const char *exit_reason(int rc)
+{
+    switch (rc) {
+    case ONK_EXIT_DONE: return "application complete";
+    case ONK_EXIT_ERROR: return "task or job error";
+    case ONK_EXIT_TIMEOUT: return "job timeout";
+    case ONK_EXIT_DURATION: return "duration elapsed before completion";
+    case ONK_EXIT_SIGINT: return "interrupted (SIGINT)";
+    case ONK_EXIT_SIGTERM: return "terminated (SIGTERM)";
+    default: return "stopped";
+    }
+}
+
+int onk_main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE *err)
+{
+    onk_config cfg;
+    int rc = onk_parse_args(prog, argc, argv, &cfg, err);
+    if (rc) return rc;
+    if (cfg.help) {
+        usage(out, argc > 0 ? argv[0] : NULL, prog);
+        return ONK_EXIT_DONE;
+    }
+    int code;
+    onk_rt *rt = onk_rt_new(prog, &cfg, out, err, &code);
+    if (!rt) return code;
+
+    struct sigaction sa, old_int, old_term;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    onk_signal_received = 0;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+
+    rc = onk_rt_start(rt);
+    while (rc == ONK_RUNNING)
+        rc = onk_rt_step(rt);
+    onk_rt_shutdown(rt);
+    fprintf(rc == ONK_EXIT_DONE ? out : err, "onika: %s: %s at t=%.6f s (exit %d)\n",
+            prog->name ? prog->name : "application", exit_reason(rc), (double)rt->now_ns / 1e9, rc);
+    fflush(out);
+    fflush(err);
+    onk_rt_free(rt);
+
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    return rc;
+}
+
+int onk_main(const onk_program *prog, int argc, char **argv)
+{
+    return onk_main_io(prog, argc, argv, stdout, stderr);
+}

@@ -1,0 +1,1174 @@
+/*
+ * onk_rt.c - the cyclic executive: table validation, start-up allocation,
+ * task life cycle, state variable transfers, job sequencing and
+ * reconfiguration.  See include/onika.h for the semantics.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "onk_internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------ */
+/* small helpers                                                       */
+/* ------------------------------------------------------------------ */
+
+uint32_t onk_type_size(onk_type t)
+{
+    switch (t) {
+    case ONK_BOOL: return 1;
+    case ONK_I32: return 4;
+    case ONK_I64: return 8;
+    case ONK_F32: return 4;
+    case ONK_F64: return 8;
+    case ONK_U32: return 4;
+    }
+    return 0;
+}
+
+double onk_elem_as_double(onk_type t, const void *p, uint32_t i)
+{
+    switch (t) {
+    case ONK_BOOL: { uint8_t v; memcpy(&v, (const uint8_t *)p + i, 1); return v; }
+    case ONK_I32: { int32_t v; memcpy(&v, (const uint8_t *)p + 4u * i, 4); return v; }
+    case ONK_I64: { int64_t v; memcpy(&v, (const uint8_t *)p + 8u * i, 8); return (double)v; }
+    case ONK_F32: { float v; memcpy(&v, (const uint8_t *)p + 4u * i, 4); return v; }
+    case ONK_F64: { double v; memcpy(&v, (const uint8_t *)p + 8u * i, 8); return v; }
+    case ONK_U32: { uint32_t v; memcpy(&v, (const uint8_t *)p + 4u * i, 4); return v; }
+    }
+    return 0.0;
+}
+
+int onk_fail(onk_ctx *ctx, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(ctx->errmsg, sizeof ctx->errmsg, fmt, ap);
+    va_end(ap);
+    return ONK_ERR;
+}
+
+int onk_postcond_holds(const onk_postcond *pc, double v)
+{
+    switch (pc->op) {
+    case ONK_OP_TRUE: return v != 0.0;
+    case ONK_OP_EQ: return v == pc->value;
+    case ONK_OP_NE: return v != pc->value;
+    case ONK_OP_LT: return v < pc->value;
+    case ONK_OP_LE: return v <= pc->value;
+    case ONK_OP_GT: return v > pc->value;
+    case ONK_OP_GE: return v >= pc->value;
+    }
+    return 0;
+}
+
+const char *onk_task_state_name(onk_task_state s)
+{
+    switch (s) {
+    case ONK_TS_NOT_CREATED: return "not-created";
+    case ONK_TS_CREATED: return "created";
+    case ONK_TS_OFF: return "off";
+    case ONK_TS_ON: return "on";
+    case ONK_TS_ERROR: return "error";
+    }
+    return "?";
+}
+
+static double ns_to_s(uint64_t ns) { return (double)ns / 1e9; }
+
+/* "[t=1.234000 s, cycle 617] " prefix for subsystem ss at its current tick. */
+static void stamp(FILE *f, const onk_ss_rt *ss)
+{
+    fprintf(f, "[t=%.6f s, cycle %llu] ", ns_to_s(ss->tick * ss->def->tick_ns),
+            (unsigned long long)ss->tick);
+}
+
+static const onk_job *cur_job(const onk_ss_rt *ss)
+{
+    return &ss->def->jobs[ss->def->steps[ss->step].job];
+}
+
+/* ------------------------------------------------------------------ */
+/* validation of the constant tables                                   */
+/* ------------------------------------------------------------------ */
+
+#define VFAIL(...) do { fprintf(err, "onika: invalid program table: " __VA_ARGS__); \
+                        fputc('\n', err); return -1; } while (0)
+
+static int valid_type(onk_type t) { return onk_type_size(t) != 0; }
+
+/* A variable usable as a symbolic length: scalar integer, fixed count 1. */
+static int is_len_var(const onk_program *p, int32_t v)
+{
+    if (v < 0 || (uint32_t)v >= p->n_vars) return 0;
+    const onk_var *lv = &p->vars[v];
+    return (lv->type == ONK_I32 || lv->type == ONK_I64 || lv->type == ONK_U32) && lv->len_var < 0 &&
+           lv->count == 1;
+}
+
+static int task_in_job(const onk_job *j, uint32_t t)
+{
+    for (uint32_t i = 0; i < j->n_tasks; i++)
+        if (j->tasks[i] == t)
+            return 1;
+    return 0;
+}
+
+static int validate_vars(const onk_program *p, FILE *err)
+{
+    for (uint32_t v = 0; v < p->n_vars; v++) {
+        const onk_var *var = &p->vars[v];
+        if (!var->name) VFAIL("variable %u has no name", v);
+        if (!valid_type(var->type)) VFAIL("variable %s: bad type %d", var->name, (int)var->type);
+        uint32_t es = onk_type_size(var->type);
+        if (var->capacity < 1) VFAIL("variable %s: capacity 0", var->name);
+        if (var->offset % es) VFAIL("variable %s: offset %u not aligned to %u", var->name, var->offset, es);
+        if ((uint64_t)var->offset + (uint64_t)var->capacity * es > p->table_size)
+            VFAIL("variable %s: bytes %u..%llu outside table of %u bytes", var->name, var->offset,
+                  (unsigned long long)var->offset + (unsigned long long)var->capacity * es, p->table_size);
+        if (var->len_var < 0) {
+            if (var->count < 1 || var->count > var->capacity)
+                VFAIL("variable %s: count %u not in 1..%u", var->name, var->count, var->capacity);
+        } else {
+            if (!is_len_var(p, var->len_var))
+                VFAIL("variable %s: len_var %d is not a scalar integer variable", var->name, var->len_var);
+        }
+        for (uint32_t w = 0; w < v; w++)
+            if (strcmp(p->vars[w].name, var->name) == 0) VFAIL("variable %s defined twice", var->name);
+    }
+    return 0;
+}
+
+static int validate_tasks(const onk_program *p, FILE *err)
+{
+    for (uint32_t t = 0; t < p->n_tasks; t++) {
+        const onk_task *tk = &p->tasks[t];
+        if (!tk->name) VFAIL("task %u has no name", t);
+        if (!tk->module) VFAIL("task %s: no module", tk->name);
+        if (tk->subsystem >= p->n_subsystems) VFAIL("task %s: subsystem %u out of range", tk->name, tk->subsystem);
+        if (tk->n_ports && !tk->ports) VFAIL("task %s: ports missing", tk->name);
+        for (uint32_t i = 0; i < tk->n_ports; i++) {
+            if (tk->ports[i].var >= p->n_vars) VFAIL("task %s: port %u: variable out of range", tk->name, i);
+            if ((unsigned)tk->ports[i].dir > ONK_OUT_BOTH) VFAIL("task %s: port %u: bad direction", tk->name, i);
+        }
+        if (tk->n_modifiers && !tk->modifiers) VFAIL("task %s: modifiers missing", tk->name);
+        for (uint32_t i = 0; i < tk->n_modifiers; i++) {
+            const onk_modifier *m = &tk->modifiers[i];
+            if (!m->name) VFAIL("task %s: modifier %u has no name", tk->name, i);
+            if (m->count < 1) VFAIL("task %s: modifier %s: count 0", tk->name, m->name);
+            if ((unsigned)m->kind > ONK_MOD_STRING) VFAIL("task %s: modifier %s: bad kind", tk->name, m->name);
+            if (m->kind == ONK_MOD_STRING) {
+                if (m->count != 1 || m->len_var >= 0) VFAIL("task %s: modifier %s: a string has count 1", tk->name, m->name);
+                continue;
+            }
+            if (m->len_var >= 0 && !is_len_var(p, m->len_var))
+                VFAIL("task %s: modifier %s: len_var %d is not a scalar integer variable", tk->name, m->name, m->len_var);
+            if (!(m->min <= m->max)) VFAIL("task %s: modifier %s: min > max", tk->name, m->name);
+            for (uint32_t j = 0; m->dflt && j < m->count; j++)
+                if (!(m->dflt[j] >= m->min && m->dflt[j] <= m->max))
+                    VFAIL("task %s: modifier %s: default %g outside [%g, %g]", tk->name, m->name,
+                          m->dflt[j], m->min, m->max);
+        }
+        if (tk->divisor == 0) {
+            if ((unsigned)tk->event > ONK_EV_VAR_CHANGE) VFAIL("task %s: bad event", tk->name);
+            if (tk->event == ONK_EV_VAR_CHANGE && (tk->event_var < 0 || (uint32_t)tk->event_var >= p->n_vars))
+                VFAIL("task %s: event_var out of range", tk->name);
+        }
+        for (uint32_t u = 0; u < t; u++)
+            if (strcmp(p->tasks[u].name, tk->name) == 0) VFAIL("task %s defined twice", tk->name);
+    }
+    if (p->n_tasks && !p->init_order) VFAIL("init_order missing");
+    for (uint32_t i = 0; i < p->n_tasks; i++) {
+        if (p->init_order[i] >= p->n_tasks) VFAIL("init_order[%u] out of range", i);
+        for (uint32_t k = 0; k < i; k++)
+            if (p->init_order[k] == p->init_order[i]) VFAIL("init_order lists task %u twice", p->init_order[i]);
+    }
+    return 0;
+}
+
+static int validate_subsystems(const onk_program *p, FILE *err)
+{
+    if (p->n_subsystems < 1 || !p->subsystems) VFAIL("no subsystem");
+    for (uint32_t s = 0; s < p->n_subsystems; s++) {
+        const onk_subsystem *ss = &p->subsystems[s];
+        if (!ss->name) VFAIL("subsystem %u has no name", s);
+        if (ss->tick_ns == 0) VFAIL("subsystem %s: tick_ns 0", ss->name);
+        if (ss->n_steps < 1 || !ss->steps) VFAIL("subsystem %s: no step", ss->name);
+        if (ss->n_jobs < 1 || !ss->jobs) VFAIL("subsystem %s: no job", ss->name);
+        for (uint32_t j = 0; j < ss->n_jobs; j++) {
+            const onk_job *job = &ss->jobs[j];
+            if (!job->name) VFAIL("subsystem %s: job %u has no name", ss->name, j);
+            if (job->n_tasks && !job->tasks) VFAIL("job %s: tasks missing", job->name);
+            if (job->n_sinks && !job->sinks) VFAIL("job %s: sinks missing", job->name);
+            for (uint32_t i = 0; i < job->n_tasks; i++) {
+                if (job->tasks[i] >= p->n_tasks) VFAIL("job %s: task %u out of range", job->name, job->tasks[i]);
+                if (p->tasks[job->tasks[i]].subsystem != s)
+                    VFAIL("job %s: task %s belongs to another subsystem", job->name, p->tasks[job->tasks[i]].name);
+            }
+            const onk_postcond *pc = &job->post;
+            if (pc->var >= 0) {
+                if ((uint32_t)pc->var >= p->n_vars) VFAIL("job %s: post-condition variable out of range", job->name);
+                if (pc->elem >= p->vars[pc->var].capacity) VFAIL("job %s: post-condition element out of range", job->name);
+                if ((unsigned)pc->op > ONK_OP_GE) VFAIL("job %s: bad post-condition operator", job->name);
+            }
+            if (!(job->timeout_s >= 0)) VFAIL("job %s: negative timeout", job->name);
+            if ((unsigned)job->on_error > ONK_ON_ERROR_CLEAR) VFAIL("job %s: bad on_error policy", job->name);
+            for (uint32_t k = 0; k < job->n_sinks; k++) {
+                const onk_sink *sk = &job->sinks[k];
+                if (sk->task >= p->n_tasks || !task_in_job(job, sk->task))
+                    VFAIL("job %s: object sink %u: task not in the job", job->name, k);
+                if (sk->modifier >= p->tasks[sk->task].n_modifiers)
+                    VFAIL("job %s: object sink %u: modifier out of range", job->name, k);
+            }
+        }
+        for (uint32_t i = 0; i < ss->n_steps; i++) {
+            const onk_step *st = &ss->steps[i];
+            if (st->job >= ss->n_jobs) VFAIL("subsystem %s: step %u: job out of range", ss->name, i);
+            if (st->object < 0) continue;
+            if ((uint32_t)st->object >= p->n_objects) VFAIL("subsystem %s: step %u: object out of range", ss->name, i);
+            const onk_object *ob = &p->objects[st->object];
+            const onk_job *job = &ss->jobs[st->job];
+            if (job->n_sinks == 0) VFAIL("subsystem %s: step %u: job %s takes no object", ss->name, i, job->name);
+            for (uint32_t k = 0; k < job->n_sinks; k++) {
+                const onk_modifier *m = &p->tasks[job->sinks[k].task].modifiers[job->sinks[k].modifier];
+                if (m->kind == ONK_MOD_STRING)
+                    VFAIL("step %u: object sink %s.%s is a string modifier", i, p->tasks[job->sinks[k].task].name, m->name);
+                if (ob->count < 1 || (ob->count != 1 && (m->len_var < 0 ? ob->count != m->count : ob->count > m->count)))
+                    VFAIL("step %u: object %s has %u values, modifier %s.%s takes %s%u", i, ob->name ? ob->name : "?",
+                          ob->count, p->tasks[job->sinks[k].task].name, m->name, m->len_var < 0 ? "" : "at most ",
+                          m->count);
+                for (uint32_t e = 0; e < ob->count; e++)
+                    if (!(ob->values[e] >= m->min && ob->values[e] <= m->max))
+                        VFAIL("step %u: object value %g outside [%g, %g] of %s.%s", i, ob->values[e], m->min,
+                              m->max, p->tasks[job->sinks[k].task].name, m->name);
+            }
+        }
+    }
+    for (uint32_t o = 0; o < p->n_objects; o++)
+        if (p->objects[o].count && !p->objects[o].values) VFAIL("object %u has no values", o);
+    return 0;
+}
+
+int onk_validate(const onk_program *p, FILE *err)
+{
+    if (!p) { fprintf(err, "onika: no program table\n"); return -1; }
+    if (p->abi_version != ONK_ABI_VERSION)
+        VFAIL("generated for runtime ABI %u, this runtime is ABI %d", p->abi_version, ONK_ABI_VERSION);
+    if (p->n_vars && !p->vars) VFAIL("vars missing");
+    if (p->n_tasks && !p->tasks) VFAIL("tasks missing");
+    if (validate_vars(p, err) || validate_tasks(p, err) || validate_subsystems(p, err))
+        return -1;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* start-up allocation                                                 */
+/* ------------------------------------------------------------------ */
+
+static uint32_t align8(uint32_t x) { return (x + 7u) & ~7u; }
+
+static int list_of_in_init(onk_dir d) { return d == ONK_IN_CONST || d == ONK_IN_BOTH; }
+static int list_of_out_init(onk_dir d) { return d == ONK_OUT_CONST || d == ONK_OUT_BOTH; }
+static int list_of_in_cyc(onk_dir d) { return d == ONK_IN_VAR || d == ONK_IN_BOTH; }
+static int list_of_out_cyc(onk_dir d) { return d == ONK_OUT_VAR || d == ONK_OUT_BOTH; }
+
+/* Allocate a task's local table, port pointers and copy lists. */
+static int task_alloc(onk_rt *rt, uint32_t t, uint32_t mod_base)
+{
+    const onk_program *p = rt->prog;
+    onk_task_rt *ts = &rt->tasks[t];
+    const onk_task *tk = &p->tasks[t];
+    uint32_t np = tk->n_ports, nm = tk->n_modifiers;
+    uint32_t *lofs = calloc(np ? np : 1, sizeof *lofs);
+    if (!lofs) return -1;
+
+    ts->def = tk;
+    uint32_t size = 0;
+    for (uint32_t i = 0; i < np; i++) {
+        const onk_var *v = &p->vars[tk->ports[i].var];
+        lofs[i] = size;
+        size = align8(size + v->capacity * onk_type_size(v->type));
+    }
+    ts->local_size = size;
+    ts->local = calloc(size ? size : 8, 1);
+    ts->port_ptr = calloc(np ? np : 1, sizeof *ts->port_ptr);
+    ts->port_len = calloc(np ? np : 1, sizeof *ts->port_len);
+    ts->copies = calloc(np ? 2 * np : 1, sizeof *ts->copies);
+    ts->mod_ptr = calloc(nm ? nm : 1, sizeof *ts->mod_ptr);
+    ts->mod_len = calloc(nm ? nm : 1, sizeof *ts->mod_len);
+    ts->mod_str = calloc(nm ? nm : 1, sizeof *ts->mod_str);
+    ts->mod_given = calloc(nm ? nm : 1, sizeof *ts->mod_given);
+    if (!ts->local || !ts->port_ptr || !ts->port_len || !ts->copies || !ts->mod_ptr || !ts->mod_len ||
+        !ts->mod_str || !ts->mod_given) {
+        free(lofs);
+        return -1;
+    }
+    for (uint32_t i = 0; i < np; i++)
+        ts->port_ptr[i] = ts->local + lofs[i];
+
+    /* The four flat copy lists, one after the other. */
+    int (*const sel[ONK_L_N])(onk_dir) = { list_of_in_init, list_of_out_init, list_of_in_cyc, list_of_out_cyc };
+    uint32_t n = 0;
+    for (int l = 0; l < ONK_L_N; l++) {
+        ts->list_start[l] = n;
+        for (uint32_t i = 0; i < np; i++) {
+            if (!sel[l](tk->ports[i].dir)) continue;
+            ts->copies[n].gofs = p->vars[tk->ports[i].var].offset;
+            ts->copies[n].lofs = lofs[i];
+            ts->copies[n].bytes = 0; /* set at creation */
+            ts->copies[n].port = i;
+            n++;
+        }
+        ts->list_len[l] = n - ts->list_start[l];
+    }
+    free(lofs);
+
+    /* Modifier slots point into the shared value array; defaults first. */
+    uint32_t off = mod_base;
+    for (uint32_t i = 0; i < nm; i++) {
+        const onk_modifier *m = &tk->modifiers[i];
+        double *dst = rt->mod_values + off;
+        for (uint32_t j = 0; j < m->count; j++)
+            dst[j] = m->dflt ? m->dflt[j] : 0.0;
+        ts->mod_ptr[i] = dst;
+        ts->mod_len[i] = m->count;
+        if (m->kind == ONK_MOD_STRING)
+            ts->mod_str[i] = m->str_dflt ? m->str_dflt : "";
+        off += m->count;
+    }
+
+    if (tk->divisor == 0 && tk->event == ONK_EV_VAR_CHANGE) {
+        const onk_var *v = &p->vars[tk->event_var];
+        ts->snapshot_bytes = v->capacity * onk_type_size(v->type);
+        ts->snapshot = calloc(ts->snapshot_bytes, 1);
+        if (!ts->snapshot) return -1;
+    }
+
+    onk_ctx *c = &ts->ctx;
+    c->port = ts->port_ptr;
+    c->port_len = ts->port_len;
+    c->n_ports = np;
+    c->mod = ts->mod_ptr;
+    c->mod_len = ts->mod_len;
+    c->mod_str = ts->mod_str;
+    c->n_mods = nm;
+    c->task = tk;
+    c->reconfiguring = &rt->reconfiguring;
+    uint64_t tick_ns = p->subsystems[tk->subsystem].tick_ns;
+    c->dt_s = ns_to_s(tick_ns * (tk->divisor ? tk->divisor : 1));
+    ts->state = ONK_TS_NOT_CREATED;
+    return 0;
+}
+
+onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FILE *err, int *code)
+{
+    *code = ONK_EXIT_STARTUP;
+    if (onk_validate(prog, err))
+        return NULL;
+    onk_rt *rt = calloc(1, sizeof *rt);
+    if (!rt) { fprintf(err, "onika: out of memory\n"); return NULL; }
+    rt->prog = prog;
+    if (cfg)
+        rt->cfg = *cfg;
+    else
+        rt->cfg.mode = prog->default_mode;
+    rt->out = out;
+    rt->err = err;
+    atomic_init(&rt->reconfiguring, 0);
+    if (pthread_mutex_init(&rt->lock, NULL) != 0) {
+        fprintf(err, "onika: cannot create the state variable table lock\n");
+        free(rt);
+        return NULL;
+    }
+    rt->lock_ok = 1;
+    rt->shut = 1; /* nothing to shut down until started */
+
+    uint32_t n_mod_values = 0;
+    for (uint32_t t = 0; t < prog->n_tasks; t++)
+        for (uint32_t i = 0; i < prog->tasks[t].n_modifiers; i++)
+            n_mod_values += prog->tasks[t].modifiers[i].count;
+
+    rt->global = calloc(prog->table_size ? prog->table_size : 8, 1);
+    rt->var_count = calloc(prog->n_vars ? prog->n_vars : 1, sizeof *rt->var_count);
+    rt->tasks = calloc(prog->n_tasks ? prog->n_tasks : 1, sizeof *rt->tasks);
+    rt->ss = calloc(prog->n_subsystems, sizeof *rt->ss);
+    rt->mod_values = calloc(n_mod_values ? n_mod_values : 1, sizeof *rt->mod_values);
+    rt->hist = calloc(ONK_HIST_BINS + 1, sizeof *rt->hist);
+    if (!rt->global || !rt->var_count || !rt->tasks || !rt->ss || !rt->mod_values || !rt->hist)
+        goto oom;
+
+    for (uint32_t v = 0; v < prog->n_vars; v++) {
+        const onk_var *var = &prog->vars[v];
+        if (var->init)
+            memcpy(rt->global + var->offset, var->init, var->capacity * onk_type_size(var->type));
+        rt->var_count[v] = var->len_var < 0 ? var->count : var->capacity;
+    }
+    uint32_t mod_base = 0;
+    for (uint32_t t = 0; t < prog->n_tasks; t++) {
+        if (task_alloc(rt, t, mod_base))
+            goto oom;
+        for (uint32_t i = 0; i < prog->tasks[t].n_modifiers; i++)
+            mod_base += prog->tasks[t].modifiers[i].count;
+    }
+    for (uint32_t s = 0; s < prog->n_subsystems; s++) {
+        rt->ss[s].def = &prog->subsystems[s];
+        rt->ss[s].index = s;
+        rt->ss[s].need = calloc(prog->n_tasks ? prog->n_tasks : 1, 1);
+        if (!rt->ss[s].need)
+            goto oom;
+    }
+
+    for (uint32_t i = 0; i < rt->cfg.n_sets; i++) {
+        if (onk_apply_set(rt, rt->cfg.sets[i])) {
+            *code = ONK_EXIT_USAGE;
+            onk_rt_free(rt);
+            return NULL;
+        }
+    }
+    int lrc = onk_log_open(rt);
+    if (lrc) {
+        *code = lrc;
+        onk_rt_free(rt);
+        return NULL;
+    }
+    *code = 0;
+    return rt;
+
+oom:
+    fprintf(err, "onika: out of memory at start-up\n");
+    onk_rt_free(rt);
+    return NULL;
+}
+
+void onk_rt_free(onk_rt *rt)
+{
+    if (!rt) return;
+    onk_rt_shutdown(rt);
+    onk_log_close(rt);
+    if (rt->tasks) {
+        for (uint32_t t = 0; t < rt->prog->n_tasks; t++) {
+            onk_task_rt *ts = &rt->tasks[t];
+            free(ts->local);
+            free(ts->port_ptr);
+            free(ts->port_len);
+            free(ts->copies);
+            free(ts->mod_ptr);
+            free(ts->mod_len);
+            free(ts->mod_str);
+            free(ts->mod_given);
+            free(ts->snapshot);
+        }
+    }
+    if (rt->ss)
+        for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
+            free(rt->ss[s].need);
+    free(rt->global);
+    free(rt->var_count);
+    free(rt->tasks);
+    free(rt->ss);
+    free(rt->mod_values);
+    free(rt->hist);
+    if (rt->lock_ok)
+        pthread_mutex_destroy(&rt->lock);
+    free(rt);
+}
+
+/* ------------------------------------------------------------------ */
+/* --set TASK.MOD=V[,V...]  (start-up only)                            */
+/* ------------------------------------------------------------------ */
+
+int onk_apply_set(onk_rt *rt, const char *spec)
+{
+    const onk_program *p = rt->prog;
+    FILE *err = rt->err;
+    const char *dot = strchr(spec, '.');
+    const char *eq = strchr(spec, '=');
+    if (!dot || !eq || dot > eq || dot == spec || eq == dot + 1) {
+        fprintf(err, "onika: --set %s: expected TASK.MODIFIER=VALUE\n", spec);
+        return -1;
+    }
+    size_t tlen = (size_t)(dot - spec), mlen = (size_t)(eq - dot - 1);
+    uint32_t t;
+    for (t = 0; t < p->n_tasks; t++)
+        if (strlen(p->tasks[t].name) == tlen && strncmp(p->tasks[t].name, spec, tlen) == 0)
+            break;
+    if (t == p->n_tasks) {
+        fprintf(err, "onika: --set %s: unknown task '%.*s' (tasks:", spec, (int)tlen, spec);
+        for (uint32_t u = 0; u < p->n_tasks; u++)
+            fprintf(err, " %s", p->tasks[u].name);
+        fprintf(err, ")\n");
+        return -1;
+    }
+    const onk_task *tk = &p->tasks[t];
+    uint32_t m;
+    for (m = 0; m < tk->n_modifiers; m++)
+        if (strlen(tk->modifiers[m].name) == mlen && strncmp(tk->modifiers[m].name, dot + 1, mlen) == 0)
+            break;
+    if (m == tk->n_modifiers) {
+        fprintf(err, "onika: --set %s: task '%s' has no modifier '%.*s' (modifiers:", spec, tk->name,
+                (int)mlen, dot + 1);
+        for (uint32_t u = 0; u < tk->n_modifiers; u++)
+            fprintf(err, " %s", tk->modifiers[u].name);
+        fprintf(err, ")\n");
+        return -1;
+    }
+    const onk_modifier *md = &tk->modifiers[m];
+    onk_task_rt *ts = &rt->tasks[t];
+    if (md->kind == ONK_MOD_STRING) {
+        ts->mod_str[m] = eq + 1; /* argv outlives the runtime */
+        ts->mod_given[m] = 1;
+        return 0;
+    }
+    double *dst = (double *)ts->mod_ptr[m];
+    uint32_t n = 0;
+    const char *s = eq + 1;
+    for (;;) {
+        if (n == md->count) {
+            fprintf(err, "onika: --set %s: %s.%s takes %s%u value(s)\n", spec, tk->name, md->name,
+                    md->len_var >= 0 ? "at most " : "", md->count);
+            return -1;
+        }
+        double v;
+        char *end;
+        if (md->kind == ONK_MOD_BOOL && strncmp(s, "true", 4) == 0 && (s[4] == ',' || s[4] == 0)) {
+            v = 1; end = (char *)s + 4;
+        } else if (md->kind == ONK_MOD_BOOL && strncmp(s, "false", 5) == 0 && (s[5] == ',' || s[5] == 0)) {
+            v = 0; end = (char *)s + 5;
+        } else {
+            v = strtod(s, &end);
+            if (end == s || (*end != ',' && *end != 0) || !isfinite(v)) {
+                fprintf(err, "onika: --set %s: '%.*s' is not a number\n", spec, (int)strcspn(s, ","), s);
+                return -1;
+            }
+        }
+        if ((md->kind == ONK_MOD_INT || md->kind == ONK_MOD_BOOL) && v != floor(v)) {
+            fprintf(err, "onika: --set %s: %s.%s takes integers, got %g\n", spec, tk->name, md->name, v);
+            return -1;
+        }
+        if (md->kind == ONK_MOD_BOOL && v != 0 && v != 1) {
+            fprintf(err, "onika: --set %s: %s.%s is a bool (0/1/true/false)\n", spec, tk->name, md->name);
+            return -1;
+        }
+        if (!(v >= md->min && v <= md->max)) {
+            fprintf(err, "onika: --set %s: value %g out of range [%g, %g] for %s.%s\n", spec, v, md->min, md->max,
+                    tk->name, md->name);
+            return -1;
+        }
+        dst[n++] = v;
+        if (*end == 0) break;
+        s = end + 1;
+    }
+    if (n != 1 && md->len_var < 0 && n != md->count) {
+        fprintf(err, "onika: --set %s: %s.%s takes %u value(s) (or 1 for all), got %u\n", spec, tk->name, md->name,
+                md->count, n);
+        return -1;
+    }
+    for (uint32_t j = 1; n == 1 && j < md->count; j++)
+        dst[j] = dst[0];
+    ts->mod_given[m] = n;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* state variable transfers                                            */
+/* ------------------------------------------------------------------ */
+
+/* Copy list l of task ts as one complete set under the table lock. */
+static void xfer(onk_rt *rt, onk_task_rt *ts, int l)
+{
+    uint32_t n = ts->list_len[l];
+    if (n == 0) return;
+    const onk_copy *c = ts->copies + ts->list_start[l];
+    int in = (l == ONK_L_INIT_IN || l == ONK_L_CYC_IN);
+    pthread_mutex_lock(&rt->lock);
+    if (in)
+        for (uint32_t i = 0; i < n; i++)
+            memcpy(ts->local + c[i].lofs, rt->global + c[i].gofs, c[i].bytes);
+    else
+        for (uint32_t i = 0; i < n; i++)
+            memcpy(rt->global + c[i].gofs, ts->local + c[i].lofs, c[i].bytes);
+    pthread_mutex_unlock(&rt->lock);
+}
+
+/* Current value of the length variable lv in the global table. */
+static int64_t len_value(onk_rt *rt, int32_t lv)
+{
+    const onk_var *v = &rt->prog->vars[lv];
+    pthread_mutex_lock(&rt->lock);
+    double d = onk_elem_as_double(v->type, rt->global + v->offset, 0);
+    pthread_mutex_unlock(&rt->lock);
+    return (int64_t)d;
+}
+
+/* Element count of variable v now (symbolic lengths read from the table). */
+static int64_t var_len_now(onk_rt *rt, uint32_t v)
+{
+    const onk_var *var = &rt->prog->vars[v];
+    return var->len_var < 0 ? var->count : len_value(rt, var->len_var);
+}
+
+/* Values given to modifier slot m (1 = all elements) fit its length. */
+static int mod_len_ok(const onk_task_rt *ts, uint32_t m)
+{
+    return ts->mod_given[m] <= 1 || ts->mod_given[m] == ts->mod_len[m];
+}
+
+/* ------------------------------------------------------------------ */
+/* task life cycle                                                     */
+/* ------------------------------------------------------------------ */
+
+static void set_time(onk_rt *rt, onk_task_rt *ts)
+{
+    const onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
+    ts->ctx.tick = ss->tick;
+    ts->ctx.time_s = ns_to_s(ss->tick * ss->def->tick_ns);
+}
+
+static int call(onk_fn f, onk_ctx *c, int dflt)
+{
+    if (!f) return dflt;
+    c->errmsg[0] = 0;
+    return f(c) == ONK_OK ? ONK_OK : ONK_ERR;
+}
+
+static const char *msg_of(const onk_ctx *c) { return c->errmsg[0] ? c->errmsg : "(no message)"; }
+
+/* After an error in on/cycle/off: call Error; return 1 if recovered. */
+static int task_error(onk_rt *rt, onk_task_rt *ts, const char *where)
+{
+    onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
+    char msg[ONK_ERRMSG_MAX];
+    snprintf(msg, sizeof msg, "%s", msg_of(&ts->ctx));
+    int rec = call(ts->def->module->error, &ts->ctx, ONK_ERR) == ONK_OK;
+    stamp(rt->err, ss);
+    fprintf(rt->err, "%s: task %s: %s error: %s (%s)\n", ss->def->name, ts->def->name, where, msg,
+            rec ? "recovered" : "not recovered, task suspended");
+    if (!rec) {
+        ts->state = ONK_TS_ERROR;
+        ts->report = 1;
+        snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", msg);
+    }
+    return rec;
+}
+
+/* Create (Init) task t: resolve lengths, in-consts in, Init, out-consts out.
+ * Returns 0, or -1 after printing why (Kill already called if Init failed). */
+static int task_create(onk_rt *rt, uint32_t t)
+{
+    onk_task_rt *ts = &rt->tasks[t];
+    const onk_task *tk = ts->def;
+    onk_ss_rt *ss = &rt->ss[tk->subsystem];
+    if (ts->state != ONK_TS_NOT_CREATED) return 0;
+    for (uint32_t i = 0; i < tk->n_ports; i++) {
+        uint32_t v = tk->ports[i].var;
+        const onk_var *var = &rt->prog->vars[v];
+        int64_t n = var_len_now(rt, v);
+        if (n < 1 || n > var->capacity) {
+            stamp(rt->err, ss);
+            fprintf(rt->err, "%s: task %s: cannot create: variable %s has length %s=%lld, not in 1..%u\n",
+                    ss->def->name, tk->name, var->name, rt->prog->vars[var->len_var].name, (long long)n,
+                    var->capacity);
+            return -1;
+        }
+        ts->port_len[i] = (uint32_t)n;
+        rt->var_count[v] = (uint32_t)n;
+    }
+    for (uint32_t i = 0; i < tk->n_modifiers; i++) {
+        const onk_modifier *md = &tk->modifiers[i];
+        if (md->len_var >= 0) {
+            int64_t n = len_value(rt, md->len_var);
+            if (n < 1 || n > md->count) {
+                stamp(rt->err, ss);
+                fprintf(rt->err, "%s: task %s: cannot create: modifier %s has length %s=%lld, not in 1..%u\n",
+                        ss->def->name, tk->name, md->name, rt->prog->vars[md->len_var].name, (long long)n, md->count);
+                return -1;
+            }
+            ts->mod_len[i] = (uint32_t)n;
+        }
+        if (!mod_len_ok(ts, i)) {
+            stamp(rt->err, ss);
+            fprintf(rt->err, "%s: task %s: cannot create: modifier %s was given %u values, but %s=%u\n",
+                    ss->def->name, tk->name, md->name, ts->mod_given[i], rt->prog->vars[md->len_var].name,
+                    ts->mod_len[i]);
+            return -1;
+        }
+    }
+    uint32_t n_copies = ts->list_start[ONK_L_CYC_OUT] + ts->list_len[ONK_L_CYC_OUT];
+    for (uint32_t k = 0; k < n_copies; k++) {
+        onk_copy *c = &ts->copies[k];
+        const onk_var *var = &rt->prog->vars[tk->ports[c->port].var];
+        c->bytes = ts->port_len[c->port] * onk_type_size(var->type);
+    }
+    memset(ts->local, 0, ts->local_size);
+    ts->ctx.state = NULL;
+    set_time(rt, ts);
+    xfer(rt, ts, ONK_L_INIT_IN);
+    if (call(tk->module->init, &ts->ctx, ONK_OK) != ONK_OK) {
+        char msg[ONK_ERRMSG_MAX];
+        snprintf(msg, sizeof msg, "%s", msg_of(&ts->ctx));
+        call(tk->module->kill, &ts->ctx, ONK_OK);
+        ts->ctx.state = NULL;
+        stamp(rt->err, ss);
+        fprintf(rt->err, "%s: task %s: init failed: %s (killed, not created)\n", ss->def->name, tk->name, msg);
+        snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", msg);
+        return -1;
+    }
+    xfer(rt, ts, ONK_L_INIT_OUT);
+    ts->state = ONK_TS_CREATED;
+    return 0;
+}
+
+static void task_on(onk_rt *rt, onk_task_rt *ts)
+{
+    if (ts->state != ONK_TS_CREATED && ts->state != ONK_TS_OFF) return;
+    set_time(rt, ts);
+    xfer(rt, ts, ONK_L_CYC_IN);
+    ts->state = ONK_TS_ON;
+    if (call(ts->def->module->on, &ts->ctx, ONK_OK) != ONK_OK)
+        task_error(rt, ts, "on");
+    if (ts->state == ONK_TS_ON && ts->snapshot) {
+        const onk_var *v = &rt->prog->vars[ts->def->event_var];
+        pthread_mutex_lock(&rt->lock);
+        memcpy(ts->snapshot, rt->global + v->offset, ts->snapshot_bytes);
+        pthread_mutex_unlock(&rt->lock);
+    }
+}
+
+static void task_off(onk_rt *rt, onk_task_rt *ts)
+{
+    if (ts->state != ONK_TS_ON) return;
+    set_time(rt, ts);
+    ts->pending = 0;
+    if (call(ts->def->module->off, &ts->ctx, ONK_OK) == ONK_OK) {
+        xfer(rt, ts, ONK_L_CYC_OUT);
+        ts->state = ONK_TS_OFF;
+    } else if (task_error(rt, ts, "off")) {
+        ts->state = ONK_TS_OFF;
+    }
+}
+
+static void task_kill(onk_rt *rt, onk_task_rt *ts)
+{
+    if (ts->state == ONK_TS_NOT_CREATED) return;
+    set_time(rt, ts);
+    if (call(ts->def->module->kill, &ts->ctx, ONK_OK) != ONK_OK) {
+        onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
+        stamp(rt->err, ss);
+        fprintf(rt->err, "%s: task %s: kill error: %s\n", ss->def->name, ts->def->name, msg_of(&ts->ctx));
+    }
+    ts->state = ONK_TS_NOT_CREATED;
+    ts->pending = 0;
+    ts->report = 0;
+}
+
+static void task_cycle(onk_rt *rt, onk_task_rt *ts)
+{
+    set_time(rt, ts);
+    xfer(rt, ts, ONK_L_CYC_IN);
+    ts->cycles++;
+    if (call(ts->def->module->cycle, &ts->ctx, ONK_OK) == ONK_OK || task_error(rt, ts, "cycle"))
+        xfer(rt, ts, ONK_L_CYC_OUT); /* recovered: Error may have put safe outputs */
+}
+
+/* Clear a task in ERROR; returns 1 if it went back to OFF. */
+static int task_clear(onk_rt *rt, onk_task_rt *ts)
+{
+    if (ts->state != ONK_TS_ERROR) return 0;
+    set_time(rt, ts);
+    if (call(ts->def->module->clear, &ts->ctx, ONK_OK) != ONK_OK)
+        return 0;
+    ts->state = ONK_TS_OFF;
+    ts->report = 0;
+    onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
+    stamp(rt->err, ss);
+    fprintf(rt->err, "%s: task %s: error cleared\n", ss->def->name, ts->def->name);
+    return 1;
+}
+
+/* ------------------------------------------------------------------ */
+/* jobs and reconfiguration                                            */
+/* ------------------------------------------------------------------ */
+
+static void compute_need(onk_rt *rt, onk_ss_rt *ss)
+{
+    memset(ss->need, 0, rt->prog->n_tasks ? rt->prog->n_tasks : 1);
+    if (ss->step >= ss->def->n_steps) return;
+    const onk_job *j = cur_job(ss);
+    for (uint32_t i = 0; i < j->n_tasks; i++)
+        ss->need[j->tasks[i]] = 1;
+}
+
+/* Is task t a sink of the current step's object? */
+static int is_sink(const onk_ss_rt *ss, uint32_t t)
+{
+    const onk_step *st = &ss->def->steps[ss->step];
+    if (st->object < 0) return 0;
+    const onk_job *j = cur_job(ss);
+    for (uint32_t k = 0; k < j->n_sinks; k++)
+        if (j->sinks[k].task == t) return 1;
+    return 0;
+}
+
+/* Write the step's object into its sinks (1 value fills every element).
+ * Returns 0, or -1 with a message in why[] if a created task's symbolic
+ * length disagrees (tasks not created yet are checked at creation). */
+static int deliver_object(onk_rt *rt, onk_ss_rt *ss, char *why, size_t why_size)
+{
+    const onk_step *st = &ss->def->steps[ss->step];
+    if (st->object < 0) return 0;
+    const onk_object *ob = &rt->prog->objects[st->object];
+    const onk_job *j = cur_job(ss);
+    for (uint32_t k = 0; k < j->n_sinks; k++) {
+        onk_task_rt *ts = &rt->tasks[j->sinks[k].task];
+        uint32_t m = j->sinks[k].modifier;
+        double *dst = (double *)ts->mod_ptr[m];
+        uint32_t cap = ts->def->modifiers[m].count;
+        if (ob->count == 1)
+            for (uint32_t e = 0; e < cap; e++) dst[e] = ob->values[0];
+        else
+            memcpy(dst, ob->values, ob->count * sizeof(double));
+        ts->mod_given[m] = ob->count;
+        if (ts->state != ONK_TS_NOT_CREATED && !mod_len_ok(ts, m)) {
+            snprintf(why, why_size, "object %s has %u values, modifier %s.%s has %u", ob->name ? ob->name : "?",
+                     ob->count, ts->def->name, ts->def->modifiers[m].name, ts->mod_len[m]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* Iterate the tasks of subsystem sidx in init order (or reverse).  The body
+ * may use `continue`, `return` and `goto`, but not `break`. */
+#define FOR_INIT_ORDER(rt, ts, sidx)                                                     \
+    for (uint32_t i_ = 0; i_ < (rt)->prog->n_tasks; i_++)                                \
+        for (onk_task_rt *ts = &(rt)->tasks[(rt)->prog->init_order[i_]]; ts; ts = NULL)  \
+            if (ts->def->subsystem == (sidx))
+#define FOR_REVERSE_ORDER(rt, ts, sidx)                                                  \
+    for (uint32_t i_ = (rt)->prog->n_tasks; i_-- > 0;)                                   \
+        for (onk_task_rt *ts = &(rt)->tasks[(rt)->prog->init_order[i_]]; ts; ts = NULL)  \
+            if (ts->def->subsystem == (sidx))
+
+static uint32_t task_index(const onk_rt *rt, const onk_task_rt *ts) { return (uint32_t)(ts - rt->tasks); }
+
+/* Turn On the needed tasks of the current step (init order) and wake the
+ * aperiodic ones (job start event). */
+static void start_job_tasks(onk_rt *rt, onk_ss_rt *ss)
+{
+    FOR_INIT_ORDER(rt, ts, ss->index) {
+        if (!ss->need[task_index(rt, ts)]) continue;
+        task_on(rt, ts);
+        if (ts->state == ONK_TS_ON && ts->def->divisor == 0)
+            ts->pending = 1;
+    }
+}
+
+/* Create needed tasks that do not exist yet (init order). */
+static int create_needed(onk_rt *rt, onk_ss_rt *ss)
+{
+    FOR_INIT_ORDER(rt, ts, ss->index) {
+        if (ss->need[task_index(rt, ts)] && ts->state == ONK_TS_NOT_CREATED)
+            if (task_create(rt, task_index(rt, ts)))
+                return -1;
+    }
+    return 0;
+}
+
+static void print_transition(onk_rt *rt, onk_ss_rt *ss, const char *from, const char *to)
+{
+    stamp(rt->out, ss);
+    fprintf(rt->out, "%s: %s -> %s\n", ss->def->name, from, to);
+    fflush(rt->out);
+}
+
+static int job_failed(onk_rt *rt, onk_ss_rt *ss, const char *why)
+{
+    stamp(rt->err, ss);
+    fprintf(rt->err, "%s: job %s failed: %s\n", ss->def->name, cur_job(ss)->name, why);
+    return ONK_EXIT_ERROR;
+}
+
+int onk_rt_start(onk_rt *rt)
+{
+    const onk_program *p = rt->prog;
+    rt->started = 1;
+    rt->shut = 0;
+    int dynamic = rt->cfg.mode == ONK_MODE_DYNAMIC;
+    /* What to create: static = first job's tasks; dynamic = union of jobs. */
+    for (uint32_t s = 0; s < p->n_subsystems; s++) {
+        onk_ss_rt *ss = &rt->ss[s];
+        ss->step = 0;
+        compute_need(rt, ss);
+        if (dynamic)
+            for (uint32_t j = 0; j < ss->def->n_jobs; j++)
+                for (uint32_t i = 0; i < ss->def->jobs[j].n_tasks; i++)
+                    ss->need[ss->def->jobs[j].tasks[i]] = 1;
+        char why[ONK_ERRMSG_MAX + 64];
+        if (!dynamic && deliver_object(rt, ss, why, sizeof why)) /* static: Init sees the object */
+            return job_failed(rt, ss, why);
+    }
+    /* Creation in program init order across subsystems (consts may cross). */
+    for (uint32_t i = 0; i < p->n_tasks; i++) {
+        uint32_t t = p->init_order[i];
+        onk_ss_rt *ss = &rt->ss[p->tasks[t].subsystem];
+        if (ss->need[t] && task_create(rt, t)) {
+            char why[ONK_ERRMSG_MAX + 64];
+            snprintf(why, sizeof why, "task %s: init failed: %s", p->tasks[t].name, rt->tasks[t].ctx.errmsg);
+            return job_failed(rt, ss, why);
+        }
+    }
+    for (uint32_t s = 0; s < p->n_subsystems; s++) {
+        onk_ss_rt *ss = &rt->ss[s];
+        compute_need(rt, ss);
+        char why[ONK_ERRMSG_MAX + 64];
+        if (dynamic && deliver_object(rt, ss, why, sizeof why))
+            return job_failed(rt, ss, why);
+        print_transition(rt, ss, "start", cur_job(ss)->name);
+        ss->job_start_tick = 0;
+        start_job_tasks(rt, ss);
+    }
+    onk_log_header(rt);
+    return ONK_RUNNING;
+}
+
+/* Static mode, first tick of a new job: Off+Kill what is not needed
+ * (reverse init order), deliver the object, Init and On the new tasks. */
+static int static_reconfigure(onk_rt *rt, onk_ss_rt *ss)
+{
+    compute_need(rt, ss);
+    FOR_REVERSE_ORDER(rt, ts, ss->index) {
+        uint32_t t = task_index(rt, ts);
+        if (!ss->need[t]) {
+            task_off(rt, ts);
+            task_kill(rt, ts);
+        } else if (is_sink(ss, t)) {
+            task_off(rt, ts);
+        }
+    }
+    char why[ONK_ERRMSG_MAX + 64];
+    if (deliver_object(rt, ss, why, sizeof why))
+        return job_failed(rt, ss, why);
+    if (create_needed(rt, ss)) {
+        for (uint32_t t = 0; t < rt->prog->n_tasks; t++)
+            if (ss->need[t] && rt->tasks[t].state == ONK_TS_NOT_CREATED) {
+                snprintf(why, sizeof why, "task %s: init failed: %s", rt->tasks[t].def->name,
+                         rt->tasks[t].ctx.errmsg);
+                return job_failed(rt, ss, why);
+            }
+    }
+    start_job_tasks(rt, ss);
+    return ONK_RUNNING;
+}
+
+/* Dynamic mode, end of tick n: Off what is not needed (and object sinks),
+ * deliver the object, On the needed tasks; they cycle at tick n+1. */
+static int dynamic_switch(onk_rt *rt, onk_ss_rt *ss)
+{
+    compute_need(rt, ss);
+    FOR_REVERSE_ORDER(rt, ts, ss->index) {
+        uint32_t t = task_index(rt, ts);
+        if (!ss->need[t] || is_sink(ss, t))
+            task_off(rt, ts);
+    }
+    char why[ONK_ERRMSG_MAX + 64];
+    if (deliver_object(rt, ss, why, sizeof why))
+        return job_failed(rt, ss, why);
+    start_job_tasks(rt, ss);
+    return ONK_RUNNING;
+}
+
+/* The current job's post-condition holds at the end of this tick. */
+static int advance(onk_rt *rt, onk_ss_rt *ss)
+{
+    const char *from = cur_job(ss)->name;
+    ss->step++;
+    if (ss->step >= ss->def->n_steps) {
+        print_transition(rt, ss, from, "done");
+        FOR_REVERSE_ORDER(rt, ts, ss->index)
+            task_off(rt, ts);
+        compute_need(rt, ss);
+        ss->done = 1;
+        return ONK_RUNNING;
+    }
+    print_transition(rt, ss, from, cur_job(ss)->name);
+    ss->job_start_tick = ss->tick + 1;
+    if (rt->cfg.mode == ONK_MODE_DYNAMIC)
+        return dynamic_switch(rt, ss);
+    ss->reconfig_pending = 1;
+    atomic_fetch_add(&rt->reconfiguring, 1);
+    return ONK_RUNNING;
+}
+
+static int postcond_now(onk_rt *rt, const onk_postcond *pc)
+{
+    if (pc->var < 0) return 0;
+    const onk_var *v = &rt->prog->vars[pc->var];
+    pthread_mutex_lock(&rt->lock);
+    double x = onk_elem_as_double(v->type, rt->global + v->offset, pc->elem);
+    pthread_mutex_unlock(&rt->lock);
+    return onk_postcond_holds(pc, x);
+}
+
+/* One base tick of subsystem ss.  Returns ONK_RUNNING or an exit code. */
+static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
+{
+    int rc = ONK_RUNNING;
+    if (ss->reconfig_pending) {
+        ss->reconfig_pending = 0;
+        ss->in_reconfig = 1;
+        rc = static_reconfigure(rt, ss);
+        if (rc != ONK_RUNNING) goto out;
+    }
+    const onk_job *job = cur_job(ss);
+
+    /* Job control, policy CLEAR: try to clear suspended tasks. */
+    if (job->on_error == ONK_ON_ERROR_CLEAR) {
+        FOR_INIT_ORDER(rt, ts, ss->index) {
+            if (ss->need[task_index(rt, ts)] && ts->state == ONK_TS_ERROR && task_clear(rt, ts)) {
+                task_on(rt, ts);
+                if (ts->state == ONK_TS_ON && ts->def->divisor == 0)
+                    ts->pending = 1;
+            }
+        }
+    }
+
+    /* Cycles: copy-in, Cycle, copy-out, in init order. */
+    FOR_INIT_ORDER(rt, ts, ss->index) {
+        if (ts->state != ONK_TS_ON) continue;
+        if (ss->in_reconfig && !ts->def->critical) continue;
+        int due = ts->def->divisor ? (ss->tick % ts->def->divisor) == 0 : ts->pending;
+        if (!due) continue;
+        ts->pending = 0;
+        task_cycle(rt, ts);
+    }
+
+    /* Aperiodic wake-ups on variable change (after all copy-outs). */
+    FOR_INIT_ORDER(rt, ts, ss->index) {
+        if (!ts->snapshot || ts->state != ONK_TS_ON) continue;
+        const onk_var *v = &rt->prog->vars[ts->def->event_var];
+        pthread_mutex_lock(&rt->lock);
+        if (memcmp(ts->snapshot, rt->global + v->offset, ts->snapshot_bytes) != 0) {
+            memcpy(ts->snapshot, rt->global + v->offset, ts->snapshot_bytes);
+            ts->pending = 1;
+        }
+        pthread_mutex_unlock(&rt->lock);
+    }
+
+    /* Job control: tasks that entered ERROR this tick. */
+    FOR_INIT_ORDER(rt, ts, ss->index) {
+        if (!ts->report) continue;
+        ts->report = 0;
+        if (job->on_error == ONK_ON_ERROR_FAIL) {
+            char why[ONK_ERRMSG_MAX + 64];
+            snprintf(why, sizeof why, "task %s: %s", ts->def->name, ts->ctx.errmsg);
+            rc = job_failed(rt, ss, why);
+            goto out;
+        }
+    }
+
+    /* Post-condition (not in a reconfiguration tick: the configuration is
+     * incomplete), then timeout. */
+    if (!ss->in_reconfig && postcond_now(rt, &job->post)) {
+        rc = advance(rt, ss);
+    } else if (job->timeout_s > 0) {
+        uint64_t ran_ns = (ss->tick + 1 - ss->job_start_tick) * ss->def->tick_ns;
+        uint64_t limit_ns = (uint64_t)llround(job->timeout_s * 1e9);
+        if (ran_ns > limit_ns) {
+            stamp(rt->err, ss);
+            fprintf(rt->err, "%s: job %s timed out after %.6f s (timeout %.6f s)\n", ss->def->name, job->name,
+                    ns_to_s(ran_ns), job->timeout_s);
+            rc = ONK_EXIT_TIMEOUT;
+        }
+    }
+out:
+    if (ss->in_reconfig) {
+        ss->in_reconfig = 0;
+        atomic_fetch_sub(&rt->reconfiguring, 1);
+    }
+    ss->tick++;
+    return rc;
+}
+
+static int signal_code(onk_rt *rt)
+{
+    int sig = onk_signal_received;
+    fprintf(rt->err, "onika: stopped by %s at t=%.6f s\n",
+            sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal", ns_to_s(rt->now_ns));
+    return sig == SIGINT ? ONK_EXIT_SIGINT : sig == SIGTERM ? ONK_EXIT_SIGTERM : 128 + sig;
+}
+
+/* Time of the next tick of any running subsystem; UINT64_MAX if all done. */
+static uint64_t next_time(const onk_rt *rt)
+{
+    uint64_t t = UINT64_MAX;
+    for (uint32_t s = 0; s < rt->prog->n_subsystems; s++) {
+        const onk_ss_rt *ss = &rt->ss[s];
+        if (!ss->done && ss->tick * ss->def->tick_ns < t)
+            t = ss->tick * ss->def->tick_ns;
+    }
+    return t;
+}
+
+int onk_rt_step(onk_rt *rt)
+{
+    if (onk_signal_received) return signal_code(rt);
+    uint64_t t = next_time(rt);
+    if (t == UINT64_MAX) return ONK_EXIT_DONE;
+    if (rt->cfg.duration_s > 0 && t >= (uint64_t)llround(rt->cfg.duration_s * 1e9)) {
+        fprintf(rt->err, "onika: --duration %g s elapsed before the application completed:", rt->cfg.duration_s);
+        for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
+            if (!rt->ss[s].done)
+                fprintf(rt->err, " %s in job %s;", rt->ss[s].def->name, cur_job(&rt->ss[s])->name);
+        fputc('\n', rt->err);
+        return ONK_EXIT_DURATION;
+    }
+    if (rt->cfg.realtime && onk_rt_wait(rt, t))
+        return signal_code(rt);
+    rt->now_ns = t;
+    int rc = ONK_RUNNING;
+    for (uint32_t s = 0; s < rt->prog->n_subsystems && rc == ONK_RUNNING; s++) {
+        onk_ss_rt *ss = &rt->ss[s];
+        if (!ss->done && ss->tick * ss->def->tick_ns == t)
+            rc = ss_tick(rt, ss);
+    }
+    onk_log_row(rt);
+    rt->steps++;
+    uint64_t next = next_time(rt);
+    if (rt->cfg.realtime && next != UINT64_MAX)
+        onk_rt_after_step(rt, next);
+    if (rc != ONK_RUNNING) return rc;
+    if (next == UINT64_MAX) return ONK_EXIT_DONE;
+    if (onk_signal_received) return signal_code(rt);
+    return ONK_RUNNING;
+}
+
+void onk_rt_shutdown(onk_rt *rt)
+{
+    if (!rt || rt->shut) return;
+    rt->shut = 1;
+    const onk_program *p = rt->prog;
+    for (uint32_t i = p->n_tasks; i-- > 0;)
+        task_off(rt, &rt->tasks[p->init_order[i]]);
+    for (uint32_t i = p->n_tasks; i-- > 0;)
+        task_kill(rt, &rt->tasks[p->init_order[i]]);
+    atomic_store(&rt->reconfiguring, 0);
+    if (rt->log) fflush(rt->log);
+    if (rt->cfg.realtime) onk_rt_stats(rt);
+    fflush(rt->out);
+    fflush(rt->err);
+}
+
+/* ------------------------------------------------------------------ */
+/* inspection                                                          */
+/* ------------------------------------------------------------------ */
+
+onk_task_state onk_rt_task_state(const onk_rt *rt, uint32_t task) { return rt->tasks[task].state; }
+const onk_ctx *onk_rt_task_ctx(const onk_rt *rt, uint32_t task) { return &rt->tasks[task].ctx; }
+/* No lock: for single-threaded inspection between steps. */
+const void *onk_rt_var(const onk_rt *rt, uint32_t var) { return rt->global + rt->prog->vars[var].offset; }
+uint32_t onk_rt_var_count(const onk_rt *rt, uint32_t var) { return rt->var_count[var]; }
+uint64_t onk_rt_ticks(const onk_rt *rt, uint32_t subsystem) { return rt->ss[subsystem].tick; }
+int32_t onk_rt_step_index(const onk_rt *rt, uint32_t subsystem) { return (int32_t)rt->ss[subsystem].step; }
+uint64_t onk_rt_cycles(const onk_rt *rt, uint32_t task) { return rt->tasks[task].cycles; }
+int onk_rt_reconfiguring(const onk_rt *rt) { return atomic_load(&rt->reconfiguring) != 0; }

@@ -1,0 +1,84 @@
+/*
+ * stub.h - hand-written stand-in for compiler output (like reactor-c's
+ * src_gen_stub.c): toy modules (stub_modules.c) and constant program tables
+ * (stub_program.c) used by the runtime's unit tests (test_main.c).
+ */
+#ifndef ONK_STUB_H
+#define ONK_STUB_H
+
+#include "onika.h"
+
+#if ONK_ABI_VERSION != 1
+#error "stub tables were written for Onika runtime ABI 1"
+#endif
+
+/* ---- toy modules (each provides NAME_init ... NAME_clear) ---- */
+ONK_MODULE_DECLARE(counter);    /* out-var n (i64) += mod step each cycle     */
+ONK_MODULE_DECLARE(follower);   /* in-var src (i64) -> out-var seen (i64)     */
+ONK_MODULE_DECLARE(cproducer);  /* out-const ndof (i32), gain (f64) at init   */
+ONK_MODULE_DECLARE(cconsumer);  /* in-const ndof, gain; out-var q[ndof]       */
+ONK_MODULE_DECLARE(badinit);    /* init allocates then fails                  */
+ONK_MODULE_DECLARE(flaky);      /* cycle fails at mod fail_at; error/clear    */
+ONK_MODULE_DECLARE(guard);      /* critical: records the reconfiguring flag   */
+ONK_MODULE_DECLARE(target);     /* modifier goal[2] (object sink); pos, at_goal */
+ONK_MODULE_DECLARE(waiter);     /* aperiodic: records the ticks it ran at     */
+ONK_MODULE_DECLARE(sigraiser);  /* raises signal `sig` at tick `at`           */
+ONK_MODULE_DECLARE(accum);      /* out-both x: init x = start; cycle x += 1   */
+ONK_MODULE_DECLARE(mirror);     /* in-both x -> out-var y; records x at init  */
+extern const onk_module mod_counter, mod_follower, mod_cproducer, mod_cconsumer, mod_badinit,
+    mod_flaky, mod_guard, mod_target, mod_waiter, mod_sigraiser, mod_accum, mod_mirror;
+
+/* ---- what the modules observed (reset by probes_reset) ---- */
+#define TRACE_MAX 8192
+extern char g_trace[TRACE_MAX];          /* "task.op " for init/on/off/kill/error/clear */
+extern const onk_rt *g_rt;               /* set by tests using the step API            */
+typedef struct {
+    int counter_violations;      /* counter saw its new value in the global table
+                                    during its own cycle (copy-out too early)  */
+    int counter_checks;          /* cycles where that check could be made      */
+    int32_t cons_ndof;           /* cconsumer: ndof in-const seen at init      */
+    double cons_gain;            /* cconsumer: gain in-const seen at init      */
+    uint32_t cons_qlen;          /* cconsumer: element count of port q         */
+    int badinit_kill_with_state; /* badinit.kill called with its state set     */
+    int flaky_errors, flaky_clears; /* Error / Clear calls                     */
+    int guard_flag_cycles;       /* guard cycles that saw reconfiguring        */
+    uint64_t guard_flag_tick;    /* last tick at which it saw the flag         */
+    double target_init_goal[2];  /* goal modifier as seen by target.init       */
+    double target_on_goal[8][2]; /* goal as seen by each target.on             */
+    int target_n_on;
+    uint64_t waiter_ticks[32];   /* ticks at which a waiter cycled             */
+    int waiter_n;
+    int64_t mirror_init_x;       /* mirror: in-both x seen at init             */
+    uint32_t cons_wlen;          /* cconsumer: length of modifier w[NDOF]       */
+    double cons_wsum;            /* cconsumer: sum of w[0..wlen)                */
+    char target_label[64];       /* target: string modifier 'label' at on       */
+} probes_t;
+extern probes_t g_probe;
+void probes_reset(void);
+
+/* ---- programs ---- */
+extern const onk_program prog_basic;     /* consts, copy semantics, divisor, events */
+extern const onk_program prog_timeout;   /* job that never completes, timeout 0.05 s */
+extern const onk_program prog_switch;    /* two jobs: static vs dynamic             */
+extern const onk_program prog_objects;   /* job with an object, used twice          */
+extern const onk_program prog_initfail;  /* a task whose init fails                 */
+extern const onk_program prog_errfail;   /* flaky task, policy FAIL                 */
+extern const onk_program prog_errclear;  /* flaky task, policy CLEAR                */
+extern const onk_program prog_signal;    /* a task raising a signal                 */
+extern const onk_program prog_badabi;    /* abi_version mismatch                    */
+extern const onk_program prog_badofs;    /* variable outside the table              */
+extern const onk_program prog_both;      /* in-both / out-both ports                */
+extern const onk_program prog_two;       /* two subsystems, 10 ms and 25 ms ticks   */
+
+/* task indices of prog_basic (index order differs from init order on purpose) */
+enum { B_CONS = 0, B_FOL_AFTER, B_PROD, B_CNT, B_FOL_BEFORE, B_SLOW, B_WAITER, B_NTASKS };
+enum { BV_NDOF = 0, BV_GAIN, BV_Q, BV_N, BV_SEEN_AFTER, BV_SEEN_BEFORE, BV_SLOW_N, BV_NVARS };
+/* prog_switch */
+enum { S_CA = 0, S_CB, S_GUARD, S_KEEP, S_STARTER, S_NTASKS };
+enum { SV_NA = 0, SV_NB, SV_GUARD_N, SV_KEEP_N, SV_NVARS };
+/* prog_objects */
+enum { OV_POS = 0, OV_AT_GOAL };
+/* prog_errfail / prog_errclear */
+enum { E_CNT = 0, E_FLAKY };
+
+#endif

@@ -1,0 +1,812 @@
+/*
+ * test_main.c - unit tests of the Onika runtime, with a tiny harness:
+ * each test is a function making CHECKs; a test with no CHECK is a failure.
+ * Prints "N passed, M failed" last and exits non-zero if M > 0.
+ * Run from runtime/build (the Makefile does): CSV logs are written there.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "stub.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <time.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------ */
+/* harness                                                             */
+/* ------------------------------------------------------------------ */
+
+static int t_checks, t_failed;
+
+static void check_(int ok, const char *what, const char *file, int line)
+{
+    t_checks++;
+    if (!ok) {
+        t_failed++;
+        fprintf(stderr, "  %s:%d: CHECK failed: %s\n", file, line, what);
+    }
+}
+static void check_int_(long long a, long long b, const char *ea, const char *eb, const char *file, int line)
+{
+    t_checks++;
+    if (a != b) {
+        t_failed++;
+        fprintf(stderr, "  %s:%d: CHECK failed: %s == %s (%lld vs %lld)\n", file, line, ea, eb, a, b);
+    }
+}
+static void check_dbl_(double a, double b, const char *ea, const char *eb, const char *file, int line)
+{
+    t_checks++;
+    if (!(fabs(a - b) <= 1e-12 * (1 + fabs(b)))) {
+        t_failed++;
+        fprintf(stderr, "  %s:%d: CHECK failed: %s == %s (%.17g vs %.17g)\n", file, line, ea, eb, a, b);
+    }
+}
+static void check_str_(const char *a, const char *b, const char *ea, const char *file, int line)
+{
+    t_checks++;
+    if (strcmp(a, b) != 0) {
+        t_failed++;
+        fprintf(stderr, "  %s:%d: CHECK failed: %s is\n    \"%s\"\n  expected\n    \"%s\"\n", file, line, ea, a, b);
+    }
+}
+static void check_has_(const char *hay, const char *needle, int want, const char *ea, const char *file, int line)
+{
+    t_checks++;
+    if ((strstr(hay, needle) != NULL) != want) {
+        t_failed++;
+        fprintf(stderr, "  %s:%d: CHECK failed: %s %s \"%s\"; it is:\n%s\n", file, line, ea,
+                want ? "contains" : "does not contain", needle, hay);
+    }
+}
+#define CHECK(c) check_(!!(c), #c, __FILE__, __LINE__)
+#define CHECK_INT(a, b) check_int_((long long)(a), (long long)(b), #a, #b, __FILE__, __LINE__)
+#define CHECK_DBL(a, b) check_dbl_((a), (b), #a, #b, __FILE__, __LINE__)
+#define CHECK_STR(a, b) check_str_((a), (b), #a, __FILE__, __LINE__)
+#define CHECK_HAS(hay, s) check_has_((hay), (s), 1, #hay, __FILE__, __LINE__)
+#define CHECK_LACKS(hay, s) check_has_((hay), (s), 0, #hay, __FILE__, __LINE__)
+
+/* ------------------------------------------------------------------ */
+/* running programs                                                    */
+/* ------------------------------------------------------------------ */
+
+static char g_out[65536], g_err[65536];
+
+static void slurp(FILE *f, char *buf, size_t cap)
+{
+    fflush(f);
+    rewind(f);
+    size_t n = fread(buf, 1, cap - 1, f);
+    buf[n] = 0;
+    fclose(f);
+}
+
+/* Split "a b c" into argv (argv[0] = "onk_test"); no quoting. */
+static int split(const char *args, char *store, size_t cap, char **argv, int max)
+{
+    int argc = 0;
+    argv[argc++] = "onk_test";
+    snprintf(store, cap, "%s", args);
+    for (char *tok = strtok(store, " "); tok && argc < max; tok = strtok(NULL, " "))
+        argv[argc++] = tok;
+    argv[argc] = NULL;
+    return argc;
+}
+
+/* Run onk_main_io; stdout/stderr land in g_out/g_err. */
+static int run_main(const onk_program *p, const char *args)
+{
+    char store[1024], *argv[64];
+    int argc = split(args, store, sizeof store, argv, 63);
+    FILE *out = tmpfile(), *err = tmpfile();
+    if (!out || !err) { perror("tmpfile"); exit(2); }
+    int rc = onk_main_io(p, argc, argv, out, err);
+    slurp(out, g_out, sizeof g_out);
+    slurp(err, g_err, sizeof g_err);
+    return rc;
+}
+
+/* Step API: build a runtime from args; its streams are read by mk_done. */
+static FILE *g_sout, *g_serr;
+static onk_rt *mk(const onk_program *p, const char *args)
+{
+    static char store[1024]; /* cfg and the runtime keep pointers into it */
+    static char *argv[64];
+    static onk_config cfg;
+    int argc = split(args, store, sizeof store, argv, 63);
+    g_sout = tmpfile();
+    g_serr = tmpfile();
+    if (onk_parse_args(p, argc, argv, &cfg, g_serr)) return NULL;
+    int code;
+    onk_rt *rt = onk_rt_new(p, &cfg, g_sout, g_serr, &code);
+    g_rt = rt;
+    return rt;
+}
+/* Build a runtime or fail the current test. */
+#define MK(rt, prog, args)                                            \
+    onk_rt *rt = mk((prog), (args));                                  \
+    CHECK(rt != NULL);                                                \
+    if (!rt) { slurp(g_serr, g_err, sizeof g_err); fprintf(stderr, "%s", g_err); return; }
+
+static void mk_done(onk_rt *rt)
+{
+    onk_rt_free(rt);
+    g_rt = NULL;
+    slurp(g_sout, g_out, sizeof g_out);
+    slurp(g_serr, g_err, sizeof g_err);
+}
+static int run_steps(onk_rt *rt, int max)
+{
+    int rc = ONK_RUNNING;
+    for (int i = 0; i < max && rc == ONK_RUNNING; i++)
+        rc = onk_rt_step(rt);
+    return rc;
+}
+static int64_t var_i64(const onk_rt *rt, uint32_t v)
+{
+    int64_t x;
+    memcpy(&x, onk_rt_var(rt, v), sizeof x);
+    return x;
+}
+static double var_f64(const onk_rt *rt, uint32_t v, uint32_t i)
+{
+    double x;
+    memcpy(&x, (const double *)onk_rt_var(rt, v) + i, sizeof x);
+    return x;
+}
+
+static char *read_file(const char *path)
+{
+    static char buf[65536];
+    FILE *f = fopen(path, "r");
+    if (!f) { buf[0] = 0; return buf; }
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = 0;
+    fclose(f);
+    return buf;
+}
+
+/* The n-th line (0-based) of text, without its newline. */
+static const char *line_of(const char *text, int n)
+{
+    static char buf[1024];
+    const char *p = text;
+    for (int i = 0; i < n && p; i++) {
+        p = strchr(p, '\n');
+        if (p) p++;
+    }
+    if (!p) return "";
+    size_t len = strcspn(p, "\n");
+    snprintf(buf, sizeof buf, "%.*s", (int)len, p);
+    return buf;
+}
+static int count_lines(const char *text)
+{
+    int n = 0;
+    for (const char *p = text; *p; p++) n += *p == '\n';
+    return n;
+}
+
+/* ------------------------------------------------------------------ */
+/* tests: prog_basic (consts, copy semantics, divisor, events, order)  */
+/* ------------------------------------------------------------------ */
+
+static const char *basic_trace =
+    "prod.init cons.init fol_before.init cnt.init fol_after.init slow.init waiter.init "
+    "prod.on cons.on fol_before.on cnt.on fol_after.on slow.on waiter.on "
+    "waiter.off slow.off fol_after.off cnt.off fol_before.off cons.off prod.off "
+    "waiter.kill slow.kill fol_after.kill cnt.kill fol_before.kill cons.kill prod.kill ";
+
+static void test_init_order_and_reverse_shutdown(void)
+{
+    CHECK_INT(run_main(&prog_basic, ""), ONK_EXIT_DONE);
+    /* init and on follow init_order (prod, cons, ...), not the task index
+     * order (cons is task 0); off and kill run it in reverse. */
+    CHECK_STR(g_trace, basic_trace);
+}
+
+static void test_in_const_sees_producer(void)
+{
+    MK(rt, &prog_basic, "");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(g_probe.cons_ndof, 3);
+    CHECK_DBL(g_probe.cons_gain, 2.5);
+    CHECK_INT(g_probe.cons_qlen, 3);         /* q[NDOF] resolved to 3 */
+    CHECK_INT(onk_rt_var_count(rt, BV_Q), 3);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    CHECK_DBL(var_f64(rt, BV_Q, 0), 2.5);
+    CHECK_DBL(var_f64(rt, BV_Q, 2), 7.5);
+    CHECK_DBL(var_f64(rt, BV_Q, 3), 0.0);    /* beyond NDOF: never copied */
+    mk_done(rt);
+}
+
+static void test_set_changes_const_and_length(void)
+{
+    MK(rt, &prog_basic, "--set prod.ndof=5 --set prod.gain=4");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    CHECK_INT(g_probe.cons_ndof, 5);
+    CHECK_INT(g_probe.cons_qlen, 5);
+    CHECK_DBL(var_f64(rt, BV_Q, 4), 20.0);
+    CHECK_DBL(var_f64(rt, BV_Q, 5), 0.0);
+    mk_done(rt);
+}
+
+static void test_symbolic_length_beyond_capacity(void)
+{
+    CHECK_INT(run_main(&prog_basic, "--set prod.ndof=9"), ONK_EXIT_ERROR);
+    CHECK_HAS(g_err, "task cons: cannot create: variable q has length NDOF=9, not in 1..8");
+    CHECK_STR(g_trace, "prod.init prod.kill ");
+}
+
+static void test_symbolic_length_modifier(void)
+{
+    static const struct { const char *args; uint32_t len; double sum; } ok[] = {
+        { "", 3, 6 },                          /* defaults 1,2,3 of capacity 8 */
+        { "--set cons.w=5", 3, 15 },           /* one value fills every element */
+        { "--set cons.w=4,5,6", 3, 15 },
+        { "--set prod.ndof=5", 5, 15 },
+    };
+    for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
+        probes_reset();
+        CHECK_INT(run_main(&prog_basic, ok[i].args), ONK_EXIT_DONE);
+        CHECK_INT(g_probe.cons_wlen, ok[i].len);
+        CHECK_DBL(g_probe.cons_wsum, ok[i].sum);
+    }
+    probes_reset();
+    CHECK_INT(run_main(&prog_basic, "--set cons.w=1,2"), ONK_EXIT_ERROR);
+    CHECK_HAS(g_err, "arm: task cons: cannot create: modifier w was given 2 values, but NDOF=3");
+    CHECK_STR(g_trace, "prod.init prod.kill ");
+}
+
+static void test_string_modifier(void)
+{
+    CHECK_INT(run_main(&prog_objects, ""), ONK_EXIT_DONE);
+    CHECK_STR(g_probe.target_label, "home");
+    probes_reset();
+    CHECK_INT(run_main(&prog_objects, "--set tgt.label=/tmp/arm.xml"), ONK_EXIT_DONE);
+    CHECK_STR(g_probe.target_label, "/tmp/arm.xml");
+    probes_reset();
+    CHECK_INT(run_main(&prog_objects, "--set tgt.goal=7 --mode dynamic"), ONK_EXIT_DONE);
+    CHECK_DBL(g_probe.target_init_goal[1], 7);  /* one value fills both elements */
+}
+
+static void test_copy_in_copy_out_semantics(void)
+{
+    MK(rt, &prog_basic, "");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 3), ONK_RUNNING);      /* ticks 0, 1, 2 */
+    CHECK_INT(var_i64(rt, BV_N), 3);
+    CHECK_INT(var_i64(rt, BV_SEEN_AFTER), 3);      /* runs after cnt: same tick's value */
+    CHECK_INT(var_i64(rt, BV_SEEN_BEFORE), 2);     /* runs before cnt: previous tick's */
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    CHECK_INT(onk_rt_ticks(rt, 0), 10);
+    CHECK_INT(var_i64(rt, BV_N), 10);              /* followers' scribbles (-999) stay local */
+    CHECK_INT(var_i64(rt, BV_SEEN_AFTER), 10);
+    CHECK_INT(var_i64(rt, BV_SEEN_BEFORE), 9);
+    CHECK_INT(g_probe.counter_checks, 14);         /* cnt 10 cycles + slow 4 */
+    CHECK_INT(g_probe.counter_violations, 0);      /* global unchanged during Cycle */
+    mk_done(rt);
+    CHECK_HAS(g_out, "[t=0.090000 s, cycle 9] arm: run -> done\n");
+}
+
+static void test_divisor_scheduling(void)
+{
+    MK(rt, &prog_basic, "");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    CHECK_INT(onk_rt_cycles(rt, B_SLOW), 4);       /* divisor 3: ticks 0, 3, 6, 9 */
+    CHECK_INT(var_i64(rt, BV_SLOW_N), 4);
+    CHECK_INT(onk_rt_cycles(rt, B_CNT), 10);
+    mk_done(rt);
+}
+
+static void test_aperiodic_var_change(void)
+{
+    MK(rt, &prog_basic, "");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    /* job start -> tick 0; slow_n changes at ticks 0, 3, 6 (9 is the last) */
+    CHECK_INT(g_probe.waiter_n, 4);
+    CHECK_INT(g_probe.waiter_ticks[0], 0);
+    CHECK_INT(g_probe.waiter_ticks[1], 1);
+    CHECK_INT(g_probe.waiter_ticks[2], 4);
+    CHECK_INT(g_probe.waiter_ticks[3], 7);
+    mk_done(rt);
+}
+
+static void test_set_valid_modifier(void)
+{
+    CHECK_INT(run_main(&prog_basic, "--set cnt.step=2"), ONK_EXIT_DONE);
+    CHECK_HAS(g_out, "[t=0.000000 s, cycle 0] arm: start -> run\n");
+    CHECK_HAS(g_out, "[t=0.040000 s, cycle 4] arm: run -> done\n");  /* 2 per tick: 10 at tick 4 */
+    CHECK_HAS(g_out, "onika: basic: application complete");
+}
+
+static void test_set_errors(void)
+{
+    static const struct { const char *args, *msg; } cases[] = {
+        { "--set nosuch.step=1", "unknown task 'nosuch'" },
+        { "--set cnt.nosuch=1", "task 'cnt' has no modifier 'nosuch' (modifiers: step)" },
+        { "--set cnt.step=abc", "'abc' is not a number" },
+        { "--set cnt.step=1000", "value 1000 out of range [-100, 100] for cnt.step" },
+        { "--set cnt.step=1.5", "cnt.step takes integers" },
+        { "--set cnt.step", "expected TASK.MODIFIER=VALUE" },
+        { "--set cnt.step=1,2", "cnt.step takes 1 value(s)" },
+        { "--set prod.gain=", "'' is not a number" },
+        { "--set", "--set needs TASK.MODIFIER=VALUE" },
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        probes_reset();
+        CHECK_INT(run_main(&prog_basic, cases[i].args), ONK_EXIT_USAGE);
+        CHECK_HAS(g_err, cases[i].msg);
+        CHECK_STR(g_trace, "");      /* nothing ran: no task initialized */
+    }
+    probes_reset();
+    CHECK_INT(run_main(&prog_basic, "--set cons.w=1,2,3,4,5,6,7,8,9"), ONK_EXIT_USAGE);
+    CHECK_HAS(g_err, "cons.w takes at most 8 value(s)");
+    CHECK_INT(run_main(&prog_objects, "--set tgt.goal=1,2,3"), ONK_EXIT_USAGE);
+    CHECK_HAS(g_err, "tgt.goal takes 2 value(s)");
+    CHECK_STR(g_trace, "");
+}
+
+static void test_usage_errors(void)
+{
+    static const struct { const char *args, *msg; } cases[] = {
+        { "--bogus", "unknown option '--bogus'" },
+        { "--mode fast", "--mode must be 'static' or 'dynamic'" },
+        { "--duration -1", "--duration needs a positive number" },
+        { "--duration", "--duration needs a positive number" },
+        { "--log-vars n", "--log-vars needs --log" },
+        { "--log x.csv --log-vars n,zz", "--log-vars: unknown state variable 'zz'" },
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        probes_reset();
+        CHECK_INT(run_main(&prog_basic, cases[i].args), ONK_EXIT_USAGE);
+        CHECK_HAS(g_err, cases[i].msg);
+        CHECK_STR(g_trace, "");
+    }
+    CHECK_INT(run_main(&prog_basic, "--help"), ONK_EXIT_DONE);
+    CHECK_HAS(g_out, "usage: onk_test [options]");
+    CHECK_STR(g_trace, "");
+    CHECK_INT(run_main(&prog_basic, "--log /nonexistent-dir/x.csv"), ONK_EXIT_STARTUP);
+    CHECK_HAS(g_err, "cannot open log file /nonexistent-dir/x.csv");
+}
+
+static void test_log_csv(void)
+{
+    remove("test_log.csv");
+    CHECK_INT(run_main(&prog_basic, "--log test_log.csv --log-vars n,q,seen_after"), ONK_EXIT_DONE);
+    const char *csv = read_file("test_log.csv");
+    CHECK_INT(count_lines(csv), 11);   /* header + one row per base tick */
+    CHECK_STR(line_of(csv, 0), "time,cycle,n,q[0],q[1],q[2],seen_after");
+    CHECK_STR(line_of(csv, 1), "0.000000,0,1,2.5,5,7.5,1");
+    CHECK_STR(line_of(csv, 5), "0.040000,4,5,2.5,5,7.5,5");
+    CHECK_STR(line_of(csv, 10), "0.090000,9,10,2.5,5,7.5,10");
+
+    remove("test_log_all.csv");
+    CHECK_INT(run_main(&prog_basic, "--log=test_log_all.csv --set prod.ndof=2"), ONK_EXIT_DONE);
+    csv = read_file("test_log_all.csv");
+    CHECK_STR(line_of(csv, 0), "time,cycle,NDOF,gain,q[0],q[1],n,seen_after,seen_before,slow_n");
+    CHECK_STR(line_of(csv, 1), "0.000000,0,2,2.5,2.5,5,1,1,0,1");
+    CHECK_STR(line_of(csv, 4), "0.030000,3,2,2.5,2.5,5,4,4,3,2");
+}
+
+/* ------------------------------------------------------------------ */
+/* tests: reconfiguration (prog_switch)                                */
+/* ------------------------------------------------------------------ */
+
+static void test_dynamic_no_cycle_lost(void)
+{
+    MK(rt, &prog_switch, "--mode dynamic");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(onk_rt_task_state(rt, S_CA), ONK_TS_ON);
+    CHECK_INT(onk_rt_task_state(rt, S_CB), ONK_TS_CREATED);  /* union created in advance */
+    CHECK_INT(run_steps(rt, 5), ONK_RUNNING);                /* ticks 0..4: na = 5 */
+    CHECK_INT(onk_rt_step_index(rt, 0), 1);
+    CHECK_INT(onk_rt_task_state(rt, S_CA), ONK_TS_OFF);
+    CHECK_INT(onk_rt_task_state(rt, S_CB), ONK_TS_ON);
+    CHECK_INT(onk_rt_reconfiguring(rt), 0);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    uint64_t ticks = onk_rt_ticks(rt, 0);
+    CHECK_INT(ticks, 10);
+    CHECK_INT(var_i64(rt, SV_NA) + var_i64(rt, SV_NB), (int64_t)ticks); /* one counter every tick */
+    CHECK_INT(onk_rt_cycles(rt, S_KEEP), 10);
+    CHECK_INT(onk_rt_cycles(rt, S_GUARD), 10);
+    CHECK_INT(g_probe.guard_flag_cycles, 0);
+    CHECK_INT(g_probe.waiter_n, 2);                          /* job-start event, twice */
+    CHECK_INT(g_probe.waiter_ticks[1], 5);
+    mk_done(rt);
+    CHECK_HAS(g_trace, "guard.init keep.init ca.init cb.init starter.init "
+                       "guard.on keep.on ca.on starter.on ca.off cb.on starter.off cb.off keep.off guard.off "
+                       "starter.kill cb.kill ca.kill keep.kill guard.kill ");
+    CHECK_HAS(g_out, "[t=0.000000 s, cycle 0] cell: start -> job_a\n"
+                     "[t=0.004000 s, cycle 4] cell: job_a -> job_b\n"
+                     "[t=0.009000 s, cycle 9] cell: job_b -> done\n");
+}
+
+static void test_static_reconfiguration(void)
+{
+    MK(rt, &prog_switch, "--mode static");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(onk_rt_task_state(rt, S_CB), ONK_TS_NOT_CREATED);
+    CHECK_INT(run_steps(rt, 5), ONK_RUNNING);       /* ticks 0..4; boundary at end of 4 */
+    CHECK_INT(onk_rt_step_index(rt, 0), 1);
+    CHECK_INT(onk_rt_reconfiguring(rt), 1);         /* raised until tick 5 ends */
+    CHECK_INT(onk_rt_task_state(rt, S_CA), ONK_TS_ON);
+    CHECK_INT(run_steps(rt, 1), ONK_RUNNING);       /* tick 5: the reconfiguration tick */
+    CHECK_INT(onk_rt_reconfiguring(rt), 0);
+    CHECK_INT(onk_rt_task_state(rt, S_CA), ONK_TS_NOT_CREATED);
+    CHECK_INT(onk_rt_task_state(rt, S_CB), ONK_TS_ON);
+    CHECK_INT(g_probe.guard_flag_cycles, 1);        /* critical task cycled, saw the flag */
+    CHECK_INT(g_probe.guard_flag_tick, 5);
+    CHECK_INT(onk_rt_cycles(rt, S_KEEP), 5);        /* non-critical: held during tick 5 */
+    CHECK_INT(onk_rt_cycles(rt, S_CB), 0);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    uint64_t ticks = onk_rt_ticks(rt, 0);
+    CHECK_INT(ticks, 11);
+    CHECK_INT(var_i64(rt, SV_NA) + var_i64(rt, SV_NB), (int64_t)ticks - 1); /* one tick lost */
+    CHECK_INT(onk_rt_cycles(rt, S_GUARD), 11);
+    CHECK_INT(g_probe.waiter_n, 2);
+    CHECK_INT(g_probe.waiter_ticks[1], 6);          /* woken at job start, not critical */
+    mk_done(rt);
+    CHECK_HAS(g_trace, "guard.init keep.init ca.init starter.init guard.on keep.on ca.on starter.on "
+                       "ca.off ca.kill cb.init cb.on ");
+    CHECK_HAS(g_out, "[t=0.004000 s, cycle 4] cell: job_a -> job_b\n"
+                     "[t=0.010000 s, cycle 10] cell: job_b -> done\n");
+}
+
+static void test_postcond_operators(void)
+{
+    onk_postcond pc = { .var = 0, .op = ONK_OP_GE, .value = 5 };
+    CHECK(onk_postcond_holds(&pc, 5.0));
+    CHECK(!onk_postcond_holds(&pc, 4.9));
+    pc.op = ONK_OP_GT;
+    CHECK(!onk_postcond_holds(&pc, 5.0));
+    CHECK(onk_postcond_holds(&pc, 5.1));
+    pc.op = ONK_OP_LT;
+    CHECK(onk_postcond_holds(&pc, 4.9));
+    CHECK(!onk_postcond_holds(&pc, 5.0));
+    pc.op = ONK_OP_LE;
+    CHECK(onk_postcond_holds(&pc, 5.0));
+    CHECK(!onk_postcond_holds(&pc, 5.1));
+    pc.op = ONK_OP_EQ;
+    CHECK(onk_postcond_holds(&pc, 5.0));
+    CHECK(!onk_postcond_holds(&pc, 5.5));
+    pc.op = ONK_OP_NE;
+    CHECK(!onk_postcond_holds(&pc, 5.0));
+    CHECK(onk_postcond_holds(&pc, -5.0));
+    pc.op = ONK_OP_TRUE;
+    CHECK(!onk_postcond_holds(&pc, 0.0));
+    CHECK(onk_postcond_holds(&pc, 1.0));
+    CHECK(onk_postcond_holds(&pc, -2.0));
+}
+
+/* ------------------------------------------------------------------ */
+/* tests: objects                                                      */
+/* ------------------------------------------------------------------ */
+
+static void test_object_delivery(const char *mode, double init0, double init1)
+{
+    char args[64];
+    snprintf(args, sizeof args, "--mode %s", mode);
+    MK(rt, &prog_objects, args);
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    CHECK_DBL(g_probe.target_init_goal[0], init0);
+    CHECK_DBL(g_probe.target_init_goal[1], init1);
+    CHECK_INT(g_probe.target_n_on, 2);             /* Off/On again for the new object */
+    CHECK_DBL(g_probe.target_on_goal[0][0], 1);    /* object A */
+    CHECK_DBL(g_probe.target_on_goal[0][1], 2);
+    CHECK_DBL(g_probe.target_on_goal[1][0], 3);    /* object B */
+    CHECK_DBL(g_probe.target_on_goal[1][1], 4);
+    CHECK_DBL(var_f64(rt, OV_POS, 0), 3);
+    CHECK_DBL(var_f64(rt, OV_POS, 1), 4);
+    CHECK_INT(onk_rt_step_index(rt, 0), 2);
+    mk_done(rt);
+    CHECK_STR(g_trace, "tgt.init tgt.on tgt.off tgt.on tgt.off tgt.kill ");
+    CHECK_HAS(g_out, "nav: start -> goto\n");
+    CHECK_HAS(g_out, "[t=0.000000 s, cycle 0] nav: goto -> goto\n");
+}
+
+static void test_object_delivery_static(void)
+{
+    test_object_delivery("static", 1, 2);   /* delivered before Init */
+    CHECK_HAS(g_out, "[t=0.020000 s, cycle 2] nav: goto -> done\n"); /* + reconfiguration tick */
+}
+
+static void test_object_delivery_dynamic(void)
+{
+    test_object_delivery("dynamic", 0, 0);  /* created in advance with the default */
+    CHECK_HAS(g_out, "[t=0.010000 s, cycle 1] nav: goto -> done\n");
+}
+
+static void test_object_overrides_set(void)
+{
+    MK(rt, &prog_objects, "--mode dynamic --set tgt.goal=5,-6");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_DBL(g_probe.target_init_goal[0], 5);     /* --set seen by Init */
+    CHECK_DBL(g_probe.target_init_goal[1], -6);
+    CHECK_DBL(g_probe.target_on_goal[0][0], 1);    /* the object wins at job start */
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    mk_done(rt);
+}
+
+/* ------------------------------------------------------------------ */
+/* tests: timeout, duration, errors, signals, tables                   */
+/* ------------------------------------------------------------------ */
+
+static void test_job_timeout(void)
+{
+    MK(rt, &prog_timeout, "");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 1000), ONK_EXIT_TIMEOUT);
+    CHECK_INT(onk_rt_ticks(rt, 0), 6);             /* 6 x 10 ms > 0.05 s */
+    mk_done(rt);
+    CHECK_HAS(g_err, "[t=0.050000 s, cycle 5] arm: job wait timed out after 0.060000 s (timeout 0.050000 s)");
+    CHECK_STR(g_trace, "prod.init cnt.init prod.on cnt.on cnt.off prod.off cnt.kill prod.kill ");
+
+    CHECK_INT(run_main(&prog_timeout, ""), ONK_EXIT_TIMEOUT);
+    CHECK_HAS(g_err, "onika: timeout: job timeout at t=0.050000 s (exit 3)");
+}
+
+static void test_duration_elapsed(void)
+{
+    MK(rt, &prog_timeout, "--duration 0.03");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 1000), ONK_EXIT_DURATION);
+    CHECK_INT(onk_rt_ticks(rt, 0), 3);             /* ticks at 0, 10, 20 ms */
+    mk_done(rt);
+    CHECK_HAS(g_err, "--duration 0.03 s elapsed before the application completed: arm in job wait;");
+    CHECK_HAS(g_trace, "cnt.kill prod.kill ");
+}
+
+static void test_init_error_kills_and_not_created(void)
+{
+    for (int dyn = 0; dyn < 2; dyn++) {
+        probes_reset();
+        MK(rt, &prog_initfail, dyn ? "--mode dynamic" : "--mode static");
+        CHECK_INT(onk_rt_start(rt), ONK_EXIT_ERROR);
+        CHECK_INT(onk_rt_task_state(rt, 0), ONK_TS_CREATED);
+        CHECK_INT(onk_rt_task_state(rt, 1), ONK_TS_NOT_CREATED);
+        CHECK_INT(onk_rt_task_state(rt, 2), ONK_TS_NOT_CREATED);   /* never reached */
+        CHECK_INT(g_probe.badinit_kill_with_state, 1);              /* Kill could free */
+        CHECK(onk_rt_task_ctx(rt, 1)->state == NULL);
+        onk_rt_shutdown(rt);
+        CHECK_INT(onk_rt_task_state(rt, 0), ONK_TS_NOT_CREATED);
+        mk_done(rt);
+        CHECK_STR(g_trace, "c1.init bad.init bad.kill c1.kill ");
+        CHECK_HAS(g_err, "arm: task bad: init failed: no device on port 3 (killed, not created)");
+        CHECK_HAS(g_err, "arm: job run failed: task bad: init failed: no device on port 3");
+    }
+    CHECK_INT(run_main(&prog_initfail, ""), ONK_EXIT_ERROR);
+}
+
+static void test_error_recovered(void)
+{
+    MK(rt, &prog_errfail, "--set fl.fail_at=3 --set fl.recover=true");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 4), ONK_RUNNING);
+    CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ON);    /* continues */
+    CHECK_INT(g_probe.flaky_errors, 1);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    CHECK_INT(onk_rt_cycles(rt, E_FLAKY), 10);
+    CHECK_INT(var_i64(rt, 1), 10);                           /* outputs kept flowing */
+    mk_done(rt);
+    CHECK_HAS(g_err, "[t=0.030000 s, cycle 3] arm: task fl: cycle error: sensor glitch at tick 3 (recovered)");
+    CHECK_HAS(g_trace, "fl.error ");
+}
+
+static void test_error_unrecovered_fails_job(void)
+{
+    MK(rt, &prog_errfail, "--set fl.fail_at=3");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_ERROR);
+    CHECK_INT(onk_rt_ticks(rt, 0), 4);
+    CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ERROR);
+    CHECK_INT(onk_rt_task_state(rt, E_CNT), ONK_TS_ON);
+    CHECK_STR(onk_rt_task_ctx(rt, E_FLAKY)->errmsg, "sensor glitch at tick 3");
+    mk_done(rt);
+    /* suspended task is not turned off, but it is killed */
+    CHECK_STR(g_trace, "cnt.init fl.init cnt.on fl.on fl.error cnt.off fl.kill cnt.kill ");
+    CHECK_HAS(g_err, "arm: task fl: cycle error: sensor glitch at tick 3 (not recovered, task suspended)");
+    CHECK_HAS(g_err, "[t=0.030000 s, cycle 3] arm: job work failed: task fl: sensor glitch at tick 3");
+    CHECK_INT(run_main(&prog_errfail, "--set fl.fail_at=3"), ONK_EXIT_ERROR);
+}
+
+static void test_error_clear_policy(void)
+{
+    MK(rt, &prog_errclear, "--set fl.fail_at=3 --set fl.clear_after=2");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 4), ONK_RUNNING);                /* ticks 0..3 */
+    CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ERROR);
+    CHECK_INT(g_probe.flaky_clears, 0);
+    CHECK_INT(run_steps(rt, 1), ONK_RUNNING);                /* tick 4: clear check fails */
+    CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ERROR);
+    CHECK_INT(g_probe.flaky_clears, 1);
+    CHECK_INT(run_steps(rt, 1), ONK_RUNNING);                /* tick 5: fails again */
+    CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ERROR);
+    CHECK_INT(onk_rt_cycles(rt, E_FLAKY), 4);                /* not cycled while in error */
+    CHECK_INT(run_steps(rt, 1), ONK_RUNNING);                /* tick 6: passes -> off -> on */
+    CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ON);
+    CHECK_INT(g_probe.flaky_clears, 3);
+    CHECK_INT(onk_rt_cycles(rt, E_FLAKY), 5);                /* cycled again in tick 6 */
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    CHECK_INT(onk_rt_cycles(rt, E_FLAKY), 8);
+    mk_done(rt);
+    CHECK_HAS(g_trace, "fl.error fl.clear fl.clear fl.clear fl.on ");
+    CHECK_HAS(g_err, "[t=0.060000 s, cycle 6] arm: task fl: error cleared");
+}
+
+static void test_error_in_on(void)
+{
+    MK(rt, &prog_errfail, "--set fl.fail_on=1 --set fl.recover=1");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ON);    /* recovered: on */
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    mk_done(rt);
+    CHECK_HAS(g_err, "arm: task fl: on error: cannot enable motor (recovered)");
+
+    probes_reset();
+    rt = mk(&prog_errfail, "--set fl.fail_on=1");
+    CHECK(rt != NULL);
+    if (!rt) return;
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ERROR);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_ERROR);           /* job control at end of tick 0 */
+    CHECK_INT(onk_rt_ticks(rt, 0), 1);
+    CHECK_INT(onk_rt_cycles(rt, E_FLAKY), 0);
+    mk_done(rt);
+    CHECK_STR(g_trace, "cnt.init fl.init cnt.on fl.on fl.error cnt.off fl.kill cnt.kill ");
+    CHECK_HAS(g_err, "[t=0.000000 s, cycle 0] arm: job work failed: task fl: cannot enable motor");
+}
+
+static void test_both_ports(void)
+{
+    MK(rt, &prog_both, "");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(g_probe.mirror_init_x, 100);   /* out-both initial value, in-both at init */
+    CHECK_INT(var_i64(rt, 0), 100);
+    CHECK_INT(run_steps(rt, 1), ONK_RUNNING);
+    CHECK_INT(var_i64(rt, 0), 101);          /* and every cycle */
+    CHECK_INT(var_i64(rt, 1), 101);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
+    CHECK_INT(onk_rt_ticks(rt, 0), 3);
+    CHECK_INT(var_i64(rt, 1), 103);
+    mk_done(rt);
+}
+
+static void test_two_subsystems(void)
+{
+    remove("test_two.csv");
+    MK(rt, &prog_two, "--log test_two.csv");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 5), ONK_RUNNING);        /* t = 0, 10, 20, 25, 30 ms */
+    CHECK_INT(onk_rt_ticks(rt, 0), 4);
+    CHECK_INT(onk_rt_ticks(rt, 1), 2);
+    CHECK_INT(run_steps(rt, 1), ONK_RUNNING);        /* t = 40 ms: arm done */
+    CHECK_INT(onk_rt_step_index(rt, 0), 1);
+    CHECK_INT(onk_rt_task_state(rt, 0), ONK_TS_OFF);
+    CHECK_INT(onk_rt_task_state(rt, 1), ONK_TS_ON);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);    /* t = 50 ms: grip done too */
+    CHECK_INT(onk_rt_ticks(rt, 0), 5);
+    CHECK_INT(onk_rt_ticks(rt, 1), 3);
+    mk_done(rt);
+    CHECK_HAS(g_out, "[t=0.040000 s, cycle 4] arm: reach -> done\n");
+    CHECK_HAS(g_out, "[t=0.050000 s, cycle 2] grip: close -> done\n");
+    const char *csv = read_file("test_two.csv");
+    CHECK_INT(count_lines(csv), 8);                  /* header + 7 executive steps */
+    CHECK_STR(line_of(csv, 0), "time,cycle,n,m");
+    CHECK_STR(line_of(csv, 4), "0.025000,3,3,2");
+    CHECK_STR(line_of(csv, 7), "0.050000,6,5,3");
+}
+
+static void test_signals_orderly_shutdown(void)
+{
+    CHECK_INT(run_main(&prog_signal, ""), ONK_EXIT_SIGINT);
+    CHECK_STR(g_trace, "cnt.init sig.init cnt.on sig.on sig.off cnt.off sig.kill cnt.kill ");
+    CHECK_HAS(g_err, "onika: stopped by SIGINT at t=0.003000 s");
+    probes_reset();
+    CHECK_INT(run_main(&prog_signal, "--set sig.sig=15 --set sig.at=7"), ONK_EXIT_SIGTERM);
+    CHECK_HAS(g_err, "stopped by SIGTERM at t=0.007000 s");
+    CHECK_STR(g_trace, "cnt.init sig.init cnt.on sig.on sig.off cnt.off sig.kill cnt.kill ");
+}
+
+static pthread_t g_main_thread;
+static void *send_sigterm_later(void *arg)
+{
+    (void)arg;
+    struct timespec d = { 0, 30 * 1000 * 1000 };
+    nanosleep(&d, NULL);
+    pthread_kill(g_main_thread, SIGTERM); /* interrupts clock_nanosleep */
+    return NULL;
+}
+
+static void test_external_signal_realtime(void)
+{
+    pthread_t th;
+    g_main_thread = pthread_self();
+    CHECK_INT(pthread_create(&th, NULL, send_sigterm_later, NULL), 0);
+    /* 1 ms ticks, never completes by itself: only the signal stops it */
+    int rc = run_main(&prog_signal, "--realtime --set sig.at=1000000");
+    pthread_join(th, NULL);
+    CHECK_INT(rc, ONK_EXIT_SIGTERM);
+    CHECK_HAS(g_err, "onika: stopped by SIGTERM at t=");
+    CHECK_HAS(g_err, "onika: realtime: ");
+    CHECK_STR(g_trace, "cnt.init sig.init cnt.on sig.on sig.off cnt.off sig.kill cnt.kill ");
+}
+
+static void test_bad_tables(void)
+{
+    CHECK_INT(run_main(&prog_badabi, ""), ONK_EXIT_STARTUP);
+    CHECK_HAS(g_err, "generated for runtime ABI 99, this runtime is ABI 1");
+    CHECK_INT(run_main(&prog_badofs, ""), ONK_EXIT_STARTUP);
+    CHECK_HAS(g_err, "variable m: bytes 8..16 outside table of 12 bytes");
+    CHECK_STR(g_trace, "");
+}
+
+static void test_realtime_clock(void)
+{
+    CHECK_INT(run_main(&prog_basic, "--realtime --set cnt.step=2"), ONK_EXIT_DONE); /* 5 x 10 ms */
+    CHECK_HAS(g_err, "onika: realtime: 5 ticks, ");
+    CHECK_HAS(g_err, " overruns, lateness mean ");
+    CHECK_HAS(g_err, ", p99 ");
+    CHECK_HAS(g_out, "[t=0.040000 s, cycle 4] arm: run -> done\n");
+}
+
+/* ------------------------------------------------------------------ */
+
+static const struct { const char *name; void (*fn)(void); } tests[] = {
+    { "init order respected, reverse-order shutdown", test_init_order_and_reverse_shutdown },
+    { "in-const sees the producer's value", test_in_const_sees_producer },
+    { "--set changes an out-const and a symbolic length", test_set_changes_const_and_length },
+    { "symbolic length beyond capacity refused", test_symbolic_length_beyond_capacity },
+    { "modifier with a symbolic length", test_symbolic_length_modifier },
+    { "string modifier; scalar --set fills a vector", test_string_modifier },
+    { "copy-in / copy-out semantics", test_copy_in_copy_out_semantics },
+    { "divisor scheduling", test_divisor_scheduling },
+    { "aperiodic task woken by a variable change", test_aperiodic_var_change },
+    { "--set valid modifier", test_set_valid_modifier },
+    { "--set parsing errors", test_set_errors },
+    { "usage errors", test_usage_errors },
+    { "--log CSV content", test_log_csv },
+    { "dynamic reconfiguration loses no cycle", test_dynamic_no_cycle_lost },
+    { "static reconfiguration with reconfiguring flag", test_static_reconfiguration },
+    { "post-condition operators", test_postcond_operators },
+    { "object delivery (static: before init)", test_object_delivery_static },
+    { "object delivery (dynamic: created in advance)", test_object_delivery_dynamic },
+    { "object overrides --set at job start", test_object_overrides_set },
+    { "job timeout", test_job_timeout },
+    { "--duration elapsed", test_duration_elapsed },
+    { "init error calls kill, task not created", test_init_error_kills_and_not_created },
+    { "recoverable error", test_error_recovered },
+    { "unrecoverable error fails the job", test_error_unrecovered_fails_job },
+    { "clear policy: stays in error until clear passes", test_error_clear_policy },
+    { "error in On: recovered / fails the job", test_error_in_on },
+    { "in-both / out-both transfers", test_both_ports },
+    { "two subsystems with different base ticks", test_two_subsystems },
+    { "SIGINT / SIGTERM: orderly shutdown", test_signals_orderly_shutdown },
+    { "external SIGTERM during real-time sleep", test_external_signal_realtime },
+    { "invalid tables refused", test_bad_tables },
+    { "real-time clock and statistics", test_realtime_clock },
+};
+
+int main(void)
+{
+    int passed = 0, failed = 0;
+    for (size_t i = 0; i < sizeof tests / sizeof tests[0]; i++) {
+        t_checks = t_failed = 0;
+        probes_reset();
+        tests[i].fn();
+        if (t_checks == 0) {
+            t_failed++;
+            fprintf(stderr, "  test asserts nothing\n");
+        }
+        if (t_failed) failed++; else passed++;
+        printf("%s - %s (%d checks)\n", t_failed ? "FAIL" : "ok", tests[i].name, t_checks);
+    }
+    printf("%d passed, %d failed\n", passed, failed);
+    return failed ? 1 : 0;
+}
