@@ -83,7 +83,8 @@ class Workspace:
         kind, decl = None, None
         if src.root is not None:
             kind = schema.document_kind(src.root, self.rep, expected)
-            if kind is not None and schema.validate(kind, src.root, self.rep):
+            valid = kind is not None and schema.validate(kind, src.root, self.rep)
+            if valid and self.rep.error_count == errors_before:
                 decl = self._read(kind, src, path)
         elif self.rep.error_count == errors_before:
             self.rep.error("E002", Pos(shown, 1, 1), "file is empty (or holds only comments)",
@@ -122,7 +123,8 @@ class Workspace:
         if len(files) == 1:
             return files[0]
         if not files:
-            names = [n for (k, n) in self.index() if k == kind]
+            here = pos.file if pos else None  # never suggest the document that makes the reference
+            names = [n for (k, n), fs in self.index().items() if k == kind and not any(self.shown(f) == here for f in fs)]
             self.rep.error("E010", pos, f"no {KIND_WORDS[kind]} named '{name}'{suggest(name, names)}",
                            help=self._where_looked() + f" for '{documents.expected_file_name(kind, name)}'")
             return None
@@ -183,7 +185,7 @@ class Workspace:
         mods = []
         for mod in m.modifiers:
             if mod.object_type:
-                t = self.object_type(mod.object_type, mod.pos)
+                t = self.object_type(mod.object_type, mod.object_pos or mod.pos)
                 if t is None:
                     return None
                 mod = dataclasses.replace(mod, type=t.element, shape=t.shape, min=t.min, max=t.max, unit=t.unit)

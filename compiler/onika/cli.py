@@ -48,7 +48,7 @@ def _print_diagnostics(ws: Workspace, fmt: str) -> int:
         sys.stdout.write(to_json(diags))
     else:
         sys.stderr.write(render_text(diags, ws.line))
-        s = summary(diags)
+        s = summary(diags, ws.rep.dropped)
         if s:
             sys.stderr.write(f"onika: {s}\n")
     return EXIT_ERRORS if ws.rep.error_count else EXIT_OK
@@ -72,12 +72,22 @@ def cmd_check(args) -> int:
     return status
 
 
+def _normal_code(text: str) -> str:
+    """'e30', 'E3O' and ' e030 ' all mean E030."""
+    t = text.strip().upper()
+    if len(t) >= 2 and t[0] in "EW":
+        digits = t[1:].replace("O", "0")
+        if digits.isdigit() and len(digits) <= 3:
+            return t[0] + digits.zfill(3)
+    return t
+
+
 def cmd_explain(args) -> int:
     if args.code is None:
         width = max(len(c) for c in CODES)
         sys.stdout.write("".join(f"{c.code.ljust(width)}  {c.title}\n" for c in CODES.values()))
         return EXIT_OK
-    code = args.code.strip().upper()
+    code = _normal_code(args.code)
     if code not in CODES:
         m = did_you_mean(code, CODES)
         sys.stderr.write(f"onika: error: no code '{args.code}'{f'; did you mean {m}?' if m else ''} "

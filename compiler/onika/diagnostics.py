@@ -46,12 +46,23 @@ class Diagnostic:
         return (p.file, p.line, p.col, self.code, self.message)
 
 
+MAX_PER_FILE = 200  # diagnostics kept per file; the rest are counted, not shown
+
+
 class Reporter:
-    """Collects diagnostics; every stage reports into one of these and goes on."""
+    """Collects diagnostics; every stage reports into one of these and goes on.
+
+    At most MAX_PER_FILE diagnostics are kept for one file: a file with more
+    is usually not the document it was meant to be, and the first ones
+    tell why. The others are counted in `dropped` (and still make the
+    check fail)."""
 
     def __init__(self) -> None:
         self._seen: set = set()
+        self._per_file: dict[str, int] = {}
         self.items: list[Diagnostic] = []
+        self.dropped = 0
+        self._dropped_errors = 0
 
     def error(self, code: str, pos: Optional[Pos], message: str, *,
               notes: Iterable[Note] = (), help: Optional[str] = None) -> None:
@@ -61,15 +72,27 @@ class Reporter:
                 notes: Iterable[Note] = (), help: Optional[str] = None) -> None:
         self.add(Diagnostic("warning", code, message, pos, tuple(notes), help))
 
+    def full(self, file: Optional[str]) -> bool:
+        """True once a file has all the diagnostics it will show: callers
+        may skip building more messages for it."""
+        return self._per_file.get(file or "", 0) >= MAX_PER_FILE
+
     def add(self, d: Diagnostic) -> None:
         key = (d.severity, d.code, d.message, d.pos)
-        if key not in self._seen:
-            self._seen.add(key)
-            self.items.append(d)
+        if key in self._seen:
+            return
+        f = d.pos.file if d.pos else ""
+        if self.full(f):
+            self.dropped += 1
+            self._dropped_errors += d.severity == "error"
+            return
+        self._per_file[f] = self._per_file.get(f, 0) + 1
+        self._seen.add(key)
+        self.items.append(d)
 
     @property
     def error_count(self) -> int:
-        return sum(1 for d in self.items if d.severity == "error")
+        return sum(1 for d in self.items if d.severity == "error") + self._dropped_errors
 
     def sorted(self) -> list[Diagnostic]:
         return sorted(self.items, key=Diagnostic.sort_key)
@@ -137,15 +160,17 @@ def to_json(diags: Iterable[Diagnostic]) -> str:
     return json.dumps(rows, indent=2, ensure_ascii=False) + "\n"
 
 
-def summary(diags: list[Diagnostic]) -> str:
+def summary(diags: list[Diagnostic], dropped: int = 0) -> str:
     e = sum(1 for d in diags if d.severity == "error")
     w = sum(1 for d in diags if d.severity == "warning")
     parts = []
+    if dropped:
+        parts.append(f"{dropped} more not shown (at most {MAX_PER_FILE} per file)")
     if e:
         parts.append(f"{e} error{'s' if e != 1 else ''}")
     if w:
         parts.append(f"{w} warning{'s' if w != 1 else ''}")
-    return ", ".join(parts)
+    return ", ".join(parts[1:] + parts[:1]) if dropped else ", ".join(parts)
 
 
 def did_you_mean(word: str, candidates: Iterable[str]) -> Optional[str]:

@@ -68,7 +68,8 @@ def read_module(root: Node, path: str, rep: Reporter) -> Module:
                              default=value_of(d) if d is not None else None,
                              min=_num(m.get("min")), max=_num(m.get("max")), unit=_text(m.get("unit")),
                              object_type=m.get("object").value if m.get("object") else None,
-                             summary=_text(m.get("summary")), pos=m.get("name").pos))
+                             summary=_text(m.get("summary")), pos=m.get("name").pos,
+                             object_pos=m.get("object").pos if m.get("object") else None))
     build = root.get("build")
 
     def strings(key: str) -> tuple[str, ...]:
@@ -79,6 +80,7 @@ def read_module(root: Node, path: str, rep: Reporter) -> Module:
     return Module(name=root.get("name").value, summary=_text(root.get("summary")), timing=root.get("timing").value,
                   frequency=_num(root.get("frequency")),
                   event=root.get("event").value if root.get("event") else None,
+                  event_pos=root.get("event").pos if root.get("event") else None,
                   critical=bool(root.get("critical").value) if root.get("critical") else False,
                   ports=ports, modifiers=tuple(mods),
                   resources=tuple((r.get("name").value, _text(r.get("summary"))) for r in res.value) if res else (),
@@ -97,15 +99,32 @@ _COND = re.compile(r"\s*(?P<var>[A-Za-z][A-Za-z0-9_]*)\s*(?:(?P<op>==|!=|<=|>=|<
 _NUMBER = re.compile(r"[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?$")
 
 
-def _inner_pos(node: Node, source_line: Optional[str], offset: int, length: int) -> Pos:
-    """The position of character offset inside a scalar string node."""
-    col = node.pos.col
-    if source_line is not None and 0 < col <= len(source_line) and source_line[col - 1] in "\"'":
-        col += 1
-    return Pos(node.pos.file, node.pos.line, col + offset, max(1, length))
+def _inner_pos(node: Node, line_of, offset: int, length: int) -> Pos:
+    """The position of text[offset:offset+length] of a string node in the
+    source. The string may be quoted or a block scalar, so the fragment is
+    looked for in the source lines from the node on (its k-th occurrence if
+    it occurs k times before offset in the value); failing that, the node's
+    own position is used."""
+    text = node.value
+    frag = text[offset:offset + max(1, length)]
+    if not frag.strip():
+        return node.pos
+    k = text[:offset].count(frag)
+    seen = 0
+    for ln in range(node.pos.line, node.pos.line + text.count("\n") + 3):
+        src = line_of(ln)
+        if src is None:
+            break
+        i = src.find(frag, node.pos.col - 1 if ln == node.pos.line else 0)
+        while i != -1:
+            if seen == k:
+                return Pos(node.pos.file, ln, i + 1, len(frag))
+            seen += 1
+            i = src.find(frag, i + 1)
+    return node.pos
 
 
-def read_condition(node: Node, line: Optional[str], rep: Reporter) -> Optional[Condition]:
+def read_condition(node: Node, line_of, rep: Reporter) -> Optional[Condition]:
     """E070: 'until' is VAR, or VAR OP NUMBER, or VAR == true|false."""
     text = node.value
     m = _COND.match(text)
@@ -117,7 +136,7 @@ def read_condition(node: Node, line: Optional[str], rep: Reporter) -> Optional[C
         elif _NUMBER.match(raw):
             val = float(raw)
         else:
-            rep.error("E070", _inner_pos(node, line, m.start("val"), len(raw)),
+            rep.error("E070", _inner_pos(node, line_of, m.start("val"), len(raw)),
                       f"post-condition compares with {raw!r}, which is not a number",
                       help="write 'until: VAR', or 'until: VAR OP NUMBER' with OP one of == != < <= > >=")
             return None
@@ -126,13 +145,13 @@ def read_condition(node: Node, line: Optional[str], rep: Reporter) -> Optional[C
         ident = re.match(r"\s*[A-Za-z][A-Za-z0-9_]*\s*", text)
         if ident:
             bad = ident.end()
-        rep.error("E070", _inner_pos(node, line, bad, 1), f"cannot read post-condition {text!r}",
+        rep.error("E070", _inner_pos(node, line_of, bad, 1), f"cannot read post-condition {text!r}",
                   help="write 'until: VAR' for a bool state variable, or 'until: VAR OP NUMBER' "
                        "with OP one of == != < <= > >= (for example 'until: err < 0.01')")
         return None
     var = m.group("var")
     return Condition(var=var, op=m.group("op"), value=val, text=text.strip(),
-                     pos=_inner_pos(node, line, m.start("var"), len(var)))
+                     pos=_inner_pos(node, line_of, m.start("var"), len(var)))
 
 
 def read_job(root: Node, path: str, line_of, rep: Reporter) -> JobDecl:
@@ -149,7 +168,7 @@ def read_job(root: Node, path: str, line_of, rep: Reporter) -> JobDecl:
             frequency_pos=t.get("frequency").pos if t.get("frequency") else None))
     post = root.get("post")
     until = post.get("until")
-    cond = read_condition(until, line_of(until.pos.line), rep)
+    cond = read_condition(until, line_of, rep)
     return JobDecl(name=root.get("name").value, summary=_text(root.get("summary")), tasks=tuple(tasks),
                    until=cond, timeout=float(post.get("timeout").value), path=path,
                    pos=root.get("name").pos, until_pos=until.pos)

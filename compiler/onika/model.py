@@ -81,7 +81,8 @@ class Modifier:
     unit: str
     object_type: Optional[str]  # filled by an application object of this type
     summary: str
-    pos: Pos
+    pos: Pos                  # the name
+    object_pos: Optional[Pos] = None  # the object type's name
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,7 @@ class Module:
     timing: str               # "periodic" or "aperiodic"
     frequency: Optional[float]  # default, Hz (periodic only)
     event: Optional[str]      # aperiodic: the in port whose change wakes it
+    event_pos: Optional[Pos]
     critical: bool
     ports: tuple[Port, ...]
     modifiers: tuple[Modifier, ...]

@@ -76,10 +76,13 @@ def document_kind(root: Node, rep: Reporter, expected: Optional[str] = None) -> 
 
 def validate(kind: str, root: Node, rep: Reporter) -> bool:
     """Report every schema violation; True when there were none."""
-    errors = list(validator(kind).iter_errors(root.plain()))
-    for err in errors:
+    ok = True
+    for err in validator(kind).iter_errors(root.plain()):
+        ok = False
+        if rep.full(root.pos.file):
+            break
         _report(err, root, rep)
-    return not errors
+    return ok
 
 
 _TYPE_NAMES = {"object": "a mapping", "array": "a list", "string": "a string", "number": "a number",
@@ -119,11 +122,15 @@ def _report(err: ValidationError, root: Node, rep: Reporter) -> None:
     path = list(err.absolute_path)
     node = root.at(path)
     v = err.validator
+    if node.bad and v not in ("required", "additionalProperties"):
+        return  # the value was reported when it was read (a tag, a non-finite number)
     custom = err.schema.get("errorMessage") if isinstance(err.schema, dict) else None
     if v == "additionalProperties" and isinstance(err.instance, dict):
         allowed = set((err.schema.get("properties") or {}).keys())
         if allowed:
             for key in err.instance:
+                if rep.full(root.pos.file):
+                    return
                 if key not in allowed:
                     rep.error("E003", node.key_pos(key), f"unknown key '{key}' in {_where(path)}{suggest(key, allowed)}",
                               help=f"the keys here are: {', '.join(sorted(allowed))}")

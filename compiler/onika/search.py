@@ -43,6 +43,7 @@ class SearchDir:
 
 
 def find_project_file(start: Path) -> Optional[Path]:
+    start = start.resolve()
     d = start if start.is_dir() else start.parent
     for p in [d, *d.parents]:
         f = p / "onika.yaml"

@@ -15,7 +15,9 @@ from dataclasses import dataclass, field
 from typing import Any, Optional, Union
 
 from ruamel.yaml import YAML
+from ruamel.yaml.composer import Composer
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
+from ruamel.yaml.events import AliasEvent
 from ruamel.yaml.nodes import MappingNode, ScalarNode, SequenceNode
 
 from .diagnostics import Note, Pos, Reporter
@@ -38,6 +40,7 @@ class Node:
     value: Any
     pos: Pos
     keys: dict = field(default_factory=dict, compare=False)
+    bad: bool = field(default=False, compare=False)  # it or a part of it was already reported
 
     @property
     def is_map(self) -> bool:
@@ -79,15 +82,72 @@ class SourceFile:
     path: str            # as shown in diagnostics
     text: str
     root: Optional[Node]  # None when the file could not be read as YAML
+    lines: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "lines", tuple(self.text.splitlines()))
 
     def line(self, n: int) -> Optional[str]:
-        lines = self.text.splitlines()
-        return lines[n - 1] if 1 <= n <= len(lines) else None
+        return self.lines[n - 1] if 1 <= n <= len(self.lines) else None
+
+
+class _AliasRef:
+    """An alias (*name) in the composed graph: the node it refers to, and
+    where the alias itself is written (ruamel hands back the anchored node,
+    whose marks are those of the anchor)."""
+
+    __slots__ = ("target", "start_mark")
+
+    def __init__(self, target, start_mark):
+        self.target, self.start_mark = target, start_mark
+
+
+class _PositionedComposer(Composer):
+    def compose_node(self, parent, index):
+        if self.parser.check_event(AliasEvent):
+            mark = self.parser.peek_event().start_mark
+            return _AliasRef(super().compose_node(parent, index), mark)
+        return super().compose_node(parent, index)
+
+
+def _expanded_size(node, memo: dict) -> int:
+    """How many values a node stands for once its aliases are expanded."""
+    if isinstance(node, _AliasRef):
+        node = node.target
+    key = id(node)
+    if key in memo:
+        return memo[key]
+    memo[key] = 1  # a recursive alias counts once (it is refused as recursive anyway)
+    if isinstance(node, MappingNode):
+        n = 1 + sum(_expanded_size(k, memo) + _expanded_size(v, memo) for k, v in node.value)
+    elif isinstance(node, SequenceNode):
+        n = 1 + sum(_expanded_size(v, memo) for v in node.value)
+    else:
+        n = 1
+    memo[key] = n
+    return n
 
 
 class _TooBig(Exception):
-    def __init__(self, pos: Pos, why: str):
-        self.pos, self.why = pos, why
+    def __init__(self, pos: Pos, why: str, help: str):
+        self.pos, self.why, self.help = pos, why, help
+
+
+_TOKENS = {"'<scalar>'": "a value", "'<stream end>'": "the end of the file", "'<block end>'": "the end of a block",
+           "'<block mapping start>'": "the start of a mapping", "'<block sequence start>'": "a list item",
+           "'<block sequence entry>'": "a list item ('-')", "'<flow mapping start>'": "'{'",
+           "'<flow sequence start>'": "'['", "'<flow mapping end>'": "'}'", "'<flow sequence end>'": "']'",
+           "'<document start>'": "'---'", "'<document end>'": "'...'", "'<anchor>'": "an anchor",
+           "'<alias>'": "an alias", "'<tag>'": "a tag", "'<key>'": "a key", "'<value>'": "a value",
+           "'<flow entry>'": "','"}
+
+
+def _plain_words(msg: str) -> str:
+    """ruamel's message with its token names in words people use."""
+    msg = msg.strip()
+    for token, words in _TOKENS.items():
+        msg = msg.replace(token, words)
+    return msg
 
 
 def _pos(path: str, mark, text_lines: list[str], length: Optional[int] = None) -> Pos:
@@ -114,7 +174,7 @@ def read_text(path: str, data: bytes, rep: Reporter) -> Optional[str]:
     except UnicodeDecodeError as e:
         before = data[:e.start]
         line = before.count(b"\n") + 1
-        col = e.start - (before.rfind(b"\n") + 1) + 1
+        col = len(before[before.rfind(b"\n") + 1:].decode("utf-8", errors="replace")) + 1
         rep.error("E007", Pos(path, line, col), f"file is not UTF-8 text (byte 0x{data[e.start]:02x} at offset {e.start})",
                   help="save the document as UTF-8")
         return None
@@ -132,19 +192,25 @@ def read_text(path: str, data: bytes, rep: Reporter) -> Optional[str]:
 def parse(path: str, text: str, rep: Reporter) -> SourceFile:
     """Parse YAML text into a Node tree, reporting problems (E001, E005, E006, E007)."""
     yaml = YAML(typ="safe", pure=True)
+    yaml.Composer = _PositionedComposer
     lines = text.splitlines()
     try:
         graph = yaml.compose(text)
     except MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         pos = _pos(path, mark, lines) if mark else Pos(path, 1, 1)
-        what = (e.problem or e.context or "invalid YAML").strip()
-        ctx = f" ({e.context.strip()})" if e.context and e.problem else ""
+        context = _plain_words(e.context or "")
+        if "single document" in context:
+            rep.error("E001", pos, "a second YAML document starts here; an Onika file holds one document",
+                      help="remove the '---' line and what follows, or move it to a file of its own")
+            return SourceFile(path, text, None)
+        what = _plain_words(e.problem or e.context or "invalid YAML")
         notes = []
-        if e.context_mark and e.problem_mark and (e.context_mark.line, e.context_mark.column) != (e.problem_mark.line, e.problem_mark.column):
-            notes.append(Note(_pos(path, e.context_mark, lines), e.context.strip() if e.context else "context"))
-            ctx = ""
-        rep.error("E001", pos, f"YAML syntax error: {what}{ctx}", notes=notes)
+        if e.context_mark and e.problem_mark and context and \
+                (e.context_mark.line, e.context_mark.column) != (e.problem_mark.line, e.problem_mark.column):
+            notes.append(Note(_pos(path, e.context_mark, lines), context))
+            context = ""
+        rep.error("E001", pos, f"YAML syntax error: {what}{f' ({context})' if context else ''}", notes=notes)
         return SourceFile(path, text, None)
     except YAMLError as e:  # errors without a mark (reader errors and the like)
         rep.error("E001", Pos(path, 1, 1), f"YAML error: {str(e).splitlines()[0] if str(e) else type(e).__name__}")
@@ -154,26 +220,33 @@ def parse(path: str, text: str, rep: Reporter) -> SourceFile:
         return SourceFile(path, text, None)
     if graph is None:
         return SourceFile(path, text, None)
-    counter = [0]
+    counter = [0, {}]
     try:
         root = _convert(graph, path, lines, yaml, rep, 0, counter)
     except _TooBig as e:
-        rep.error("E007", e.pos, e.why,
-                  help="split the document, or remove aliases that repeat large parts of it")
+        rep.error("E007", e.pos, e.why, help=e.help)
         return SourceFile(path, text, None)
     return SourceFile(path, text, root)
 
 
 def _convert(node, path, lines, yaml, rep: Reporter, depth: int, counter: list) -> Node:
+    if isinstance(node, _AliasRef):
+        size = _expanded_size(node.target, counter[1])
+        if counter[0] + size > MAX_NODES:
+            raise _TooBig(_pos(path, node.start_mark, lines),
+                          f"this alias takes the document past {MAX_NODES} values once aliases are expanded",
+                          "remove aliases that repeat large parts of the document")
+        node = node.target
     counter[0] += 1
     pos = _pos(path, node.start_mark, lines)
     if counter[0] > MAX_NODES:
-        raise _TooBig(pos, f"document has too many values after expanding aliases (the limit is {MAX_NODES})")
+        raise _TooBig(pos, f"document has more than {MAX_NODES} values", "split the document")
     if depth > MAX_DEPTH:
-        raise _TooBig(pos, f"document is nested too deeply (the limit is {MAX_DEPTH} levels)")
+        raise _TooBig(pos, f"document is nested too deeply (the limit is {MAX_DEPTH} levels)",
+                      "flatten the document; Onika documents need only a few levels")
     tag = str(node.tag)
     if isinstance(node, MappingNode):
-        if tag not in ("tag:yaml.org,2002:map",):
+        if tag != "tag:yaml.org,2002:map":
             rep.error("E005", pos, f"unsupported YAML tag '{tag}'", help="remove the tag; Onika documents use plain YAML")
         out: dict[str, Node] = {}
         keys: dict[str, Pos] = {}
@@ -198,14 +271,16 @@ def _convert(node, path, lines, yaml, rep: Reporter, depth: int, counter: list) 
                 continue
             out[key] = _convert(vnode, path, lines, yaml, rep, depth + 1, counter)
             keys[key] = kpos
-        return Node(out, pos, keys)
+        return Node(out, pos, keys, bad=tag != "tag:yaml.org,2002:map" or any(v.bad for v in out.values()))
     if isinstance(node, SequenceNode):
         if tag != "tag:yaml.org,2002:seq":
             rep.error("E005", pos, f"unsupported YAML tag '{tag}'", help="remove the tag; Onika documents use plain YAML")
-        return Node(tuple(_convert(v, path, lines, yaml, rep, depth + 1, counter) for v in node.value), pos)
+        items = tuple(_convert(v, path, lines, yaml, rep, depth + 1, counter) for v in node.value)
+        return Node(items, pos, bad=tag != "tag:yaml.org,2002:seq" or any(v.bad for v in items))
     # scalar
     spos = _pos(path, node.start_mark, lines, _scalar_length(node))
     value: Scalar
+    bad = False
     if tag in ("tag:yaml.org,2002:str",):
         value = node.value
     elif tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool",
@@ -214,17 +289,17 @@ def _convert(node, path, lines, yaml, rep: Reporter, depth: int, counter: list) 
             value = yaml.constructor.construct_object(node)
         except (YAMLError, ValueError, OverflowError):
             rep.error("E005", spos, f"cannot read {node.value!r} as a value")
-            value = node.value
+            value, bad = node.value, True
         if isinstance(value, float) and not math.isfinite(value):
             rep.error("E005", spos, f"non-finite number {node.value!r} is not allowed",
                       help="state variables, modifiers and objects hold finite numbers; write a finite bound")
-            value = None
+            bad = True
     elif tag == "tag:yaml.org,2002:timestamp":
         value = node.value  # a date-looking string stays text
     else:
         rep.error("E005", spos, f"unsupported YAML tag '{tag}'", help="remove the tag; Onika documents use plain YAML")
-        value = node.value
-    return Node(value, spos)
+        value, bad = node.value, True
+    return Node(value, spos, bad=bad)
 
 
 def load_file(path: str, shown: str, rep: Reporter) -> SourceFile:

@@ -169,6 +169,6 @@ def nesting_cycle(name: str, pos: Pos, chain: tuple, rep: Reporter) -> bool:
     start = names.index(name)
     loop = names[start:] + [name]
     rep.error("E066", pos, f"application '{name}' contains itself: {' -> '.join(loop)}",
-              notes=[Note(p, f"'{a}' uses '{b}' here") for (a, p), b in zip(chain[start:], loop[1:])],
+              notes=[Note(p, f"'{a}' uses '{b}' here") for (a, p), b in zip(chain[start:], loop[1:]) if p != pos],
               help="an application cannot run itself; remove one of these icons")
     return True

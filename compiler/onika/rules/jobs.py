@@ -187,7 +187,7 @@ def symbolic_lengths(ends_by_var: dict[str, list[Endpoint]], writer_of: dict[str
                           help=f"add a task with an out-const port '{s.symbol}' (usually the robot interface)")
             elif w.port.mode != "out-const" or w.port.type not in INTEGER_ELEMENTS or w.port.shape.kind != "scalar":
                 rep.error("E036", e.pos, f"the length of '{var}' is '{s.symbol}', which must be a scalar integer "
-                          f"out-const, but {_describe(w)} writes it as {w.port.type} {w.port.shape}",
+                          f"out-const, but {_describe(w)} writes it as {w.port.mode} {w.port.type} {w.port.shape}",
                           notes=[Note(w.pos, f"'{s.symbol}' is written here")])
             break  # one report per variable and length
 

@@ -75,7 +75,7 @@ def timing(m: Module, rep: Reporter) -> None:
         return
     p = m.port(m.event)
     if p is None or p.mode not in INPUTS or p.mode == "in-const":
-        rep.error("E024", m.pos, f"the event '{m.event}' of module '{m.name}' is not one of its in-var or in-both ports",
+        rep.error("E024", m.event_pos or m.pos, f"the event '{m.event}' of module '{m.name}' is not one of its in-var or in-both ports",
                   help="the event is the name of an input port that changes while the task runs")
 
 
