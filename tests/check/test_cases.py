@@ -46,7 +46,7 @@ TARGETS = _targets()
 def test_case(path: Path, code: str, line: int, col: int, monkeypatch):
     case_dir = path.parent
     monkeypatch.chdir(case_dir)
-    text = path.read_text(encoding="utf-8")
+    text = path.read_bytes().decode("utf-8", errors="replace")  # some cases are not UTF-8 on purpose
     m = PATHS.search(text)
     env = {"ONIKA_PATH": os.pathsep.join(str(case_dir / d) for d in m.group(1).split()) if m else ""}
     ws = Workspace([path], env=env)

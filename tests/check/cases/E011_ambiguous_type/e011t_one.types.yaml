@@ -1,0 +1,3 @@
+kind: types
+types:
+  - {name: e011t_wait, element: double, min: 0}

@@ -1,0 +1,7 @@
+kind: module
+name: e031_src
+summary: A helper module for one test case.
+timing: periodic
+frequency: 100
+ports:
+  - {var: e031_v, type: double, mode: out-var}

@@ -1,0 +1,2 @@
+kind: job
+name: !!binary aGVsbG8=

@@ -1,0 +1,4 @@
+kind: job
+kind: job
+name: duplicate_keys
+name: again

@@ -1,0 +1,3 @@
+kind: application
+name: icons_null
+subsystems: [{name: s, icons: [null]}, null, {name: 3}]

@@ -1,0 +1,2 @@
+kind: 42
+name: x

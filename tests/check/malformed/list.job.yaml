@@ -1,0 +1,2 @@
+- kind: job
+- name: x

@@ -1,0 +1,4 @@
+kind: job
+name: post_null
+tasks: [{task: a, module: robot_mujoco}]
+post:

@@ -1,0 +1,2 @@
+kind: project
+search: 3

@@ -1,0 +1,2 @@
+kind: !!python/object:os.system job
+name: x

@@ -1,0 +1,4 @@
+kind: job
+name: tasks_string
+tasks: hello
+post: {until: d, timeout: 1}

@@ -1,0 +1,4 @@
+kind: job
+name: x
+---
+kind: job
