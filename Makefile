@@ -1,0 +1,54 @@
+# Onika: the two commands a new user runs (see README.md):
+#
+#   make run    set up what is missing, then run the main job
+#   make test   set up what is missing, then run every test
+#
+# Set-up installs missing Debian packages with apt-get (as root, or through
+# sudo) and the Python packages of pyproject.toml into .venv/.
+
+PYTHON       ?= python3
+VENV         := .venv
+ONIKA        := $(VENV)/bin/onika
+DEB_PACKAGES := gcc make
+SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all run test test-python test-runtime setup deps venv clean
+
+all: run
+
+## run: check the example documents and the module library
+run: setup
+	$(ONIKA) check examples modules
+
+## test: the runtime's C unit tests, then the Python test suite
+test: setup test-runtime test-python
+
+test-runtime: deps
+	$(MAKE) -C runtime test
+
+test-python: setup
+	$(VENV)/bin/python -m pytest -q tests
+
+setup: deps venv
+
+# Debian packages: install the missing ones (apt-get needs root or sudo).
+deps:
+	@missing=""; \
+	for p in $(DEB_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	$(PYTHON) -c 'import venv, ensurepip' 2>/dev/null || missing="$$missing python3-venv"; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:$$missing"; \
+	  $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $$missing; \
+	fi
+
+venv: $(VENV)/.installed
+
+$(VENV)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install -q --upgrade pip
+	$(VENV)/bin/pip install -q -e '.[test]'
+	touch $@
+
+clean:
+	$(MAKE) -C runtime clean
+	rm -rf $(VENV) .pytest_cache .hypothesis
