@@ -4,13 +4,17 @@
     onika explain [CODE]      what a diagnostic code means, and how to fix it
     onika lexicon JOB         the modules that can be added to a job, and why not the others
 
-Exit status: 0 valid (warnings allowed), 1 errors found, 2 usage error.
+Exit status: 0 valid (warnings allowed), 1 errors found, 2 usage error,
+3 internal error (a bug in Onika: it is reported in one paragraph, never as
+a traceback, unless ONIKA_DEBUG=1 is set).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import traceback
 from pathlib import Path
 from typing import Optional
 
@@ -19,7 +23,7 @@ from .codes import CODES, explain
 from .diagnostics import render_text, summary, to_json, did_you_mean
 from .check import Workspace, collect_inputs
 
-EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
+EXIT_OK, EXIT_ERRORS, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 class _Parser(argparse.ArgumentParser):
@@ -137,6 +141,15 @@ def main(argv: Optional[list[str]] = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("onika: interrupted\n")
         return 130
+    except Exception as e:  # the last line of defence: a bug must not look like a user's mistake
+        if os.environ.get("ONIKA_DEBUG") == "1":
+            raise
+        where = traceback.extract_tb(e.__traceback__)[-1]
+        sys.stderr.write(f"onika: internal error: {type(e).__name__}: {e}\n"
+                         f"  at {os.path.basename(where.filename)}:{where.lineno} ({where.name})\n"
+                         "  This is a bug in Onika, not in your documents. Please report it with the command "
+                         "you ran; ONIKA_DEBUG=1 shows the full trace.\n")
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

@@ -163,3 +163,18 @@ def test_folders_are_expanded(tmp_path):
     assert r.returncode == 0 and "6 documents checked" in r.stderr
     r = run_onika(["check", tmp_path], cwd=tmp_path)
     assert r.returncode == 2 and "no Onika documents" in r.stderr
+
+
+def test_an_internal_bug_is_reported_without_a_traceback(monkeypatch, capsys):
+    from onika import check
+    from onika.cli import main
+
+    def boom(self, path):
+        raise KeyError("planted")
+
+    monkeypatch.setattr(check.Workspace, "check_file", boom)
+    monkeypatch.delenv("ONIKA_DEBUG", raising=False)
+    assert main(["check", str(ROOT / "examples")]) == 3
+    err = capsys.readouterr().err
+    assert "onika: internal error: KeyError: 'planted'" in err and "This is a bug in Onika" in err
+    assert "Traceback" not in err
