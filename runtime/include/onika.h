@@ -50,9 +50,11 @@
  *   global table when a task using it is created (so the producer of NDOF
  *   must precede it in init order, which the compiler guarantees), and must
  *   be 1..capacity (otherwise the creation fails).  The byte counts of the
- *   copy lists are fixed at that moment.  Consequence: a task that produces
- *   NDOF cannot itself have ports sized by NDOF unless NDOF has an initial
- *   value in the table (onk_var.init).
+ *   copy lists are fixed at that moment.  A task that itself gives the
+ *   length as an out-const (the robot interface gives NDOF and q[NDOF]) sees
+ *   its ports sized by it with port_len = capacity during Init; their
+ *   length is then the value its Init wrote (1..capacity, or the creation
+ *   fails and Kill is called).
  *
  * TASK STATES AND ERRORS (seed 3.4)
  *   NOT_CREATED --Init ok--> CREATED --On--> ON --Off--> OFF --On--> ON ...
@@ -92,8 +94,9 @@
  *
  * JOBS, STEPS, RECONFIGURATION (seed 3.5)
  *   A subsystem executes its steps (job + optional object) in order.  After
- *   every tick (except a static reconfiguration tick, see below) the current
- *   job's post-condition is evaluated on the global table, element `elem`
+ *   every tick (except a static reconfiguration tick, see below, and ticks
+ *   before the task writing the variable, post.writer, has cycled in this
+ *   job) the current job's post-condition is evaluated on the global table, element `elem`
  *   converted to double; when it holds the subsystem moves to the next step
  *   (printed on stdout as
  *   "[t=1.234000 s, cycle 617] arm: move_to -> hold"; t and cycle are those
@@ -171,6 +174,12 @@
  *                         initialized (a value count that disagrees with a
  *                         symbolic length is found at creation: exit 1).
  *                         May be repeated.
+ *   --stats               at the end, print each subsystem's ticks and each
+ *                         task's Cycle count ("onika: stats: task pid: 812
+ *                         cycles") on stdout
+ *   --report a,b,c        at the end, print the final value of each of
+ *                         these state variables ("onika: final q_err =
+ *                         0.000223"); an unknown name is a usage error
  *   --help                usage, exit 0
  *
  * EXIT CODES: see ONK_EXIT_* below.
@@ -267,7 +276,11 @@ typedef enum {
     ONK_MOD_REAL   = 0,   /* any double in [min, max]                         */
     ONK_MOD_INT    = 1,   /* integral double in [min, max]                    */
     ONK_MOD_BOOL   = 2,   /* 0 or 1 ("true"/"false" accepted by --set)        */
-    ONK_MOD_STRING = 3    /* a string (e.g. a file name): onk_mod_str()       */
+    ONK_MOD_STRING = 3,   /* a string: onk_mod_str()                          */
+    ONK_MOD_PATH   = 4    /* a file name: onk_mod_str().  A relative default
+                             (str_dflt) is relative to the executable's folder
+                             (resolved at start-up); a --set value is used as
+                             given, so it is relative to the current folder  */
 } onk_mod_kind;
 
 /* One modifier slot of a task (seed 4.3.1: values in the parameter file,
@@ -285,8 +298,11 @@ typedef struct {
     uint32_t count;       /* elements (capacity if len_var >= 0), >= 1;
                              1 for ONK_MOD_STRING                             */
     int32_t len_var;      /* -1, or scalar integer variable giving the length */
-    const double *dflt;   /* `count` default values (NULL: zeros); the
-                             compiler repeats a scalar default               */
+    const double *dflt;   /* default values (NULL: zeros)                     */
+    uint32_t n_dflt;      /* values in dflt: 1 (every element gets it), or
+                             `count` (0 also means `count`); with a symbolic
+                             length, 1..count values, which must equal the
+                             length when the task is created                 */
     const char *str_dflt; /* ONK_MOD_STRING: default (NULL: "")               */
     double min, max;      /* inclusive range for every element (numeric)      */
 } onk_modifier;
@@ -353,6 +369,10 @@ typedef enum {
 typedef struct {
     int32_t var;       /* variable index; -1: never holds (job runs until
                           timeout, --duration or a signal)                    */
+    int32_t writer;    /* task that writes var, or -1.  The condition is not
+                          judged before that task has cycled in the current
+                          job: a value left from the previous job (a done
+                          flag, a slow task's output) never ends a job      */
     uint32_t elem;     /* element index (0 for scalars)                       */
     onk_op op;
     double value;      /* constant compared with (element converted to double) */
@@ -511,6 +531,8 @@ typedef struct {
     const char *sets[ONK_MAX_SETS]; /* "TASK.MOD=V[,V...]" strings          */
     uint32_t n_sets;
     int help;                  /* --help given                               */
+    int stats;                 /* --stats: print Cycle counts at the end     */
+    const char *report_vars;   /* --report a,b: final values to print; NULL */
 } onk_config;
 
 /* Fill *cfg from argv (argv[0] is skipped).  Returns 0 or ONK_EXIT_USAGE

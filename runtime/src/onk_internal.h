@@ -39,6 +39,8 @@ typedef struct {
     uint32_t *mod_len;              /* [n_modifiers] elements; symbolic
                                        lengths resolved at creation          */
     const char **mod_str;           /* [n_modifiers] string slots, else NULL  */
+    char **mod_own;                 /* [n_modifiers] path defaults resolved
+                                       at start-up (owned), else NULL        */
     uint32_t *mod_given;            /* [n_modifiers] values last given by
                                        --set or an object (0: defaults)      */
     onk_copy *copies;               /* [<= 2 * n_ports], start-up             */
@@ -48,6 +50,7 @@ typedef struct {
                                        event_var as of the last check         */
     uint32_t snapshot_bytes;        /* bytes of snapshot                      */
     uint64_t cycles;                /* Cycle calls so far                     */
+    int cycled_in_job;              /* has cycled since its job started       */
     int pending;                    /* aperiodic: woken, cycles next tick     */
     int report;                     /* entered ERROR; job control not told yet */
 } onk_task_rt;

@@ -29,6 +29,8 @@ static void usage(FILE *f, const char *argv0, const onk_program *prog)
             "  --log FILE.csv         write a CSV row of state variables every base tick\n"
             "  --log-vars a,b,c       variables to log (default: all)\n"
             "  --set TASK.MOD=V[,V]   override a task modifier (repeatable)\n"
+            "  --stats                print each task's Cycle count and each subsystem's ticks at the end\n"
+            "  --report a,b,c         print the final values of these state variables at the end\n"
             "  --help                 this text\n"
             "exit codes: 0 done, 1 task/job error, 2 usage, 3 job timeout, 4 start-up error,\n"
             "            5 duration elapsed, 130 SIGINT, 143 SIGTERM\n",
@@ -59,6 +61,7 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
         int m;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) { cfg->help = 1; continue; }
         if (strcmp(a, "--realtime") == 0) { cfg->realtime = 1; continue; }
+        if (strcmp(a, "--stats") == 0) { cfg->stats = 1; continue; }
         if ((v = opt_value(argc, argv, &i, "--duration", &m)) || m) {
             char *end;
             double d = v ? strtod(v, &end) : 0;
@@ -76,6 +79,11 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
                 fprintf(err, "onika: --mode must be 'static' or 'dynamic'\n");
                 return ONK_EXIT_USAGE;
             }
+            continue;
+        }
+        if ((v = opt_value(argc, argv, &i, "--report", &m)) || m) {
+            if (!v || !*v) { fprintf(err, "onika: --report needs a list of variables\n"); return ONK_EXIT_USAGE; }
+            cfg->report_vars = v;
             continue;
         }
         if ((v = opt_value(argc, argv, &i, "--log-vars", &m)) || m) {
@@ -305,6 +313,35 @@ void onk_rt_stats(onk_rt *rt)
 /* entry points                                                        */
 /* ------------------------------------------------------------------ */
 
+/* --report a,b,c: with rt NULL, check the names (message on f, -1 if one is
+ * unknown); else print "onika: final a = v" (a list for several elements). */
+static int report(const onk_program *prog, const onk_rt *rt, const char *names, FILE *f)
+{
+    for (const char *s = names; *s;) {
+        size_t len = strcspn(s, ",");
+        uint32_t v;
+        for (v = 0; v < prog->n_vars; v++)
+            if (strlen(prog->vars[v].name) == len && strncmp(prog->vars[v].name, s, len) == 0) break;
+        if (v == prog->n_vars) {
+            fprintf(f, "onika: --report: unknown state variable '%.*s' (variables:", (int)len, s);
+            for (uint32_t u = 0; u < prog->n_vars; u++) fprintf(f, " %s", prog->vars[u].name);
+            fprintf(f, ")\n");
+            return -1;
+        }
+        if (rt) {
+            const onk_var *var = &prog->vars[v];
+            uint32_t n = onk_rt_var_count(rt, v);
+            fprintf(f, "onika: final %s =%s", var->name, var->capacity > 1 ? " [" : " ");
+            for (uint32_t e = 0; e < n; e++)
+                fprintf(f, "%s%.6g", e ? ", " : "", onk_elem_as_double(var->type, onk_rt_var(rt, v), e));
+            fprintf(f, "%s\n", var->capacity > 1 ? "]" : "");
+        }
+        s += len;
+        if (*s == ',') s++;
+    }
+    return 0;
+}
+
 static const char *exit_reason(int rc)
 {
     switch (rc) {
@@ -327,6 +364,8 @@ int onk_main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE 
         usage(out, argc > 0 ? argv[0] : NULL, prog);
         return ONK_EXIT_DONE;
     }
+    if (cfg.report_vars && report(prog, NULL, cfg.report_vars, err) != 0)
+        return ONK_EXIT_USAGE;
     int code;
     onk_rt *rt = onk_rt_new(prog, &cfg, out, err, &code);
     if (!rt) return code;
@@ -343,6 +382,16 @@ int onk_main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE 
     while (rc == ONK_RUNNING)
         rc = onk_rt_step(rt);
     onk_rt_shutdown(rt);
+    if (cfg.stats) {
+        for (uint32_t s = 0; s < prog->n_subsystems; s++)
+            fprintf(out, "onika: stats: subsystem %s: %llu ticks\n", prog->subsystems[s].name,
+                    (unsigned long long)onk_rt_ticks(rt, s));
+        for (uint32_t t = 0; t < prog->n_tasks; t++)
+            fprintf(out, "onika: stats: task %s: %llu cycles\n", prog->tasks[t].name,
+                    (unsigned long long)onk_rt_cycles(rt, t));
+    }
+    if (cfg.report_vars)
+        report(prog, rt, cfg.report_vars, out);
     fprintf(rc == ONK_EXIT_DONE ? out : err, "onika: %s: %s at t=%.6f s (exit %d)\n",
             prog->name ? prog->name : "application", exit_reason(rc), (double)rt->now_ns / 1e9, rc);
     fflush(out);

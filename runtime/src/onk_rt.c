@@ -10,6 +10,27 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+
+/* A path from the tables: absolute as is, else relative to the folder of
+ * the running executable (so a program finds its model wherever it is run
+ * from).  Allocated (at start-up only); NULL when out of memory. */
+static char *exe_relative(const char *path)
+{
+    char exe[4096];
+    ssize_t n = path[0] == '/' ? -1 : readlink("/proc/self/exe", exe, sizeof exe - 1);
+    size_t dir = 0;
+    if (n > 0) {
+        exe[n] = 0;
+        char *slash = strrchr(exe, '/');
+        dir = slash ? (size_t)(slash - exe) + 1 : 0;
+    }
+    char *out = malloc(dir + strlen(path) + 1);
+    if (!out) return NULL;
+    memcpy(out, exe, dir);
+    strcpy(out + dir, path);
+    return out;
+}
 
 /* ------------------------------------------------------------------ */
 /* small helpers                                                       */
@@ -158,15 +179,17 @@ static int validate_tasks(const onk_program *p, FILE *err)
             const onk_modifier *m = &tk->modifiers[i];
             if (!m->name) VFAIL("task %s: modifier %u has no name", tk->name, i);
             if (m->count < 1) VFAIL("task %s: modifier %s: count 0", tk->name, m->name);
-            if ((unsigned)m->kind > ONK_MOD_STRING) VFAIL("task %s: modifier %s: bad kind", tk->name, m->name);
-            if (m->kind == ONK_MOD_STRING) {
+            if ((unsigned)m->kind > ONK_MOD_PATH) VFAIL("task %s: modifier %s: bad kind", tk->name, m->name);
+            if (m->kind == ONK_MOD_STRING || m->kind == ONK_MOD_PATH) {
                 if (m->count != 1 || m->len_var >= 0) VFAIL("task %s: modifier %s: a string has count 1", tk->name, m->name);
                 continue;
             }
             if (m->len_var >= 0 && !is_len_var(p, m->len_var))
                 VFAIL("task %s: modifier %s: len_var %d is not a scalar integer variable", tk->name, m->name, m->len_var);
             if (!(m->min <= m->max)) VFAIL("task %s: modifier %s: min > max", tk->name, m->name);
-            for (uint32_t j = 0; m->dflt && j < m->count; j++)
+            if (m->n_dflt > m->count || (m->len_var < 0 && m->n_dflt > 1 && m->n_dflt != m->count))
+                VFAIL("task %s: modifier %s: %u defaults for %u elements", tk->name, m->name, m->n_dflt, m->count);
+            for (uint32_t j = 0; m->dflt && j < (m->n_dflt ? m->n_dflt : m->count); j++)
                 if (!(m->dflt[j] >= m->min && m->dflt[j] <= m->max))
                     VFAIL("task %s: modifier %s: default %g outside [%g, %g]", tk->name, m->name,
                           m->dflt[j], m->min, m->max);
@@ -212,6 +235,10 @@ static int validate_subsystems(const onk_program *p, FILE *err)
                 if ((uint32_t)pc->var >= p->n_vars) VFAIL("job %s: post-condition variable out of range", job->name);
                 if (pc->elem >= p->vars[pc->var].capacity) VFAIL("job %s: post-condition element out of range", job->name);
                 if ((unsigned)pc->op > ONK_OP_GE) VFAIL("job %s: bad post-condition operator", job->name);
+                int in_job = 0;
+                for (uint32_t i = 0; i < job->n_tasks; i++) in_job |= (int32_t)job->tasks[i] == pc->writer;
+                if (pc->writer >= 0 && !in_job) VFAIL("job %s: post-condition writer is not a task of the job", job->name);
+                if (pc->writer < -1) VFAIL("job %s: bad post-condition writer", job->name);
             }
             if (!(job->timeout_s >= 0)) VFAIL("job %s: negative timeout", job->name);
             if ((unsigned)job->on_error > ONK_ON_ERROR_CLEAR) VFAIL("job %s: bad on_error policy", job->name);
@@ -233,7 +260,7 @@ static int validate_subsystems(const onk_program *p, FILE *err)
             if (job->n_sinks == 0) VFAIL("subsystem %s: step %u: job %s takes no object", ss->name, i, job->name);
             for (uint32_t k = 0; k < job->n_sinks; k++) {
                 const onk_modifier *m = &p->tasks[job->sinks[k].task].modifiers[job->sinks[k].modifier];
-                if (m->kind == ONK_MOD_STRING)
+                if (m->kind == ONK_MOD_STRING || m->kind == ONK_MOD_PATH)
                     VFAIL("step %u: object sink %s.%s is a string modifier", i, p->tasks[job->sinks[k].task].name, m->name);
                 if (ob->count < 1 || (ob->count != 1 && (m->len_var < 0 ? ob->count != m->count : ob->count > m->count)))
                     VFAIL("step %u: object %s has %u values, modifier %s.%s takes %s%u", i, ob->name ? ob->name : "?",
@@ -300,8 +327,9 @@ static int task_alloc(onk_rt *rt, uint32_t t, uint32_t mod_base)
     ts->mod_len = calloc(nm ? nm : 1, sizeof *ts->mod_len);
     ts->mod_str = calloc(nm ? nm : 1, sizeof *ts->mod_str);
     ts->mod_given = calloc(nm ? nm : 1, sizeof *ts->mod_given);
+    ts->mod_own = calloc(nm ? nm : 1, sizeof *ts->mod_own);
     if (!ts->local || !ts->port_ptr || !ts->port_len || !ts->copies || !ts->mod_ptr || !ts->mod_len ||
-        !ts->mod_str || !ts->mod_given) {
+        !ts->mod_str || !ts->mod_given || !ts->mod_own) {
         free(lofs);
         return -1;
     }
@@ -330,12 +358,22 @@ static int task_alloc(onk_rt *rt, uint32_t t, uint32_t mod_base)
     for (uint32_t i = 0; i < nm; i++) {
         const onk_modifier *m = &tk->modifiers[i];
         double *dst = rt->mod_values + off;
-        for (uint32_t j = 0; j < m->count; j++)
-            dst[j] = m->dflt ? m->dflt[j] : 0.0;
+        for (uint32_t j = 0; j < m->count; j++) {
+            if (!m->dflt) dst[j] = 0.0;
+            else if (m->n_dflt == 1) dst[j] = m->dflt[0];
+            else dst[j] = (m->n_dflt == 0 || j < m->n_dflt) ? m->dflt[j] : 0.0;
+        }
+        /* a list default of a symbolic length must match it: checked at creation, like --set values */
+        ts->mod_given[i] = m->n_dflt > 1 ? m->n_dflt : 0;
         ts->mod_ptr[i] = dst;
         ts->mod_len[i] = m->count;
         if (m->kind == ONK_MOD_STRING)
             ts->mod_str[i] = m->str_dflt ? m->str_dflt : "";
+        if (m->kind == ONK_MOD_PATH) {
+            ts->mod_own[i] = exe_relative(m->str_dflt ? m->str_dflt : "");
+            if (!ts->mod_own[i]) return -1;
+            ts->mod_str[i] = ts->mod_own[i];
+        }
         off += m->count;
     }
 
@@ -458,6 +496,9 @@ void onk_rt_free(onk_rt *rt)
             free(ts->mod_len);
             free(ts->mod_str);
             free(ts->mod_given);
+            for (uint32_t i = 0; ts->mod_own && i < ts->def->n_modifiers; i++)
+                free(ts->mod_own[i]);
+            free(ts->mod_own);
             free(ts->snapshot);
         }
     }
@@ -516,8 +557,8 @@ int onk_apply_set(onk_rt *rt, const char *spec)
     }
     const onk_modifier *md = &tk->modifiers[m];
     onk_task_rt *ts = &rt->tasks[t];
-    if (md->kind == ONK_MOD_STRING) {
-        ts->mod_str[m] = eq + 1; /* argv outlives the runtime */
+    if (md->kind == ONK_MOD_STRING || md->kind == ONK_MOD_PATH) {
+        ts->mod_str[m] = eq + 1; /* argv outlives the runtime; a path is relative to the current folder */
         ts->mod_given[m] = 1;
         return 0;
     }
@@ -653,6 +694,25 @@ static int task_error(onk_rt *rt, onk_task_rt *ts, const char *where)
     return rec;
 }
 
+/* Port index of task tk's out-const port on variable v, or -1. */
+static int32_t own_out_const(const onk_task *tk, uint32_t v)
+{
+    for (uint32_t i = 0; i < tk->n_ports; i++)
+        if (tk->ports[i].var == v && tk->ports[i].dir == ONK_OUT_CONST) return (int32_t)i;
+    return -1;
+}
+
+/* Byte counts of the task's copy lists from its resolved port lengths. */
+static void set_copy_bytes(onk_rt *rt, onk_task_rt *ts)
+{
+    uint32_t n_copies = ts->list_start[ONK_L_CYC_OUT] + ts->list_len[ONK_L_CYC_OUT];
+    for (uint32_t k = 0; k < n_copies; k++) {
+        onk_copy *c = &ts->copies[k];
+        const onk_var *var = &rt->prog->vars[ts->def->ports[c->port].var];
+        c->bytes = ts->port_len[c->port] * onk_type_size(var->type);
+    }
+}
+
 /* Create (Init) task t: resolve lengths, in-consts in, Init, out-consts out.
  * Returns 0, or -1 after printing why (Kill already called if Init failed). */
 static int task_create(onk_rt *rt, uint32_t t)
@@ -664,6 +724,10 @@ static int task_create(onk_rt *rt, uint32_t t)
     for (uint32_t i = 0; i < tk->n_ports; i++) {
         uint32_t v = tk->ports[i].var;
         const onk_var *var = &rt->prog->vars[v];
+        if (var->len_var >= 0 && own_out_const(tk, (uint32_t)var->len_var) >= 0) {
+            ts->port_len[i] = var->capacity; /* fixed after Init, from the value Init gives */
+            continue;
+        }
         int64_t n = var_len_now(rt, v);
         if (n < 1 || n > var->capacity) {
             stamp(rt->err, ss);
@@ -695,12 +759,7 @@ static int task_create(onk_rt *rt, uint32_t t)
             return -1;
         }
     }
-    uint32_t n_copies = ts->list_start[ONK_L_CYC_OUT] + ts->list_len[ONK_L_CYC_OUT];
-    for (uint32_t k = 0; k < n_copies; k++) {
-        onk_copy *c = &ts->copies[k];
-        const onk_var *var = &rt->prog->vars[tk->ports[c->port].var];
-        c->bytes = ts->port_len[c->port] * onk_type_size(var->type);
-    }
+    set_copy_bytes(rt, ts);
     memset(ts->local, 0, ts->local_size);
     ts->ctx.state = NULL;
     set_time(rt, ts);
@@ -715,6 +774,28 @@ static int task_create(onk_rt *rt, uint32_t t)
         snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", msg);
         return -1;
     }
+    /* Ports sized by a length this task gives itself (the robot interface's
+     * q[NDOF]): their length is the value its Init wrote. */
+    for (uint32_t i = 0; i < tk->n_ports; i++) {
+        const onk_var *var = &rt->prog->vars[tk->ports[i].var];
+        int32_t j = var->len_var >= 0 ? own_out_const(tk, (uint32_t)var->len_var) : -1;
+        if (j < 0) continue;
+        const onk_var *lv = &rt->prog->vars[var->len_var];
+        int64_t n = (int64_t)onk_elem_as_double(lv->type, ts->ctx.port[j], 0);
+        if (n < 1 || n > var->capacity) {
+            call(tk->module->kill, &ts->ctx, ONK_OK);
+            ts->ctx.state = NULL;
+            stamp(rt->err, ss);
+            fprintf(rt->err, "%s: task %s: init gave %s=%lld, but %s holds 1..%u elements (killed, not created)\n",
+                    ss->def->name, tk->name, lv->name, (long long)n, var->name, var->capacity);
+            snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s=%lld out of range 1..%u", lv->name,
+                     (long long)n, var->capacity);
+            return -1;
+        }
+        ts->port_len[i] = (uint32_t)n;
+        rt->var_count[tk->ports[i].var] = (uint32_t)n;
+    }
+    set_copy_bytes(rt, ts);
     xfer(rt, ts, ONK_L_INIT_OUT);
     ts->state = ONK_TS_CREATED;
     return 0;
@@ -768,8 +849,10 @@ static void task_cycle(onk_rt *rt, onk_task_rt *ts)
     set_time(rt, ts);
     xfer(rt, ts, ONK_L_CYC_IN);
     ts->cycles++;
-    if (call(ts->def->module->cycle, &ts->ctx, ONK_OK) == ONK_OK || task_error(rt, ts, "cycle"))
+    if (call(ts->def->module->cycle, &ts->ctx, ONK_OK) == ONK_OK || task_error(rt, ts, "cycle")) {
         xfer(rt, ts, ONK_L_CYC_OUT); /* recovered: Error may have put safe outputs */
+        ts->cycled_in_job = 1;
+    }
 }
 
 /* Clear a task in ERROR; returns 1 if it went back to OFF. */
@@ -858,6 +941,7 @@ static void start_job_tasks(onk_rt *rt, onk_ss_rt *ss)
 {
     FOR_INIT_ORDER(rt, ts, ss->index) {
         if (!ss->need[task_index(rt, ts)]) continue;
+        ts->cycled_in_job = 0;
         task_on(rt, ts);
         if (ts->state == ONK_TS_ON && ts->def->divisor == 0)
             ts->pending = 1;
@@ -1003,6 +1087,7 @@ static int advance(onk_rt *rt, onk_ss_rt *ss)
 static int postcond_now(onk_rt *rt, const onk_postcond *pc)
 {
     if (pc->var < 0) return 0;
+    if (pc->writer >= 0 && !rt->tasks[pc->writer].cycled_in_job) return 0; /* not this job's value yet */
     const onk_var *v = &rt->prog->vars[pc->var];
     pthread_mutex_lock(&rt->lock);
     double x = onk_elem_as_double(v->type, rt->global + v->offset, pc->elem);

@@ -69,6 +69,8 @@ extern const onk_program prog_badabi;    /* abi_version mismatch                
 extern const onk_program prog_badofs;    /* variable outside the table              */
 extern const onk_program prog_both;      /* in-both / out-both ports                */
 extern const onk_program prog_two;       /* two subsystems, 10 ms and 25 ms ticks   */
+extern const onk_program prog_stale;     /* post-condition waits for its writer     */
+extern const onk_program prog_stale_nowriter; /* the same without post.writer       */
 
 /* task indices of prog_basic (index order differs from init order on purpose) */
 enum { B_CONS = 0, B_FOL_AFTER, B_PROD, B_CNT, B_FOL_BEFORE, B_SLOW, B_WAITER, B_NTASKS };

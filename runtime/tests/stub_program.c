@@ -62,7 +62,7 @@ static const uint32_t basic_init_order[] = { B_PROD, B_CONS, B_FOL_BEFORE, B_CNT
 static const uint32_t basic_run_tasks[] = { B_CONS, B_FOL_AFTER, B_PROD, B_CNT, B_FOL_BEFORE, B_SLOW, B_WAITER };
 static const onk_job basic_jobs[] = {
     { .name = "run", .tasks = basic_run_tasks, .n_tasks = N(basic_run_tasks),
-      .post = { .var = BV_N, .op = ONK_OP_GE, .value = 10 } },
+      .post = { .writer = -1, .var = BV_N, .op = ONK_OP_GE, .value = 10 } },
 };
 static const onk_step basic_steps[] = { { 0, -1 } };
 static const onk_subsystem basic_ss[] = {
@@ -79,7 +79,7 @@ const onk_program prog_basic = {
 static const uint32_t timeout_tasks[] = { B_PROD, B_CNT };
 static const onk_job timeout_jobs[] = {
     { .name = "wait", .tasks = timeout_tasks, .n_tasks = N(timeout_tasks),
-      .post = { .var = BV_N, .op = ONK_OP_GE, .value = 1000 }, .timeout_s = 0.05 },
+      .post = { .writer = -1, .var = BV_N, .op = ONK_OP_GE, .value = 1000 }, .timeout_s = 0.05 },
 };
 static const onk_subsystem timeout_ss[] = {
     { .name = "arm", .tick_ns = MS(10), .jobs = timeout_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
@@ -119,9 +119,9 @@ static const uint32_t job_a_tasks[] = { S_CA, S_GUARD, S_KEEP, S_STARTER };
 static const uint32_t job_b_tasks[] = { S_CB, S_GUARD, S_KEEP, S_STARTER };
 static const onk_job switch_jobs[] = {
     { .name = "job_a", .tasks = job_a_tasks, .n_tasks = N(job_a_tasks),
-      .post = { .var = SV_NA, .op = ONK_OP_GE, .value = 5 } },
+      .post = { .writer = -1, .var = SV_NA, .op = ONK_OP_GE, .value = 5 } },
     { .name = "job_b", .tasks = job_b_tasks, .n_tasks = N(job_b_tasks),
-      .post = { .var = SV_NB, .op = ONK_OP_GE, .value = 5 } },
+      .post = { .writer = -1, .var = SV_NB, .op = ONK_OP_GE, .value = 5 } },
 };
 static const onk_step switch_steps[] = { { 0, -1 }, { 1, -1 } };
 static const onk_subsystem switch_ss[] = {
@@ -155,7 +155,7 @@ static const onk_object objects_objs[] = { { "A", obj_a, 2 }, { "B", obj_b, 2 } 
 static const uint32_t goto_tasks[] = { 0 };
 static const onk_sink goto_sinks[] = { { .task = 0, .modifier = 0 } };
 static const onk_job objects_jobs[] = {
-    { .name = "goto", .tasks = goto_tasks, .n_tasks = 1, .post = { .var = OV_AT_GOAL, .op = ONK_OP_TRUE },
+    { .name = "goto", .tasks = goto_tasks, .n_tasks = 1, .post = { .writer = -1, .var = OV_AT_GOAL, .op = ONK_OP_TRUE },
       .sinks = goto_sinks, .n_sinks = 1 },
 };
 static const onk_step objects_steps[] = { { 0, 0 }, { 0, 1 } }; /* goto A, goto B */
@@ -186,7 +186,7 @@ static const onk_task initfail_tasks[] = {
 static const uint32_t order012[] = { 0, 1, 2 };
 static const uint32_t tasks012[] = { 0, 1, 2 };
 static const onk_job initfail_jobs[] = {
-    { .name = "run", .tasks = tasks012, .n_tasks = 3, .post = { .var = 0, .op = ONK_OP_GE, .value = 3 } },
+    { .name = "run", .tasks = tasks012, .n_tasks = 3, .post = { .writer = -1, .var = 0, .op = ONK_OP_GE, .value = 3 } },
 };
 static const onk_subsystem initfail_ss[] = {
     { .name = "arm", .tick_ns = MS(10), .jobs = initfail_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
@@ -226,11 +226,11 @@ static const onk_task err_tasks[] = {
 };
 static const uint32_t order01[] = { 0, 1 };
 static const onk_job errfail_jobs[] = {
-    { .name = "work", .tasks = order01, .n_tasks = 2, .post = { .var = 0, .op = ONK_OP_GE, .value = 10 },
+    { .name = "work", .tasks = order01, .n_tasks = 2, .post = { .writer = -1, .var = 0, .op = ONK_OP_GE, .value = 10 },
       .on_error = ONK_ON_ERROR_FAIL },
 };
 static const onk_job errclear_jobs[] = {
-    { .name = "work", .tasks = order01, .n_tasks = 2, .post = { .var = 0, .op = ONK_OP_GE, .value = 10 },
+    { .name = "work", .tasks = order01, .n_tasks = 2, .post = { .writer = -1, .var = 0, .op = ONK_OP_GE, .value = 10 },
       .on_error = ONK_ON_ERROR_CLEAR },
 };
 static const onk_subsystem errfail_ss[] = {
@@ -265,7 +265,7 @@ static const onk_task signal_tasks[] = {
       .event_var = -1 },
 };
 static const onk_job signal_jobs[] = {
-    { .name = "run", .tasks = order01, .n_tasks = 2, .post = { .var = 0, .op = ONK_OP_GE, .value = 1e9 } },
+    { .name = "run", .tasks = order01, .n_tasks = 2, .post = { .writer = -1, .var = 0, .op = ONK_OP_GE, .value = 1e9 } },
 };
 static const onk_subsystem signal_ss[] = {
     { .name = "arm", .tick_ns = MS(1), .jobs = signal_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
@@ -294,7 +294,7 @@ static const onk_task both_tasks[] = {
     { .name = "dst", .module = &mod_mirror, .ports = mirror_ports, .n_ports = 2, .divisor = 1, .event_var = -1 },
 };
 static const onk_job both_jobs[] = {
-    { .name = "run", .tasks = order01, .n_tasks = 2, .post = { .var = 1, .op = ONK_OP_GE, .value = 103 } },
+    { .name = "run", .tasks = order01, .n_tasks = 2, .post = { .writer = -1, .var = 1, .op = ONK_OP_GE, .value = 103 } },
 };
 static const onk_subsystem both_ss[] = {
     { .name = "arm", .tick_ns = MS(10), .jobs = both_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
@@ -315,10 +315,10 @@ static const onk_task two_tasks[] = {
 };
 static const uint32_t only0[] = { 0 }, only1[] = { 1 };
 static const onk_job arm_jobs[] = {
-    { .name = "reach", .tasks = only0, .n_tasks = 1, .post = { .var = 0, .op = ONK_OP_GE, .value = 5 } },
+    { .name = "reach", .tasks = only0, .n_tasks = 1, .post = { .writer = -1, .var = 0, .op = ONK_OP_GE, .value = 5 } },
 };
 static const onk_job grip_jobs[] = {
-    { .name = "close", .tasks = only1, .n_tasks = 1, .post = { .var = 1, .op = ONK_OP_EQ, .value = 3 } },
+    { .name = "close", .tasks = only1, .n_tasks = 1, .post = { .writer = -1, .var = 1, .op = ONK_OP_EQ, .value = 3 } },
 };
 static const onk_subsystem two_ss[] = {
     { .name = "arm", .tick_ns = MS(10), .jobs = arm_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
@@ -329,4 +329,43 @@ const onk_program prog_two = {
     .vars = two_vars, .n_vars = 2, .table_size = 16,
     .tasks = two_tasks, .n_tasks = 2, .init_order = order01,
     .subsystems = two_ss, .n_subsystems = 2,
+};
+
+/* ===================== prog_stale / prog_stale_nowriter =====================
+ * One slow counter (every 3 ticks) writes n.  Job "a" runs until n >= 2 (tick
+ * 3); job "b" until n >= 1, which the value left by job "a" already meets.
+ * With post.writer set, "b" waits for the counter's first cycle in "b" (tick
+ * 6); without it, "b" ends on its first tick (tick 4). */
+static const onk_var stale_vars[] = {
+    { .name = "n", .type = ONK_I64, .offset = 0, .capacity = 1, .count = 1, .len_var = -1 },
+};
+static const onk_task stale_tasks[] = {
+    { .name = "slow", .module = &mod_counter, .ports = n_out, .n_ports = 1, .modifiers = counter_mods,
+      .n_modifiers = 1, .divisor = 3, .event_var = -1 },
+};
+static const uint32_t stale_order[] = { 0 };
+static const onk_job stale_jobs[] = {
+    { .name = "a", .tasks = stale_order, .n_tasks = 1, .post = { .writer = 0, .var = 0, .op = ONK_OP_GE, .value = 2 } },
+    { .name = "b", .tasks = stale_order, .n_tasks = 1, .post = { .writer = 0, .var = 0, .op = ONK_OP_GE, .value = 1 } },
+};
+static const onk_job stale_jobs_nowriter[] = {
+    { .name = "a", .tasks = stale_order, .n_tasks = 1, .post = { .writer = -1, .var = 0, .op = ONK_OP_GE, .value = 2 } },
+    { .name = "b", .tasks = stale_order, .n_tasks = 1, .post = { .writer = -1, .var = 0, .op = ONK_OP_GE, .value = 1 } },
+};
+static const onk_step stale_steps[] = { { 0, -1 }, { 1, -1 } };
+static const onk_subsystem stale_ss[] = {
+    { .name = "s", .tick_ns = MS(10), .jobs = stale_jobs, .n_jobs = 2, .steps = stale_steps, .n_steps = 2 },
+};
+static const onk_subsystem stale_ss_nowriter[] = {
+    { .name = "s", .tick_ns = MS(10), .jobs = stale_jobs_nowriter, .n_jobs = 2, .steps = stale_steps, .n_steps = 2 },
+};
+const onk_program prog_stale = {
+    .abi_version = ONK_ABI_VERSION, .name = "stale", .vars = stale_vars, .n_vars = 1, .table_size = 8,
+    .tasks = stale_tasks, .n_tasks = 1, .init_order = stale_order, .subsystems = stale_ss, .n_subsystems = 1,
+    .default_mode = ONK_MODE_DYNAMIC,
+};
+const onk_program prog_stale_nowriter = {
+    .abi_version = ONK_ABI_VERSION, .name = "stale", .vars = stale_vars, .n_vars = 1, .table_size = 8,
+    .tasks = stale_tasks, .n_tasks = 1, .init_order = stale_order, .subsystems = stale_ss_nowriter,
+    .n_subsystems = 1, .default_mode = ONK_MODE_DYNAMIC,
 };

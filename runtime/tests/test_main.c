@@ -458,6 +458,15 @@ static void test_static_reconfiguration(void)
                      "[t=0.010000 s, cycle 10] cell: job_b -> done\n");
 }
 
+static void test_postcond_waits_for_writer(void)
+{
+    CHECK_INT(run_main(&prog_stale, ""), ONK_EXIT_DONE);
+    CHECK_HAS(g_out, "[t=0.030000 s, cycle 3] s: a -> b");
+    CHECK_HAS(g_out, "[t=0.060000 s, cycle 6] s: b -> done");  /* the counter's first cycle in b */
+    CHECK_INT(run_main(&prog_stale_nowriter, ""), ONK_EXIT_DONE);
+    CHECK_HAS(g_out, "[t=0.040000 s, cycle 4] s: b -> done");  /* judged on job a's value */
+}
+
 static void test_postcond_operators(void)
 {
     onk_postcond pc = { .var = 0, .op = ONK_OP_GE, .value = 5 };
@@ -791,6 +800,7 @@ static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "external SIGTERM during real-time sleep", test_external_signal_realtime },
     { "invalid tables refused", test_bad_tables },
     { "real-time clock and statistics", test_realtime_clock },
+    { "post-condition waits for its writer's first cycle in the job", test_postcond_waits_for_writer },
 };
 
 int main(void)
