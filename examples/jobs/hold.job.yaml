@@ -6,12 +6,12 @@ summary: Hold the current joint position for a while.
 tasks:
   - task: robot
     module: robot_mujoco
-    set: {model: arm3.xml}
+    set: {model: ../arm/arm3.xml}
   - task: hold
     module: joint_hold
   - task: pid
     module: joint_pid
-    set: {kp: 400, kd: 40}
+    set: {kp: 400, kd: 40, ki: 2000}
   - task: timer
     module: timer
 post:

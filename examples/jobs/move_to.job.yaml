@@ -7,13 +7,13 @@ summary: Move the arm smoothly to a joint position.
 tasks:
   - task: robot
     module: robot_mujoco
-    set: {model: arm3.xml}
+    set: {model: ../arm/arm3.xml}
   - task: traj
     module: joint_traj
     set: {duration: 1.5}
   - task: pid
     module: joint_pid
-    set: {kp: 400, kd: 40}
+    set: {kp: 400, kd: 40, ki: 2000}
 post:
   until: traj_done
   timeout: 10

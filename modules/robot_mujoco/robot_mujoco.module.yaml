@@ -15,7 +15,7 @@ ports:
   - {var: qd, type: double, shape: NDOF, mode: out-var, summary: Measured joint velocities (rad/s).}
   - {var: tau, type: double, shape: NDOF, mode: in-var, summary: Joint torques to apply (N*m).}
 modifiers:
-  - {name: model, type: string, summary: The MJCF (or URDF) file of the robot.}
+  - {name: model, type: path, summary: The MJCF (or URDF) file of the robot.}
   - {name: hold_kp, type: double, default: 200, min: 0, max: 100000, unit: N*m/rad, summary: Stiffness of the locally stable hold.}
   - {name: hold_kd, type: double, default: 20, min: 0, max: 10000, unit: N*m*s/rad, summary: Damping of the locally stable hold.}
 resources:

@@ -1,0 +1,94 @@
+/*
+ * joint_pid.c - joint-space PID controller with torque saturation
+ * (module joint_pid).
+ *
+ * For each joint j, with e = q_ref - q and I the integral of e:
+ *     tau = kp e + kd (qd_ref - qd) + ki I,   saturated to [-tau_max, tau_max]
+ * Anti-windup (conditional integration): I += e dt only in cycles where tau
+ * is not saturated.  q_err = max_j |e_j|.  On resets I.
+ * Each gain may have one value (used for every joint) or NDOF values:
+ * joint j uses element min(j, len - 1).  dt is the task period ctx->dt_s.
+ *
+ * Port and modifier indices come from the generated joint_pid.ports.h.
+ */
+#include "joint_pid.ports.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+typedef struct {
+    uint32_t ndof;
+    double *integral;   /* [ndof] integral of the position error (rad*s) */
+} pid_state;
+
+/* Element j of modifier slot i, the last element standing for the rest. */
+static double gain(const onk_ctx *ctx, uint32_t i, uint32_t j)
+{
+    uint32_t n = ctx->mod_len[i];
+    return onk_mod(ctx, i, j < n ? j : n - 1);
+}
+
+int joint_pid_init(onk_ctx *ctx)
+{
+    uint32_t n = ctx->port_len[joint_pid_PORT_q];
+    if ((uint32_t)ONK_PORT(ctx, joint_pid_PORT_NDOF, int32_t)[0] != n)
+        return onk_fail(ctx, "NDOF=%d but q has %u elements", ONK_PORT(ctx, joint_pid_PORT_NDOF, int32_t)[0], n);
+    pid_state *s = calloc(1, sizeof *s);
+    if (!s) return onk_fail(ctx, "out of memory");
+    ctx->state = s;
+    s->ndof = n;
+    s->integral = calloc(n, sizeof *s->integral);
+    if (!s->integral) return onk_fail(ctx, "out of memory");
+    return ONK_OK;
+}
+
+int joint_pid_on(onk_ctx *ctx)
+{
+    pid_state *s = ctx->state;
+    for (uint32_t j = 0; j < s->ndof; j++)
+        s->integral[j] = 0.0;
+    return ONK_OK;
+}
+
+int joint_pid_cycle(onk_ctx *ctx)
+{
+    pid_state *s = ctx->state;
+    const double *q = ONK_PORT(ctx, joint_pid_PORT_q, double);
+    const double *qd = ONK_PORT(ctx, joint_pid_PORT_qd, double);
+    const double *q_ref = ONK_PORT(ctx, joint_pid_PORT_q_ref, double);
+    const double *qd_ref = ONK_PORT(ctx, joint_pid_PORT_qd_ref, double);
+    double *tau = ONK_PORT(ctx, joint_pid_PORT_tau, double);
+    double err_max = 0.0;
+
+    for (uint32_t j = 0; j < s->ndof; j++) {
+        double e = q_ref[j] - q[j];
+        double u = gain(ctx, joint_pid_MOD_kp, j) * e + gain(ctx, joint_pid_MOD_kd, j) * (qd_ref[j] - qd[j]) +
+                   gain(ctx, joint_pid_MOD_ki, j) * s->integral[j];
+        double lim = gain(ctx, joint_pid_MOD_tau_max, j);
+        if (u > lim)
+            u = lim;
+        else if (u < -lim)
+            u = -lim;
+        else
+            s->integral[j] += e * ctx->dt_s; /* not saturated: integrate */
+        tau[j] = u;
+        if (fabs(e) > err_max || isnan(e)) err_max = fabs(e); /* a NaN error shows as NaN */
+    }
+    ONK_PORT(ctx, joint_pid_PORT_q_err, double)[0] = err_max;
+    return ONK_OK;
+}
+
+int joint_pid_off(onk_ctx *ctx) { (void)ctx; return ONK_OK; } /* last tau stays on the port */
+
+int joint_pid_kill(onk_ctx *ctx)
+{
+    pid_state *s = ctx->state;
+    if (!s) return ONK_OK;
+    free(s->integral);
+    free(s);
+    ctx->state = NULL;
+    return ONK_OK;
+}
+
+int joint_pid_error(onk_ctx *ctx) { (void)ctx; return ONK_ERR; } /* no routine fails */
+int joint_pid_clear(onk_ctx *ctx) { (void)ctx; return ONK_OK; }

@@ -1,0 +1,300 @@
+/*
+ * robot_mujoco.c - robot interface to a MuJoCo 2.2 model (module robot_mujoco).
+ *
+ * Init   loads the MJCF/URDF file named by the string modifier `model`,
+ *        finds the actuated joints (one torque actuator per hinge or slide
+ *        joint), writes NDOF, the joint limits q_min/q_max and the initial
+ *        pose q (the model's qpos0).  The task period must be an integer
+ *        multiple of the model's timestep: each Cycle advances the
+ *        simulation by exactly one task period.
+ * Cycle  applies the joint torques tau as actuator controls (clamped to the
+ *        actuators' ctrlrange), steps the simulation, writes q and qd.
+ *
+ * Locally stable hold (the task is `critical`, seed 3.5): while the runtime
+ * reports a reconfiguration (onk_reconfiguring), tau is ignored (its producer
+ * may not exist) and the task holds the pose it had when it first saw the
+ * flag, with a joint PD law (modifiers hold_kp, hold_kd) plus compensation of
+ * MuJoCo's bias forces (gravity, Coriolis: qfrc_bias), recomputed at every
+ * simulation sub-step.  The captured pose is forgotten when the flag clears.
+ * A non-finite tau is treated the same way for that cycle (the arm is held),
+ * and the Cycle fails with a message naming the joint; Error does not
+ * recover, so the job's on_error policy decides what happens next.
+ *
+ * Assumptions, checked in Init:
+ *   - every actuator uses a joint transmission on a hinge or slide joint, and
+ *     no joint has two actuators;
+ *   - every actuator is a plain force actuator (no activation dynamics,
+ *     fixed gain, no bias: MJCF <motor>, <general> with defaults), so the
+ *     joint force is gear * gain * ctrl; tau is divided by that factor;
+ *   - joints without limits get q_min = -ROBOT_MUJOCO_UNLIMITED and
+ *     q_max = +ROBOT_MUJOCO_UNLIMITED.
+ * MuJoCo's XML loader keeps global state and is not thread-safe: tasks of
+ * this module must not be initialized concurrently (the runtime is single
+ * threaded today).
+ *
+ * Port and modifier indices come from the generated robot_mujoco.ports.h.
+ */
+#include "robot_mujoco.ports.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <mujoco/mujoco.h>
+
+/* q_min / q_max reported for a joint without limits (rad or m): "no limit"
+ * for the joint_traj goal clamp, while keeping logs readable. */
+#define ROBOT_MUJOCO_UNLIMITED 1e3
+
+/* Relative tolerance for "task period is an integer multiple of timestep". */
+#define ROBOT_MUJOCO_DT_TOL 1e-9
+
+typedef struct {
+    mjModel *m;
+    mjData *d;
+    uint32_t ndof;      /* number of actuators = actuated joints            */
+    int substeps;       /* mj_step calls per Cycle (dt_s / opt.timestep)    */
+    int holding;        /* hold pose captured (reconfiguration or bad tau)  */
+    /* Per actuated joint j (index = actuator index), sized ndof: */
+    int *qadr;          /* joint's address in qpos                          */
+    int *vadr;          /* joint's address in qvel / qfrc_bias              */
+    double *scale;      /* joint force per unit of ctrl (gear * gain)       */
+    double *q_hold;     /* pose held during a reconfiguration               */
+} robot_state;
+
+/* Write the measured joint positions and velocities to ports q, qd. */
+static void write_state(const robot_state *s, double *q, double *qd)
+{
+    for (uint32_t j = 0; j < s->ndof; j++) {
+        q[j] = s->d->qpos[s->qadr[j]];
+        qd[j] = s->d->qvel[s->vadr[j]];
+    }
+}
+
+/* Set actuator j's control from a desired joint force, clamped to its
+ * ctrlrange if the actuator is control-limited. */
+static void set_ctrl(const robot_state *s, uint32_t j, double force)
+{
+    double u = force / s->scale[j];
+    if (s->m->actuator_ctrllimited[j]) {
+        double lo = s->m->actuator_ctrlrange[2 * j], hi = s->m->actuator_ctrlrange[2 * j + 1];
+        u = u < lo ? lo : u > hi ? hi : u;
+    }
+    s->d->ctrl[j] = u;
+}
+
+/* One task period of the locally stable hold: PD around q_hold plus bias
+ * compensation, recomputed before every simulation sub-step. */
+static void hold_period(onk_ctx *ctx, robot_state *s)
+{
+    double kp = onk_mod(ctx, robot_mujoco_MOD_hold_kp, 0);
+    double kd = onk_mod(ctx, robot_mujoco_MOD_hold_kd, 0);
+    for (int k = 0; k < s->substeps; k++) {
+        for (uint32_t j = 0; j < s->ndof; j++) {
+            double e = s->q_hold[j] - s->d->qpos[s->qadr[j]];
+            double v = s->d->qvel[s->vadr[j]];
+            /* qfrc_bias is from the last mj_forward (state of the previous
+             * sub-step): good enough for gravity compensation. */
+            set_ctrl(s, j, kp * e - kd * v + s->d->qfrc_bias[s->vadr[j]]);
+        }
+        mj_step(s->m, s->d);
+    }
+}
+
+/* Capture the hold pose the first time a hold is needed. */
+static void start_hold(robot_state *s)
+{
+    if (s->holding) return;
+    for (uint32_t j = 0; j < s->ndof; j++)
+        s->q_hold[j] = s->d->qpos[s->qadr[j]];
+    s->holding = 1;
+}
+
+/* MuJoCo's messages span lines: make one line of it (newlines -> spaces,
+ * trailing blanks removed) for the runtime's one-line error reports. */
+static void one_line(char *msg)
+{
+    size_t n = strlen(msg);
+    for (size_t i = 0; i < n; i++)
+        if (msg[i] == '\n' || msg[i] == '\r') msg[i] = ' ';
+    while (n > 0 && msg[n - 1] == ' ') msg[--n] = 0;
+}
+
+/* Check the model's actuators and fill the per-joint tables.  Returns
+ * ONK_OK or onk_fail(). */
+static int map_actuators(onk_ctx *ctx, robot_state *s, const char *file)
+{
+    const mjModel *m = s->m;
+    for (uint32_t j = 0; j < s->ndof; j++) {
+        int trn = m->actuator_trntype[j];
+        int jnt = m->actuator_trnid[2 * j];
+        if ((trn != mjTRN_JOINT && trn != mjTRN_JOINTINPARENT) || jnt < 0 || jnt >= m->njnt)
+            return onk_fail(ctx, "%s: actuator %u does not drive a joint", file, j);
+        if (m->jnt_type[jnt] != mjJNT_HINGE && m->jnt_type[jnt] != mjJNT_SLIDE)
+            return onk_fail(ctx, "%s: actuator %u drives joint %d, which is not a hinge or slide joint",
+                            file, j, jnt);
+        for (uint32_t i = 0; i < j; i++)
+            if (m->actuator_trnid[2 * i] == jnt)
+                return onk_fail(ctx, "%s: actuators %u and %u drive the same joint %d", file, i, j, jnt);
+        if (m->actuator_dyntype[j] != mjDYN_NONE || m->actuator_gaintype[j] != mjGAIN_FIXED ||
+            m->actuator_biastype[j] != mjBIAS_NONE)
+            return onk_fail(ctx, "%s: actuator %u is not a plain torque/force actuator (use <motor>)", file, j);
+        double scale = m->actuator_gear[6 * j] * m->actuator_gainprm[mjNGAIN * j];
+        if (!(fabs(scale) > 0) || !isfinite(scale))
+            return onk_fail(ctx, "%s: actuator %u has zero gear or gain", file, j);
+        s->qadr[j] = m->jnt_qposadr[jnt];
+        s->vadr[j] = m->jnt_dofadr[jnt];
+        s->scale[j] = scale;
+    }
+    return ONK_OK;
+}
+
+int robot_mujoco_init(onk_ctx *ctx)
+{
+    const char *file = onk_mod_str(ctx, robot_mujoco_MOD_model);
+    if (!file[0])
+        return onk_fail(ctx, "modifier 'model' is empty: give the robot's MJCF file");
+
+    robot_state *s = calloc(1, sizeof *s);
+    if (!s) return onk_fail(ctx, "out of memory");
+    ctx->state = s; /* from here on Kill frees whatever was allocated */
+
+    char err[1000] = "";
+    s->m = mj_loadXML(file, NULL, err, (int)sizeof err);
+    if (!s->m) {
+        one_line(err);
+        return onk_fail(ctx, "cannot load model '%s': %s", file, err[0] ? err : "unknown MuJoCo error");
+    }
+
+    /* NDOF = number of actuators; every NDOF-sized port must hold them
+     * (during Init their port_len is the variable's capacity). */
+    if (s->m->nu < 1)
+        return onk_fail(ctx, "%s: the model has no actuator", file);
+    s->ndof = (uint32_t)s->m->nu;
+    static const int sized[] = { robot_mujoco_PORT_q_min, robot_mujoco_PORT_q_max, robot_mujoco_PORT_q,
+                                 robot_mujoco_PORT_qd, robot_mujoco_PORT_tau };
+    for (size_t i = 0; i < sizeof sized / sizeof sized[0]; i++)
+        if (s->ndof > ctx->port_len[sized[i]])
+            return onk_fail(ctx, "the model has %u actuators, but the joint variables hold at most %u (%s)",
+                            s->ndof, ctx->port_len[sized[i]], file);
+
+    /* Whole simulation steps per task period (numbers first in the message:
+     * it is truncated to ONK_ERRMSG_MAX bytes). */
+    double ts = s->m->opt.timestep, n = ctx->dt_s / ts;
+    double nr = floor(n + 0.5);
+    if (!(ts > 0) || nr < 1 || fabs(nr * ts - ctx->dt_s) > ROBOT_MUJOCO_DT_TOL * ctx->dt_s)
+        return onk_fail(ctx, "task period %.9g s is not an integer multiple of the model's timestep %.9g s (%s)",
+                        ctx->dt_s, ts, file);
+    s->substeps = (int)nr;
+
+    s->qadr = calloc(s->ndof, sizeof *s->qadr);
+    s->vadr = calloc(s->ndof, sizeof *s->vadr);
+    s->scale = calloc(s->ndof, sizeof *s->scale);
+    s->q_hold = calloc(s->ndof, sizeof *s->q_hold);
+    if (!s->qadr || !s->vadr || !s->scale || !s->q_hold)
+        return onk_fail(ctx, "out of memory");
+    if (map_actuators(ctx, s, file) != ONK_OK)
+        return ONK_ERR;
+
+    s->d = mj_makeData(s->m);
+    if (!s->d) return onk_fail(ctx, "%s: mj_makeData failed", file);
+    mj_forward(s->m, s->d); /* qpos = qpos0; derived quantities (qfrc_bias) */
+
+    /* Out-consts and the initial pose (q is out-both: copied out after Init). */
+    ONK_PORT(ctx, robot_mujoco_PORT_NDOF, int32_t)[0] = (int32_t)s->ndof;
+    double *q_min = ONK_PORT(ctx, robot_mujoco_PORT_q_min, double);
+    double *q_max = ONK_PORT(ctx, robot_mujoco_PORT_q_max, double);
+    for (uint32_t j = 0; j < s->ndof; j++) {
+        int jnt = s->m->actuator_trnid[2 * j];
+        if (s->m->jnt_limited[jnt]) {
+            q_min[j] = s->m->jnt_range[2 * jnt];
+            q_max[j] = s->m->jnt_range[2 * jnt + 1];
+        } else {
+            q_min[j] = -ROBOT_MUJOCO_UNLIMITED;
+            q_max[j] = ROBOT_MUJOCO_UNLIMITED;
+        }
+    }
+    write_state(s, ONK_PORT(ctx, robot_mujoco_PORT_q, double), ONK_PORT(ctx, robot_mujoco_PORT_qd, double));
+    return ONK_OK;
+}
+
+int robot_mujoco_on(onk_ctx *ctx)
+{
+    robot_state *s = ctx->state;
+    s->holding = 0; /* a new hold captures a fresh pose */
+    return ONK_OK;
+}
+
+int robot_mujoco_cycle(onk_ctx *ctx)
+{
+    robot_state *s = ctx->state;
+    const double *tau = ONK_PORT(ctx, robot_mujoco_PORT_tau, double);
+    double *q = ONK_PORT(ctx, robot_mujoco_PORT_q, double);
+    double *qd = ONK_PORT(ctx, robot_mujoco_PORT_qd, double);
+
+    /* Reconfiguration in progress: ignore tau, hold still. */
+    if (onk_reconfiguring(ctx)) {
+        start_hold(s);
+        hold_period(ctx, s);
+        write_state(s, q, qd);
+        return ONK_OK;
+    }
+
+    /* A non-finite torque: hold still for this cycle and report it. */
+    for (uint32_t j = 0; j < s->ndof; j++) {
+        if (!isfinite(tau[j])) {
+            const char *name = mj_id2name(s->m, mjOBJ_JOINT, s->m->actuator_trnid[2 * j]);
+            start_hold(s);
+            hold_period(ctx, s);
+            write_state(s, q, qd);
+            return onk_fail(ctx, "tau[%u] (joint %s) is not finite (%g): arm held", j, name ? name : "?",
+                            tau[j]);
+        }
+    }
+    s->holding = 0;
+
+    /* Normal cycle: tau is held constant over the sub-steps. */
+    for (uint32_t j = 0; j < s->ndof; j++)
+        set_ctrl(s, j, tau[j]);
+    for (int k = 0; k < s->substeps; k++)
+        mj_step(s->m, s->d);
+    write_state(s, q, qd);
+    return ONK_OK;
+}
+
+int robot_mujoco_off(onk_ctx *ctx)
+{
+    (void)ctx; /* q and qd already hold the last measurement */
+    return ONK_OK;
+}
+
+int robot_mujoco_kill(onk_ctx *ctx)
+{
+    robot_state *s = ctx->state;
+    if (!s) return ONK_OK;
+    if (s->d) mj_deleteData(s->d);
+    if (s->m) mj_deleteModel(s->m);
+    free(s->qadr);
+    free(s->vadr);
+    free(s->scale);
+    free(s->q_hold);
+    free(s);
+    ctx->state = NULL;
+    return ONK_OK;
+}
+
+/* A bad torque command is the controller's fault: not recovered here, the
+ * job's on_error policy decides (the arm was held for the failing cycle). */
+int robot_mujoco_error(onk_ctx *ctx)
+{
+    (void)ctx;
+    return ONK_ERR;
+}
+
+/* Nothing in the simulation needs repair: the next Cycle checks tau again. */
+int robot_mujoco_clear(onk_ctx *ctx)
+{
+    robot_state *s = ctx->state;
+    s->holding = 0;
+    return ONK_OK;
+}
