@@ -98,11 +98,11 @@ class Workspace:
 
     def _read(self, kind: str, src: SourceFile, path: Path) -> Decl:
         if kind == "module":
-            return documents.read_module(src.root, src.path, self.rep)
+            return documents.read_module(src.root, src.path, str(path.parent), self.rep)
         if kind == "types":
             return documents.read_types(src.root)
         if kind == "job":
-            return documents.read_job(src.root, src.path, src.line, self.rep)
+            return documents.read_job(src.root, src.path, str(path.parent), src.line, self.rep)
         if kind == "application":
             return documents.read_app(src.root, src.path)
         return None

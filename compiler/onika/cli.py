@@ -3,6 +3,8 @@
     onika check FILE|DIR...   check documents and everything they use
     onika explain [CODE]      what a diagnostic code means, and how to fix it
     onika lexicon JOB         the modules that can be added to a job, and why not the others
+    onika build APP -o DIR    generate C for a complete application and build the program
+    onika run APP [-- ARGS]   build, then run the program with ARGS
 
 Exit status: 0 valid (warnings allowed), 1 errors found, 2 usage error,
 3 internal error (a bug in Onika: it is reported in one paragraph, never as
@@ -43,6 +45,14 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("code", nargs="?", metavar="CODE", help="for example E030; without it, list every code")
     lx = sub.add_parser("lexicon", help="list the modules that can be added to a job")
     lx.add_argument("job", metavar="JOB", help="a job file, or a job name on the search path")
+    b = sub.add_parser("build", help="generate C for a complete application and build the program")
+    b.add_argument("app", metavar="APP", help="an application file, or an application name on the search path")
+    b.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the sources and the executable")
+    r = sub.add_parser("run", help="build an application, then run it",
+                       description="Build APP (into build/APP unless -o is given), then run the program with "
+                                   "the arguments after '--' (see the program's --help).")
+    r.add_argument("app", metavar="APP", help="an application file, or an application name on the search path")
+    r.add_argument("-o", "--output", metavar="DIR", help="folder for the build (default: build/APP)")
     return p
 
 
@@ -129,13 +139,69 @@ def cmd_lexicon(args) -> int:
     return EXIT_OK
 
 
+def _build(app_arg: str, out_arg: Optional[str]) -> tuple[int, Optional[Path]]:
+    """Check, plan and build an application; (status, executable)."""
+    from .build import build
+    from .plan import make_plan
+    p = Path(app_arg)
+    ws = Workspace([p] if p.exists() else [])
+    if p.is_file():
+        path: Optional[Path] = p
+    elif p.exists():
+        sys.stderr.write(f"onika: error: {app_arg} is a folder; give an application file or name\n")
+        return EXIT_USAGE, None
+    else:
+        path = ws.resolve("application", app_arg, None)
+    app = None
+    if path is not None:
+        loaded = ws.load(path)
+        if loaded.kind not in (None, "application"):
+            sys.stderr.write(f"onika: error: {app_arg} is a {loaded.kind}, not an application\n")
+            return EXIT_USAGE, None
+        app = ws.app_at(path)
+    exe = None
+    if app is not None:
+        name = app.name
+        out = Path(out_arg) if out_arg else Path("build") / name
+        plan = make_plan(app, ws.shown(path.resolve()), str(out.resolve()), ws.rep)
+        if plan is not None:
+            exe = build(plan, out, ws.rep)
+    status = _print_diagnostics(ws, "text")
+    if exe is None:
+        return (status or EXIT_ERRORS), None
+    sys.stderr.write(f"onika: built {ws.shown(exe.resolve())}\n")
+    return EXIT_OK, exe
+
+
+def cmd_build(args) -> int:
+    return _build(args.app, args.output)[0]
+
+
+def cmd_run(args) -> int:
+    status, exe = _build(args.app, args.output)
+    if exe is None:
+        return status
+    rest = args.program_args
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os.execv(str(exe), [str(exe), *rest])
+    return EXIT_INTERNAL  # not reached: execv replaces this process
+
+
 def main(argv: Optional[list[str]] = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    program_args: list[str] = []
+    if argv[:1] == ["run"] and "--" in argv:  # `onika run APP -- ARGS`: ARGS are the program's
+        i = argv.index("--")
+        argv, program_args = argv[:i], argv[i + 1:]
     args = _parser().parse_args(argv)
+    args.program_args = program_args
     if args.command is None:
         _parser().print_help(sys.stderr)
         return EXIT_USAGE
     try:
-        return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon}[args.command](args)
+        return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "build": cmd_build,
+                "run": cmd_run}[args.command](args)
     except BrokenPipeError:
         return EXIT_OK
     except KeyboardInterrupt:

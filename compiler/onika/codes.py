@@ -90,6 +90,13 @@ declared in the module descriptor (the note points there)."""),
 A modifier without a default must be set by every job that uses the module
 (under the task's 'set:'), unless an application object fills it
 ('object:' in the descriptor)."""),
+    Code("E019", "file not found", """
+A modifier of type 'path' names a file, relative to the document that gives
+the value: the module descriptor for a default, the job for a value under
+'set:'. The file must exist when the document is checked, so that a program
+never starts without its model or data. The message gives the full path
+that was tried. (A path given at run time with --set is relative to the
+current folder.)"""),
     Code("E020", "two ports on one state variable in a module", """
 A module descriptor declares two ports on the same state variable. A value
 read at Init and every cycle is one port of mode in-both (or out-both for
@@ -102,6 +109,11 @@ A modifier is either typed ('type', with an optional 'shape', 'default',
 its type and shape, with no default). This reports a modifier without a
 type, with both 'object' and a type or default, with min above max, or with
 a default of the wrong type, shape or range."""),
+    Code("E023", "reserved module name", """
+A module's name prefixes its C functions (NAME_init, NAME_cycle, ...) in the
+generated program, so it cannot be a C keyword or 'main', and cannot start
+with 'onk', the runtime's prefix. Rename the module (and its folder and
+functions)."""),
     Code("E024", "inconsistent timing", """
 A periodic module is woken by the clock: it has a default 'frequency' and
 no 'event'. An aperiodic module is woken by an event: it has an 'event'
@@ -110,6 +122,9 @@ task, and no frequency. (seed 3.1)"""),
     Code("E025", "invalid object type", """
 A type file defines the same object type twice, or a type whose 'min' is
 above its 'max'."""),
+    Code("E026", "module source not found", """
+A module descriptor's 'build: sources' lists C or C++ files, relative to the
+descriptor's folder, and each must exist. Fix the name, or add the file."""),
     Code("E030", "two writers of one state variable", """
 No output may share a state variable with another output (seed 4.3.2): with
 two writers, the value in the table would depend on which task ran last.

@@ -57,7 +57,7 @@ def check_file_name(kind: str, name_node: Node, path: str, rep: Reporter) -> Non
                   help=f"rename the file to '{want}' (documents are found by name), or change 'name' to match the file")
 
 
-def read_module(root: Node, path: str, rep: Reporter) -> Module:
+def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
     ports = tuple(Port(var=p.get("var").value, type=p.get("type").value, shape=shape_of(p.get("shape")),
                        mode=p.get("mode").value, summary=_text(p.get("summary")), pos=p.get("var").pos)
                   for p in root.get("ports").value)
@@ -85,7 +85,7 @@ def read_module(root: Node, path: str, rep: Reporter) -> Module:
                   ports=ports, modifiers=tuple(mods),
                   resources=tuple((r.get("name").value, _text(r.get("summary"))) for r in res.value) if res else (),
                   sources=strings("sources"), libraries=strings("libraries"), pkg_config=strings("pkg-config"),
-                  path=path, pos=root.get("name").pos)
+                  path=path, dir=folder, pos=root.get("name").pos)
 
 
 def read_types(root: Node) -> tuple[ObjectType, ...]:
@@ -154,7 +154,7 @@ def read_condition(node: Node, line_of, rep: Reporter) -> Optional[Condition]:
                      pos=_inner_pos(node, line_of, m.start("var"), len(var)))
 
 
-def read_job(root: Node, path: str, line_of, rep: Reporter) -> JobDecl:
+def read_job(root: Node, path: str, folder: str, line_of, rep: Reporter) -> JobDecl:
     tasks = []
     for t in root.get("tasks").value:
         s = t.get("set")
@@ -170,7 +170,7 @@ def read_job(root: Node, path: str, line_of, rep: Reporter) -> JobDecl:
     until = post.get("until")
     cond = read_condition(until, line_of, rep)
     return JobDecl(name=root.get("name").value, summary=_text(root.get("summary")), tasks=tuple(tasks),
-                   until=cond, timeout=float(post.get("timeout").value), path=path,
+                   until=cond, timeout=float(post.get("timeout").value), path=path, dir=folder,
                    pos=root.get("name").pos, until_pos=until.pos)
 
 

@@ -101,6 +101,7 @@ class Module:
     libraries: tuple[str, ...]
     pkg_config: tuple[str, ...]
     path: str                 # descriptor file, as shown in diagnostics
+    dir: str                  # the descriptor's folder (absolute): sources and path defaults are relative to it
     pos: Pos                  # the 'name' value
 
     def port(self, var: str) -> Optional[Port]:
@@ -169,7 +170,8 @@ class JobDecl:
     tasks: tuple[TaskDecl, ...]
     until: Optional[Condition]   # None when 'until' could not be read
     timeout: float
-    path: str
+    path: str                 # as shown in diagnostics
+    dir: str                  # the job's folder (absolute): path settings are relative to it
     pos: Pos                  # the 'name' value
     until_pos: Pos
 
@@ -227,6 +229,7 @@ class ModifierValue:
     modifier: Modifier
     value: Optional[Value]    # None for an object modifier filled by the application
     origin: str               # "job", "default" or "object"
+    path: Optional[str] = None  # path modifiers: the file, resolved against the document that gave it
 
 
 @dataclass(frozen=True)
@@ -246,6 +249,7 @@ class Job:
     tasks: tuple[Task, ...]            # in declaration order
     variables: tuple[StateVar, ...]    # sorted by name
     init_order: tuple[str, ...]        # task names: const producers before their readers
+    init_deps: tuple[tuple[str, str, str], ...]  # (before, after, why): the constraints behind init_order
     object_type: Optional[str]         # an action requiring an object of this type, or None
     object_slots: tuple[tuple[str, str], ...]  # (task, modifier) pairs the object fills
     until: Condition

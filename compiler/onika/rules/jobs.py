@@ -7,13 +7,15 @@ any rule reported an error.
 
 from __future__ import annotations
 
+import dataclasses
 import heapq
+import os
 from fractions import Fraction
 from typing import Callable, Optional
 
 from ..diagnostics import Note, Pos, Reporter, suggest
 from ..model import (GIVES_INITIAL, INPUTS, INTEGER_ELEMENTS, NEEDS_INITIAL, NUMERIC_ELEMENTS, OUTPUTS,
-                     Endpoint, Job, JobDecl, Module, ModifierValue, StateVar, Task, TaskDecl)
+                     Endpoint, Job, JobDecl, Module, ModifierValue, StateVar, Task, TaskDecl, Value)
 from .values import range_problem, type_problem
 
 MAX_BASE_TICK_HZ = 10_000  # the common base tick must be at most this fast (period >= 100 us)
@@ -47,7 +49,17 @@ def module_once(job: JobDecl, rep: Reporter) -> None:
             seen[t.module] = t
 
 
-def modifier_settings(t: TaskDecl, m: Module, rep: Reporter) -> tuple[ModifierValue, ...]:
+def resolve_path(value: Value, base_dir: str, what: str, rep: Reporter) -> Optional[str]:
+    """E019: a path modifier names a file that exists, relative to the document that gives it."""
+    p = os.path.normpath(os.path.join(base_dir, str(value.data)))
+    if not os.path.isfile(p):
+        rep.error("E019", value.pos, f"{what}: no file '{value.data}' (looked for {p})",
+                  help="a path is relative to the document that gives it; fix the name, or give it with --set at run time")
+        return None
+    return p
+
+
+def modifier_settings(t: TaskDecl, m: Module, job_dir: str, rep: Reporter) -> tuple[ModifierValue, ...]:
     """E014 unknown modifier, E016 wrong type or shape, E017 out of range,
     E018 a modifier without default that the job does not set."""
     given = {}
@@ -71,15 +83,22 @@ def modifier_settings(t: TaskDecl, m: Module, rep: Reporter) -> tuple[ModifierVa
     out = []
     for mod in m.modifiers:
         if mod.name in given:
-            out.append(ModifierValue(mod, given[mod.name], "job"))
+            v, base = given[mod.name], job_dir
+            out.append(ModifierValue(mod, v, "job"))
         elif mod.object_type:
             out.append(ModifierValue(mod, None, "object"))
+            continue
         elif mod.default is not None:
-            out.append(ModifierValue(mod, mod.default, "default"))
+            v, base = mod.default, m.dir
+            out.append(ModifierValue(mod, v, "default"))
         else:
             rep.error("E018", t.pos, f"task '{t.name}' does not set modifier '{mod.name}', which has no default",
                       notes=[Note(mod.pos, f"declared in module '{m.name}'")],
                       help=f"add 'set: {{{mod.name}: VALUE}}' to task '{t.name}'")
+            continue
+        if mod.type == "path":
+            p = resolve_path(v, base, f"modifier '{t.name}.{mod.name}'", rep)
+            out[-1] = dataclasses.replace(out[-1], path=p)
     return tuple(out)
 
 
@@ -193,7 +212,7 @@ def symbolic_lengths(ends_by_var: dict[str, list[Endpoint]], writer_of: dict[str
 
 
 def init_order(job: JobDecl, ends_by_var: dict[str, list[Endpoint]], writer_of: dict[str, Endpoint],
-               rep: Reporter) -> Optional[tuple[str, ...]]:
+               rep: Reporter) -> tuple[Optional[tuple[str, ...]], tuple]:
     """E042: tasks that give initial values (out-const, out-both) initialize
     before the tasks that read them at Init (in-const, in-both), and before
     tasks whose ports take their length from them. The order is the
@@ -227,8 +246,9 @@ def init_order(job: JobDecl, ends_by_var: dict[str, list[Endpoint]], writer_of: 
             indeg[b] -= 1
             if indeg[b] == 0:
                 heapq.heappush(ready, (index[b], b))
+    deps = tuple((a, b, why) for a in sorted(edges, key=index.get) for b, why in sorted(edges[a].items(), key=lambda x: index[x[0]]))
     if len(order) == len(edges):
-        return tuple(order)
+        return tuple(order), deps
     cycle = _find_cycle({a: sorted(bs, key=index.get) for a, bs in edges.items() if indeg[a] > 0},
                         sorted((t for t in edges if indeg[t] > 0), key=index.get))
     pos = {t.name: t.pos for t in job.tasks}
@@ -237,7 +257,7 @@ def init_order(job: JobDecl, ends_by_var: dict[str, list[Endpoint]], writer_of: 
              for a, b in zip(cycle, cycle[1:] + [cycle[0]])]
     rep.error("E042", pos[cycle[0]], f"the tasks' consts form a cycle, so no task can initialize first: {chain}",
               notes=notes, help="break the cycle: make one of these inputs an in-var, which needs no initial value")
-    return None
+    return None, deps
 
 
 def _find_cycle(edges: dict[str, list[str]], start_candidates: list[str]) -> list[str]:
@@ -342,7 +362,7 @@ def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job
         if m is None:
             broken = True
             continue
-        mods = modifier_settings(t, m, rep)
+        mods = modifier_settings(t, m, job.dir, rep)
         ren = renames(t, m, rep)
         f = task_frequency(t, m, rep)
         if f is not None:
@@ -370,7 +390,7 @@ def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job
             connected(var, readers, written, rep)
         agree(var, writers + readers, rep)
     symbolic_lengths(ends_by_var, writer_of, rep)
-    order = init_order(job, ends_by_var, writer_of, rep)
+    order, deps = init_order(job, ends_by_var, writer_of, rep)
     obj_type, slots = one_object_type(job, tasks, rep)
     variables = {v: StateVar(v, w.port.type, w.port.shape, w,
                              tuple(e for e in ends_by_var[v] if e.port.mode in INPUTS))
@@ -381,5 +401,5 @@ def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job
     if rep.error_count > before or order is None or tick is None or job.until is None:
         return None
     return Job(decl=job, name=job.name, tasks=tuple(tasks), variables=tuple(variables.values()),
-               init_order=order, object_type=obj_type, object_slots=slots, until=job.until,
+               init_order=order, init_deps=deps, object_type=obj_type, object_slots=slots, until=job.until,
                timeout=job.timeout, base_tick=tick)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 from ..diagnostics import Note, Reporter
 from ..model import INPUTS, Module, ObjectType
 from .values import range_problem, type_problem
@@ -79,7 +81,30 @@ def timing(m: Module, rep: Reporter) -> None:
                   help="the event is the name of an input port that changes while the task runs")
 
 
-MODULE_RULES = (unique_ports, unique_modifiers, modifier_declarations, timing)
+C_KEYWORDS = frozenset("""auto break case char const continue default do double else enum extern float for goto
+if inline int long register restrict return short signed sizeof static struct switch typedef union unsigned
+void volatile while _Alignas _Alignof _Atomic _Bool _Complex _Generic _Imaginary _Noreturn _Static_assert
+_Thread_local main""".split())
+
+
+def module_name(m: Module, rep: Reporter) -> None:
+    """E023: a module's name prefixes its C functions (NAME_init ...), so it
+    is not a C keyword and does not use the runtime's prefix 'onk'."""
+    if m.name in C_KEYWORDS or m.name.lower().startswith("onk"):
+        rep.error("E023", m.pos, f"'{m.name}' is reserved and cannot name a module",
+                  help="module names become C function prefixes; C keywords, 'main' and names "
+                       "starting with 'onk' are taken")
+
+
+def sources_exist(m: Module, rep: Reporter) -> None:
+    """E026: the sources a module builds from exist, beside its descriptor."""
+    for src in m.sources:
+        if not os.path.isfile(os.path.join(m.dir, src)):
+            rep.error("E026", m.pos, f"module '{m.name}' builds from '{src}', which does not exist",
+                      help=f"sources are relative to the descriptor's folder ({os.path.dirname(m.path) or '.'})")
+
+
+MODULE_RULES = (module_name, unique_ports, unique_modifiers, modifier_declarations, timing, sources_exist)
 
 
 def object_types(types: tuple[ObjectType, ...], rep: Reporter) -> None:

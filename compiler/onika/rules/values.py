@@ -14,7 +14,7 @@ INT_RANGE = {"int32": (-2**31, 2**31 - 1), "int64": (-2**63, 2**63 - 1), "uint32
 
 
 def _element_problem(x, element: str) -> Optional[str]:
-    if element == "string":
+    if element in ("string", "path"):
         return None if isinstance(x, str) else "a string"
     if element == "bool":
         return None if isinstance(x, bool) else "true or false"

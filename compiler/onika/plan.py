@@ -1,0 +1,335 @@
+"""Stage 5: a checked, complete Application -> the Plan of one program.
+
+Every decision about the generated program is made here, and emission
+(emit.py) only prints it:
+
+- Tasks. Within a subsystem, a task of one job and a task of another are
+  the same task when they have the same instance name and the same
+  configuration (module, frequency, modifier values, connections): the
+  robot interface of every job is one task, created once. Same-named tasks
+  that differ get distinct names, TASK@JOB after the first job using them.
+- The state variable table is the union of every job's variables; all jobs
+  must agree on each one's element type and shape (E081). A symbolic length
+  (such as NDOF) reserves MAX_LENGTH elements.
+- One init order for all tasks: the union of every job's const
+  dependencies, ties broken by first appearance (E082 if the union has a
+  cycle).
+- Each subsystem's base tick is the least common multiple of the rates of
+  all its tasks; its period is rounded to whole nanoseconds.
+- Nested applications are expanded in place: their steps, with each gap
+  filled by the object that follows the application icon.
+"""
+
+from __future__ import annotations
+
+import heapq
+import os
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Optional
+
+from .diagnostics import Note, Pos, Reporter
+from .model import (Application, Job, Module, ModifierValue, ObjectValue, Shape, Step, Subsystem, Task)
+from .rules.jobs import base_tick
+
+MAX_LENGTH = 32  # elements reserved for a variable or modifier of symbolic length (NDOF <= 32)
+
+C_TYPE = {"double": "ONK_F64", "float": "ONK_F32", "int32": "ONK_I32", "int64": "ONK_I64",
+          "uint32": "ONK_U32", "bool": "ONK_BOOL"}
+TYPE_SIZE = {"double": 8, "float": 4, "int32": 4, "int64": 8, "uint32": 4, "bool": 1}
+C_DIR = {"in-const": "ONK_IN_CONST", "out-const": "ONK_OUT_CONST", "in-var": "ONK_IN_VAR",
+         "out-var": "ONK_OUT_VAR", "in-both": "ONK_IN_BOTH", "out-both": "ONK_OUT_BOTH"}
+C_OP = {None: "ONK_OP_TRUE", "==": "ONK_OP_EQ", "!=": "ONK_OP_NE", "<": "ONK_OP_LT", "<=": "ONK_OP_LE",
+        ">": "ONK_OP_GT", ">=": "ONK_OP_GE"}
+
+
+@dataclass(frozen=True)
+class PVar:
+    name: str
+    type: str            # element type (model.ELEMENTS)
+    offset: int          # bytes into the global table
+    capacity: int        # elements reserved
+    count: int           # fixed element count (capacity when symbolic)
+    len_var: int         # index of the length variable, or -1
+    shape: Shape
+
+
+@dataclass(frozen=True)
+class PModifier:
+    name: str
+    kind: str            # ONK_MOD_REAL, _INT, _BOOL, _STRING, _PATH
+    count: int
+    len_var: int
+    default: tuple       # the values as written: one (for every element) or a list; () for none
+    text: Optional[str]  # string default, or a path relative to the output folder
+    min: float
+    max: float
+    origin: str          # "job", "default" or "object"
+
+
+@dataclass(frozen=True)
+class PTask:
+    name: str            # unique in the program
+    module: str
+    subsystem: int
+    ports: tuple[tuple[int, str, str], ...]  # (variable index, ONK_ direction, port name)
+    modifiers: tuple[PModifier, ...]
+    divisor: int         # 0 for aperiodic tasks
+    frequency: Optional[float]
+    event_var: int       # aperiodic: variable index of the event, else -1
+    critical: bool
+    jobs: tuple[str, ...]  # the jobs it belongs to (for comments)
+
+
+@dataclass(frozen=True)
+class PJob:
+    name: str
+    tasks: tuple[int, ...]         # program task indices, in the job's init order
+    post_var: int
+    post_writer: int               # task writing post_var: the condition waits for its first cycle in the job
+    post_op: str
+    post_value: float
+    post_text: str
+    timeout: float
+    sinks: tuple[tuple[int, int], ...]  # (task index, modifier index)
+
+
+@dataclass(frozen=True)
+class PObject:
+    name: str            # for messages: "TYPE at FILE:LINE"
+    type: str
+    values: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class PStep:
+    job: int             # index into the subsystem's jobs
+    object: int          # index into Plan.objects, or -1
+    origin: str          # where the icon is: "tour.app.yaml:12" (through "patrol > visit" for nested ones)
+
+
+@dataclass(frozen=True)
+class PSubsystem:
+    name: str
+    tick_hz: Fraction
+    tick_ns: int
+    jobs: tuple[PJob, ...]
+    steps: tuple[PStep, ...]
+
+
+@dataclass(frozen=True)
+class Plan:
+    name: str
+    source: str                      # the application file, as given
+    vars: tuple[PVar, ...]
+    table_size: int
+    tasks: tuple[PTask, ...]
+    init_order: tuple[int, ...]
+    subsystems: tuple[PSubsystem, ...]
+    objects: tuple[PObject, ...]
+    modules: tuple[Module, ...]      # every module used, sorted by name
+
+
+class PlanError(Exception):
+    """Raised after a diagnostic was reported: the plan cannot be made."""
+
+
+def _flatten(app: Application, sub: Subsystem, filler: Optional[ObjectValue], via: tuple[str, ...],
+             rep: Reporter) -> list[tuple[Job, Optional[ObjectValue], Pos, tuple[str, ...]]]:
+    """The (job, object, icon position, nesting) sequence of a subsystem, with
+    nested applications expanded and their gaps filled by `filler`."""
+    out = []
+    for st in sub.steps:
+        obj = st.object
+        if st.kind == "job":
+            if obj is None and st.job.object_type is not None:
+                obj = filler  # a gap of a nested application, filled from outside
+            out.append((st.job, obj, st.pos, via))
+            continue
+        nested = st.app
+        if len(nested.subsystems) != 1:
+            rep.error("E083", st.pos, f"application '{nested.name}' has {len(nested.subsystems)} subsystems; "
+                      "using an application with parallel subsystems as an icon is not supported yet",
+                      help="use an application with one subsystem here, or put the subsystems side by side")
+            raise PlanError
+        out.extend(_flatten(nested, nested.subsystems[0], obj if obj is not None else filler,
+                            via + (nested.name,), rep))
+    return out
+
+
+def _config_key(t: Task) -> tuple:
+    mods = tuple((mv.modifier.name, mv.origin, mv.value.data if mv.value else None, mv.path) for mv in t.modifiers)
+    return (t.module.name, t.frequency, mods, tuple((p.var, v) for p, v in t.ports))
+
+
+def _modifier(mv: ModifierValue, var_index: dict[str, int], out_dir: str) -> PModifier:
+    m = mv.modifier
+    symbolic = m.shape.kind == "symbolic"
+    count = MAX_LENGTH if symbolic else m.shape.length
+    len_var = var_index[m.shape.symbol] if symbolic else -1
+    if m.type in ("string", "path"):
+        text = "" if mv.value is None else str(mv.value.data)
+        if m.type == "path" and mv.path:
+            text = os.path.relpath(mv.path, out_dir)
+        return PModifier(m.name, "ONK_MOD_PATH" if m.type == "path" else "ONK_MOD_STRING", 1, -1, (), text,
+                         0.0, 0.0, mv.origin)
+    kind = {"bool": "ONK_MOD_BOOL", "int32": "ONK_MOD_INT", "int64": "ONK_MOD_INT",
+            "uint32": "ONK_MOD_INT"}.get(m.type, "ONK_MOD_REAL")
+    if mv.value is None:  # an object fills it before the task is turned on
+        default: tuple = ()
+    else:
+        data = mv.value.data if isinstance(mv.value.data, tuple) else (mv.value.data,)
+        default = tuple(float(x) for x in data)
+    lo = m.min if m.min is not None else (0.0 if m.type in ("bool", "uint32") else -1.0e300)
+    hi = m.max if m.max is not None else (1.0 if m.type == "bool" else 1.0e300)
+    if m.type == "uint32":
+        lo, hi = max(lo, 0.0), min(hi, 4294967295.0)
+    elif m.type == "int32":
+        lo, hi = max(lo, -2147483648.0), min(hi, 2147483647.0)
+    return PModifier(m.name, kind, count, len_var, default, None, float(lo), float(hi), mv.origin)
+
+
+def make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Optional[Plan]:
+    """The plan of a complete application, or None after reporting why not."""
+    try:
+        return _make_plan(app, source, out_dir, rep)
+    except PlanError:
+        return None
+
+
+def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Plan:
+    if app.gaps:
+        rep.error("E080", app.decl.pos, f"application '{app.name}' is incomplete ({len(app.gaps)} "
+                  f"gap{'s' if len(app.gaps) != 1 else ''}), so it cannot be built",
+                  notes=[Note(g.pos, f"gap: '{g.action}' needs a '{g.type}' object after it") for g in app.gaps],
+                  help="add an object after each action that needs one, or use this application as an icon "
+                       "in another application, followed by its object")
+        raise PlanError
+    sequences = [_flatten(app, s, None, (), rep) for s in app.subsystems]
+
+    # --- state variables: the union of every job's table ------------------
+    seen_var: dict[str, tuple] = {}
+    for seq in sequences:
+        for job, _, _, _ in seq:
+            for v in job.variables:
+                if v.name not in seen_var:
+                    seen_var[v.name] = (v, job)
+                else:
+                    first, fjob = seen_var[v.name]
+                    if (first.type, first.shape) != (v.type, v.shape):
+                        rep.error("E081", job.decl.pos, f"state variable '{v.name}' is {v.type} {v.shape} in job "
+                                  f"'{job.name}' but {first.type} {first.shape} in job '{fjob.name}'; "
+                                  "one program has one table", notes=[Note(fjob.decl.pos, f"job '{fjob.name}'")],
+                                  help="rename the variable in one of the jobs")
+                        raise PlanError
+    names = sorted(seen_var)
+    var_index = {n: i for i, n in enumerate(names)}
+    pvars = []
+    offset = 0
+    for n in names:
+        v = seen_var[n][0]
+        size = TYPE_SIZE[v.type]
+        offset = (offset + size - 1) // size * size
+        cap = MAX_LENGTH if v.shape.kind == "symbolic" else v.shape.length
+        pvars.append(PVar(n, v.type, offset, cap, cap, var_index[v.shape.symbol] if v.shape.kind == "symbolic" else -1,
+                          v.shape))
+        offset += cap * size
+    table_size = (offset + 7) // 8 * 8 or 8
+
+    # --- tasks: shared across a subsystem's jobs when configured alike --------
+    tasks: list[dict] = []
+    by_key: dict[tuple, int] = {}
+    objects: list[PObject] = []
+    psubs = []
+    for si, (sub, seq) in enumerate(zip(app.subsystems, sequences)):
+        jobs: list[PJob] = []
+        job_index: dict[str, int] = {}
+        steps = []
+        for job, obj, pos, via in seq:
+            if job.name not in job_index:
+                idx = []
+                for tname in job.init_order:
+                    t = job.task(tname)
+                    key = (si, t.name, _config_key(t))
+                    if key not in by_key:
+                        taken = {x["name"] for x in tasks}
+                        name = t.name if t.name not in taken else f"{t.name}@{job.name}"
+                        by_key[key] = len(tasks)
+                        tasks.append({"name": name, "task": t, "sub": si, "jobs": [], "first": len(tasks)})
+                    tasks[by_key[key]]["jobs"].append(job.name)
+                    idx.append(by_key[key])
+                task_of = {job.init_order[i]: idx[i] for i in range(len(idx))}
+                sinks = []
+                for tname, mname in job.object_slots:
+                    t = job.task(tname)
+                    mi = next(i for i, mv in enumerate(t.modifiers) if mv.modifier.name == mname)
+                    sinks.append((task_of[tname], mi))
+                c = job.until
+                pvalue = float(c.value) if c.value is not None else 0.0
+                job_index[job.name] = len(jobs)
+                writer = task_of[job.var(c.var).writer.task]
+                jobs.append(PJob(job.name, tuple(idx), var_index[c.var], writer, C_OP[c.op], pvalue, c.text,
+                                 job.timeout, tuple(sinks)))
+            oi = -1
+            if obj is not None:
+                oi = len(objects)
+                data = obj.value.data if isinstance(obj.value.data, tuple) else (obj.value.data,)
+                objects.append(PObject(f"{obj.type.name} at {os.path.basename(obj.value.pos.file)}:{obj.value.pos.line}",
+                                       obj.type.name, tuple(float(x) for x in data)))
+            origin = f"{os.path.basename(pos.file)}:{pos.line}" + (f" (in {' > '.join(via)})" if via else "")
+            steps.append(PStep(job_index[job.name], oi, origin))
+        freqs = [(x["name"], x["task"].frequency, x["task"].pos) for x in tasks
+                 if x["sub"] == si and x["task"].frequency is not None]
+        tick = base_tick(freqs) if freqs else Fraction(1000)
+        psubs.append((sub.name, tick, jobs, steps))
+
+    # --- one init order: the union of every job's dependencies ---------------
+    edges: dict[int, set[int]] = {i: set() for i in range(len(tasks))}
+    for seq in sequences:
+        for job, _, _, _ in seq:
+            for before, after, _ in job.init_deps:
+                a = next(i for i, x in enumerate(tasks) if job.name in x["jobs"] and x["task"].name == before)
+                b = next(i for i, x in enumerate(tasks) if job.name in x["jobs"] and x["task"].name == after)
+                edges[a].add(b)
+    indeg = {i: 0 for i in edges}
+    for a in edges:
+        for b in edges[a]:
+            indeg[b] += 1
+    ready = [i for i in edges if indeg[i] == 0]
+    heapq.heapify(ready)
+    order = []
+    while ready:
+        i = heapq.heappop(ready)
+        order.append(i)
+        for b in sorted(edges[i]):
+            indeg[b] -= 1
+            if indeg[b] == 0:
+                heapq.heappush(ready, b)
+    if len(order) != len(tasks):
+        stuck = [tasks[i]["name"] for i in edges if indeg[i] > 0]
+        rep.error("E082", app.decl.pos, f"the jobs of '{app.name}' need init orders that cannot all hold at once "
+                  f"(tasks {', '.join(stuck)})",
+                  help="every task of a subsystem is created at start-up in dynamic mode, so the consts of all "
+                       "its jobs must admit one order; rename a task in one job so that it is a task of its own")
+        raise PlanError
+
+    # --- emit-ready rows ----------------------------------------------------------
+    ptasks = []
+    for x in tasks:
+        t: Task = x["task"]
+        m = t.module
+        tick = psubs[x["sub"]][1]
+        divisor = int(tick / Fraction(repr(float(t.frequency)))) if t.frequency is not None else 0
+        ptasks.append(PTask(
+            name=x["name"], module=m.name, subsystem=x["sub"],
+            ports=tuple((var_index[v], C_DIR[p.mode], p.var) for p, v in t.ports),
+            modifiers=tuple(_modifier(mv, var_index, out_dir) for mv in t.modifiers),
+            divisor=divisor, frequency=t.frequency,
+            event_var=var_index[dict((p.var, v) for p, v in t.ports)[m.event]] if m.timing == "aperiodic" else -1,
+            critical=m.critical, jobs=tuple(dict.fromkeys(x["jobs"]))))
+    subsystems = tuple(PSubsystem(n, tick, round(Fraction(10**9) / tick), tuple(jobs), tuple(steps))
+                       for n, tick, jobs, steps in psubs)
+    modules = {x["task"].module.name: x["task"].module for x in tasks}
+    return Plan(name=app.name, source=source, vars=tuple(pvars), table_size=table_size, tasks=tuple(ptasks),
+                init_order=tuple(order), subsystems=subsystems, objects=tuple(objects),
+                modules=tuple(modules[n] for n in sorted(modules)))
