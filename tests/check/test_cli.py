@@ -10,20 +10,20 @@ from pathlib import Path
 from conftest import ROOT, run_onika
 from onika.codes import CODES
 
-TWO_WRITERS = textwrap.dedent("""\
+TWO_WRITERS = textwrap.dedent(f"""\
     kind: job
     name: clash
     tasks:
       - task: robot
         module: robot_mujoco
-        set: {model: arm3.xml}
+        set: {{model: {ROOT / 'examples' / 'arm' / 'arm3.xml'}}}
       - task: hold
         module: joint_hold
       - task: traj
         module: joint_traj
       - task: pid
         module: joint_pid
-    post: {until: traj_done, timeout: 5}
+    post: {{until: traj_done, timeout: 5}}
     """)
 
 

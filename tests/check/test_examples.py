@@ -50,7 +50,7 @@ def test_home_sets_its_own_goal_and_logs_at_50_hz():
     assert goal.origin == "job" and goal.value.data == 0.0
     assert job.task("log").frequency == 50
     assert job.base_tick == Fraction(500)
-    assert job.until.var == "q_err" and job.until.op == "<" and job.until.value == 0.01
+    assert job.until.var == "traj_done" and job.until.op is None
 
 
 def test_tour_binds_each_object_to_its_action():
