@@ -9,16 +9,20 @@
 PYTHON       ?= python3
 VENV         := .venv
 ONIKA        := $(VENV)/bin/onika
-DEB_PACKAGES := gcc make
+DEB_PACKAGES := gcc make libmujoco-dev
+APP          := examples/apps/tour.app.yaml
 SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all run test test-python test-runtime setup deps venv clean
 
 all: run
 
-## run: check the example documents and the module library
+## run: check the documents, then build the example application and run it against MuJoCo
+##      (from build/, where the program writes its logs)
 run: setup
 	$(ONIKA) check examples modules
+	mkdir -p build
+	cd build && ../$(ONIKA) run ../$(APP) -o $(notdir $(basename $(basename $(APP)))) -- --report q,q_err --stats
 
 ## test: the runtime's C unit tests, then the Python test suite
 test: setup test-runtime test-python
@@ -51,4 +55,4 @@ $(VENV)/.installed: pyproject.toml
 
 clean:
 	$(MAKE) -C runtime clean
-	rm -rf $(VENV) .pytest_cache .hypothesis
+	rm -rf build $(VENV) .pytest_cache .hypothesis
