@@ -104,7 +104,7 @@ class Workspace:
         if kind == "job":
             return documents.read_job(src.root, src.path, str(path.parent), src.line, self.rep)
         if kind == "application":
-            return documents.read_app(src.root, src.path)
+            return documents.read_app(src.root, src.path, str(path.parent))
         return None
 
     # --- names ---------------------------------------------------------------

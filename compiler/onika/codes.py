@@ -224,6 +224,13 @@ one type (seed 4.4.2). Fill gaps in the inner application until they are."""),
 An application used as an icon is expanded in place, so an application
 that contains itself, directly or through others, would never end. The
 message prints the chain."""),
+    Code("E067", "subsystem setting names no task", """
+A subsystem's 'set:' gives modifier values for every job of the subsystem,
+as TASK.MODIFIER: VALUE (for example 'robot.model: ../robots/arm6.urdf'):
+this is how one application chooses the robot while the job files are
+shared. TASK must be the name of a task in at least one of the subsystem's
+jobs, MODIFIER one of its modifiers (E014), and the value must fit it (E016,
+E017). A path is relative to the application's file."""),
     Code("E068", "duplicate subsystem name", """
 Subsystem names are unique within an application."""),
     Code("E070", "unreadable post-condition", """

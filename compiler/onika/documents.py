@@ -174,7 +174,7 @@ def read_job(root: Node, path: str, folder: str, line_of, rep: Reporter) -> JobD
                    pos=root.get("name").pos, until_pos=until.pos)
 
 
-def read_app(root: Node, path: str) -> AppDecl:
+def read_app(root: Node, path: str, folder: str) -> AppDecl:
     subs = []
     for s in root.get("subsystems").value:
         icons = []
@@ -185,6 +185,8 @@ def read_app(root: Node, path: str) -> AppDecl:
                     v = i.get("value")
                     icons.append(IconDecl(kind, n.value, value_of(v) if v is not None else None, n.pos))
                     break
-        subs.append(SubsystemDecl(s.get("name").value, tuple(icons), s.get("name").pos))
+        st = s.get("set")
+        settings = tuple(Setting(k, value_of(v), st.key_pos(k)) for k, v in st.value.items()) if st else ()
+        subs.append(SubsystemDecl(s.get("name").value, tuple(icons), s.get("name").pos, settings))
     return AppDecl(name=root.get("name").value, summary=_text(root.get("summary")),
-                   subsystems=tuple(subs), path=path, pos=root.get("name").pos)
+                   subsystems=tuple(subs), path=path, dir=folder, pos=root.get("name").pos)

@@ -189,6 +189,7 @@ class SubsystemDecl:
     name: str
     icons: tuple[IconDecl, ...]
     pos: Pos
+    settings: tuple[Setting, ...] = ()  # TASK.MODIFIER: VALUE for every job of the subsystem
 
 
 @dataclass(frozen=True)
@@ -197,6 +198,7 @@ class AppDecl:
     summary: str
     subsystems: tuple[SubsystemDecl, ...]
     path: str
+    dir: str                  # the application's folder (absolute): path settings are relative to it
     pos: Pos
 
 
@@ -296,6 +298,7 @@ class Subsystem:
     gaps: tuple[Gap, ...]
     base_tick: Fraction                # Hz, over every job the subsystem may run
     pos: Pos
+    settings: tuple[tuple[str, ModifierValue], ...] = ()  # (task, value) overriding every job's modifier
 
 
 @dataclass(frozen=True)

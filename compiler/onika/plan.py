@@ -22,6 +22,7 @@ Every decision about the generated program is made here, and emission
 
 from __future__ import annotations
 
+import dataclasses
 import heapq
 import os
 from dataclasses import dataclass
@@ -135,16 +136,20 @@ class PlanError(Exception):
 
 
 def _flatten(app: Application, sub: Subsystem, filler: Optional[ObjectValue], via: tuple[str, ...],
-             rep: Reporter) -> list[tuple[Job, Optional[ObjectValue], Pos, tuple[str, ...]]]:
-    """The (job, object, icon position, nesting) sequence of a subsystem, with
-    nested applications expanded and their gaps filled by `filler`."""
+             outer: dict, rep: Reporter) -> list[tuple[Job, Optional[ObjectValue], Pos, tuple[str, ...], dict]]:
+    """The (job, object, icon position, nesting, settings) sequence of a
+    subsystem, with nested applications expanded, their gaps filled by
+    `filler`, and the subsystem settings that apply (an outer application's
+    win over an inner one's)."""
+    settings = {(task, mv.modifier.name): mv for task, mv in sub.settings}
+    settings.update(outer)
     out = []
     for st in sub.steps:
         obj = st.object
         if st.kind == "job":
             if obj is None and st.job.object_type is not None:
                 obj = filler  # a gap of a nested application, filled from outside
-            out.append((st.job, obj, st.pos, via))
+            out.append((st.job, obj, st.pos, via, settings))
             continue
         nested = st.app
         if len(nested.subsystems) != 1:
@@ -153,8 +158,14 @@ def _flatten(app: Application, sub: Subsystem, filler: Optional[ObjectValue], vi
                       help="use an application with one subsystem here, or put the subsystems side by side")
             raise PlanError
         out.extend(_flatten(nested, nested.subsystems[0], obj if obj is not None else filler,
-                            via + (nested.name,), rep))
+                            via + (nested.name,), settings, rep))
     return out
+
+
+def _with_settings(t: Task, settings: dict) -> Task:
+    """The task with the subsystem's settings applied to its modifiers."""
+    mods = tuple(settings.get((t.name, mv.modifier.name), mv) for mv in t.modifiers)
+    return t if mods == t.modifiers else dataclasses.replace(t, modifiers=mods)
 
 
 def _config_key(t: Task) -> tuple:
@@ -205,12 +216,12 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                   help="add an object after each action that needs one, or use this application as an icon "
                        "in another application, followed by its object")
         raise PlanError
-    sequences = [_flatten(app, s, None, (), rep) for s in app.subsystems]
+    sequences = [_flatten(app, s, None, (), {}, rep) for s in app.subsystems]
 
     # --- state variables: the union of every job's table ------------------
     seen_var: dict[str, tuple] = {}
     for seq in sequences:
-        for job, _, _, _ in seq:
+        for job, _, _, _, _ in seq:
             for v in job.variables:
                 if v.name not in seen_var:
                     seen_var[v.name] = (v, job)
@@ -245,11 +256,11 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
         jobs: list[PJob] = []
         job_index: dict[str, int] = {}
         steps = []
-        for job, obj, pos, via in seq:
+        for job, obj, pos, via, settings in seq:
             if job.name not in job_index:
                 idx = []
                 for tname in job.init_order:
-                    t = job.task(tname)
+                    t = _with_settings(job.task(tname), settings)
                     key = (si, t.name, _config_key(t))
                     if key not in by_key:
                         taken = {x["name"] for x in tasks}
@@ -286,7 +297,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     # --- one init order: the union of every job's dependencies ---------------
     edges: dict[int, set[int]] = {i: set() for i in range(len(tasks))}
     for seq in sequences:
-        for job, _, _, _ in seq:
+        for job, _, _, _, _ in seq:
             for before, after, _ in job.init_deps:
                 a = next(i for i, x in enumerate(tasks) if job.name in x["jobs"] and x["task"].name == before)
                 b = next(i for i, x in enumerate(tasks) if job.name in x["jobs"] and x["task"].name == after)

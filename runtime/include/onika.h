@@ -189,7 +189,17 @@
 
 #include <stdint.h>
 #include <stdio.h>
+
+/* The reconfiguring flag is an atomic int, read by modules in C or C++. */
+#ifdef __cplusplus
+#include <atomic>
+typedef std::atomic<int> onk_atomic_int;
+#define ONK_ATOMIC_LOAD(p) ((p)->load())
+#else
 #include <stdatomic.h>
+typedef atomic_int onk_atomic_int;
+#define ONK_ATOMIC_LOAD(p) atomic_load(p)
+#endif
 
 #ifdef __cplusplus
 extern "C" {
@@ -467,7 +477,7 @@ typedef struct onk_ctx {
     const char *const *mod_str;     /* [n_mods] string slots (else NULL)     */
     uint32_t n_mods;
     const onk_task *task;           /* this task's table row                 */
-    const atomic_int *reconfiguring;/* runtime's global flag, see below      */
+    const onk_atomic_int *reconfiguring;/* runtime's global flag, see below  */
     uint64_t tick;                  /* subsystem tick of the current call    */
     double time_s;                  /* tick * tick_ns, seconds               */
     double dt_s;                    /* period: tick_ns * divisor, seconds
@@ -495,7 +505,7 @@ static inline const char *onk_mod_str(const onk_ctx *ctx, uint32_t i)
  * locally stable state. */
 static inline int onk_reconfiguring(const onk_ctx *ctx)
 {
-    return atomic_load(ctx->reconfiguring);
+    return ONK_ATOMIC_LOAD(ctx->reconfiguring);
 }
 
 /* Record an error message (printf format, truncated to ONK_ERRMSG_MAX) and

@@ -10,9 +10,10 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Callable, Optional
 
-from ..diagnostics import Note, Pos, Reporter
-from ..model import (AppDecl, Application, Gap, IconDecl, Job, ObjectType, ObjectValue, Step, Subsystem)
-from .jobs import rates
+from ..diagnostics import Note, Pos, Reporter, suggest
+from ..model import (AppDecl, Application, Gap, IconDecl, Job, ModifierValue, ObjectType, ObjectValue, Step,
+                     Subsystem)
+from .jobs import rates, resolve_path
 from .values import range_problem, type_problem
 
 JobLookup = Callable[[str, Pos], Optional[Job]]
@@ -82,6 +83,56 @@ def _jobs_of(step: Step):
                 yield from _jobs_of(st)
 
 
+def _tasks_of(step: Step):
+    for job in _jobs_of(step):
+        for t in job.tasks:
+            yield job, t
+
+
+def subsystem_settings(sub, app: AppDecl, steps: list[Step], rep: Reporter) -> tuple:
+    """E067: a subsystem's 'set: {TASK.MODIFIER: VALUE}' names a task of one
+    of its jobs and one of that task's modifiers (E014), with a value of the
+    modifier's type and range (E016, E017); an object's modifier is filled
+    by its object, not set (E016). The value overrides the modifier in every
+    job of the subsystem."""
+    out = []
+    for s in sub.settings:
+        task, mod_name = s.modifier.split(".", 1)
+        found = [(j, t) for st in steps for j, t in _tasks_of(st) if t.name == task]
+        if not found:
+            names = sorted({t.name for st in steps for _, t in _tasks_of(st)})
+            rep.error("E067", s.pos, f"no job of subsystem '{sub.name}' has a task named '{task}'"
+                      f"{suggest(task, names)}", help=f"the tasks of its jobs are: {', '.join(names)}")
+            continue
+        job, t = found[0]
+        mv = next((m for m in t.modifiers if m.modifier.name == mod_name), None)
+        if mv is None:
+            names = [m.modifier.name for m in t.modifiers]
+            rep.error("E014", s.pos, f"task '{task}' (module '{t.module.name}') has no modifier '{mod_name}'"
+                      f"{suggest(mod_name, names)}", help=f"its modifiers are: {', '.join(names)}")
+            continue
+        m = mv.modifier
+        if m.object_type:
+            rep.error("E016", s.value.pos, f"modifier '{s.modifier}' is filled by a '{m.object_type}' object; "
+                      "give the object after the job instead")
+            continue
+        why = type_problem(s.value, m.type, m.shape, broadcast=True)
+        if why:
+            rep.error("E016", s.value.pos, f"modifier '{s.modifier}': {why}")
+            continue
+        why = range_problem(s.value, m.min, m.max)
+        if why:
+            rep.error("E017", s.value.pos, f"modifier '{s.modifier}': {why}")
+            continue
+        path = None
+        if m.type == "path":
+            path = resolve_path(s.value, app.dir, f"modifier '{s.modifier}'", rep)
+            if path is None:
+                continue
+        out.append((task, ModifierValue(m, s.value, "application", path)))
+    return tuple(out)
+
+
 def subsystem_rates(name: str, pos: Pos, steps: list[Step], rep: Reporter) -> Optional[Fraction]:
     """E051 for a subsystem: the rates of every task it may run admit one base tick."""
     freqs = []
@@ -107,6 +158,7 @@ def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
         pending: Optional[tuple[IconDecl, str, int]] = None  # (action icon, type needed, index in steps)
         prev: Optional[IconDecl] = None
         unknown_prev = False  # the previous icon did not resolve: do not judge the object after it
+        unresolved = False    # some icon did not resolve: the subsystem's settings cannot be judged
         for icon in sub.icons:
             if icon.kind == "object":
                 t = types(icon.name, icon.pos)
@@ -132,14 +184,14 @@ def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
             if icon.kind == "job":
                 job = jobs(icon.name, icon.pos)
                 if job is None:
-                    unknown_prev = True
+                    unknown_prev = unresolved = True
                 else:
                     steps.append(Step("job", job, None, None, icon.pos))
                     need = job.object_type
             else:
                 nested = apps(icon.name, icon.pos, chain + ((app.name, icon.pos),))
                 if nested is None:
-                    unknown_prev = True
+                    unknown_prev = unresolved = True
                 else:
                     steps.append(Step("app", None, nested, None, icon.pos))
                     if len(nested.gap_types) > 1:
@@ -153,7 +205,8 @@ def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
         if pending is not None:
             gaps.append(Gap(pending[1], pending[0].pos, pending[0].name))
         tick = subsystem_rates(sub.name, sub.pos, steps, rep)
-        subsystems.append(Subsystem(sub.name, tuple(steps), tuple(gaps), tick or Fraction(0), sub.pos))
+        settings = subsystem_settings(sub, app, steps, rep) if not unresolved else ()
+        subsystems.append(Subsystem(sub.name, tuple(steps), tuple(gaps), tick or Fraction(0), sub.pos, settings))
         all_gaps.extend(gaps)
     if rep.error_count > before:
         return None

@@ -2,6 +2,9 @@
 #ifndef JOINT_HOLD_PORTS_H
 #define JOINT_HOLD_PORTS_H
 #include "onika.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
 enum {
     joint_hold_PORT_NDOF = 0, /* in-const int32 scalar */
     joint_hold_PORT_q = 1, /* in-var double [NDOF] */
@@ -13,4 +16,7 @@ enum {
     joint_hold_N_MODS = 0
 };
 ONK_MODULE_DECLARE(joint_hold);
+#ifdef __cplusplus
+}
+#endif
 #endif

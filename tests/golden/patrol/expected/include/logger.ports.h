@@ -2,6 +2,9 @@
 #ifndef LOGGER_PORTS_H
 #define LOGGER_PORTS_H
 #include "onika.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
 enum {
     logger_PORT_NDOF = 0, /* in-const int32 scalar */
     logger_PORT_q = 1, /* in-var double [NDOF] */
@@ -14,4 +17,7 @@ enum {
     logger_N_MODS = 1
 };
 ONK_MODULE_DECLARE(logger);
+#ifdef __cplusplus
+}
+#endif
 #endif

@@ -2,6 +2,9 @@
 #ifndef ROBOT_MUJOCO_PORTS_H
 #define ROBOT_MUJOCO_PORTS_H
 #include "onika.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
 enum {
     robot_mujoco_PORT_NDOF = 0, /* out-const int32 scalar */
     robot_mujoco_PORT_q_min = 1, /* out-const double [NDOF] */
@@ -18,4 +21,7 @@ enum {
     robot_mujoco_N_MODS = 3
 };
 ONK_MODULE_DECLARE(robot_mujoco);
+#ifdef __cplusplus
+}
+#endif
 #endif

@@ -2,6 +2,9 @@
 #ifndef JOINT_PID_PORTS_H
 #define JOINT_PID_PORTS_H
 #include "onika.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
 enum {
     joint_pid_PORT_NDOF = 0, /* in-const int32 scalar */
     joint_pid_PORT_q = 1, /* in-var double [NDOF] */
@@ -20,4 +23,7 @@ enum {
     joint_pid_N_MODS = 4
 };
 ONK_MODULE_DECLARE(joint_pid);
+#ifdef __cplusplus
+}
+#endif
 #endif

@@ -2,6 +2,9 @@
 #ifndef JOINT_TRAJ_PORTS_H
 #define JOINT_TRAJ_PORTS_H
 #include "onika.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
 enum {
     joint_traj_PORT_NDOF = 0, /* in-const int32 scalar */
     joint_traj_PORT_q_min = 1, /* in-const double [NDOF] */
@@ -18,4 +21,7 @@ enum {
     joint_traj_N_MODS = 2
 };
 ONK_MODULE_DECLARE(joint_traj);
+#ifdef __cplusplus
+}
+#endif
 #endif

@@ -2,6 +2,9 @@
 #ifndef TIMER_PORTS_H
 #define TIMER_PORTS_H
 #include "onika.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
 enum {
     timer_PORT_timer_done = 0, /* out-var bool scalar */
     timer_N_PORTS = 1
@@ -11,4 +14,7 @@ enum {
     timer_N_MODS = 1
 };
 ONK_MODULE_DECLARE(timer);
+#ifdef __cplusplus
+}
+#endif
 #endif
