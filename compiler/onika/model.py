@@ -68,6 +68,7 @@ class Port:
     mode: str
     summary: str
     pos: Pos
+    capacity: Optional[int] = None  # symbolic shapes: most elements (None: the default)
 
 
 @dataclass(frozen=True)

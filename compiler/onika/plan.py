@@ -33,7 +33,7 @@ from .diagnostics import Note, Pos, Reporter
 from .model import (Application, Job, Module, ModifierValue, ObjectValue, Shape, Step, Subsystem, Task)
 from .rules.jobs import base_tick
 
-MAX_LENGTH = 32  # elements reserved for a variable or modifier of symbolic length (NDOF <= 32)
+MAX_LENGTH = 32  # elements reserved for a symbolic length (NDOF <= 32), unless a port declares a capacity
 
 C_TYPE = {"double": "ONK_F64", "float": "ONK_F32", "int32": "ONK_I32", "int64": "ONK_I64",
           "uint32": "ONK_U32", "bool": "ONK_BOOL"}
@@ -220,8 +220,12 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
 
     # --- state variables: the union of every job's table ------------------
     seen_var: dict[str, tuple] = {}
+    capacity: dict[str, int] = {}  # symbolic lengths: the largest capacity any port declares
     for seq in sequences:
         for job, _, _, _, _ in seq:
+            for t in job.tasks:
+                for p, var in t.ports:
+                    capacity[var] = max(capacity.get(var, MAX_LENGTH), p.capacity or MAX_LENGTH)
             for v in job.variables:
                 if v.name not in seen_var:
                     seen_var[v.name] = (v, job)
@@ -241,7 +245,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
         v = seen_var[n][0]
         size = TYPE_SIZE[v.type]
         offset = (offset + size - 1) // size * size
-        cap = MAX_LENGTH if v.shape.kind == "symbolic" else v.shape.length
+        cap = capacity.get(n, MAX_LENGTH) if v.shape.kind == "symbolic" else v.shape.length
         pvars.append(PVar(n, v.type, offset, cap, cap, var_index[v.shape.symbol] if v.shape.kind == "symbolic" else -1,
                           v.shape))
         offset += cap * size
