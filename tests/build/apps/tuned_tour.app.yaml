@@ -1,0 +1,13 @@
+# The tour's jobs, tuned by the application: the subsystem's settings apply to every job.
+kind: application
+name: tuned_tour
+subsystems:
+  - name: arm
+    set:
+      pid.kp: 300
+      traj.duration: 1.0
+      robot.model: ../../../examples/arm/arm3.xml
+    icons:
+      - job: move_to
+      - {object: joint_position, value: [0.2, 0.2, 0.2]}
+      - job: home

@@ -1,0 +1,57 @@
+"""The plan: what the compiler decides before it prints any C."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from conftest import ROOT
+from onika.check import Workspace
+from onika.plan import make_plan
+
+HERE = Path(__file__).parent
+
+
+def _plan(app_file: Path):
+    ws = Workspace([app_file], env={}, cwd=ROOT)
+    app = ws.app_at(app_file)
+    assert app is not None, [d.message for d in ws.rep.items]
+    plan = make_plan(app, ws.shown(app_file), str(ROOT / "build" / app.name), ws.rep)
+    assert plan is not None, [d.message for d in ws.rep.items]
+    return plan
+
+
+def _mod(task, name):
+    return next(m for m in task.modifiers if m.name == name)
+
+
+def test_subsystem_settings_override_every_job():
+    plan = _plan(HERE / "apps" / "tuned_tour.app.yaml")
+    tasks = {t.name: t for t in plan.tasks}
+    # pid is in both jobs, configured alike after the override: one task
+    assert [t.name for t in plan.tasks].count("pid") == 1
+    pid = tasks["pid"]
+    assert _mod(pid, "kp").default == (300.0,) and _mod(pid, "kp").origin == "application"
+    assert _mod(pid, "kd").default == (40.0,) and _mod(pid, "kd").origin == "job"
+    # traj is set in move_to, and the home job's traj (goal 0) differs: two tasks, both with duration 1.0
+    assert _mod(tasks["traj"], "duration").default == (1.0,)
+    assert _mod(tasks["traj@home"], "duration").default == (1.0,)
+    assert _mod(tasks["robot"], "model").text == "../../examples/arm/arm3.xml"
+
+
+def test_tasks_are_shared_across_jobs_and_init_order_is_global():
+    plan = _plan(ROOT / "examples" / "apps" / "tour.app.yaml")
+    names = [t.name for t in plan.tasks]
+    assert names == ["robot", "traj", "pid", "hold", "timer", "traj@home", "log"]
+    assert plan.init_order[0] == names.index("robot")  # gives NDOF and the limits: first
+    (arm,) = plan.subsystems
+    assert arm.tick_ns == 2_000_000 and [t.divisor for t in plan.tasks] == [1, 1, 1, 1, 5, 1, 10]
+    assert [j.name for j in arm.jobs] == ["move_to", "hold", "home"]
+    assert [(s.job, s.object) for s in arm.steps] == [(0, 0), (1, 1), (0, 2), (1, 3), (0, 4), (2, -1)]
+    move_to = arm.jobs[0]
+    assert plan.tasks[move_to.post_writer].name == "traj" and plan.vars[move_to.post_var].name == "traj_done"
+    assert [(plan.tasks[t].name, plan.tasks[t].modifiers[m].name) for t, m in move_to.sinks] == [("traj", "goal")]
+    # symbolic lengths reserve MAX_LENGTH elements and name their length variable
+    q = next(v for v in plan.vars if v.name == "q")
+    assert q.capacity == 32 and plan.vars[q.len_var].name == "NDOF"
+    offsets = [(v.offset, v.offset + v.capacity * {"double": 8, "int32": 4, "bool": 1}[v.type]) for v in plan.vars]
+    assert all(a[1] <= b[0] for a, b in zip(offsets, offsets[1:])) and offsets[-1][1] <= plan.table_size
