@@ -262,7 +262,13 @@ class Workspace:
         return None
 
     def report_gaps(self, app: Application) -> None:
-        """W001 for each gap of an application the user named."""
+        """W001 for each gap of an application the user named; W002 for each
+        variable one of its subsystems reads from others that none writes."""
+        for sub, var, job, x in app_rules.external_writers(app):
+            self.rep.warning("W002", sub.pos, f"subsystem '{sub.name}' reads '{var}' from another subsystem "
+                             f"(external in job '{job.name}'), but no other subsystem of '{app.name}' writes it",
+                             notes=[Note(x.readers[0].pos, f"read by task '{x.readers[0].task}'")],
+                             help="such an application can be used inside one that writes it, but not built")
         for g in app.gaps:
             self.rep.warning("W001", g.pos, f"gap: '{g.action}' needs a '{g.type}' object after it",
                              help=f"application '{app.name}' is incomplete: it can be used as an icon in another "

@@ -15,6 +15,7 @@ class Code:
     code: str
     title: str
     explanation: str
+    stage: str = "check"   # "build": reported by onika build, not by onika check
 
 
 _CODES = [
@@ -246,6 +247,32 @@ The post-condition names a state variable that no task of the job writes."""),
 A bare name in 'until' must be a scalar bool; a comparison with a number
 needs a scalar number; a bool compares only with == or != and true or
 false."""),
+    Code("E037", "misused external variable", """
+A job's 'external:' lists the state variables it reads that another
+subsystem of the application writes (resource connections, seed 3.2): the
+job's own tasks read them (inputs need no writer in the job) and none of
+them writes one. Remove the name from 'external', or rename the output."""),
+    Code("E069", "service subsystems", """
+A service subsystem ('service: true', for example the one that steps a world
+shared by several arms) serves the others: the application ends when every
+subsystem that is not a service is done, and then stops the services. A job
+that runs 'until: never' belongs in a service subsystem; and an application
+needs at least one subsystem that is not a service, or nothing would end
+it."""),
+    Code("E091", "two subsystems write one variable", """
+Parallel subsystems share one state variable table, so the single-writer
+rule holds across them: no two subsystems may have jobs that write the same
+variable, even if they would never run at the same time. The message names
+both subsystems and the notes show both writers. Rename the variable in one
+subsystem ('rename: {q_ref: q_ref_left}' on the subsystem), or let one of
+them read it as 'external'."""),
+    Code("E093", "external variable of the wrong type", """
+A variable that one subsystem reads from another must have, for the reader,
+the element type and shape that the writing subsystem gives it."""),
+    Code("E094", "invalid subsystem rename", """
+A subsystem's 'rename: {JOB_VARIABLE: TABLE_VARIABLE}' renames a state
+variable in every job of the subsystem. It must name a variable the jobs
+use, and may not merge two variables into one."""),
     Code("W001", "gap: missing object", """
 An action requiring an object is not followed by an object of its type: the
 application has a gap (seed 4.4.2). An application with gaps is a valid
@@ -253,6 +280,48 @@ document and can be used as an icon in another application, where the
 object that follows it fills every gap (if they are all of one type), but it
 cannot be built into a program. Add an object of the named type after the
 action."""),
+]
+
+_CODES.append(Code("W002", "external variable that no subsystem writes", """
+A subsystem reads a variable as 'external' (from another subsystem), but no
+other subsystem of this application writes it. The application is a valid
+document and can be used as an icon where another subsystem provides the
+variable, but it cannot be built (E092)."""))
+
+_CODES += [
+    Code("E080", "incomplete application", """
+An application with gaps (objects missing after actions that need them) is a
+valid document but cannot be built into a program: onika build lists each
+gap. Add the objects, or use the application as an icon in another one,
+followed by the object that fills its gaps.""", "build"),
+    Code("E081", "one variable, two types across jobs", """
+A program has one state variable table for all its jobs, so a variable must
+have the same element type and shape in every job the program may run.
+Rename the variable in one of the jobs.""", "build"),
+    Code("E082", "no init order for all the jobs", """
+In dynamic mode every task of every job is created at start-up, so the const
+dependencies of all the jobs together must admit one order. Each job alone
+may be fine while their union has a cycle: rename a task in one job so that
+it becomes a task of its own.""", "build"),
+    Code("E083", "application with parallel subsystems used as an icon", """
+An application used as an icon is expanded into the subsystem that uses it;
+one with several parallel subsystems cannot be expanded into one sequence.
+Use an application with one subsystem there.""", "build"),
+    Code("E084", "the C compiler failed", """
+Compiling a module, the generated program or linking failed; the message
+shows the compiler's output and the command. A module source with a warning
+fails too (warnings are errors). A missing package (for example MuJoCo's
+libmujoco-dev) shows up here: make run installs the packages the library
+needs.""", "build"),
+    Code("E085", "one job, two configurations in a subsystem", """
+A subsystem runs each job with one set of tasks. If nested applications give
+the same job different settings or renames in different places of one
+subsystem, copy the job under another name.""", "build"),
+    Code("E092", "external variable without a writer", """
+A job lists a variable under 'external:' (another subsystem writes it), but
+no other subsystem of the application writes it. When checked, such an
+application gets warning W002 (it may be used inside another application
+whose subsystems write it); it cannot be built.""", "build"),
 ]
 
 CODES: dict[str, Code] = {c.code: c for c in _CODES}

@@ -126,8 +126,10 @@ def _inner_pos(node: Node, line_of, offset: int, length: int) -> Pos:
 
 
 def read_condition(node: Node, line_of, rep: Reporter) -> Optional[Condition]:
-    """E070: 'until' is VAR, or VAR OP NUMBER, or VAR == true|false."""
+    """E070: 'until' is VAR, or VAR OP NUMBER, or VAR == true|false, or never."""
     text = node.value
+    if text.strip() == "never":
+        return Condition(var="", op=None, value=None, text="never", pos=node.pos, never=True)
     m = _COND.match(text)
     val: Optional[float | bool] = None
     if m and m.group("op"):
@@ -170,9 +172,11 @@ def read_job(root: Node, path: str, folder: str, line_of, rep: Reporter) -> JobD
     post = root.get("post")
     until = post.get("until")
     cond = read_condition(until, line_of, rep)
+    ext = root.get("external")
     return JobDecl(name=root.get("name").value, summary=_text(root.get("summary")), tasks=tuple(tasks),
                    until=cond, timeout=float(post.get("timeout").value), path=path, dir=folder,
-                   pos=root.get("name").pos, until_pos=until.pos)
+                   pos=root.get("name").pos, until_pos=until.pos,
+                   external=tuple((n.value, n.pos) for n in ext.value) if ext else ())
 
 
 def read_app(root: Node, path: str, folder: str) -> AppDecl:
@@ -188,6 +192,9 @@ def read_app(root: Node, path: str, folder: str) -> AppDecl:
                     break
         st = s.get("set")
         settings = tuple(Setting(k, value_of(v), st.key_pos(k)) for k, v in st.value.items()) if st else ()
-        subs.append(SubsystemDecl(s.get("name").value, tuple(icons), s.get("name").pos, settings))
+        rn = s.get("rename")
+        renames = tuple(Rename(k, v.value, rn.key_pos(k), v.pos) for k, v in rn.value.items()) if rn else ()
+        service = bool(s.get("service").value) if s.get("service") else False
+        subs.append(SubsystemDecl(s.get("name").value, tuple(icons), s.get("name").pos, settings, renames, service))
     return AppDecl(name=root.get("name").value, summary=_text(root.get("summary")),
                    subsystems=tuple(subs), path=path, dir=folder, pos=root.get("name").pos)

@@ -157,11 +157,12 @@ class TaskDecl:
 class Condition:
     """The post-condition: var (a bool) holds, or var OP number."""
 
-    var: str
+    var: str                  # "" when never
     op: Optional[str]         # None, "==", "!=", "<", "<=", ">", ">="
     value: Optional[Union[float, bool]]
     text: str
     pos: Pos                  # the variable inside the 'until' string
+    never: bool = False       # 'until: never': the job runs until the application ends
 
 
 @dataclass(frozen=True)
@@ -175,6 +176,7 @@ class JobDecl:
     dir: str                  # the job's folder (absolute): path settings are relative to it
     pos: Pos                  # the 'name' value
     until_pos: Pos
+    external: tuple[tuple[str, Pos], ...] = ()  # variables another subsystem writes
 
 
 @dataclass(frozen=True)
@@ -191,6 +193,8 @@ class SubsystemDecl:
     icons: tuple[IconDecl, ...]
     pos: Pos
     settings: tuple[Setting, ...] = ()  # TASK.MODIFIER: VALUE for every job of the subsystem
+    renames: tuple[Rename, ...] = ()    # JOB_VARIABLE: TABLE_VARIABLE for every job of the subsystem
+    service: bool = False
 
 
 @dataclass(frozen=True)
@@ -246,6 +250,16 @@ class Task:
 
 
 @dataclass(frozen=True)
+class External:
+    """A variable a job reads that another subsystem writes."""
+
+    name: str
+    type: str
+    shape: Shape
+    readers: tuple[Endpoint, ...]
+
+
+@dataclass(frozen=True)
 class Job:
     decl: JobDecl
     name: str
@@ -258,6 +272,7 @@ class Job:
     until: Condition
     timeout: float
     base_tick: Fraction                # Hz: the least common multiple of the periodic rates
+    external: tuple[External, ...] = ()  # read here, written by another subsystem
 
     def task(self, name: str) -> Optional[Task]:
         return next((t for t in self.tasks if t.name == name), None)
@@ -300,6 +315,8 @@ class Subsystem:
     base_tick: Fraction                # Hz, over every job the subsystem may run
     pos: Pos
     settings: tuple[tuple[str, ModifierValue], ...] = ()  # (task, value) overriding every job's modifier
+    renames: tuple[tuple[str, str], ...] = ()  # (job variable, table variable) for every job
+    service: bool = False
 
 
 @dataclass(frozen=True)

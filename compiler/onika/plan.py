@@ -31,7 +31,13 @@ from typing import Optional
 
 from .diagnostics import Note, Pos, Reporter
 from .model import (Application, Job, Module, ModifierValue, ObjectValue, Shape, Step, Subsystem, Task)
+from .rules.apps import external_writers, subsystem_jobs
 from .rules.jobs import base_tick
+
+
+def _rename_maps(sub: Subsystem) -> dict[str, dict[str, str]]:
+    """job name -> its variables' renaming in this subsystem."""
+    return {job.name: rn for job, rn in reversed(subsystem_jobs(sub))}
 
 MAX_LENGTH = 32  # elements reserved for a symbolic length (NDOF <= 32), unless a port declares a capacity
 
@@ -116,6 +122,7 @@ class PSubsystem:
     tick_ns: int
     jobs: tuple[PJob, ...]
     steps: tuple[PStep, ...]
+    service: bool                    # the application ends when the others are done
 
 
 @dataclass(frozen=True)
@@ -162,10 +169,19 @@ def _flatten(app: Application, sub: Subsystem, filler: Optional[ObjectValue], vi
     return out
 
 
-def _with_settings(t: Task, settings: dict) -> Task:
-    """The task with the subsystem's settings applied to its modifiers."""
+def _with_settings(t: Task, settings: dict, rn: dict[str, str]) -> Task:
+    """The task with the subsystem's settings applied to its modifiers and
+    its variables renamed into the application's table."""
     mods = tuple(settings.get((t.name, mv.modifier.name), mv) for mv in t.modifiers)
-    return t if mods == t.modifiers else dataclasses.replace(t, modifiers=mods)
+    mods = tuple(dataclasses.replace(mv, modifier=dataclasses.replace(mv.modifier, shape=_rs(mv.modifier.shape, rn)))
+                 if mv.modifier.shape.kind == "symbolic" else mv for mv in mods)
+    ports = tuple((dataclasses.replace(p, shape=_rs(p.shape, rn)), rn.get(v, v)) for p, v in t.ports)
+    return dataclasses.replace(t, modifiers=mods, ports=ports)
+
+
+def _rs(shape: Shape, rn: dict[str, str]) -> Shape:
+    """A shape with its length variable renamed."""
+    return dataclasses.replace(shape, symbol=rn.get(shape.symbol, shape.symbol)) if shape.kind == "symbolic" else shape
 
 
 def _config_key(t: Task) -> tuple:
@@ -217,16 +233,40 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                        "in another application, followed by its object")
         raise PlanError
     sequences = [_flatten(app, s, None, (), {}, rep) for s in app.subsystems]
+    renames = [_rename_maps(s) for s in app.subsystems]
+    for s, seq in zip(app.subsystems, sequences):
+        seen: dict[str, tuple] = {}
+        for job, _, pos, _, settings in seq:
+            key = (tuple(sorted((k, repr(v)) for k, v in settings.items())),)
+            rn = tuple(sorted(r for j, r in [(j, tuple(sorted(m.items()))) for j, m in subsystem_jobs(s)] if j is job))
+            if job.name in seen and seen[job.name][0] != (key, rn):
+                rep.error("E085", pos, f"job '{job.name}' is used in subsystem '{s.name}' with different settings "
+                          "or renames in different places", notes=[Note(seen[job.name][1], "first used here")],
+                          help="one job has one configuration in a subsystem; copy the job under another name")
+                raise PlanError
+            seen.setdefault(job.name, ((key, rn), pos))
+    missing = external_writers(app)
+    if missing:
+        sub, var, job, x = missing[0]
+        rep.error("E092", sub.pos, f"subsystem '{sub.name}' reads '{var}' from another subsystem (external in job "
+                  f"'{job.name}'), but no other subsystem of '{app.name}' writes it, so it cannot be built",
+                  notes=[Note(x.readers[0].pos, f"read by task '{x.readers[0].task}'")] +
+                        [Note(s.pos, f"subsystem '{s.name}' also reads '{v}'") for s, v, _, _ in missing[1:]],
+                  help="add a subsystem whose jobs write it, or use this application inside one that does")
+        raise PlanError
 
     # --- state variables: the union of every job's table ------------------
     seen_var: dict[str, tuple] = {}
     capacity: dict[str, int] = {}  # symbolic lengths: the largest capacity any port declares
-    for seq in sequences:
+    for si, seq in enumerate(sequences):
         for job, _, _, _, _ in seq:
+            rn = renames[si][job.name]
             for t in job.tasks:
                 for p, var in t.ports:
+                    var = rn.get(var, var)
                     capacity[var] = max(capacity.get(var, MAX_LENGTH), p.capacity or MAX_LENGTH)
-            for v in job.variables:
+            for v0 in job.variables:
+                v = dataclasses.replace(v0, name=rn.get(v0.name, v0.name), shape=_rs(v0.shape, rn))
                 if v.name not in seen_var:
                     seen_var[v.name] = (v, job)
                 else:
@@ -263,8 +303,9 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
         for job, obj, pos, via, settings in seq:
             if job.name not in job_index:
                 idx = []
+                rn = renames[si][job.name]
                 for tname in job.init_order:
-                    t = _with_settings(job.task(tname), settings)
+                    t = _with_settings(job.task(tname), settings, rn)
                     key = (si, t.name, _config_key(t))
                     if key not in by_key:
                         taken = {x["name"] for x in tasks}
@@ -282,8 +323,13 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                 c = job.until
                 pvalue = float(c.value) if c.value is not None else 0.0
                 job_index[job.name] = len(jobs)
-                writer = task_of[job.var(c.var).writer.task]
-                jobs.append(PJob(job.name, tuple(idx), var_index[c.var], writer, C_OP[c.op], pvalue, c.text,
+                if c.never:
+                    pvar, writer = -1, -1
+                else:
+                    pvar = var_index[rn.get(c.var, c.var)]
+                    own = job.var(c.var)  # None when another subsystem writes it: nothing to wait for here
+                    writer = task_of[own.writer.task] if own is not None else -1
+                jobs.append(PJob(job.name, tuple(idx), pvar, writer, C_OP[c.op], pvalue, c.text,
                                  job.timeout, tuple(sinks)))
             oi = -1
             if obj is not None:
@@ -296,16 +342,30 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
         freqs = [(x["name"], x["task"].frequency, x["task"].pos) for x in tasks
                  if x["sub"] == si and x["task"].frequency is not None]
         tick = base_tick(freqs) if freqs else Fraction(1000)
-        psubs.append((sub.name, tick, jobs, steps))
+        psubs.append((sub.name, tick, jobs, steps, sub.service))
 
     # --- one init order: the union of every job's dependencies ---------------
     edges: dict[int, set[int]] = {i: set() for i in range(len(tasks))}
-    for seq in sequences:
+    for si, seq in enumerate(sequences):
         for job, _, _, _, _ in seq:
             for before, after, _ in job.init_deps:
-                a = next(i for i, x in enumerate(tasks) if job.name in x["jobs"] and x["task"].name == before)
-                b = next(i for i, x in enumerate(tasks) if job.name in x["jobs"] and x["task"].name == after)
+                a = next(i for i, x in enumerate(tasks) if x["sub"] == si and job.name in x["jobs"] and x["task"].name == before)
+                b = next(i for i, x in enumerate(tasks) if x["sub"] == si and job.name in x["jobs"] and x["task"].name == after)
                 edges[a].add(b)
+    # across subsystems: a const (or a length) read from another subsystem is given first
+    givers = {}
+    for i, x in enumerate(tasks):
+        for p, var in x["task"].ports:
+            if p.mode in ("out-const", "out-both"):
+                givers.setdefault(var, i)
+    for i, x in enumerate(tasks):
+        for p, var in x["task"].ports:
+            needs = [var] if p.mode in ("in-const", "in-both") else []
+            needs += [p.shape.symbol] if p.shape.kind == "symbolic" else []
+            for n in needs:
+                g = givers.get(n)
+                if g is not None and g != i and tasks[g]["sub"] != x["sub"]:
+                    edges[g].add(i)
     indeg = {i: 0 for i in edges}
     for a in edges:
         for b in edges[a]:
@@ -342,8 +402,8 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
             divisor=divisor, frequency=t.frequency,
             event_var=var_index[dict((p.var, v) for p, v in t.ports)[m.event]] if m.timing == "aperiodic" else -1,
             critical=m.critical, jobs=tuple(dict.fromkeys(x["jobs"]))))
-    subsystems = tuple(PSubsystem(n, tick, round(Fraction(10**9) / tick), tuple(jobs), tuple(steps))
-                       for n, tick, jobs, steps in psubs)
+    subsystems = tuple(PSubsystem(n, tick, round(Fraction(10**9) / tick), tuple(jobs), tuple(steps), service)
+                       for n, tick, jobs, steps, service in psubs)
     modules = {x["task"].module.name: x["task"].module for x in tasks}
     return Plan(name=app.name, source=source, vars=tuple(pvars), table_size=table_size, tasks=tuple(ptasks),
                 init_order=tuple(order), subsystems=subsystems, objects=tuple(objects),

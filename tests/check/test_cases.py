@@ -58,7 +58,17 @@ def test_case(path: Path, code: str, line: int, col: int, monkeypatch):
 
 
 def test_every_code_has_a_case():
-    """Each documented code is exercised by at least one invalid document."""
+    """Each documented code of onika check is exercised by at least one
+    invalid document; each code of onika build by a test under tests/build."""
     covered = {p.values[1] for p in TARGETS}
-    missing = sorted(set(CODES) - covered)
+    missing = sorted(c for c, code in CODES.items() if code.stage == "check" and c not in covered)
     assert not missing, f"codes without a test case in tests/check/cases: {missing}"
+    import importlib.util
+    build = CASES.parent.parent / "build"
+    spec = importlib.util.spec_from_file_location("test_build_errors", build / "test_build_errors.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    asserted = {c for c, _, _ in mod.CASES}
+    asserted |= {c for c in CODES if f"error[{c}]" in (build / "test_e2e.py").read_text()}
+    untested = sorted(c for c, code in CODES.items() if code.stage == "build" and c not in asserted)
+    assert not untested, f"build codes that no test under tests/build asserts: {untested}"

@@ -12,7 +12,7 @@ from typing import Callable, Optional
 
 from ..diagnostics import Note, Pos, Reporter, suggest
 from ..model import (AppDecl, Application, Gap, IconDecl, Job, ModifierValue, ObjectType, ObjectValue, Step,
-                     Subsystem)
+                     Subsystem, SubsystemDecl)
 from .jobs import rates, resolve_path
 from .values import range_problem, type_problem
 
@@ -206,11 +206,18 @@ def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
             gaps.append(Gap(pending[1], pending[0].pos, pending[0].name))
         tick = subsystem_rates(sub.name, sub.pos, steps, rep)
         settings = subsystem_settings(sub, app, steps, rep) if not unresolved else ()
-        subsystems.append(Subsystem(sub.name, tuple(steps), tuple(gaps), tick or Fraction(0), sub.pos, settings))
+        renames = subsystem_renames(sub, steps, rep) if not unresolved else ()
+        subsystems.append(Subsystem(sub.name, tuple(steps), tuple(gaps), tick or Fraction(0), sub.pos, settings,
+                                    renames, sub.service))
         all_gaps.extend(gaps)
     if rep.error_count > before:
         return None
-    return Application(decl=app, name=app.name, subsystems=tuple(subsystems), gaps=tuple(all_gaps))
+    service_subsystems(app, subsystems, rep)
+    result = Application(decl=app, name=app.name, subsystems=tuple(subsystems), gaps=tuple(all_gaps))
+    one_writer_across_subsystems(result, rep)
+    if rep.error_count > before:
+        return None
+    return result
 
 
 def nesting_cycle(name: str, pos: Pos, chain: tuple, rep: Reporter) -> bool:
@@ -225,3 +232,130 @@ def nesting_cycle(name: str, pos: Pos, chain: tuple, rep: Reporter) -> bool:
               notes=[Note(p, f"'{a}' uses '{b}' here") for (a, p), b in zip(chain[start:], loop[1:]) if p != pos],
               help="an application cannot run itself; remove one of these icons")
     return True
+
+
+# --- the table across subsystems (seed 3.2, 3.3) --------------------------------
+
+def subsystem_jobs(sub: Subsystem) -> list[tuple[Job, dict[str, str]]]:
+    """Every job a subsystem may run, with the renaming of its variables into
+    the application's table: a nested application's renames apply first,
+    then those of the subsystems around it."""
+    outer = dict(sub.renames)
+    out = []
+
+    def walk(steps, inner: dict[str, str]):
+        for st in steps:
+            if st.job is not None:
+                out.append((st.job, inner))
+            elif st.app is not None:
+                for s in st.app.subsystems:
+                    composed = {k: inner.get(v, v) for k, v in s.renames}
+                    for k, v in inner.items():
+                        composed.setdefault(k, v)
+                    walk(s.steps, composed)
+
+    walk(sub.steps, outer)
+    return out
+
+
+def table_use(app: Application) -> list[tuple[Subsystem, dict, dict]]:
+    """Per subsystem: {table variable: (job, writer endpoint)} and
+    {table variable: (job, External)} for what it reads from other subsystems."""
+    out = []
+    for sub in app.subsystems:
+        writes: dict = {}
+        reads: dict = {}
+        for job, rn in subsystem_jobs(sub):
+            for v in job.variables:
+                writes.setdefault(rn.get(v.name, v.name), (job, v.writer))
+            for x in job.external:
+                reads.setdefault(rn.get(x.name, x.name), (job, x))
+        out.append((sub, writes, reads))
+    return out
+
+
+def subsystem_renames(sub: SubsystemDecl, steps: list[Step], rep: Reporter) -> tuple[tuple[str, str], ...]:
+    """E094: a subsystem's 'rename: {JOB_VARIABLE: TABLE_VARIABLE}' names a
+    variable of its jobs, and does not merge two of them into one."""
+    used = set()
+    for st in steps:
+        for job in _jobs_of(st):
+            used.update(v.name for v in job.variables)
+            used.update(x.name for x in job.external)
+    out = []
+    targets: dict[str, str] = {}
+    renamed = {r.port for r in sub.renames}
+    for r in sub.renames:
+        if r.port not in used:
+            rep.error("E094", r.pos, f"no job of subsystem '{sub.name}' has a state variable '{r.port}'"
+                      f"{suggest(r.port, used)}", help="rename only variables that the subsystem's jobs use")
+            continue
+        clash = targets.get(r.var) or (r.var if r.var in used and r.var not in renamed else None)
+        if clash:
+            rep.error("E094", r.var_pos, f"renaming '{r.port}' to '{r.var}' would merge it with '{clash}' "
+                      f"in subsystem '{sub.name}'", help="choose a name that no other variable of the subsystem has")
+            continue
+        targets[r.var] = r.port
+        out.append((r.port, r.var))
+    return tuple(out)
+
+
+def service_subsystems(app: AppDecl, subs: list[Subsystem], rep: Reporter) -> None:
+    """E069: 'until: never' only in a service subsystem (the others must end
+    for the application to end), and at least one subsystem is not a service."""
+    for sub in subs:
+        if sub.service:
+            continue
+        for st in sub.steps:
+            for job in _jobs_of(st):
+                if job.until.never:
+                    rep.error("E069", sub.pos, f"job '{job.name}' runs until never, but subsystem '{sub.name}' "
+                              "is not a service, so the application would never end",
+                              notes=[Note(job.decl.until_pos, "until: never")],
+                              help="mark the subsystem 'service: true', or give the job a post-condition")
+                    return
+    if subs and all(s.service for s in subs):
+        rep.error("E069", app.pos, f"every subsystem of '{app.name}' is a service, so nothing would end it",
+                  help="an application ends when its subsystems that are not services are done")
+
+
+def one_writer_across_subsystems(app: Application, rep: Reporter) -> None:
+    """E091: no two subsystems may write one state variable (the single-writer
+    rule of seed 4.3.2, across the parallel subsystems that share the table).
+    E093: a variable a subsystem reads from another has the writer's type and shape."""
+    use = table_use(app)
+    first_writer: dict[str, tuple] = {}
+    for sub, writes, _ in use:
+        for var, (job, w) in sorted(writes.items()):
+            if var in first_writer:
+                fsub, fjob, fw = first_writer[var]
+                rep.error("E091", sub.pos, f"state variable '{var}' could be written by two subsystems: "
+                          f"'{fsub.name}' (job {fjob.name}, task {fw.task}) and '{sub.name}' (job {job.name}, "
+                          f"task {w.task})",
+                          notes=[Note(fw.pos, f"written in subsystem '{fsub.name}'"),
+                                 Note(w.pos, f"written in subsystem '{sub.name}'")],
+                          help="subsystems share one table: rename the variable in one subsystem "
+                               "('rename:' on the subsystem), or read it there as 'external'")
+            else:
+                first_writer[var] = (sub, job, w)
+    for sub, _, reads in use:
+        for var, (job, x) in sorted(reads.items()):
+            if var not in first_writer or first_writer[var][0] is sub:
+                continue
+            wsub, wjob, w = first_writer[var]
+            if (w.port.type, w.port.shape) != (x.type, x.shape):
+                rep.error("E093", sub.pos, f"subsystem '{sub.name}' reads '{var}' as {x.type} {x.shape}, but "
+                          f"subsystem '{wsub.name}' writes it as {w.port.type} {w.port.shape}",
+                          notes=[Note(x.readers[0].pos, "read here"), Note(w.pos, "written here")])
+
+
+def external_writers(app: Application) -> list[tuple[Subsystem, str, Job, object]]:
+    """The variables a subsystem reads from others that no other subsystem
+    writes: (subsystem, variable, job, External). W002 when checked, E092 at build."""
+    use = table_use(app)
+    missing = []
+    for sub, _, reads in use:
+        for var, (job, x) in sorted(reads.items()):
+            if not any(var in w for s, w, _ in use if s is not sub):
+                missing.append((sub, var, job, x))
+    return missing

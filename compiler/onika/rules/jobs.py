@@ -15,7 +15,7 @@ from typing import Callable, Optional
 
 from ..diagnostics import Note, Pos, Reporter, suggest
 from ..model import (GIVES_INITIAL, INPUTS, INTEGER_ELEMENTS, NEEDS_INITIAL, NUMERIC_ELEMENTS, OUTPUTS,
-                     Endpoint, Job, JobDecl, Module, ModifierValue, StateVar, Task, TaskDecl, Value)
+                     Endpoint, External, Job, JobDecl, Module, ModifierValue, StateVar, Task, TaskDecl, Value)
 from .values import range_problem, type_problem
 
 MAX_BASE_TICK_HZ = 10_000  # the common base tick must be at most this fast (period >= 100 us)
@@ -192,12 +192,29 @@ def agree(var: str, ends: list[Endpoint], rep: Reporter) -> None:
                       help="connect ports of the same shape, or rename one to another variable")
 
 
-def symbolic_lengths(ends_by_var: dict[str, list[Endpoint]], writer_of: dict[str, Endpoint], rep: Reporter) -> None:
-    """E036: a symbolic length names a scalar integer out-const that the job provides."""
+def external_variables(job: JobDecl, ends_by_var: dict[str, list[Endpoint]], rep: Reporter) -> None:
+    """E037: a job's external variables (written by another subsystem) are
+    read by some task of the job and written by none."""
+    for name, pos in job.external:
+        ends = ends_by_var.get(name, [])
+        writers = [e for e in ends if e.port.mode in OUTPUTS]
+        if writers:
+            rep.error("E037", pos, f"'{name}' is external (written by another subsystem), but {_describe(writers[0])} "
+                      "writes it in this job", notes=[Note(writers[0].pos, "written here")],
+                      help="remove it from 'external', or rename the output")
+        elif not ends:
+            rep.error("E037", pos, f"'{name}' is external, but no task of job '{job.name}' reads it"
+                      f"{suggest(name, ends_by_var)}", help="remove it from 'external'")
+
+
+def symbolic_lengths(ends_by_var: dict[str, list[Endpoint]], writer_of: dict[str, Endpoint], rep: Reporter,
+                     external: frozenset = frozenset()) -> None:
+    """E036: a symbolic length names a scalar integer out-const that the job
+    provides (or an external variable, which another subsystem provides)."""
     for var, ends in ends_by_var.items():
         for e in ends:
             s = e.port.shape
-            if s.kind != "symbolic":
+            if s.kind != "symbolic" or s.symbol in external:
                 continue
             w = writer_of.get(s.symbol)
             if w is None:
@@ -286,18 +303,22 @@ def one_object_type(job: JobDecl, tasks: list[Task], rep: Reporter) -> tuple[Opt
     return (types[0] if types else None), tuple((t.name, m.name) for t, m in slots)
 
 
-def post_condition(job: JobDecl, variables: dict[str, StateVar], rep: Reporter) -> bool:
+def post_condition(job: JobDecl, variables: dict, rep: Reporter) -> bool:
     """E071: the post-condition names a state variable of the job. E072: a
     bare name is a scalar bool; a comparison is on a scalar number (bools
     compare only with == or != and true or false)."""
     c = job.until
+    if c.never:
+        return True
     v = variables.get(c.var)
     if v is None:
         rep.error("E071", c.pos, f"post-condition names '{c.var}', which is not a state variable of job '{job.name}'"
                   f"{suggest(c.var, variables)}",
                   help="name a variable that a task of this job writes")
         return False
-    where = Note(v.writer.pos, f"'{c.var}' is written by {_describe(v.writer)} as {v.type} {v.shape}")
+    first = v.writer if isinstance(v, StateVar) else v.readers[0]
+    where = Note(first.pos, f"'{c.var}' is {'written' if isinstance(v, StateVar) else 'read'} by "
+                            f"{_describe(first)} as {v.type} {v.shape}")
     if v.shape.kind != "scalar":
         rep.error("E072", c.pos, f"post-condition variable '{c.var}' has shape {v.shape}; it must be a scalar",
                   notes=[where])
@@ -372,6 +393,7 @@ def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job
     if broken:
         return None  # connections cannot be judged without every module
 
+    external = [n for n, _ in job.external]
     ends_by_var: dict[str, list[Endpoint]] = {}
     for t, m, ren in decls:
         for p in m.ports:
@@ -386,20 +408,23 @@ def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job
             writer_of[var] = writers[0]
             single_writer(var, writers, rep)
             initial_values(var, writers[0], readers, rep)
-        elif readers:
+        elif readers and var not in external:
             connected(var, readers, written, rep)
         agree(var, writers + readers, rep)
-    symbolic_lengths(ends_by_var, writer_of, rep)
+    external_variables(job, ends_by_var, rep)
+    symbolic_lengths(ends_by_var, writer_of, rep, frozenset(external))
     order, deps = init_order(job, ends_by_var, writer_of, rep)
     obj_type, slots = one_object_type(job, tasks, rep)
     variables = {v: StateVar(v, w.port.type, w.port.shape, w,
                              tuple(e for e in ends_by_var[v] if e.port.mode in INPUTS))
                  for v, w in sorted(writer_of.items())}
+    externals = tuple(External(n, ends_by_var[n][0].port.type, ends_by_var[n][0].port.shape, tuple(ends_by_var[n]))
+                      for n in sorted(external) if ends_by_var.get(n) and n not in writer_of)
     if job.until is not None:
-        post_condition(job, variables, rep)
+        post_condition(job, {**{x.name: x for x in externals}, **variables}, rep)
     tick = rates(f"job '{job.name}'", job.pos, freqs, rep)
     if rep.error_count > before or order is None or tick is None or job.until is None:
         return None
     return Job(decl=job, name=job.name, tasks=tuple(tasks), variables=tuple(variables.values()),
                init_order=order, init_deps=deps, object_type=obj_type, object_slots=slots, until=job.until,
-               timeout=job.timeout, base_tick=tick)
+               timeout=job.timeout, base_tick=tick, external=externals)
