@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import heapq
 import os
+import sys
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Optional
@@ -207,8 +208,8 @@ def _modifier(mv: ModifierValue, var_index: dict[str, int], out_dir: str) -> PMo
     else:
         data = mv.value.data if isinstance(mv.value.data, tuple) else (mv.value.data,)
         default = tuple(float(x) for x in data)
-    lo = m.min if m.min is not None else (0.0 if m.type in ("bool", "uint32") else -1.0e300)
-    hi = m.max if m.max is not None else (1.0 if m.type == "bool" else 1.0e300)
+    lo = m.min if m.min is not None else (0.0 if m.type in ("bool", "uint32") else -sys.float_info.max)
+    hi = m.max if m.max is not None else (1.0 if m.type == "bool" else sys.float_info.max)
     if m.type == "uint32":
         lo, hi = max(lo, 0.0), min(hi, 4294967295.0)
     elif m.type == "int32":

@@ -1,0 +1,2 @@
+kind: job
+name: "a\ud83eb"
