@@ -13,7 +13,7 @@ DEB_PACKAGES := gcc g++ make pkg-config libmujoco-dev libsimbody-dev liburdfdom-
 APP          := examples/apps/tour.app.yaml
 SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all run test test-python test-runtime setup deps venv clean
+.PHONY: all run test test-python test-runtime fuzz setup deps venv clean
 
 all: run
 
@@ -32,6 +32,10 @@ test-runtime: deps
 
 test-python: setup
 	$(VENV)/bin/python -m pytest -q tests
+
+## fuzz: a long pass of the document fuzzer (the suite runs a quick one)
+fuzz: setup
+	ONIKA_FUZZ_EXAMPLES=20000 $(VENV)/bin/python -m pytest -q tests/fuzz
 
 setup: deps venv
 

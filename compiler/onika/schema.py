@@ -45,9 +45,45 @@ def _registry() -> Registry:
 
 @lru_cache(maxsize=None)
 def validator(kind: str) -> Draft7Validator:
-    name = KINDS[kind][0]
-    schema = _registry().contents(name)
-    return Draft7Validator(schema, registry=_registry())
+    """The validator of a kind, with common.schema.json's definitions bundled
+    in (the same schema; only the $ref lookups across files are saved)."""
+    return Draft7Validator(_bundled(KINDS[kind][0]))
+
+
+def _bundled(name: str) -> dict:
+    import copy
+    schema = copy.deepcopy(_registry().contents(name))
+    common = _registry().contents("common.schema.json")["definitions"]
+    prefix = "common.schema.json#/definitions/"
+
+    def walk(node):
+        if isinstance(node, dict):
+            ref = node.get("$ref")
+            if isinstance(ref, str) and ref.startswith(prefix):
+                node["$ref"] = "#/definitions/common__" + ref[len(prefix):]
+            for v in node.values():
+                walk(v)
+        elif isinstance(node, list):
+            for v in node:
+                walk(v)
+
+    def walk_common(node):  # refs inside common.schema.json point at its own definitions
+        if isinstance(node, dict):
+            ref = node.get("$ref")
+            if isinstance(ref, str) and ref.startswith("#/definitions/"):
+                node["$ref"] = "#/definitions/common__" + ref[len("#/definitions/"):]
+            for v in node.values():
+                walk_common(v)
+        elif isinstance(node, list):
+            for v in node:
+                walk_common(v)
+
+    walk(schema)
+    defs = schema.setdefault("definitions", {})
+    for k, v in common.items():
+        defs["common__" + k] = copy.deepcopy(v)
+        walk_common(defs["common__" + k])
+    return schema
 
 
 def schema_of(kind: str) -> dict:

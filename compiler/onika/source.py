@@ -11,6 +11,7 @@ Nothing here raises: every problem becomes a diagnostic.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from typing import Any, Optional, Union
 
@@ -189,10 +190,32 @@ def read_text(path: str, data: bytes, rep: Reporter) -> Optional[str]:
     return text
 
 
+_ALIAS = re.compile(r"(?:^|[\s\[{,:])\*[^\s\[\]{},]")
+C_SAFE_DEPTH = 2000  # libyaml's composer recurses in C: only documents provably shallower go to it
+
+
+def _parser_for(text: str) -> YAML:
+    """libyaml (ruamel.yaml.clib) when the document is provably shallow and
+    has no alias, for speed; otherwise the pure-Python composer, which
+    stops deep nesting with a RecursionError instead of crashing and tells
+    where each alias is written."""
+    longest = max((len(l) for l in text.splitlines()), default=0)
+    shallow = text.count("[") + text.count("{") + longest < C_SAFE_DEPTH
+    if shallow and not _ALIAS.search(text):
+        try:
+            y = YAML(typ="safe")
+            if "CParser" in y.Parser.__name__:
+                return y
+        except Exception:  # the C extension is optional; fall back to the pure parser
+            pass
+    y = YAML(typ="safe", pure=True)
+    y.Composer = _PositionedComposer
+    return y
+
+
 def parse(path: str, text: str, rep: Reporter) -> SourceFile:
     """Parse YAML text into a Node tree, reporting problems (E001, E005, E006, E007)."""
-    yaml = YAML(typ="safe", pure=True)
-    yaml.Composer = _PositionedComposer
+    yaml = _parser_for(text)
     lines = text.splitlines()
     try:
         graph = yaml.compose(text)

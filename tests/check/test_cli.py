@@ -160,7 +160,8 @@ def test_onika_path_finds_and_ambiguity_is_reported(tmp_path):
 
 def test_folders_are_expanded(tmp_path):
     r = run_onika(["check", ROOT / "examples"], cwd=tmp_path)
-    assert r.returncode == 0 and "6 documents checked" in r.stderr
+    n = sum(1 for p in (ROOT / "examples").rglob("*.yaml") if p.name.endswith((".job.yaml", ".app.yaml", ".types.yaml")))
+    assert r.returncode == 0 and f"{n} documents checked" in r.stderr
     r = run_onika(["check", tmp_path], cwd=tmp_path)
     assert r.returncode == 2 and "no Onika documents" in r.stderr
 
