@@ -66,13 +66,26 @@ def _pkg_config(pkgs: list[str], flag: str, rep: Reporter, pos) -> Optional[list
     return shlex.split(r.stdout)
 
 
-def build(plan: Plan, out: Path, rep: Reporter) -> Optional[Path]:
-    """Build the program into out/; returns the executable, or None after reporting."""
+SANITIZERS = {
+    "address": ["-fsanitize=address,undefined", "-fno-omit-frame-pointer", "-fno-sanitize-recover=all"],
+    "thread": ["-fsanitize=thread"],
+}
+
+
+def build(plan: Plan, out: Path, rep: Reporter, sanitize: Optional[str] = None) -> Optional[Path]:
+    """Build the program into out/; returns the executable, or None after reporting.
+    sanitize: None, "address" (AddressSanitizer with UndefinedBehaviorSanitizer) or
+    "thread" (ThreadSanitizer): everything, the runtime included, is built with it."""
     out.mkdir(parents=True, exist_ok=True)
     write_sources(plan, out)
     cc = os.environ.get("CC", "cc")
     cxx = os.environ.get("CXX", "c++")
-    if not _run(["make", "-s", "-C", str(RUNTIME)], "building the runtime (make -C runtime)", rep):
+    san = SANITIZERS[sanitize] if sanitize else []
+    rt_build = RUNTIME / "build" / (f"san-{sanitize}" if sanitize else "")
+    make = ["make", "-s", "-C", str(RUNTIME)]
+    if sanitize:
+        make += [f"BUILD={rt_build.relative_to(RUNTIME)}", f"OPT=-O1 -g {' '.join(san)}", str(rt_build.relative_to(RUNTIME) / "libonika_rt.a")]
+    if not _run(make, "building the runtime (make -C runtime)", rep):
         return None
     include = ["-I", str(RUNTIME / "include"), "-I", str(out / "include")]
     objs: list[str] = []
@@ -91,7 +104,7 @@ def build(plan: Plan, out: Path, rep: Reporter) -> Optional[Path]:
             cplusplus |= is_cxx
             obj = obj_dir / m.name / (Path(src).name + ".o")
             obj.parent.mkdir(parents=True, exist_ok=True)
-            cmd = [cxx if is_cxx else cc, *(CXX_FLAGS if is_cxx else C_FLAGS), *include, *cflags,
+            cmd = [cxx if is_cxx else cc, *(CXX_FLAGS if is_cxx else C_FLAGS), *san, *include, *cflags,
                    "-c", str(mdir / src), "-o", str(obj)]
             if not _run(cmd, f"compiling {src} of module '{m.name}'", rep, m.pos):
                 return None
@@ -99,14 +112,14 @@ def build(plan: Plan, out: Path, rep: Reporter) -> Optional[Path]:
         libs += [f"-l{lib}" for lib in m.libraries if f"-l{lib}" not in libs]
         pkgs += [p for p in mpkgs if p not in pkgs]
     prog_obj = obj_dir / f"{plan.name}.o"
-    if not _run([cc, *C_FLAGS, *include, "-c", str(out / f"{plan.name}.c"), "-o", str(prog_obj)],
+    if not _run([cc, *C_FLAGS, *san, *include, "-c", str(out / f"{plan.name}.c"), "-o", str(prog_obj)],
                 f"compiling the generated {plan.name}.c", rep):
         return None
     plibs = _pkg_config(pkgs, "--libs", rep, None)
     if plibs is None:
         return None
     exe = out / plan.name
-    link = [cxx if cplusplus else cc, "-o", str(exe), str(prog_obj), *objs, str(RUNTIME / "build" / "libonika_rt.a"),
+    link = [cxx if cplusplus else cc, *san, "-o", str(exe), str(prog_obj), *objs, str(rt_build / "libonika_rt.a"),
             *libs, *plibs, "-lpthread", "-lm"]
     if not _run(link, f"linking {exe.name}", rep):
         return None

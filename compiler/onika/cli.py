@@ -48,6 +48,8 @@ def _parser() -> argparse.ArgumentParser:
     b = sub.add_parser("build", help="generate C for a complete application and build the program")
     b.add_argument("app", metavar="APP", help="an application file, or an application name on the search path")
     b.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the sources and the executable")
+    b.add_argument("--sanitize", choices=("address", "thread"),
+                   help="build everything with AddressSanitizer+UndefinedBehaviorSanitizer, or ThreadSanitizer")
     r = sub.add_parser("run", help="build an application, then run it",
                        description="Build APP (into build/APP unless -o is given), then run the program with "
                                    "the arguments after '--' (see the program's --help).")
@@ -139,7 +141,7 @@ def cmd_lexicon(args) -> int:
     return EXIT_OK
 
 
-def _build(app_arg: str, out_arg: Optional[str]) -> tuple[int, Optional[Path]]:
+def _build(app_arg: str, out_arg: Optional[str], sanitize: Optional[str] = None) -> tuple[int, Optional[Path]]:
     """Check, plan and build an application; (status, executable)."""
     from .build import build
     from .plan import make_plan
@@ -165,7 +167,7 @@ def _build(app_arg: str, out_arg: Optional[str]) -> tuple[int, Optional[Path]]:
         out = Path(out_arg) if out_arg else Path("build") / name
         plan = make_plan(app, ws.shown(path.resolve()), str(out.resolve()), ws.rep)
         if plan is not None:
-            exe = build(plan, out, ws.rep)
+            exe = build(plan, out, ws.rep, sanitize)
     status = _print_diagnostics(ws, "text")
     if exe is None:
         return (status or EXIT_ERRORS), None
@@ -174,7 +176,7 @@ def _build(app_arg: str, out_arg: Optional[str]) -> tuple[int, Optional[Path]]:
 
 
 def cmd_build(args) -> int:
-    return _build(args.app, args.output)[0]
+    return _build(args.app, args.output, args.sanitize)[0]
 
 
 def cmd_run(args) -> int:
