@@ -2,6 +2,7 @@
 #   make          build/libonika_rt.a
 #   make test     build and run the unit tests (prints "N passed, 0 failed")
 #   make asan-test  same, with -fsanitize=address,undefined (in build/asan)
+#   make tsan-test  same, with -fsanitize=thread (in build/tsan): must report no race
 #   make demo     build/onk_demo: the stub program behind a generated-style main
 #   make clean
 AR      ?= ar
@@ -16,11 +17,17 @@ OBJS    := $(SRCS:src/%.c=$(BUILD)/obj/%.o)
 LIB     := $(BUILD)/libonika_rt.a
 TSRCS   := tests/test_main.c tests/stub_modules.c tests/stub_program.c
 TOBJS   := $(TSRCS:tests/%.c=$(BUILD)/tobj/%.o)
+# Test-only modules of the torn-read check (tests/parallel/modules), built
+# against hand-written ports headers (tests/ports) in the generated form.
+PMODS   := ../tests/parallel/modules
+PSRCS   := $(PMODS)/stamp_writer/stamp_writer.c $(PMODS)/stamp_checker/stamp_checker.c
+POBJS   := $(BUILD)/tobj/stamp_writer.o $(BUILD)/tobj/stamp_checker.o
+TOBJS   += $(POBJS)
 TBIN    := $(BUILD)/onk_tests
 HDRS    := include/onika.h src/onk_internal.h
 THDRS   := $(HDRS) tests/stub.h
 
-.PHONY: all test asan-test demo clean
+.PHONY: all test asan-test tsan-test demo clean
 all: $(LIB)
 demo: $(DEMO)
 
@@ -37,19 +44,31 @@ $(BUILD)/tobj/%.o: tests/%.c $(THDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Isrc -c $< -o $@
 
+$(BUILD)/tobj/stamp_writer.o: $(PMODS)/stamp_writer/stamp_writer.c tests/ports/stamp_writer.ports.h include/onika.h
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests/ports -c $< -o $@
+$(BUILD)/tobj/stamp_checker.o: $(PMODS)/stamp_checker/stamp_checker.c tests/ports/stamp_checker.ports.h include/onika.h
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests/ports -c $< -o $@
+
 $(TBIN): $(TOBJS) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $(TOBJS) $(LIB) $(LDFLAGS) $(LDLIBS)
 
 DEMO    := $(BUILD)/onk_demo
-$(DEMO): $(BUILD)/tobj/stub_main.o $(BUILD)/tobj/stub_modules.o $(BUILD)/tobj/stub_program.o $(LIB)
+$(DEMO): $(BUILD)/tobj/stub_main.o $(BUILD)/tobj/stub_modules.o $(BUILD)/tobj/stub_program.o $(POBJS) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $(filter %.o,$^) $(LIB) $(LDFLAGS) $(LDLIBS)
 
 test: $(TBIN) $(DEMO)
-	cd $(BUILD) && ./onk_tests
+	cd $(BUILD) && $(TEST_ENV) ./onk_tests
 
 asan-test:
 	$(MAKE) BUILD=build/asan OPT="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
 	  LDFLAGS="-fsanitize=address,undefined" test
+
+# halt_on_error: any data race report fails the run.
+tsan-test:
+	$(MAKE) BUILD=build/tsan OPT="-O1 -g -fsanitize=thread -fno-omit-frame-pointer" \
+	  LDFLAGS="-fsanitize=thread" TEST_ENV="TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1" test
 
 clean:
 	rm -rf build

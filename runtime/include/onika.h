@@ -90,7 +90,8 @@
  *                        the previous tick (checked after all copy-outs of a
  *                        tick).  Also woken at job start.
  *   Within a tick, tasks run in the program's `init_order` (producers first),
- *   each doing copy-in, Cycle, copy-out.
+ *   each doing copy-in, Cycle, copy-out.  The tasks of one subsystem run on
+ *   that subsystem's thread, one after the other (see THREADS).
  *
  * JOBS, STEPS, RECONFIGURATION (seed 3.5)
  *   A subsystem executes its steps (job + optional object) in order.  After
@@ -104,9 +105,14 @@
  *   the last "arm: hold -> done").  After the last step the subsystem is
  *   done: its tasks are turned Off (reverse init order) and it stops
  *   ticking; Kill comes at application end.  The application ends when
- *   every subsystem is done.  A job whose ticks so far, times tick_ns,
- *   exceed its `timeout_s` is an error (exit 3), checked when its
- *   post-condition does not hold.
+ *   every subsystem that is not a service subsystem (onk_subsystem.service)
+ *   is done; the service subsystems are then stopped where they are (no
+ *   "-> done" line): their tasks are turned Off and Killed by the ordinary
+ *   shutdown.  A job whose ticks so far, times tick_ns, exceed its
+ *   `timeout_s` is an error (exit 3), checked when its post-condition does
+ *   not hold (for a service job that never ends: a watchdog).
+ *   A post-condition may read a variable written by another subsystem; its
+ *   `writer`, if any, is a task of the job (same subsystem).
  *   Objects: before the tasks of a step are turned On, the step's object
  *   values are written into the modifier slots listed in the job's `sinks`.
  *   A sink task that stays On across the boundary is turned Off and On again
@@ -131,36 +137,86 @@
  *
  * CLOCKS
  *   Tick n of a subsystem is at time n * tick_ns.
- *   simulated (default): as fast as possible; the plant is assumed to advance
- *            by one base tick period per tick, so time is n * tick_ns.
- *   --realtime: the executive sleeps with clock_nanosleep(CLOCK_MONOTONIC,
- *            TIMER_ABSTIME) until start + n * tick_ns.  Lateness (wake-up time
+ *   simulated (default): as fast as possible, in lockstep simulated time.
+ *            The plant is assumed to advance by one base tick period per
+ *            tick, so time is n * tick_ns.  At each instant t (the earliest
+ *            next tick over all running subsystems) every subsystem due at t
+ *            runs its tick, concurrently on its own thread; all of them meet
+ *            at a barrier before time advances.  So no subsystem ever runs
+ *            ahead of another in simulated time, and transitions happen at
+ *            the same simulated times as with a sequential executive.  With
+ *            one subsystem the run is deterministic, as before.
+ *   --realtime: each subsystem's thread sleeps on its own, with
+ *            clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME), until
+ *            t0 + n * tick_ns (t0: one common origin taken when the threads
+ *            are released; a sleep is cut in slices of at most 20 ms so that
+ *            a stop request is seen).  Per subsystem, lateness (wake-up time
  *            minus scheduled time) is recorded in a fixed histogram (1 us
  *            bins up to ONK_HIST_BINS us, plus overflow); an overrun is a
- *            tick whose work ended after the next tick's scheduled time (that
- *            tick then runs at once; no tick is skipped).  Mean, max and p99
- *            lateness and the overrun count are printed at exit.  Reported
- *            times (transitions, log, timeouts) are scheduled times.
+ *            tick whose work ended after that subsystem's next tick's
+ *            scheduled time (that tick then runs at once; no tick is
+ *            skipped).  Mean, max and p99 lateness and the overrun count of
+ *            all subsystems merged are printed at exit ("onika: realtime: N
+ *            ticks, ..."), then, with several subsystems, one such line per
+ *            subsystem ("onika: realtime: subsystem arm: ...").  Reported
+ *            times (transitions, log, timeouts) are scheduled times; the
+ *            final "at t=" is the last tick of a non-service subsystem.
+ *   Data crossing subsystems: a subsystem that reads a variable written by
+ *   another one sees the value of the writer's latest complete copy-out.
+ *   At an instant where both tick (or, in real time, when their ticks
+ *   overlap) that may be from before or after the writer's tick at that
+ *   instant: at most one tick of latency, and not deterministic.  Within a
+ *   subsystem the init-order rule above stays exact.
  *
  * THREADS
- *   This version steps all subsystems in one thread: at each step it runs
- *   every subsystem whose next tick time is the earliest.  All per-subsystem
- *   data is separate and every access to the global table goes through its
- *   mutex, so a later version can give each subsystem its own thread without
- *   changing the tables.  The reconfiguring flag is an atomic int.  The only
- *   global variable of the runtime is the volatile sig_atomic_t flag that the
- *   SIGINT/SIGTERM handler sets; the loop polls it every step (and a signal
- *   interrupts the real-time sleep), then shuts down in order.
+ *   One pthread per subsystem, created by onk_rt_start after every task of
+ *   start-up has been created (and the first jobs' tasks turned On) on the
+ *   calling thread, in the program's init_order, which is global across
+ *   subsystems (a task giving a const that a task of another subsystem
+ *   reads comes first).  A subsystem's thread runs its job sequence: its
+ *   ticks, job control, reconfigurations, post-conditions; its tasks are
+ *   never called from two threads at once.  Shutdown (Off then Kill in
+ *   reverse init order) runs on the calling thread after every subsystem
+ *   thread has stopped and been joined.
+ *   Shared data: the global state variable table, under its one mutex.
+ *   Every transfer (a task's copy-in or copy-out list, the log snapshot, a
+ *   post-condition or event check) is one complete set under the lock,
+ *   taken once per copy list, never per variable, so no read can see a
+ *   half-written set.  No allocation after start-up.
+ *   Module routines: Cycle, On, Off, Error and Clear of tasks of different
+ *   subsystems may run at the same time; Init and Kill never run
+ *   concurrently with another Init or Kill (a runtime mutex serializes them:
+ *   static-mode reconfigurations of two subsystems may coincide).  A module
+ *   with global state beyond its ctx->state must protect it in Cycle.
+ *   The reconfiguring flag is an atomic int (global: any subsystem's
+ *   reconfiguration tick raises it for every task).
+ *   Messages: every line (transition, error) is written with one stdio
+ *   call, so lines printed by different threads never interleave within a
+ *   line; their order between subsystems at one instant is not fixed.
+ *   Signals: the only global variable of the runtime is the lock-free
+ *   atomic int that the SIGINT/SIGTERM handler installed by onk_main sets
+ *   (on whichever thread receives the signal).  Simulated: checked after
+ *   every instant.  Real time: every thread checks it before and after each
+ *   tick and when its sleep is interrupted, and the calling thread waits on
+ *   a semaphore that a signal interrupts; the first to see it asks every
+ *   thread to stop.  Then the orderly shutdown runs: exit 130 or 143.
+ *   The first error or timeout stops the application the same way; in one
+ *   simulated instant, the lowest-index subsystem's code wins.
  *
  * COMMAND LINE (parsed by onk_main)
  *   --duration SECONDS    stop after this much (simulated or real) time:
  *                         only ticks scheduled at t < SECONDS run;
- *                         stopping before every subsystem is done -> exit 5
+ *                         stopping before every non-service subsystem is
+ *                         done -> exit 5 (the message lists those)
  *   --realtime            real-time clock (default: simulated)
  *   --mode static|dynamic reconfiguration mode (default from the table)
- *   --log FILE.csv        CSV log, one row per executive step (= every base
- *                         tick with one subsystem): time,cycle,<columns>;
- *                         "cycle" is the step count; a column per element
+ *   --log FILE.csv        CSV log, one row per executive step (simulated:
+ *                         per lockstep instant, = every base tick with one
+ *                         subsystem; real time: per tick of any subsystem,
+ *                         in the order the ticks ended, with that tick's
+ *                         time), each a consistent snapshot of the table:
+ *                         time,cycle,<columns>;
+ *                         "cycle" is the row count; a column per element
  *                         ("name" for capacity-1 variables, else "name[i]",
  *                         as many as the count resolved at start-up);
  *                         time %.6f s; bool/ints as integers; f64 %.15g;
@@ -213,7 +269,8 @@ extern "C" {
 /* ===================================================================== */
 /* EXIT CODES (returned by onk_main)                                      */
 /* ===================================================================== */
-#define ONK_EXIT_DONE      0   /* every subsystem completed its steps          */
+#define ONK_EXIT_DONE      0   /* every non-service subsystem completed its
+                                  steps                                       */
 #define ONK_EXIT_ERROR     1   /* task error (init failure, unrecovered error
                                   under policy FAIL) -> the job failed        */
 #define ONK_EXIT_USAGE     2   /* bad command line (incl. --set errors)        */
@@ -429,6 +486,17 @@ typedef struct {
     uint32_t n_jobs;
     const onk_step *steps;     /* [n_steps] >= 1, executed in order           */
     uint32_t n_steps;
+    uint8_t service;           /* 0 (default): the application ends when every
+                                  such subsystem is done.  1: a service
+                                  subsystem (e.g. the task that owns and steps
+                                  a shared world): it runs until the others
+                                  are done, then is stopped (its tasks are
+                                  turned Off and Killed in the ordinary
+                                  shutdown).  Its job may have post.var = -1
+                                  (never holds); its timeout_s still applies,
+                                  as a watchdog (0: none).  At least one
+                                  subsystem must not be a service (table
+                                  validation).                               */
 } onk_subsystem;
 
 typedef enum { ONK_MODE_STATIC = 0, ONK_MODE_DYNAMIC = 1 } onk_mode;
@@ -558,25 +626,37 @@ typedef struct onk_rt onk_rt;  /* the runtime's mutable data (opaque)       */
 onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg,
                    FILE *out, FILE *err, int *code);
 
-/* Create and turn on the first jobs' tasks, write the log header.  Returns
- * ONK_RUNNING, or an ONK_EXIT_* code if start-up failed (then call
- * onk_rt_shutdown). */
+/* Create (in init order, across subsystems) and turn on the first jobs'
+ * tasks, write the log header, then start one thread per subsystem (idle
+ * until onk_rt_step or onk_rt_run).  Returns ONK_RUNNING, or an ONK_EXIT_*
+ * code if start-up failed (then call onk_rt_shutdown). */
 int onk_rt_start(onk_rt *rt);
 
-/* Run one executive step (every subsystem whose next tick is earliest; in
- * real-time mode sleeps first) and write one log row.  Returns ONK_RUNNING,
- * ONK_EXIT_DONE when every subsystem is done, or another ONK_EXIT_* code
- * (error, timeout, duration, signal). */
+/* Run one lockstep instant (see THREADS): every subsystem whose next tick
+ * is the earliest ticks once, concurrently on its own thread, and they meet
+ * at a barrier; then one log row is written.  In real-time mode each due
+ * subsystem's thread first sleeps until the instant.  Returns ONK_RUNNING,
+ * ONK_EXIT_DONE when every non-service subsystem is done, or another
+ * ONK_EXIT_* code (error, timeout, duration, signal). */
 int onk_rt_step(onk_rt *rt);
 
-/* Orderly shutdown: Off then Kill in reverse init order, flush the log,
- * print real-time statistics.  Idempotent. */
+/* Run to the end (what onk_main does after onk_rt_start): simulated clock,
+ * lockstep instants as onk_rt_step, back to back; real-time clock, every
+ * subsystem free-runs at its own absolute tick times until every
+ * non-service subsystem is done (then the services are stopped), a task or
+ * job error, a timeout, --duration, or a signal.  Returns the exit code. */
+int onk_rt_run(onk_rt *rt);
+
+/* Orderly shutdown: stop and join every subsystem thread, then Off and
+ * Kill in reverse init order (on the calling thread), flush the log, print
+ * real-time statistics.  Idempotent. */
 void onk_rt_shutdown(onk_rt *rt);
 
 /* Free everything (calls onk_rt_shutdown if needed). */
 void onk_rt_free(onk_rt *rt);
 
-/* Inspection (read-only, for tests and tools). */
+/* Inspection (read-only, for tests and tools; call between steps or after
+ * onk_rt_run, when every subsystem thread is idle). */
 onk_task_state onk_rt_task_state(const onk_rt *rt, uint32_t task);
 const onk_ctx *onk_rt_task_ctx(const onk_rt *rt, uint32_t task);
 const void *onk_rt_var(const onk_rt *rt, uint32_t var);   /* in global table */

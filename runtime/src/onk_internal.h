@@ -10,7 +10,9 @@
 #include "onika.h"
 
 #include <pthread.h>
+#include <semaphore.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <time.h>
 
 /* One entry of a flat copy list between the global and a local table. */
@@ -55,8 +57,15 @@ typedef struct {
     int report;                     /* entered ERROR; job control not told yet */
 } onk_task_rt;
 
-/* Mutable data of one subsystem. */
-typedef struct {
+/* Internal tick result: the tick did not run (stop requested or a signal
+ * arrived during the real-time sleep). */
+#define ONK_STOPPED (-2)
+
+/* Mutable data of one subsystem.  Everything but the fields marked "sync"
+ * is touched only by the subsystem's own thread while threads run (and by
+ * the main thread before they start and after they stopped). */
+typedef struct onk_ss_rt {
+    struct onk_rt *rt;              /* back pointer (thread argument)          */
     const onk_subsystem *def;       /* table row                              */
     uint32_t index;                 /* index in prog->subsystems              */
     uint32_t step;                  /* current step; def->n_steps when done   */
@@ -67,6 +76,25 @@ typedef struct {
     int done;                       /* every step completed                   */
     uint8_t *need;                  /* [n_tasks] 1 if the current job needs
                                        the task (recomputed at boundaries)    */
+
+    /* thread */
+    pthread_t thread;               /* the subsystem's pthread                */
+    int thread_ok;                  /* created (joined at shutdown)           */
+    pthread_cond_t go;              /* sync: wakes the thread                 */
+    int go_ok;                      /* condition variable initialized         */
+    int due;                        /* sync: run one tick in this instant     */
+    int ran;                        /* sync: ticked in the current instant    */
+    int rc;                         /* sync: result of that tick              */
+    int free_run;                   /* sync: start free-running (real time)   */
+    int exited;                     /* sync: free run ended                   */
+    int exit_rc;                    /* sync: why (ONK_EXIT_DONE when its steps
+                                       completed, ONK_STOPPED, or a code)     */
+
+    /* real-time statistics of this subsystem's ticks */
+    uint32_t *hist;                 /* [ONK_HIST_BINS + 1] lateness, 1 us bins */
+    uint64_t lat_n, lat_sum_ns, lat_max_ns; /* lateness samples, sum, max    */
+    uint64_t overruns;              /* ticks that ended after the next tick's
+                                       scheduled time                         */
 } onk_ss_rt;
 
 struct onk_rt {
@@ -76,6 +104,12 @@ struct onk_rt {
 
     pthread_mutex_t lock;           /* protects `global` (one per table)      */
     int lock_ok;                    /* lock initialized                       */
+    pthread_mutex_t life_lock;      /* serializes Init and Kill routines      */
+    pthread_mutex_t log_lock;       /* serializes CSV rows                    */
+    pthread_mutex_t sync;           /* protects the "sync" fields             */
+    pthread_cond_t main_cv;         /* sync: an instant sequence ended        */
+    sem_t doorbell;                 /* free run: a thread ended (posted)      */
+    int sync_ok;                    /* the five above initialized             */
     uint8_t *global;                /* global state variable table, table_size */
     uint32_t *var_count;            /* [n_vars] resolved element counts       */
 
@@ -85,8 +119,18 @@ struct onk_rt {
     atomic_int reconfiguring;       /* subsystems in a multi-tick
                                        reconfiguration (flag = nonzero)      */
 
-    uint64_t steps;                 /* executive steps run                    */
+    uint64_t steps;                 /* log rows written (the "cycle" column)   */
     uint64_t now_ns;                /* time of the current step, ns           */
+
+    /* threads (lockstep instants and free run), all "sync" */
+    int threads_started;            /* every subsystem thread created         */
+    int quit;                       /* threads must exit                      */
+    int busy;                       /* a sequence of instants is running      */
+    uint64_t budget;                /* instants still to start in it          */
+    uint32_t arrive_left;           /* due subsystems still ticking           */
+    int result;                     /* the sequence's result                  */
+    atomic_int stop;                /* free run: ONK_RUNNING, or the exit code
+                                       that stops every thread                */
 
     /* CSV log */
     FILE *log;                      /* NULL: no log                           */
@@ -96,20 +140,18 @@ struct onk_rt {
     uint32_t n_log_vars;
     uint8_t *log_snap;              /* table_size bytes, copy taken under lock */
 
-    /* real-time clock */
-    struct timespec t0;             /* CLOCK_MONOTONIC at the first step      */
+    /* real-time clock (per-subsystem statistics in onk_ss_rt) */
+    struct timespec t0;             /* CLOCK_MONOTONIC at the first step, set
+                                       before threads are released            */
     int t0_set;
-    uint32_t *hist;                 /* [ONK_HIST_BINS + 1] lateness, 1 us bins */
-    uint64_t lat_n, lat_sum_ns, lat_max_ns; /* lateness samples, sum, max    */
-    uint64_t overruns;              /* ticks that ended after the next one's
-                                       scheduled time                         */
 
     int started;                    /* onk_rt_start called                    */
     int shut;                       /* onk_rt_shutdown done                   */
 };
 
-/* Signal flag set by the handler installed in onk_main (0: none). */
-extern volatile sig_atomic_t onk_signal_received;
+/* Signal flag set by the handler installed in onk_main (0: none).  A
+ * lock-free atomic (async-signal-safe, C11 7.14.1.1), read by every thread. */
+extern atomic_int onk_signal_received;
 
 /* onk_rt.c */
 uint32_t onk_type_size(onk_type t);
@@ -120,10 +162,11 @@ int onk_apply_set(onk_rt *rt, const char *spec);
 /* onk_main.c */
 int onk_log_open(onk_rt *rt);            /* 0 or ONK_EXIT_USAGE/STARTUP */
 void onk_log_header(onk_rt *rt);
-void onk_log_row(onk_rt *rt);
+void onk_log_row(onk_rt *rt, uint64_t t_ns);
 void onk_log_close(onk_rt *rt);
 void onk_rt_stats(onk_rt *rt);
-int onk_rt_wait(onk_rt *rt, uint64_t t_ns);
-void onk_rt_after_step(onk_rt *rt, uint64_t next_ns);
+void onk_rt_set_t0(onk_rt *rt);
+int onk_ss_wait(onk_rt *rt, onk_ss_rt *ss, uint64_t t_ns);     /* -1: stop/signal */
+void onk_ss_after_tick(onk_rt *rt, onk_ss_rt *ss, uint64_t next_ns);
 
 #endif

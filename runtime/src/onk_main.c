@@ -9,10 +9,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The only global of the runtime: a signal handler can reach nothing else. */
-volatile sig_atomic_t onk_signal_received = 0;
+/* The only global of the runtime: a signal handler can reach nothing else.
+ * A lock-free atomic int, so the handler (on whichever thread the signal is
+ * delivered to) may set it and every subsystem thread may read it. */
+atomic_int onk_signal_received = 0;
 
-static void on_signal(int sig) { onk_signal_received = sig; }
+static void on_signal(int sig) { atomic_store(&onk_signal_received, sig); }
 
 /* ------------------------------------------------------------------ */
 /* command line                                                        */
@@ -200,14 +202,17 @@ void onk_log_header(onk_rt *rt)
     fputc('\n', rt->log);
 }
 
-void onk_log_row(onk_rt *rt)
+/* One row: the time t_ns of the step (or, in a free run, of the tick that
+ * just ran), the row count, and a consistent snapshot of the table. */
+void onk_log_row(onk_rt *rt, uint64_t t_ns)
 {
     if (!rt->log) return;
     const onk_program *p = rt->prog;
+    pthread_mutex_lock(&rt->log_lock);
     pthread_mutex_lock(&rt->lock);
     memcpy(rt->log_snap, rt->global, p->table_size);
     pthread_mutex_unlock(&rt->lock);
-    fprintf(rt->log, "%.6f,%llu", (double)rt->now_ns / 1e9, (unsigned long long)rt->steps);
+    fprintf(rt->log, "%.6f,%llu", (double)t_ns / 1e9, (unsigned long long)rt->steps++);
     for (uint32_t i = 0; i < rt->n_log_vars; i++) {
         const onk_var *v = &p->vars[rt->log_vars[i]];
         const uint8_t *base = rt->log_snap + v->offset;
@@ -222,6 +227,7 @@ void onk_log_row(onk_rt *rt)
         }
     }
     fputc('\n', rt->log);
+    pthread_mutex_unlock(&rt->log_lock);
 }
 
 void onk_log_close(onk_rt *rt)
@@ -256,46 +262,74 @@ static int64_t ts_diff_ns(struct timespec a, struct timespec b) /* a - b */
     return (int64_t)(a.tv_sec - b.tv_sec) * 1000000000 + (a.tv_nsec - b.tv_nsec);
 }
 
-/* Sleep until start + t_ns; record lateness.  Returns -1 on a signal. */
-int onk_rt_wait(onk_rt *rt, uint64_t t_ns)
+/* The common time origin of every subsystem's ticks (threads idle). */
+void onk_rt_set_t0(onk_rt *rt)
 {
-    if (!rt->t0_set) {
-        clock_gettime(CLOCK_MONOTONIC, &rt->t0);
-        rt->t0_set = 1;
-    }
+    clock_gettime(CLOCK_MONOTONIC, &rt->t0);
+    rt->t0_set = 1;
+}
+
+/* Longest single sleep: a stop request (another subsystem failed or ended
+ * the application) is seen within this time even by a slow subsystem. */
+#define ONK_SLEEP_SLICE_NS 20000000u
+
+/* Sleep until t0 + t_ns (absolute, CLOCK_MONOTONIC); record subsystem ss's
+ * lateness.  Returns -1, without recording, if a signal arrived or a stop
+ * was requested first. */
+int onk_ss_wait(onk_rt *rt, onk_ss_rt *ss, uint64_t t_ns)
+{
     struct timespec target = ts_add(rt->t0, t_ns), now;
-    int r;
-    while ((r = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &target, NULL)) == EINTR)
-        if (onk_signal_received) return -1;
-    clock_gettime(CLOCK_MONOTONIC, &now);
+    for (;;) {
+        if (atomic_load(&onk_signal_received) || atomic_load(&rt->stop) != ONK_RUNNING) return -1;
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        int64_t left = ts_diff_ns(target, now);
+        if (left <= 0) break;
+        struct timespec wake = left > (int64_t)ONK_SLEEP_SLICE_NS ? ts_add(now, ONK_SLEEP_SLICE_NS) : target;
+        int r = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, NULL);
+        if (r == 0 && left <= (int64_t)ONK_SLEEP_SLICE_NS) {
+            clock_gettime(CLOCK_MONOTONIC, &now);
+            break;
+        }
+        /* EINTR (a signal: checked above) or a slice ended: loop */
+    }
     int64_t late = ts_diff_ns(now, target);
     if (late < 0) late = 0;
     uint64_t bin = (uint64_t)late / 1000u;
-    rt->hist[bin < ONK_HIST_BINS ? bin : ONK_HIST_BINS]++;
-    rt->lat_n++;
-    rt->lat_sum_ns += (uint64_t)late;
-    if ((uint64_t)late > rt->lat_max_ns) rt->lat_max_ns = (uint64_t)late;
+    ss->hist[bin < ONK_HIST_BINS ? bin : ONK_HIST_BINS]++;
+    ss->lat_n++;
+    ss->lat_sum_ns += (uint64_t)late;
+    if ((uint64_t)late > ss->lat_max_ns) ss->lat_max_ns = (uint64_t)late;
     return 0;
 }
 
-/* After a step: an overrun if the work ended after the next tick's time. */
-void onk_rt_after_step(onk_rt *rt, uint64_t next_ns)
+/* After a tick: an overrun if the work ended after the next tick's time. */
+void onk_ss_after_tick(onk_rt *rt, onk_ss_rt *ss, uint64_t next_ns)
 {
     struct timespec now, next = ts_add(rt->t0, next_ns);
     clock_gettime(CLOCK_MONOTONIC, &now);
-    if (ts_diff_ns(now, next) > 0) rt->overruns++;
+    if (ts_diff_ns(now, next) > 0) ss->overruns++;
 }
 
-void onk_rt_stats(onk_rt *rt)
+/* "N ticks, M overruns, lateness mean ..., p99 ..., max ..." for the
+ * subsystems s0 .. s1-1 together. */
+static void stats_line(onk_rt *rt, const char *what, uint32_t s0, uint32_t s1)
 {
-    if (rt->lat_n == 0) {
-        fprintf(rt->err, "onika: realtime: no tick run\n");
+    uint64_t n = 0, sum = 0, max = 0, over = 0;
+    for (uint32_t s = s0; s < s1; s++) {
+        const onk_ss_rt *ss = &rt->ss[s];
+        n += ss->lat_n;
+        sum += ss->lat_sum_ns;
+        if (ss->lat_max_ns > max) max = ss->lat_max_ns;
+        over += ss->overruns;
+    }
+    if (n == 0) {
+        fprintf(rt->err, "onika: realtime:%s no tick run\n", what);
         return;
     }
-    uint64_t want = (rt->lat_n * 99 + 99) / 100, cum = 0; /* ceil(0.99 n) */
+    uint64_t want = (n * 99 + 99) / 100, cum = 0; /* ceil(0.99 n) */
     uint32_t b;
     for (b = 0; b < ONK_HIST_BINS; b++) {
-        cum += rt->hist[b];
+        for (uint32_t s = s0; s < s1; s++) cum += rt->ss[s].hist[b];
         if (cum >= want) break;
     }
     char p99[48];
@@ -303,10 +337,22 @@ void onk_rt_stats(onk_rt *rt)
         snprintf(p99, sizeof p99, "%u us", b + 1);
     else
         snprintf(p99, sizeof p99, ">%u us", ONK_HIST_BINS);
-    fprintf(rt->err,
-            "onika: realtime: %llu ticks, %llu overruns, lateness mean %.1f us, p99 %s, max %.1f us\n",
-            (unsigned long long)rt->lat_n, (unsigned long long)rt->overruns,
-            (double)rt->lat_sum_ns / (double)rt->lat_n / 1e3, p99, (double)rt->lat_max_ns / 1e3);
+    fprintf(rt->err, "onika: realtime:%s %llu ticks, %llu overruns, lateness mean %.1f us, p99 %s, max %.1f us\n",
+            what, (unsigned long long)n, (unsigned long long)over, (double)sum / (double)n / 1e3, p99,
+            (double)max / 1e3);
+}
+
+/* At shutdown (threads stopped): every subsystem's ticks together, then,
+ * with several subsystems, each one's. */
+void onk_rt_stats(onk_rt *rt)
+{
+    uint32_t n = rt->prog->n_subsystems;
+    stats_line(rt, "", 0, n);
+    for (uint32_t s = 0; n > 1 && s < n; s++) {
+        char what[128];
+        snprintf(what, sizeof what, " subsystem %s:", rt->ss[s].def->name);
+        stats_line(rt, what, s, s + 1);
+    }
 }
 
 /* ------------------------------------------------------------------ */
@@ -374,13 +420,13 @@ int onk_main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE 
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
-    onk_signal_received = 0;
+    atomic_store(&onk_signal_received, 0);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
 
     rc = onk_rt_start(rt);
-    while (rc == ONK_RUNNING)
-        rc = onk_rt_step(rt);
+    if (rc == ONK_RUNNING)
+        rc = onk_rt_run(rt);
     onk_rt_shutdown(rt);
     if (cfg.stats) {
         for (uint32_t s = 0; s < prog->n_subsystems; s++)

@@ -99,11 +99,26 @@ const char *onk_task_state_name(onk_task_state s)
 
 static double ns_to_s(uint64_t ns) { return (double)ns / 1e9; }
 
-/* "[t=1.234000 s, cycle 617] " prefix for subsystem ss at its current tick. */
-static void stamp(FILE *f, const onk_ss_rt *ss)
+/* One line "[t=1.234000 s, cycle 617] arm: ..." for subsystem ss at its
+ * current tick (fmt ends with a newline).  Formatted on the stack and
+ * written with one stdio call, so that lines printed by different
+ * subsystem threads never interleave within a line. */
+static void ss_say(FILE *f, const onk_ss_rt *ss, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void ss_say(FILE *f, const onk_ss_rt *ss, const char *fmt, ...)
 {
-    fprintf(f, "[t=%.6f s, cycle %llu] ", ns_to_s(ss->tick * ss->def->tick_ns),
-            (unsigned long long)ss->tick);
+    char line[1024];
+    int n = snprintf(line, sizeof line, "[t=%.6f s, cycle %llu] %s: ", ns_to_s(ss->tick * ss->def->tick_ns),
+                     (unsigned long long)ss->tick, ss->def->name);
+    if (n < 0) return;
+    if ((size_t)n < sizeof line) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(line + n, sizeof line - (size_t)n, fmt, ap);
+        va_end(ap);
+    }
+    size_t len = strlen(line);
+    if (len == sizeof line - 1) line[len - 1] = '\n'; /* truncated: still one line */
+    fputs(line, f);
 }
 
 static const onk_job *cur_job(const onk_ss_rt *ss)
@@ -273,6 +288,10 @@ static int validate_subsystems(const onk_program *p, FILE *err)
             }
         }
     }
+    uint32_t n_main = 0;
+    for (uint32_t s = 0; s < p->n_subsystems; s++)
+        n_main += !p->subsystems[s].service;
+    if (n_main == 0) VFAIL("every subsystem is a service subsystem: the application could never end");
     for (uint32_t o = 0; o < p->n_objects; o++)
         if (p->objects[o].count && !p->objects[o].values) VFAIL("object %u has no values", o);
     return 0;
@@ -421,6 +440,17 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
         return NULL;
     }
     rt->lock_ok = 1;
+    if (pthread_mutex_init(&rt->life_lock, NULL) != 0 || pthread_mutex_init(&rt->log_lock, NULL) != 0 ||
+        pthread_mutex_init(&rt->sync, NULL) != 0 || pthread_cond_init(&rt->main_cv, NULL) != 0 ||
+        sem_init(&rt->doorbell, 0, 0) != 0) {
+        fprintf(err, "onika: cannot create the runtime's locks\n");
+        pthread_mutex_destroy(&rt->lock);
+        free(rt);
+        return NULL;
+    }
+    rt->sync_ok = 1;
+    atomic_init(&rt->stop, ONK_RUNNING);
+    rt->result = ONK_RUNNING;
     rt->shut = 1; /* nothing to shut down until started */
 
     uint32_t n_mod_values = 0;
@@ -433,8 +463,7 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
     rt->tasks = calloc(prog->n_tasks ? prog->n_tasks : 1, sizeof *rt->tasks);
     rt->ss = calloc(prog->n_subsystems, sizeof *rt->ss);
     rt->mod_values = calloc(n_mod_values ? n_mod_values : 1, sizeof *rt->mod_values);
-    rt->hist = calloc(ONK_HIST_BINS + 1, sizeof *rt->hist);
-    if (!rt->global || !rt->var_count || !rt->tasks || !rt->ss || !rt->mod_values || !rt->hist)
+    if (!rt->global || !rt->var_count || !rt->tasks || !rt->ss || !rt->mod_values)
         goto oom;
 
     for (uint32_t v = 0; v < prog->n_vars; v++) {
@@ -451,11 +480,21 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
             mod_base += prog->tasks[t].modifiers[i].count;
     }
     for (uint32_t s = 0; s < prog->n_subsystems; s++) {
-        rt->ss[s].def = &prog->subsystems[s];
-        rt->ss[s].index = s;
-        rt->ss[s].need = calloc(prog->n_tasks ? prog->n_tasks : 1, 1);
-        if (!rt->ss[s].need)
+        onk_ss_rt *ss = &rt->ss[s];
+        ss->rt = rt;
+        ss->def = &prog->subsystems[s];
+        ss->index = s;
+        ss->rc = ONK_RUNNING;
+        ss->need = calloc(prog->n_tasks ? prog->n_tasks : 1, 1);
+        ss->hist = calloc(ONK_HIST_BINS + 1, sizeof *ss->hist);
+        if (!ss->need || !ss->hist)
             goto oom;
+        if (pthread_cond_init(&ss->go, NULL) != 0) {
+            fprintf(err, "onika: cannot create the runtime's locks\n");
+            onk_rt_free(rt);
+            return NULL;
+        }
+        ss->go_ok = 1;
     }
 
     for (uint32_t i = 0; i < rt->cfg.n_sets; i++) {
@@ -503,16 +542,26 @@ void onk_rt_free(onk_rt *rt)
         }
     }
     if (rt->ss)
-        for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
+        for (uint32_t s = 0; s < rt->prog->n_subsystems; s++) {
             free(rt->ss[s].need);
+            free(rt->ss[s].hist);
+            if (rt->ss[s].go_ok)
+                pthread_cond_destroy(&rt->ss[s].go);
+        }
     free(rt->global);
     free(rt->var_count);
     free(rt->tasks);
     free(rt->ss);
     free(rt->mod_values);
-    free(rt->hist);
     if (rt->lock_ok)
         pthread_mutex_destroy(&rt->lock);
+    if (rt->sync_ok) {
+        pthread_mutex_destroy(&rt->life_lock);
+        pthread_mutex_destroy(&rt->log_lock);
+        pthread_mutex_destroy(&rt->sync);
+        pthread_cond_destroy(&rt->main_cv);
+        sem_destroy(&rt->doorbell);
+    }
     free(rt);
 }
 
@@ -683,8 +732,7 @@ static int task_error(onk_rt *rt, onk_task_rt *ts, const char *where)
     char msg[ONK_ERRMSG_MAX];
     snprintf(msg, sizeof msg, "%s", msg_of(&ts->ctx));
     int rec = call(ts->def->module->error, &ts->ctx, ONK_ERR) == ONK_OK;
-    stamp(rt->err, ss);
-    fprintf(rt->err, "%s: task %s: %s error: %s (%s)\n", ss->def->name, ts->def->name, where, msg,
+    ss_say(rt->err, ss, "task %s: %s error: %s (%s)\n", ts->def->name, where, msg,
             rec ? "recovered" : "not recovered, task suspended");
     if (!rec) {
         ts->state = ONK_TS_ERROR;
@@ -714,8 +762,9 @@ static void set_copy_bytes(onk_rt *rt, onk_task_rt *ts)
 }
 
 /* Create (Init) task t: resolve lengths, in-consts in, Init, out-consts out.
- * Returns 0, or -1 after printing why (Kill already called if Init failed). */
-static int task_create(onk_rt *rt, uint32_t t)
+ * Returns 0, or -1 after printing why (Kill already called if Init failed).
+ * Called under life_lock (task_create). */
+static int task_create_locked(onk_rt *rt, uint32_t t)
 {
     onk_task_rt *ts = &rt->tasks[t];
     const onk_task *tk = ts->def;
@@ -730,9 +779,8 @@ static int task_create(onk_rt *rt, uint32_t t)
         }
         int64_t n = var_len_now(rt, v);
         if (n < 1 || n > var->capacity) {
-            stamp(rt->err, ss);
-            fprintf(rt->err, "%s: task %s: cannot create: variable %s has length %s=%lld, not in 1..%u\n",
-                    ss->def->name, tk->name, var->name, rt->prog->vars[var->len_var].name, (long long)n,
+            ss_say(rt->err, ss, "task %s: cannot create: variable %s has length %s=%lld, not in 1..%u\n",
+                    tk->name, var->name, rt->prog->vars[var->len_var].name, (long long)n,
                     var->capacity);
             return -1;
         }
@@ -744,17 +792,15 @@ static int task_create(onk_rt *rt, uint32_t t)
         if (md->len_var >= 0) {
             int64_t n = len_value(rt, md->len_var);
             if (n < 1 || n > md->count) {
-                stamp(rt->err, ss);
-                fprintf(rt->err, "%s: task %s: cannot create: modifier %s has length %s=%lld, not in 1..%u\n",
-                        ss->def->name, tk->name, md->name, rt->prog->vars[md->len_var].name, (long long)n, md->count);
+                ss_say(rt->err, ss, "task %s: cannot create: modifier %s has length %s=%lld, not in 1..%u\n",
+                        tk->name, md->name, rt->prog->vars[md->len_var].name, (long long)n, md->count);
                 return -1;
             }
             ts->mod_len[i] = (uint32_t)n;
         }
         if (!mod_len_ok(ts, i)) {
-            stamp(rt->err, ss);
-            fprintf(rt->err, "%s: task %s: cannot create: modifier %s was given %u values, but %s=%u\n",
-                    ss->def->name, tk->name, md->name, ts->mod_given[i], rt->prog->vars[md->len_var].name,
+            ss_say(rt->err, ss, "task %s: cannot create: modifier %s was given %u values, but %s=%u\n",
+                    tk->name, md->name, ts->mod_given[i], rt->prog->vars[md->len_var].name,
                     ts->mod_len[i]);
             return -1;
         }
@@ -769,8 +815,7 @@ static int task_create(onk_rt *rt, uint32_t t)
         snprintf(msg, sizeof msg, "%s", msg_of(&ts->ctx));
         call(tk->module->kill, &ts->ctx, ONK_OK);
         ts->ctx.state = NULL;
-        stamp(rt->err, ss);
-        fprintf(rt->err, "%s: task %s: init failed: %s (killed, not created)\n", ss->def->name, tk->name, msg);
+        ss_say(rt->err, ss, "task %s: init failed: %s (killed, not created)\n", tk->name, msg);
         snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", msg);
         return -1;
     }
@@ -785,9 +830,8 @@ static int task_create(onk_rt *rt, uint32_t t)
         if (n < 1 || n > var->capacity) {
             call(tk->module->kill, &ts->ctx, ONK_OK);
             ts->ctx.state = NULL;
-            stamp(rt->err, ss);
-            fprintf(rt->err, "%s: task %s: init gave %s=%lld, but %s holds 1..%u elements (killed, not created)\n",
-                    ss->def->name, tk->name, lv->name, (long long)n, var->name, var->capacity);
+            ss_say(rt->err, ss, "task %s: init gave %s=%lld, but %s holds 1..%u elements (killed, not created)\n",
+                    tk->name, lv->name, (long long)n, var->name, var->capacity);
             snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s=%lld out of range 1..%u", lv->name,
                      (long long)n, var->capacity);
             return -1;
@@ -799,6 +843,17 @@ static int task_create(onk_rt *rt, uint32_t t)
     xfer(rt, ts, ONK_L_INIT_OUT);
     ts->state = ONK_TS_CREATED;
     return 0;
+}
+
+/* Init and Kill routines never run concurrently (MuJoCo's XML loader, for
+ * one, keeps global state): subsystem threads may create and kill tasks at
+ * the same time in static mode. */
+static int task_create(onk_rt *rt, uint32_t t)
+{
+    pthread_mutex_lock(&rt->life_lock);
+    int r = task_create_locked(rt, t);
+    pthread_mutex_unlock(&rt->life_lock);
+    return r;
 }
 
 static void task_on(onk_rt *rt, onk_task_rt *ts)
@@ -834,10 +889,12 @@ static void task_kill(onk_rt *rt, onk_task_rt *ts)
 {
     if (ts->state == ONK_TS_NOT_CREATED) return;
     set_time(rt, ts);
-    if (call(ts->def->module->kill, &ts->ctx, ONK_OK) != ONK_OK) {
+    pthread_mutex_lock(&rt->life_lock);
+    int krc = call(ts->def->module->kill, &ts->ctx, ONK_OK);
+    pthread_mutex_unlock(&rt->life_lock);
+    if (krc != ONK_OK) {
         onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
-        stamp(rt->err, ss);
-        fprintf(rt->err, "%s: task %s: kill error: %s\n", ss->def->name, ts->def->name, msg_of(&ts->ctx));
+        ss_say(rt->err, ss, "task %s: kill error: %s\n", ts->def->name, msg_of(&ts->ctx));
     }
     ts->state = ONK_TS_NOT_CREATED;
     ts->pending = 0;
@@ -865,8 +922,7 @@ static int task_clear(onk_rt *rt, onk_task_rt *ts)
     ts->state = ONK_TS_OFF;
     ts->report = 0;
     onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
-    stamp(rt->err, ss);
-    fprintf(rt->err, "%s: task %s: error cleared\n", ss->def->name, ts->def->name);
+    ss_say(rt->err, ss, "task %s: error cleared\n", ts->def->name);
     return 1;
 }
 
@@ -961,17 +1017,17 @@ static int create_needed(onk_rt *rt, onk_ss_rt *ss)
 
 static void print_transition(onk_rt *rt, onk_ss_rt *ss, const char *from, const char *to)
 {
-    stamp(rt->out, ss);
-    fprintf(rt->out, "%s: %s -> %s\n", ss->def->name, from, to);
+    ss_say(rt->out, ss, "%s -> %s\n", from, to);
     fflush(rt->out);
 }
 
 static int job_failed(onk_rt *rt, onk_ss_rt *ss, const char *why)
 {
-    stamp(rt->err, ss);
-    fprintf(rt->err, "%s: job %s failed: %s\n", ss->def->name, cur_job(ss)->name, why);
+    ss_say(rt->err, ss, "job %s failed: %s\n", cur_job(ss)->name, why);
     return ONK_EXIT_ERROR;
 }
+
+static int start_threads(onk_rt *rt);
 
 int onk_rt_start(onk_rt *rt)
 {
@@ -1013,7 +1069,7 @@ int onk_rt_start(onk_rt *rt)
         start_job_tasks(rt, ss);
     }
     onk_log_header(rt);
-    return ONK_RUNNING;
+    return start_threads(rt); /* every task above was created before any thread started */
 }
 
 /* Static mode, first tick of a new job: Off+Kill what is not needed
@@ -1160,8 +1216,7 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
         uint64_t ran_ns = (ss->tick + 1 - ss->job_start_tick) * ss->def->tick_ns;
         uint64_t limit_ns = (uint64_t)llround(job->timeout_s * 1e9);
         if (ran_ns > limit_ns) {
-            stamp(rt->err, ss);
-            fprintf(rt->err, "%s: job %s timed out after %.6f s (timeout %.6f s)\n", ss->def->name, job->name,
+            ss_say(rt->err, ss, "job %s timed out after %.6f s (timeout %.6f s)\n", job->name,
                     ns_to_s(ran_ns), job->timeout_s);
             rc = ONK_EXIT_TIMEOUT;
         }
@@ -1175,12 +1230,54 @@ out:
     return rc;
 }
 
+/* ------------------------------------------------------------------ */
+/* threads: lockstep instants (simulated clock) and the free run       */
+/* ------------------------------------------------------------------ */
+
+static int sig_exit_code(int sig)
+{
+    return sig == SIGINT ? ONK_EXIT_SIGINT : sig == SIGTERM ? ONK_EXIT_SIGTERM : 128 + sig;
+}
+
 static int signal_code(onk_rt *rt)
 {
-    int sig = onk_signal_received;
+    int sig = atomic_load(&onk_signal_received);
     fprintf(rt->err, "onika: stopped by %s at t=%.6f s\n",
             sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal", ns_to_s(rt->now_ns));
-    return sig == SIGINT ? ONK_EXIT_SIGINT : sig == SIGTERM ? ONK_EXIT_SIGTERM : 128 + sig;
+    return sig_exit_code(sig);
+}
+
+/* First stop request wins (free run). */
+static void request_stop(onk_rt *rt, int code)
+{
+    int expected = ONK_RUNNING;
+    atomic_compare_exchange_strong(&rt->stop, &expected, code);
+}
+
+/* Every subsystem that is not a service subsystem has completed its steps. */
+static int main_done(const onk_rt *rt)
+{
+    for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
+        if (!rt->ss[s].def->service && !rt->ss[s].done) return 0;
+    return 1;
+}
+
+static uint64_t duration_ns(const onk_rt *rt)
+{
+    return rt->cfg.duration_s > 0 ? (uint64_t)llround(rt->cfg.duration_s * 1e9) : UINT64_MAX;
+}
+
+/* Threads idle: every ss field is stable. */
+static int duration_code(onk_rt *rt)
+{
+    flockfile(rt->err);
+    fprintf(rt->err, "onika: --duration %g s elapsed before the application completed:", rt->cfg.duration_s);
+    for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
+        if (!rt->ss[s].done && !rt->ss[s].def->service)
+            fprintf(rt->err, " %s in job %s;", rt->ss[s].def->name, cur_job(&rt->ss[s])->name);
+    fputc('\n', rt->err);
+    funlockfile(rt->err);
+    return ONK_EXIT_DURATION;
 }
 
 /* Time of the next tick of any running subsystem; UINT64_MAX if all done. */
@@ -1195,43 +1292,242 @@ static uint64_t next_time(const onk_rt *rt)
     return t;
 }
 
-int onk_rt_step(onk_rt *rt)
+/* One tick of ss on its own thread; in real time, first sleep until its
+ * scheduled time (ONK_STOPPED if a stop or a signal came first). */
+static int ss_run_tick(onk_rt *rt, onk_ss_rt *ss)
 {
-    if (onk_signal_received) return signal_code(rt);
+    if (rt->cfg.realtime && onk_ss_wait(rt, ss, ss->tick * ss->def->tick_ns))
+        return ONK_STOPPED;
+    int rc = ss_tick(rt, ss);
+    if (rt->cfg.realtime)
+        onk_ss_after_tick(rt, ss, ss->tick * ss->def->tick_ns); /* ss->tick is now the next tick */
+    return rc;
+}
+
+/* Under sync, all threads idle: start the instant t = the earliest next
+ * tick of the running subsystems; wake each subsystem due at t.  Returns
+ * ONK_RUNNING, or the code that ends the sequence before it starts. */
+static int begin_instant(onk_rt *rt)
+{
+    if (atomic_load(&onk_signal_received)) return signal_code(rt);
+    if (main_done(rt)) return ONK_EXIT_DONE;
     uint64_t t = next_time(rt);
     if (t == UINT64_MAX) return ONK_EXIT_DONE;
-    if (rt->cfg.duration_s > 0 && t >= (uint64_t)llround(rt->cfg.duration_s * 1e9)) {
-        fprintf(rt->err, "onika: --duration %g s elapsed before the application completed:", rt->cfg.duration_s);
-        for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
-            if (!rt->ss[s].done)
-                fprintf(rt->err, " %s in job %s;", rt->ss[s].def->name, cur_job(&rt->ss[s])->name);
-        fputc('\n', rt->err);
-        return ONK_EXIT_DURATION;
-    }
-    if (rt->cfg.realtime && onk_rt_wait(rt, t))
-        return signal_code(rt);
+    if (t >= duration_ns(rt)) return duration_code(rt);
     rt->now_ns = t;
-    int rc = ONK_RUNNING;
-    for (uint32_t s = 0; s < rt->prog->n_subsystems && rc == ONK_RUNNING; s++) {
+    uint32_t n = 0;
+    for (uint32_t s = 0; s < rt->prog->n_subsystems; s++) {
         onk_ss_rt *ss = &rt->ss[s];
-        if (!ss->done && ss->tick * ss->def->tick_ns == t)
-            rc = ss_tick(rt, ss);
+        ss->ran = !ss->done && ss->tick * ss->def->tick_ns == t;
+        ss->due = ss->ran;
+        ss->rc = ONK_RUNNING;
+        n += (uint32_t)ss->ran;
     }
-    onk_log_row(rt);
-    rt->steps++;
-    uint64_t next = next_time(rt);
-    if (rt->cfg.realtime && next != UINT64_MAX)
-        onk_rt_after_step(rt, next);
-    if (rc != ONK_RUNNING) return rc;
-    if (next == UINT64_MAX) return ONK_EXIT_DONE;
-    if (onk_signal_received) return signal_code(rt);
+    rt->arrive_left = n;
+    for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
+        if (rt->ss[s].due)
+            pthread_cond_signal(&rt->ss[s].go);
     return ONK_RUNNING;
+}
+
+/* Under sync, by the last subsystem thread to finish its tick of the
+ * instant (the barrier): judge the instant, write its log row, and start
+ * the next instant or hand the result to the caller of run_instants. */
+static void end_instant(onk_rt *rt)
+{
+    int rc = ONK_RUNNING, stopped = 0;
+    for (uint32_t s = 0; s < rt->prog->n_subsystems; s++) { /* first failing subsystem in index order */
+        const onk_ss_rt *ss = &rt->ss[s];
+        if (!ss->ran) continue;
+        if (ss->rc == ONK_STOPPED) stopped = 1;
+        else if (rc == ONK_RUNNING && ss->rc != ONK_RUNNING) rc = ss->rc;
+    }
+    if (!stopped)
+        onk_log_row(rt, rt->now_ns);
+    if (rc == ONK_RUNNING && stopped) rc = signal_code(rt);
+    if (rc == ONK_RUNNING && main_done(rt)) rc = ONK_EXIT_DONE;
+    if (rc == ONK_RUNNING && atomic_load(&onk_signal_received)) rc = signal_code(rt);
+    if (rc == ONK_RUNNING && --rt->budget > 0 && (rc = begin_instant(rt)) == ONK_RUNNING)
+        return; /* the next instant is under way */
+    rt->result = rc;
+    rt->busy = 0;
+    pthread_cond_signal(&rt->main_cv);
+}
+
+/* Free run (real-time clock): tick at this subsystem's own absolute times
+ * until its steps are done, --duration is reached, or the application
+ * stops.  Returns ONK_EXIT_DONE, ONK_EXIT_DURATION, ONK_STOPPED or the
+ * code of a failed tick. */
+static int free_run(onk_rt *rt, onk_ss_rt *ss)
+{
+    uint64_t dur = duration_ns(rt);
+    for (;;) {
+        if (atomic_load(&rt->stop) != ONK_RUNNING) return ONK_STOPPED;
+        if (ss->done) return ONK_EXIT_DONE;
+        uint64_t t = ss->tick * ss->def->tick_ns;
+        if (t >= dur) return ONK_EXIT_DURATION;
+        int rc = ss_run_tick(rt, ss);
+        if (rc == ONK_STOPPED) break;
+        onk_log_row(rt, t);
+        if (rc != ONK_RUNNING) {
+            request_stop(rt, rc);
+            return rc;
+        }
+        if (atomic_load(&onk_signal_received)) break;
+    }
+    int sig = atomic_load(&onk_signal_received);
+    if (sig) request_stop(rt, sig_exit_code(sig));
+    return ONK_STOPPED;
+}
+
+/* A subsystem's thread: waits (under sync) for a tick of an instant, a
+ * free run, or the order to quit. */
+static void *ss_thread(void *arg)
+{
+    onk_ss_rt *ss = arg;
+    onk_rt *rt = ss->rt;
+    pthread_mutex_lock(&rt->sync);
+    for (;;) {
+        while (!ss->due && !ss->free_run && !rt->quit)
+            pthread_cond_wait(&ss->go, &rt->sync);
+        if (rt->quit) break;
+        if (ss->free_run) {
+            ss->free_run = 0;
+            pthread_mutex_unlock(&rt->sync);
+            int r = free_run(rt, ss);
+            pthread_mutex_lock(&rt->sync);
+            ss->exit_rc = r;
+            ss->exited = 1;
+            sem_post(&rt->doorbell);
+            continue;
+        }
+        ss->due = 0;
+        pthread_mutex_unlock(&rt->sync);
+        int rc = ss_run_tick(rt, ss);
+        pthread_mutex_lock(&rt->sync);
+        ss->rc = rc;
+        if (--rt->arrive_left == 0)
+            end_instant(rt); /* may make this subsystem due again */
+    }
+    pthread_mutex_unlock(&rt->sync);
+    return NULL;
+}
+
+/* After start-up: one thread per subsystem. */
+static int start_threads(onk_rt *rt)
+{
+    for (uint32_t s = 0; s < rt->prog->n_subsystems; s++) {
+        onk_ss_rt *ss = &rt->ss[s];
+        if (pthread_create(&ss->thread, NULL, ss_thread, ss) != 0) {
+            fprintf(rt->err, "onika: cannot start the thread of subsystem %s\n", ss->def->name);
+            return ONK_EXIT_STARTUP;
+        }
+        ss->thread_ok = 1;
+    }
+    rt->threads_started = 1;
+    return ONK_RUNNING;
+}
+
+static void stop_threads(onk_rt *rt)
+{
+    pthread_mutex_lock(&rt->sync);
+    rt->quit = 1;
+    for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
+        if (rt->ss[s].go_ok)
+            pthread_cond_broadcast(&rt->ss[s].go);
+    pthread_mutex_unlock(&rt->sync);
+    for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
+        if (rt->ss[s].thread_ok) {
+            pthread_join(rt->ss[s].thread, NULL);
+            rt->ss[s].thread_ok = 0;
+        }
+    rt->threads_started = 0;
+}
+
+/* Run up to `budget` lockstep instants; returns ONK_RUNNING or the code. */
+static int run_instants(onk_rt *rt, uint64_t budget)
+{
+    if (!rt->threads_started) return ONK_EXIT_STARTUP;
+    pthread_mutex_lock(&rt->sync);
+    if (rt->cfg.realtime && !rt->t0_set) onk_rt_set_t0(rt);
+    rt->budget = budget;
+    rt->busy = 1;
+    int rc = begin_instant(rt);
+    if (rc == ONK_RUNNING) {
+        while (rt->busy)
+            pthread_cond_wait(&rt->main_cv, &rt->sync);
+        rc = rt->result;
+    }
+    rt->busy = 0;
+    pthread_mutex_unlock(&rt->sync);
+    return rc;
+}
+
+int onk_rt_step(onk_rt *rt)
+{
+    return run_instants(rt, 1);
+}
+
+/* Real-time clock: every subsystem free-runs on its thread; this thread
+ * waits for them (and for signals), then stops the services. */
+static int run_free(onk_rt *rt)
+{
+    if (!rt->threads_started) return ONK_EXIT_STARTUP;
+    const onk_program *p = rt->prog;
+    pthread_mutex_lock(&rt->sync);
+    if (!rt->t0_set) onk_rt_set_t0(rt);
+    atomic_store(&rt->stop, ONK_RUNNING);
+    for (uint32_t s = 0; s < p->n_subsystems; s++) {
+        onk_ss_rt *ss = &rt->ss[s];
+        ss->exited = ss->done;
+        ss->exit_rc = ss->done ? ONK_EXIT_DONE : ONK_RUNNING;
+        if (!ss->done) {
+            ss->free_run = 1;
+            pthread_cond_signal(&ss->go);
+        }
+    }
+    pthread_mutex_unlock(&rt->sync);
+    int all_main = 0;
+    for (;;) {
+        int all_exited = 1;
+        all_main = 1;
+        pthread_mutex_lock(&rt->sync);
+        for (uint32_t s = 0; s < p->n_subsystems; s++) {
+            const onk_ss_rt *ss = &rt->ss[s];
+            all_exited &= ss->exited;
+            if (!ss->def->service && !(ss->exited && ss->exit_rc == ONK_EXIT_DONE)) all_main = 0;
+        }
+        pthread_mutex_unlock(&rt->sync);
+        if (all_main) request_stop(rt, ONK_EXIT_DONE); /* stops the service subsystems */
+        int sig = atomic_load(&onk_signal_received);
+        if (sig) request_stop(rt, sig_exit_code(sig));
+        if (all_exited) break;
+        sem_wait(&rt->doorbell); /* a thread ended, or EINTR: a signal */
+    }
+    /* Threads idle from here on.  The application's time: the last tick
+     * run by a non-service subsystem. */
+    rt->now_ns = 0;
+    for (uint32_t s = 0; s < p->n_subsystems; s++) {
+        const onk_ss_rt *ss = &rt->ss[s];
+        if (!ss->def->service && ss->tick && (ss->tick - 1) * ss->def->tick_ns > rt->now_ns)
+            rt->now_ns = (ss->tick - 1) * ss->def->tick_ns;
+    }
+    int rc = atomic_load(&rt->stop);
+    if (rc == ONK_RUNNING) rc = all_main ? ONK_EXIT_DONE : duration_code(rt);
+    else if (rc >= 128) rc = signal_code(rt);
+    return rc;
+}
+
+int onk_rt_run(onk_rt *rt)
+{
+    return rt->cfg.realtime ? run_free(rt) : run_instants(rt, UINT64_MAX);
 }
 
 void onk_rt_shutdown(onk_rt *rt)
 {
     if (!rt || rt->shut) return;
     rt->shut = 1;
+    stop_threads(rt);
     const onk_program *p = rt->prog;
     for (uint32_t i = p->n_tasks; i-- > 0;)
         task_off(rt, &rt->tasks[p->init_order[i]]);

@@ -8,6 +8,8 @@
 
 #include "onika.h"
 
+#include <pthread.h>
+
 #if ONK_ABI_VERSION != 1
 #error "stub tables were written for Onika runtime ABI 1"
 #endif
@@ -25,8 +27,13 @@ ONK_MODULE_DECLARE(waiter);     /* aperiodic: records the ticks it ran at     */
 ONK_MODULE_DECLARE(sigraiser);  /* raises signal `sig` at tick `at`           */
 ONK_MODULE_DECLARE(accum);      /* out-both x: init x = start; cycle x += 1   */
 ONK_MODULE_DECLARE(mirror);     /* in-both x -> out-var y; records x at init  */
+ONK_MODULE_DECLARE(lagcheck);   /* in-var other: checks lockstep time bounds  */
+ONK_MODULE_DECLARE(where);      /* out-var n += 1; records its threads        */
+ONK_MODULE_DECLARE(stamp_writer);  /* tests/parallel/modules: stamp[64] = k    */
+ONK_MODULE_DECLARE(stamp_checker); /* counts torn stamp vectors               */
 extern const onk_module mod_counter, mod_follower, mod_cproducer, mod_cconsumer, mod_badinit,
-    mod_flaky, mod_guard, mod_target, mod_waiter, mod_sigraiser, mod_accum, mod_mirror;
+    mod_flaky, mod_guard, mod_target, mod_waiter, mod_sigraiser, mod_accum, mod_mirror, mod_lagcheck,
+    mod_where, mod_stamp_writer, mod_stamp_checker;
 
 /* ---- what the modules observed (reset by probes_reset) ---- */
 #define TRACE_MAX 8192
@@ -52,6 +59,11 @@ typedef struct {
     uint32_t cons_wlen;          /* cconsumer: length of modifier w[NDOF]       */
     double cons_wsum;            /* cconsumer: sum of w[0..wlen)                */
     char target_label[64];       /* target: string modifier 'label' at on       */
+    int lag_checks[2], lag_bad[2];  /* lagcheck, by subsystem (0, 1+)          */
+    pthread_t where_init_thread[2]; /* where: thread of Init, by subsystem     */
+    pthread_t where_cycle_thread[2];/* where: thread of the first Cycle        */
+    int where_cycles[2];            /* where: Cycle calls                       */
+    int where_moved[2];             /* where: Cycles on another thread          */
 } probes_t;
 extern probes_t g_probe;
 void probes_reset(void);
@@ -71,6 +83,19 @@ extern const onk_program prog_both;      /* in-both / out-both ports            
 extern const onk_program prog_two;       /* two subsystems, 10 ms and 25 ms ticks   */
 extern const onk_program prog_stale;     /* post-condition waits for its writer     */
 extern const onk_program prog_stale_nowriter; /* the same without post.writer       */
+/* parallel subsystems */
+extern const onk_program prog_lockstep;  /* 10 ms and 25 ms subsystems, 2 jobs each,
+                                            each checking the other's progress  */
+extern const onk_program prog_service;   /* service "world" (2 ms) + "arm" (10 ms) */
+extern const onk_program prog_service_watchdog; /* the world's job times out     */
+extern const onk_program prog_only_service;    /* invalid: no non-service subsystem */
+extern const onk_program prog_xinit;     /* arm reads consts given by a service  */
+extern const onk_program prog_sig2;      /* two subsystems, a signal              */
+extern const onk_program prog_torn;      /* stamp writer / checker, 20000 ticks   */
+extern const onk_program prog_torn_rt;   /* the same, 3000 ticks (real time)      */
+enum { L_A_CNT = 0, L_B_CNT, L_B_LAG, L_A_LAG };
+enum { T_STAMP = 0, T_TORN, T_CHECKED };
+enum { X_CONS = 0, X_PROD, X_WHERE_A, X_WHERE_P };
 
 /* task indices of prog_basic (index order differs from init order on purpose) */
 enum { B_CONS = 0, B_FOL_AFTER, B_PROD, B_CNT, B_FOL_BEFORE, B_SLOW, B_WAITER, B_NTASKS };

@@ -6,6 +6,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "stub.h"
 
+#include <pthread.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,10 +22,14 @@ void probes_reset(void)
     g_rt = NULL;
 }
 
+/* Subsystem threads may trace at the same time. */
+static pthread_mutex_t trace_lock = PTHREAD_MUTEX_INITIALIZER;
 static void trace(const onk_ctx *ctx, const char *op)
 {
+    pthread_mutex_lock(&trace_lock);
     size_t n = strlen(g_trace);
     snprintf(g_trace + n, sizeof g_trace - n, "%s.%s ", ctx->task->name, op);
+    pthread_mutex_unlock(&trace_lock);
 }
 
 /* Routines that only trace. */
@@ -51,8 +56,8 @@ int counter_cycle(onk_ctx *ctx)
     if (g_rt) { /* the global table must not see the new value before copy-out */
         int64_t global;
         memcpy(&global, onk_rt_var(g_rt, ctx->task->ports[0].var), sizeof global);
-        g_probe.counter_checks++;
-        if (global == *n) g_probe.counter_violations++;
+        __atomic_fetch_add(&g_probe.counter_checks, 1, __ATOMIC_RELAXED); /* counters of several threads */
+        if (global == *n) __atomic_fetch_add(&g_probe.counter_violations, 1, __ATOMIC_RELAXED);
     }
     return ONK_OK;
 }
@@ -300,6 +305,58 @@ TRACE_ONLY(mirror, kill)
 int mirror_error(onk_ctx *ctx) { trace(ctx, "error"); return ONK_ERR; }
 TRACE_ONLY(mirror, clear)
 
+/* ---------------- lagcheck: in-var other (i64 tick count of another subsystem) ----------------
+ * Modifiers own_ms, other_ms (the two base ticks) and other_total (the other
+ * counter's final value).  In lockstep simulated time, at this task's tick
+ * time t the other subsystem has run every tick scheduled before t, and
+ * maybe (concurrently) the one at t: other in [ceil(t/T), floor(t/T) + 1],
+ * both clamped to other_total.  Anything else means one subsystem ran ahead
+ * of the other. */
+TRACE_ONLY(lagcheck, init)
+TRACE_ONLY(lagcheck, on)
+int lagcheck_cycle(onk_ctx *ctx)
+{
+    int64_t seen = ONK_PORT(ctx, 0, int64_t)[0];
+    int64_t own = (int64_t)onk_mod(ctx, 0, 0), other = (int64_t)onk_mod(ctx, 1, 0);
+    int64_t total = (int64_t)onk_mod(ctx, 2, 0);
+    int64_t t = (int64_t)ctx->tick * own;
+    int64_t lo = (t + other - 1) / other, hi = t / other + 1;
+    lo = lo < total ? lo : total;
+    hi = hi < total ? hi : total;
+    uint32_t s = ctx->task->subsystem < 2 ? ctx->task->subsystem : 1;
+    g_probe.lag_checks[s]++;
+    if (seen < lo || seen > hi) g_probe.lag_bad[s]++;
+    return ONK_OK;
+}
+TRACE_ONLY(lagcheck, off)
+TRACE_ONLY(lagcheck, kill)
+int lagcheck_error(onk_ctx *ctx) { trace(ctx, "error"); return ONK_ERR; }
+TRACE_ONLY(lagcheck, clear)
+
+/* ---------------- where: out-var n += 1; records the threads it runs on ---------------- */
+int where_init(onk_ctx *ctx)
+{
+    trace(ctx, "init");
+    uint32_t s = ctx->task->subsystem < 2 ? ctx->task->subsystem : 1;
+    g_probe.where_init_thread[s] = pthread_self();
+    return ONK_OK;
+}
+TRACE_ONLY(where, on)
+int where_cycle(onk_ctx *ctx)
+{
+    uint32_t s = ctx->task->subsystem < 2 ? ctx->task->subsystem : 1;
+    pthread_t me = pthread_self();
+    if (g_probe.where_cycles[s] == 0) g_probe.where_cycle_thread[s] = me;
+    else if (!pthread_equal(me, g_probe.where_cycle_thread[s])) g_probe.where_moved[s]++;
+    g_probe.where_cycles[s]++;
+    ONK_PORT(ctx, 0, int64_t)[0] += 1;
+    return ONK_OK;
+}
+TRACE_ONLY(where, off)
+TRACE_ONLY(where, kill)
+int where_error(onk_ctx *ctx) { trace(ctx, "error"); return ONK_ERR; }
+TRACE_ONLY(where, clear)
+
 /* The module tables, as generated code would emit them. */
 const onk_module mod_counter = ONK_MODULE_TABLE(counter);
 const onk_module mod_follower = ONK_MODULE_TABLE(follower);
@@ -313,3 +370,8 @@ const onk_module mod_waiter = ONK_MODULE_TABLE(waiter);
 const onk_module mod_sigraiser = ONK_MODULE_TABLE(sigraiser);
 const onk_module mod_accum = ONK_MODULE_TABLE(accum);
 const onk_module mod_mirror = ONK_MODULE_TABLE(mirror);
+const onk_module mod_lagcheck = ONK_MODULE_TABLE(lagcheck);
+const onk_module mod_where = ONK_MODULE_TABLE(where);
+/* test-only modules of tests/parallel/modules (compiled in by the Makefile) */
+const onk_module mod_stamp_writer = ONK_MODULE_TABLE(stamp_writer);
+const onk_module mod_stamp_checker = ONK_MODULE_TABLE(stamp_checker);

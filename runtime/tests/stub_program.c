@@ -369,3 +369,215 @@ const onk_program prog_stale_nowriter = {
     .tasks = stale_tasks, .n_tasks = 1, .init_order = stale_order, .subsystems = stale_ss_nowriter,
     .n_subsystems = 1, .default_mode = ONK_MODE_DYNAMIC,
 };
+
+/* ===================== parallel subsystems ===================== */
+
+/* ---- prog_lockstep: "a" (10 ms) and "b" (25 ms), two jobs each ----
+ * a: reach until a_n >= 5 (tick 4, 40 ms), lift until a_n >= 12 (tick 11, 110 ms).
+ * b: close until b_n >= 3 (tick 2, 50 ms), open until b_n >= 8 (tick 7, 175 ms).
+ * Each subsystem has a lagcheck task reading the other's counter. */
+static const onk_var lock_vars[] = {
+    { .name = "a_n", .type = ONK_I64, .offset = 0, .capacity = 1, .count = 1, .len_var = -1 },
+    { .name = "b_n", .type = ONK_I64, .offset = 8, .capacity = 1, .count = 1, .len_var = -1 },
+};
+static const onk_port a_n_out[] = { { 0, ONK_OUT_VAR } }, b_n_out[] = { { 1, ONK_OUT_VAR } };
+static const onk_port a_n_in[] = { { 0, ONK_IN_VAR } }, b_n_in[] = { { 1, ONK_IN_VAR } };
+static const double ms10[] = { 10 }, ms25[] = { 25 }, total12[] = { 12 }, total8[] = { 8 };
+static const onk_modifier b_lag_mods[] = {
+    { .name = "own_ms", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = ms25, .min = 1, .max = 1000 },
+    { .name = "other_ms", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = ms10, .min = 1, .max = 1000 },
+    { .name = "other_total", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = total12, .min = 0, .max = 1e6 },
+};
+static const onk_modifier a_lag_mods[] = {
+    { .name = "own_ms", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = ms10, .min = 1, .max = 1000 },
+    { .name = "other_ms", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = ms25, .min = 1, .max = 1000 },
+    { .name = "other_total", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = total8, .min = 0, .max = 1e6 },
+};
+static const onk_task lock_tasks[] = {
+    [L_A_CNT] = { .name = "a_cnt", .module = &mod_counter, .subsystem = 0, .ports = a_n_out, .n_ports = 1,
+                  .modifiers = counter_mods, .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+    [L_B_CNT] = { .name = "b_cnt", .module = &mod_counter, .subsystem = 1, .ports = b_n_out, .n_ports = 1,
+                  .modifiers = counter_mods, .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+    [L_B_LAG] = { .name = "b_lag", .module = &mod_lagcheck, .subsystem = 1, .ports = a_n_in, .n_ports = 1,
+                  .modifiers = b_lag_mods, .n_modifiers = 3, .divisor = 1, .event_var = -1 },
+    [L_A_LAG] = { .name = "a_lag", .module = &mod_lagcheck, .subsystem = 0, .ports = b_n_in, .n_ports = 1,
+                  .modifiers = a_lag_mods, .n_modifiers = 3, .divisor = 1, .event_var = -1 },
+};
+static const uint32_t lock_order[] = { L_A_CNT, L_B_CNT, L_A_LAG, L_B_LAG };
+static const uint32_t lock_a_tasks[] = { L_A_CNT, L_A_LAG }, lock_b_tasks[] = { L_B_CNT, L_B_LAG };
+static const onk_job lock_a_jobs[] = {
+    { .name = "reach", .tasks = lock_a_tasks, .n_tasks = 2, .post = { .writer = L_A_CNT, .var = 0, .op = ONK_OP_GE, .value = 5 } },
+    { .name = "lift", .tasks = lock_a_tasks, .n_tasks = 2, .post = { .writer = L_A_CNT, .var = 0, .op = ONK_OP_GE, .value = 12 } },
+};
+static const onk_job lock_b_jobs[] = {
+    { .name = "close", .tasks = lock_b_tasks, .n_tasks = 2, .post = { .writer = L_B_CNT, .var = 1, .op = ONK_OP_GE, .value = 3 } },
+    { .name = "open", .tasks = lock_b_tasks, .n_tasks = 2, .post = { .writer = L_B_CNT, .var = 1, .op = ONK_OP_GE, .value = 8 } },
+};
+static const onk_step two_steps[] = { { 0, -1 }, { 1, -1 } };
+static const onk_subsystem lock_ss[] = {
+    { .name = "a", .tick_ns = MS(10), .jobs = lock_a_jobs, .n_jobs = 2, .steps = two_steps, .n_steps = 2 },
+    { .name = "b", .tick_ns = MS(25), .jobs = lock_b_jobs, .n_jobs = 2, .steps = two_steps, .n_steps = 2 },
+};
+const onk_program prog_lockstep = {
+    .abi_version = ONK_ABI_VERSION, .name = "lockstep", .vars = lock_vars, .n_vars = 2, .table_size = 16,
+    .tasks = lock_tasks, .n_tasks = N(lock_tasks), .init_order = lock_order, .subsystems = lock_ss,
+    .n_subsystems = 2, .default_mode = ONK_MODE_DYNAMIC,
+};
+
+/* ---- prog_service: service "world" (2 ms, never-ending job) + "arm" (10 ms) ---- */
+static const onk_var svc_vars[] = {
+    { .name = "w_n", .type = ONK_I64, .offset = 0, .capacity = 1, .count = 1, .len_var = -1 },
+    { .name = "a_n", .type = ONK_I64, .offset = 8, .capacity = 1, .count = 1, .len_var = -1 },
+};
+static const onk_task svc_tasks[] = {
+    { .name = "w_cnt", .module = &mod_counter, .subsystem = 0, .ports = a_n_out /* var 0 */, .n_ports = 1,
+      .modifiers = counter_mods, .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+    { .name = "a_cnt", .module = &mod_counter, .subsystem = 1, .ports = b_n_out /* var 1 */, .n_ports = 1,
+      .modifiers = counter_mods, .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+};
+static const onk_job svc_world_jobs[] = {
+    { .name = "run", .tasks = only0, .n_tasks = 1, .post = { .writer = -1, .var = -1 } },
+};
+static const onk_job svc_world_watchdog_jobs[] = {
+    { .name = "run", .tasks = only0, .n_tasks = 1, .post = { .writer = -1, .var = -1 }, .timeout_s = 0.02 },
+};
+static const onk_job svc_arm_jobs[] = {
+    { .name = "reach", .tasks = only1, .n_tasks = 1, .post = { .writer = 1, .var = 1, .op = ONK_OP_GE, .value = 5 } },
+};
+static const onk_subsystem svc_ss[] = {
+    { .name = "world", .tick_ns = MS(2), .jobs = svc_world_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1,
+      .service = 1 },
+    { .name = "arm", .tick_ns = MS(10), .jobs = svc_arm_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
+};
+static const onk_subsystem svc_watchdog_ss[] = {
+    { .name = "world", .tick_ns = MS(2), .jobs = svc_world_watchdog_jobs, .n_jobs = 1, .steps = basic_steps,
+      .n_steps = 1, .service = 1 },
+    { .name = "arm", .tick_ns = MS(10), .jobs = svc_arm_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
+};
+static const onk_subsystem svc_only_ss[] = {
+    { .name = "world", .tick_ns = MS(2), .jobs = svc_world_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1,
+      .service = 1 },
+    { .name = "arm", .tick_ns = MS(10), .jobs = svc_arm_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1,
+      .service = 1 },
+};
+const onk_program prog_service = {
+    .abi_version = ONK_ABI_VERSION, .name = "service", .vars = svc_vars, .n_vars = 2, .table_size = 16,
+    .tasks = svc_tasks, .n_tasks = 2, .init_order = order01, .subsystems = svc_ss, .n_subsystems = 2,
+};
+const onk_program prog_service_watchdog = {
+    .abi_version = ONK_ABI_VERSION, .name = "watchdog", .vars = svc_vars, .n_vars = 2, .table_size = 16,
+    .tasks = svc_tasks, .n_tasks = 2, .init_order = order01, .subsystems = svc_watchdog_ss, .n_subsystems = 2,
+};
+const onk_program prog_only_service = {
+    .abi_version = ONK_ABI_VERSION, .name = "services", .vars = svc_vars, .n_vars = 2, .table_size = 16,
+    .tasks = svc_tasks, .n_tasks = 2, .init_order = order01, .subsystems = svc_only_ss, .n_subsystems = 2,
+};
+
+/* ---- prog_xinit: subsystem "arm" (0) reads consts given by a task of the
+ * service subsystem "plant" (1); the global init order puts the producer
+ * first although its subsystem comes second. ---- */
+static const onk_var xinit_vars[] = {
+    { .name = "NDOF", .type = ONK_U32, .offset = 0, .capacity = 1, .count = 1, .len_var = -1 },
+    { .name = "gain", .type = ONK_F64, .offset = 8, .capacity = 1, .count = 1, .len_var = -1 },
+    { .name = "q", .type = ONK_F64, .offset = 16, .capacity = 8, .count = 0, .len_var = 0 },
+    { .name = "arm_n", .type = ONK_I64, .offset = 80, .capacity = 1, .count = 1, .len_var = -1 },
+    { .name = "plant_n", .type = ONK_I64, .offset = 88, .capacity = 1, .count = 1, .len_var = -1 },
+};
+static const onk_port xcons_ports[] = { { 0, ONK_IN_CONST }, { 1, ONK_IN_CONST }, { 2, ONK_OUT_VAR } };
+static const onk_port xprod_ports[] = { { 0, ONK_OUT_CONST }, { 1, ONK_OUT_CONST } };
+static const onk_port arm_n_out[] = { { 3, ONK_OUT_VAR } }, plant_n_out[] = { { 4, ONK_OUT_VAR } };
+static const onk_task xinit_tasks[] = {
+    [X_CONS] = { .name = "cons", .module = &mod_cconsumer, .subsystem = 0, .ports = xcons_ports, .n_ports = 3,
+                 .modifiers = cons_mods, .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+    [X_PROD] = { .name = "prod", .module = &mod_cproducer, .subsystem = 1, .ports = xprod_ports, .n_ports = 2,
+                 .modifiers = prod_mods, .n_modifiers = N(prod_mods), .divisor = 1, .event_var = -1 },
+    [X_WHERE_A] = { .name = "where_a", .module = &mod_where, .subsystem = 0, .ports = arm_n_out, .n_ports = 1,
+                    .divisor = 1, .event_var = -1 },
+    [X_WHERE_P] = { .name = "where_p", .module = &mod_where, .subsystem = 1, .ports = plant_n_out, .n_ports = 1,
+                    .divisor = 1, .event_var = -1 },
+};
+static const uint32_t xinit_order[] = { X_PROD, X_CONS, X_WHERE_A, X_WHERE_P };
+static const uint32_t xinit_arm_tasks[] = { X_CONS, X_WHERE_A }, xinit_plant_tasks[] = { X_PROD, X_WHERE_P };
+static const onk_job xinit_arm_jobs[] = {
+    { .name = "run", .tasks = xinit_arm_tasks, .n_tasks = 2, .post = { .writer = X_WHERE_A, .var = 3, .op = ONK_OP_GE, .value = 20 } },
+};
+static const onk_job xinit_plant_jobs[] = {
+    { .name = "serve", .tasks = xinit_plant_tasks, .n_tasks = 2, .post = { .writer = -1, .var = -1 } },
+};
+static const onk_subsystem xinit_ss[] = {
+    { .name = "arm", .tick_ns = MS(10), .jobs = xinit_arm_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
+    { .name = "plant", .tick_ns = MS(5), .jobs = xinit_plant_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1,
+      .service = 1 },
+};
+const onk_program prog_xinit = {
+    .abi_version = ONK_ABI_VERSION, .name = "xinit", .vars = xinit_vars, .n_vars = N(xinit_vars), .table_size = 96,
+    .tasks = xinit_tasks, .n_tasks = N(xinit_tasks), .init_order = xinit_order, .subsystems = xinit_ss,
+    .n_subsystems = 2, .default_mode = ONK_MODE_STATIC,
+};
+
+static const uint32_t only2[] = { 2 };
+
+/* ---- prog_sig2: "arm" (1 ms: counter, signal raiser) and "grip" (2 ms: counter) ---- */
+static const onk_task sig2_tasks[] = {
+    { .name = "cnt", .module = &mod_counter, .subsystem = 0, .ports = n_out, .n_ports = 1, .modifiers = counter_mods,
+      .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+    { .name = "sig", .module = &mod_sigraiser, .subsystem = 0, .modifiers = sig_mods, .n_modifiers = 2, .divisor = 1,
+      .event_var = -1 },
+    { .name = "cnt2", .module = &mod_counter, .subsystem = 1, .ports = m_out, .n_ports = 1, .modifiers = counter_mods,
+      .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+};
+static const onk_job sig2_grip_jobs[] = {
+    { .name = "grip", .tasks = only2, .n_tasks = 1, .post = { .writer = -1, .var = 1, .op = ONK_OP_GE, .value = 1e9 } },
+};
+static const onk_subsystem sig2_ss[] = {
+    { .name = "arm", .tick_ns = MS(1), .jobs = signal_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
+    { .name = "grip", .tick_ns = MS(2), .jobs = sig2_grip_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
+};
+const onk_program prog_sig2 = {
+    .abi_version = ONK_ABI_VERSION, .name = "sig2", .vars = two_vars, .n_vars = 2, .table_size = 16,
+    .tasks = sig2_tasks, .n_tasks = 3, .init_order = order012, .subsystems = sig2_ss, .n_subsystems = 2,
+};
+
+/* ---- prog_torn / prog_torn_rt: stamp_writer (service "writer") and
+ * stamp_checker ("checker"), both every 100 us, so that every instant has
+ * a copy-out of stamp[64] and a copy-in of it on two threads at once. ---- */
+static const onk_var torn_vars[] = {
+    [T_STAMP] = { .name = "stamp", .type = ONK_F64, .offset = 0, .capacity = 64, .count = 64, .len_var = -1 },
+    [T_TORN] = { .name = "torn", .type = ONK_I32, .offset = 512, .capacity = 1, .count = 1, .len_var = -1 },
+    [T_CHECKED] = { .name = "checked", .type = ONK_I32, .offset = 516, .capacity = 1, .count = 1, .len_var = -1 },
+};
+static const onk_port writer_ports[] = { { T_STAMP, ONK_OUT_VAR } };
+static const onk_port checker_ports[] = { { T_STAMP, ONK_IN_VAR }, { T_TORN, ONK_OUT_VAR }, { T_CHECKED, ONK_OUT_VAR } };
+static const onk_task torn_tasks[] = {
+    { .name = "writer", .module = &mod_stamp_writer, .subsystem = 0, .ports = writer_ports, .n_ports = 1,
+      .divisor = 1, .event_var = -1 },
+    { .name = "checker", .module = &mod_stamp_checker, .subsystem = 1, .ports = checker_ports, .n_ports = 3,
+      .divisor = 1, .event_var = -1 },
+};
+static const onk_job torn_writer_jobs[] = {
+    { .name = "write", .tasks = only0, .n_tasks = 1, .post = { .writer = -1, .var = -1 } },
+};
+static const onk_job torn_checker_jobs[] = {
+    { .name = "check", .tasks = only1, .n_tasks = 1, .post = { .writer = 1, .var = T_CHECKED, .op = ONK_OP_GE, .value = 20000 } },
+};
+static const onk_job torn_checker_rt_jobs[] = {
+    { .name = "check", .tasks = only1, .n_tasks = 1, .post = { .writer = 1, .var = T_CHECKED, .op = ONK_OP_GE, .value = 3000 } },
+};
+static const onk_subsystem torn_ss[] = {
+    { .name = "writer", .tick_ns = 100000u, .jobs = torn_writer_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1,
+      .service = 1 },
+    { .name = "checker", .tick_ns = 100000u, .jobs = torn_checker_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
+};
+static const onk_subsystem torn_rt_ss[] = {
+    { .name = "writer", .tick_ns = 100000u, .jobs = torn_writer_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1,
+      .service = 1 },
+    { .name = "checker", .tick_ns = 100000u, .jobs = torn_checker_rt_jobs, .n_jobs = 1, .steps = basic_steps, .n_steps = 1 },
+};
+const onk_program prog_torn = {
+    .abi_version = ONK_ABI_VERSION, .name = "torn", .vars = torn_vars, .n_vars = 3, .table_size = 520,
+    .tasks = torn_tasks, .n_tasks = 2, .init_order = order01, .subsystems = torn_ss, .n_subsystems = 2,
+};
+const onk_program prog_torn_rt = {
+    .abi_version = ONK_ABI_VERSION, .name = "torn_rt", .vars = torn_vars, .n_vars = 3, .table_size = 520,
+    .tasks = torn_tasks, .n_tasks = 2, .init_order = order01, .subsystems = torn_rt_ss, .n_subsystems = 2,
+};

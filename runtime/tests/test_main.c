@@ -6,6 +6,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "stub.h"
+#include "onk_internal.h" /* onk_signal_received: cleared between tests */
 
 #include <math.h>
 #include <pthread.h>
@@ -766,6 +767,233 @@ static void test_realtime_clock(void)
 }
 
 /* ------------------------------------------------------------------ */
+/* tests: parallel subsystems (a thread each)                          */
+/* ------------------------------------------------------------------ */
+
+static int64_t var_i32(const onk_rt *rt, uint32_t v)
+{
+    int32_t x;
+    memcpy(&x, onk_rt_var(rt, v), sizeof x);
+    return x;
+}
+
+/* 10 ms and 25 ms subsystems, two jobs each: transitions at the same
+ * simulated times as a sequential executive gives, every run; neither
+ * subsystem ever sees the other ahead of or behind the lockstep bounds. */
+static void test_lockstep_two_subsystems(void)
+{
+    for (int run = 0; run < 20; run++) {
+        probes_reset();
+        remove("test_lockstep.csv");
+        CHECK_INT(run_main(&prog_lockstep, "--log test_lockstep.csv --stats"), ONK_EXIT_DONE);
+        CHECK_HAS(g_out, "[t=0.000000 s, cycle 0] a: start -> reach\n");
+        CHECK_HAS(g_out, "[t=0.000000 s, cycle 0] b: start -> close\n");
+        CHECK_HAS(g_out, "[t=0.040000 s, cycle 4] a: reach -> lift\n");
+        CHECK_HAS(g_out, "[t=0.050000 s, cycle 2] b: close -> open\n");
+        CHECK_HAS(g_out, "[t=0.110000 s, cycle 11] a: lift -> done\n");
+        CHECK_HAS(g_out, "[t=0.175000 s, cycle 7] b: open -> done\n");
+        CHECK_HAS(g_out, "onika: stats: subsystem a: 12 ticks\n");
+        CHECK_HAS(g_out, "onika: stats: subsystem b: 8 ticks\n");
+        CHECK_HAS(g_out, "onika: lockstep: application complete at t=0.175000 s (exit 0)");
+        CHECK_INT(g_probe.lag_checks[0], 12);   /* a_lag cycled on every tick of a */
+        CHECK_INT(g_probe.lag_checks[1], 8);
+        CHECK_INT(g_probe.lag_bad[0], 0);       /* never ahead, never behind */
+        CHECK_INT(g_probe.lag_bad[1], 0);
+        /* one row per instant: 0..110 ms every 10 ms, and 25, 75, 125, 150, 175 */
+        const char *csv = read_file("test_lockstep.csv");
+        CHECK_INT(count_lines(csv), 18);
+        CHECK_STR(line_of(csv, 4), "0.025000,3,3,2");
+        CHECK_STR(line_of(csv, 17), "0.175000,16,12,8");
+        if (t_failed) break;
+    }
+}
+
+/* The lockstep bounds checker itself catches a subsystem running ahead. */
+static void test_lagcheck_catches_drift(void)
+{
+    int64_t other = 0;
+    void *ports[1] = { &other };
+    uint32_t lens[1] = { 1 };
+    const double own = 25, oth = 10, total = 100;
+    const double *mods[3] = { &own, &oth, &total };
+    uint32_t mlen[3] = { 1, 1, 1 };
+    onk_task tk = { .name = "lag", .subsystem = 1 };
+    onk_ctx c = { .port = ports, .port_len = lens, .n_ports = 1, .mod = mods, .mod_len = mlen, .n_mods = 3,
+                  .task = &tk };
+    c.tick = 2;  /* t = 50 ms: the 10 ms subsystem has run 5 ticks, maybe 6 */
+    other = 5;
+    CHECK_INT(lagcheck_cycle(&c), ONK_OK);
+    other = 6;
+    CHECK_INT(lagcheck_cycle(&c), ONK_OK);
+    CHECK_INT(g_probe.lag_bad[1], 0);
+    other = 4;   /* behind */
+    CHECK_INT(lagcheck_cycle(&c), ONK_OK);
+    other = 7;   /* ahead */
+    CHECK_INT(lagcheck_cycle(&c), ONK_OK);
+    CHECK_INT(g_probe.lag_bad[1], 2);
+    CHECK_INT(g_probe.lag_checks[1], 4);
+}
+
+/* A service subsystem runs until the others are done, then is stopped: its
+ * tasks are turned Off and Killed in the ordinary shutdown; no "done" line. */
+static void test_service_stops_when_others_finish(void)
+{
+    MK(rt, &prog_service, "");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 1000), ONK_EXIT_DONE);
+    CHECK_INT(onk_rt_ticks(rt, 1), 5);         /* arm: ticks 0..4, a_n = 5 at 40 ms */
+    CHECK_INT(onk_rt_ticks(rt, 0), 21);        /* world: every 2 ms up to 40 ms, then stopped */
+    CHECK_INT(onk_rt_step_index(rt, 0), 0);    /* still in its job */
+    CHECK_INT(onk_rt_task_state(rt, 0), ONK_TS_ON);
+    CHECK_INT(onk_rt_task_state(rt, 1), ONK_TS_OFF);
+    onk_rt_shutdown(rt);
+    CHECK_INT(onk_rt_task_state(rt, 0), ONK_TS_NOT_CREATED);
+    mk_done(rt);
+    CHECK_STR(g_trace, "w_cnt.init a_cnt.init w_cnt.on a_cnt.on a_cnt.off w_cnt.off a_cnt.kill w_cnt.kill ");
+    CHECK_HAS(g_out, "[t=0.040000 s, cycle 4] arm: reach -> done\n");
+    CHECK_LACKS(g_out, "world: run -> done");
+
+    probes_reset();
+    CHECK_INT(run_main(&prog_service, "--stats"), ONK_EXIT_DONE);
+    CHECK_HAS(g_out, "onika: service: application complete at t=0.040000 s (exit 0)");
+    CHECK_HAS(g_out, "onika: stats: subsystem world: 21 ticks");
+    probes_reset();
+    CHECK_INT(run_main(&prog_service, "--realtime"), ONK_EXIT_DONE);   /* free-running threads */
+    CHECK_HAS(g_out, "arm: reach -> done\n");
+    CHECK_HAS(g_err, "onika: realtime: subsystem world: ");
+    CHECK_HAS(g_err, "onika: realtime: subsystem arm: 5 ticks, ");
+    CHECK_STR(g_trace, "w_cnt.init a_cnt.init w_cnt.on a_cnt.on a_cnt.off w_cnt.off a_cnt.kill w_cnt.kill ");
+    probes_reset();
+    CHECK_INT(run_main(&prog_service, "--duration 0.03"), ONK_EXIT_DURATION);
+    CHECK_HAS(g_err, "elapsed before the application completed: arm in job reach;\n"); /* not the service */
+}
+
+static void test_service_watchdog_and_validation(void)
+{
+    CHECK_INT(run_main(&prog_service_watchdog, ""), ONK_EXIT_TIMEOUT);  /* the arm needs 40 ms */
+    CHECK_HAS(g_err, "[t=0.020000 s, cycle 10] world: job run timed out after 0.022000 s (timeout 0.020000 s)");
+    CHECK_STR(g_trace, "w_cnt.init a_cnt.init w_cnt.on a_cnt.on a_cnt.off w_cnt.off a_cnt.kill w_cnt.kill ");
+    probes_reset();
+    CHECK_INT(run_main(&prog_only_service, ""), ONK_EXIT_STARTUP);
+    CHECK_HAS(g_err, "onika: invalid program table: every subsystem is a service subsystem");
+    CHECK_STR(g_trace, "");
+}
+
+/* Start-up in the global init order: the arm's consumer (subsystem 0)
+ * is created after the plant's producer (subsystem 1), all on the calling
+ * thread before any subsystem thread starts; each subsystem then cycles on
+ * a thread of its own. */
+static void test_global_init_order(void)
+{
+    CHECK_INT(run_main(&prog_xinit, ""), ONK_EXIT_DONE);
+    CHECK_HAS(g_trace, "prod.init cons.init where_a.init where_p.init ");
+    CHECK_INT(g_probe.cons_ndof, 3);
+    CHECK_DBL(g_probe.cons_gain, 2.5);
+    CHECK_INT(g_probe.cons_qlen, 3);
+    pthread_t me = pthread_self();
+    CHECK(pthread_equal(g_probe.where_init_thread[0], me));
+    CHECK(pthread_equal(g_probe.where_init_thread[1], me));
+    CHECK_INT(g_probe.where_cycles[0], 20);
+    CHECK_INT(g_probe.where_cycles[1], 39);      /* 5 ms ticks up to 190 ms */
+    CHECK(!pthread_equal(g_probe.where_cycle_thread[0], me));
+    CHECK(!pthread_equal(g_probe.where_cycle_thread[1], me));
+    CHECK(!pthread_equal(g_probe.where_cycle_thread[0], g_probe.where_cycle_thread[1]));
+    CHECK_INT(g_probe.where_moved[0] + g_probe.where_moved[1], 0);
+    /* the arm's tasks go Off when it is done; the service's at shutdown */
+    CHECK_HAS(g_trace, "cons.on where_a.on prod.on where_p.on where_a.off cons.off "
+                       "where_p.off prod.off where_p.kill where_a.kill cons.kill prod.kill ");
+}
+
+/* SIGINT raised on a subsystem thread, or SIGTERM sent to the main thread
+ * while both subsystems sleep: every thread stops, then the orderly
+ * shutdown runs (Off, Kill in reverse init order). */
+static void test_signals_two_subsystems(void)
+{
+    static const char *trace =
+        "cnt.init sig.init cnt2.init cnt.on sig.on cnt2.on cnt2.off sig.off cnt.off cnt2.kill sig.kill cnt.kill ";
+    CHECK_INT(run_main(&prog_sig2, ""), ONK_EXIT_SIGINT);
+    CHECK_STR(g_trace, trace);
+    CHECK_HAS(g_err, "onika: stopped by SIGINT at t=0.003000 s");
+    probes_reset();
+    CHECK_INT(run_main(&prog_sig2, "--realtime --set sig.at=20"), ONK_EXIT_SIGINT); /* on arm's thread */
+    CHECK_STR(g_trace, trace);
+    CHECK_HAS(g_err, "onika: stopped by SIGINT at t=0.0");
+    CHECK_HAS(g_err, "onika: realtime: subsystem grip: ");
+
+    probes_reset();
+    pthread_t th;
+    g_main_thread = pthread_self();
+    CHECK_INT(pthread_create(&th, NULL, send_sigterm_later, NULL), 0);
+    int rc = run_main(&prog_sig2, "--realtime --set sig.at=1000000");
+    pthread_join(th, NULL);
+    CHECK_INT(rc, ONK_EXIT_SIGTERM);
+    CHECK_HAS(g_err, "onika: stopped by SIGTERM at t=");
+    CHECK_STR(g_trace, trace);
+}
+
+/* The torn-read check: stamp_checker counts a vector whose elements are
+ * not all equal (fed by hand), and stamp_writer writes equal elements. */
+static void test_stamp_checker_counts_torn(void)
+{
+    double stamp[64];
+    int32_t torn = -1, checked = -1;
+    void *ports[3] = { stamp, &torn, &checked };
+    uint32_t lens[3] = { 64, 1, 1 };
+    onk_task tk = { .name = "checker" };
+    onk_ctx c = { .port = ports, .port_len = lens, .n_ports = 3, .task = &tk };
+    CHECK_INT(stamp_checker_init(&c), ONK_OK);
+    CHECK_INT(stamp_checker_on(&c), ONK_OK);
+    for (int i = 0; i < 64; i++) stamp[i] = 7;
+    CHECK_INT(stamp_checker_cycle(&c), ONK_OK);
+    CHECK_INT(torn, 0);
+    CHECK_INT(checked, 1);
+    for (int i = 0; i < 32; i++) stamp[i] = 8;   /* a copy caught half way: 8 8 ... 7 7 */
+    CHECK_INT(stamp_checker_cycle(&c), ONK_OK);
+    CHECK_INT(torn, 1);
+    CHECK_INT(checked, 2);
+    for (int i = 0; i < 64; i++) stamp[i] = 9;
+    stamp[63] = 8;                                /* only the last element is stale */
+    CHECK_INT(stamp_checker_cycle(&c), ONK_OK);
+    CHECK_INT(torn, 2);
+    stamp[63] = 9;
+    CHECK_INT(stamp_checker_cycle(&c), ONK_OK);
+    CHECK_INT(torn, 2);
+    CHECK_INT(checked, 4);
+    CHECK_INT(stamp_checker_kill(&c), ONK_OK);
+
+    double out[64];
+    void *wports[1] = { out };
+    uint32_t wlens[1] = { 64 };
+    onk_ctx w = { .port = wports, .port_len = wlens, .n_ports = 1, .task = &tk };
+    CHECK_INT(stamp_writer_init(&w), ONK_OK);
+    CHECK_INT(stamp_writer_cycle(&w), ONK_OK);
+    CHECK_INT(stamp_writer_cycle(&w), ONK_OK);
+    int equal = 1;
+    for (int i = 0; i < 64; i++) equal &= out[i] == 2;
+    CHECK(equal);
+    CHECK_INT(stamp_writer_kill(&w), ONK_OK);
+}
+
+/* Writer and checker on two threads, 20000 lockstep instants in which both
+ * copy stamp[64] at once, then 3000 free-running real-time ticks: the
+ * checker never saw a torn vector. */
+static void test_no_torn_read(void)
+{
+    MK(rt, &prog_torn, "");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(onk_rt_run(rt), ONK_EXIT_DONE);
+    CHECK_INT(var_i32(rt, T_CHECKED), 20000);
+    CHECK_INT(var_i32(rt, T_TORN), 0);
+    CHECK_INT(onk_rt_cycles(rt, 0), 20000);
+    CHECK_DBL(var_f64(rt, T_STAMP, 63), 20000);
+    mk_done(rt);
+
+    CHECK_INT(run_main(&prog_torn_rt, "--realtime --report torn,checked"), ONK_EXIT_DONE);
+    CHECK_HAS(g_out, "onika: final torn = 0\n");
+    CHECK_HAS(g_out, "onika: final checked = 3000\n");
+}
+
+/* ------------------------------------------------------------------ */
 
 static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "init order respected, reverse-order shutdown", test_init_order_and_reverse_shutdown },
@@ -801,6 +1029,14 @@ static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "invalid tables refused", test_bad_tables },
     { "real-time clock and statistics", test_realtime_clock },
     { "post-condition waits for its writer's first cycle in the job", test_postcond_waits_for_writer },
+    { "two subsystems in lockstep simulated time (10 ms, 25 ms)", test_lockstep_two_subsystems },
+    { "the lockstep checker catches a subsystem ahead or behind", test_lagcheck_catches_drift },
+    { "service subsystem stopped when the others finish", test_service_stops_when_others_finish },
+    { "service watchdog timeout; only services refused", test_service_watchdog_and_validation },
+    { "start-up in global init order across subsystems, a thread each", test_global_init_order },
+    { "signals with two subsystems running", test_signals_two_subsystems },
+    { "stamp_checker counts a torn vector fed by hand", test_stamp_checker_counts_torn },
+    { "no torn read between two subsystem threads", test_no_torn_read },
 };
 
 int main(void)
@@ -809,6 +1045,7 @@ int main(void)
     for (size_t i = 0; i < sizeof tests / sizeof tests[0]; i++) {
         t_checks = t_failed = 0;
         probes_reset();
+        atomic_store(&onk_signal_received, 0); /* a signal test leaves it set; onk_main clears it, the step API does not */
         tests[i].fn();
         if (t_checks == 0) {
             t_failed++;

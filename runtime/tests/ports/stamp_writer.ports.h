@@ -1,0 +1,20 @@
+/* stamp_writer.ports.h - written by hand for the runtime's tests, in the form
+ * onika generates from tests/parallel/modules/stamp_writer/stamp_writer.module.yaml */
+#ifndef STAMP_WRITER_PORTS_H
+#define STAMP_WRITER_PORTS_H
+#include "onika.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
+enum {
+    stamp_writer_PORT_stamp = 0, /* out-var double [64] */
+    stamp_writer_N_PORTS = 1
+};
+enum {
+    stamp_writer_N_MODS = 0
+};
+ONK_MODULE_DECLARE(stamp_writer);
+#ifdef __cplusplus
+}
+#endif
+#endif
