@@ -7,13 +7,13 @@ summary: Move the arm smoothly to a joint position.
 tasks:
   - task: robot
     module: robot_mujoco
-    set: {model: ../arm/arm3.xml}
+    set: {model: ../robots/arm3.urdf}
   - task: traj
     module: joint_traj
     set: {duration: 1.5}
   - task: pid
     module: joint_pid
-    set: {kp: 400, kd: 40, ki: 2000}
+    set: {kp: 400, kd: 4, ki: 2000}   # small kd: a 500 Hz PD loop needs kd * dt / I < 2, and with no rotor inertia (URDF has none) the upright yaw joint has a tiny I
 post:
   until: traj_done
   timeout: 10

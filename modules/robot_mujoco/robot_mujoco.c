@@ -1,14 +1,28 @@
 /*
  * robot_mujoco.c - robot interface to a MuJoCo 2.2 model (module robot_mujoco).
  *
- * Init   loads the MJCF/URDF file named by the string modifier `model`,
- *        finds the actuated joints (one torque actuator per hinge or slide
- *        joint), writes NDOF, the joint limits q_min/q_max and the initial
- *        pose q (the model's qpos0).  The task period must be an integer
- *        multiple of the model's timestep: each Cycle advances the
- *        simulation by exactly one task period.
- * Cycle  applies the joint torques tau as actuator controls (clamped to the
- *        actuators' ctrlrange), steps the simulation, writes q and qd.
+ * Init   loads the MJCF or URDF file named by the string modifier `model`
+ *        (MuJoCo 2.2's mj_loadXML reads both), finds the driven joints,
+ *        writes NDOF, the joint limits q_min/q_max, the kinematic table
+ *        NKIN/kin and the initial pose q (the model's qpos0).  The task
+ *        period must be an integer multiple of the model's timestep: each
+ *        Cycle advances the simulation by exactly one task period.
+ * Cycle  applies the joint torques tau, steps the simulation, writes q, qd.
+ *
+ * Two kinds of model:
+ *   - a model with actuators (an MJCF file with <motor>s): one torque
+ *     actuator per hinge or slide joint; NDOF = number of actuators, in
+ *     actuator order; tau becomes the controls (clamped to ctrlrange).
+ *     kin has no joints (n = 0: model-based modules refuse it).
+ *   - a model without actuators (a URDF file: URDF has no actuators): every
+ *     hinge and slide joint is driven, in MuJoCo's joint order; tau goes to
+ *     qfrc_applied at each joint's dof, clamped to the URDF effort limit.
+ *     A file named *.urdf is also parsed by urdfdom (onk_kin_from_urdf,
+ *     modules/common): that gives kin (layout in modules/common/onika_kin.h,
+ *     gravity taken from the MuJoCo model) and q_min/q_max, and the joint
+ *     names and limits are checked against MuJoCo's import of the same file.
+ *     This module is thus the one place where a robot's numbers enter a
+ *     program, all from its one URDF file.
  *
  * Locally stable hold (the task is `critical`, seed 3.5): while the runtime
  * reports a reconfiguration (onk_reconfiguring), tau is ignored (its producer
@@ -20,7 +34,7 @@
  * and the Cycle fails with a message naming the joint; Error does not
  * recover, so the job's on_error policy decides what happens next.
  *
- * Assumptions, checked in Init:
+ * Assumptions for models with actuators, checked in Init:
  *   - every actuator uses a joint transmission on a hinge or slide joint, and
  *     no joint has two actuators;
  *   - every actuator is a plain force actuator (no activation dynamics,
@@ -42,6 +56,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "../common/onika_kin.h"
+
 /* q_min / q_max reported for a joint without limits (rad or m): "no limit"
  * for the joint_traj goal clamp, while keeping logs readable. */
 #define ROBOT_MUJOCO_UNLIMITED 1e3
@@ -52,13 +68,16 @@
 typedef struct {
     mjModel *m;
     mjData *d;
-    uint32_t ndof;      /* number of actuators = actuated joints            */
+    uint32_t ndof;      /* number of driven joints                          */
+    int actuated;       /* 1: tau -> actuator controls; 0: -> qfrc_applied  */
     int substeps;       /* mj_step calls per Cycle (dt_s / opt.timestep)    */
     int holding;        /* hold pose captured (reconfiguration or bad tau)  */
-    /* Per actuated joint j (index = actuator index), sized ndof: */
+    /* Per driven joint j (actuator j, or the j-th hinge/slide joint), sized ndof: */
+    int *jnt;           /* MuJoCo joint id                                  */
     int *qadr;          /* joint's address in qpos                          */
     int *vadr;          /* joint's address in qvel / qfrc_bias              */
     double *scale;      /* joint force per unit of ctrl (gear * gain)       */
+    double *effort;     /* |tau| limit of a joint without actuator (0: none) */
     double *q_hold;     /* pose held during a reconfiguration               */
 } robot_state;
 
@@ -71,10 +90,18 @@ static void write_state(const robot_state *s, double *q, double *qd)
     }
 }
 
-/* Set actuator j's control from a desired joint force, clamped to its
- * ctrlrange if the actuator is control-limited. */
+/* Apply a joint force to driven joint j: as actuator j's control, clamped
+ * to its ctrlrange if it is control-limited; or, in a model without
+ * actuators, as the applied force at the joint's dof, clamped to the
+ * joint's effort limit. */
 static void set_ctrl(const robot_state *s, uint32_t j, double force)
 {
+    if (!s->actuated) {
+        double lim = s->effort[j];
+        if (lim > 0) force = force < -lim ? -lim : force > lim ? lim : force;
+        s->d->qfrc_applied[s->vadr[j]] = force;
+        return;
+    }
     double u = force / s->scale[j];
     if (s->m->actuator_ctrllimited[j]) {
         double lo = s->m->actuator_ctrlrange[2 * j], hi = s->m->actuator_ctrlrange[2 * j + 1];
@@ -142,6 +169,7 @@ static int map_actuators(onk_ctx *ctx, robot_state *s, const char *file)
         double scale = m->actuator_gear[6 * j] * m->actuator_gainprm[mjNGAIN * j];
         if (!(fabs(scale) > 0) || !isfinite(scale))
             return onk_fail(ctx, "%s: actuator %u has zero gear or gain", file, j);
+        s->jnt[j] = jnt;
         s->qadr[j] = m->jnt_qposadr[jnt];
         s->vadr[j] = m->jnt_dofadr[jnt];
         s->scale[j] = scale;
@@ -149,11 +177,84 @@ static int map_actuators(onk_ctx *ctx, robot_state *s, const char *file)
     return ONK_OK;
 }
 
+/* A model without actuators: every hinge and slide joint is driven, in
+ * MuJoCo's joint order (root to tip for a URDF chain). */
+static void map_joints(robot_state *s)
+{
+    const mjModel *m = s->m;
+    uint32_t j = 0;
+    for (int jnt = 0; jnt < m->njnt && j < s->ndof; jnt++) {
+        if (m->jnt_type[jnt] != mjJNT_HINGE && m->jnt_type[jnt] != mjJNT_SLIDE) continue;
+        s->jnt[j] = jnt;
+        s->qadr[j] = m->jnt_qposadr[jnt];
+        s->vadr[j] = m->jnt_dofadr[jnt];
+        s->scale[j] = 1.0;
+        j++;
+    }
+}
+
+/* Does the file name end in ".urdf" (any case)? */
+static int is_urdf(const char *file)
+{
+    size_t n = strlen(file);
+    const char *ext = ".urdf";
+    if (n < 5) return 0;
+    for (size_t i = 0; i < 5; i++) {
+        char c = file[n - 5 + i];
+        if (c >= 'A' && c <= 'Z') c = (char)(c - 'A' + 'a');
+        if (c != ext[i]) return 0;
+    }
+    return 1;
+}
+
+/* Write NKIN and kin.  A URDF file is parsed by urdfdom into kin; its
+ * joints must be MuJoCo's driven joints, in the same order, with the same
+ * limits (q_min/q_max, from MuJoCo, are checked against urdfdom's), and
+ * their effort limits bound the applied torques.  Gravity is the MuJoCo
+ * model's.  Any other model gets a table with no joints. */
+static int write_kin(onk_ctx *ctx, robot_state *s, const char *file, const double *q_min, const double *q_max)
+{
+    double *kin = ONK_PORT(ctx, robot_mujoco_PORT_kin, double);
+    uint32_t cap = ctx->port_len[robot_mujoco_PORT_kin], len = 0;
+    if (cap < ONK_KIN_SIZE(0))
+        return onk_fail(ctx, "kin holds %u values, at least %d are needed", cap, ONK_KIN_SIZE(0));
+    if (!is_urdf(file) || s->actuated) {
+        memset(kin, 0, sizeof(double) * ONK_KIN_SIZE(0));
+        kin[0] = ONK_KIN_VERSION;
+        len = ONK_KIN_SIZE(0);
+    } else {
+        char names[2048], err[ONK_ERRMSG_MAX];
+        if (onk_kin_from_urdf(file, kin, cap, &len, names, sizeof names, err, sizeof err) != 0)
+            return onk_fail(ctx, "%s", err);
+        if ((uint32_t)kin[1] != s->ndof)
+            return onk_fail(ctx, "urdfdom finds %d moving joints, MuJoCo %u (%s)", (int)kin[1], s->ndof, file);
+        char *name = names;
+        for (uint32_t j = 0; j < s->ndof; j++) {
+            char *end = strchr(name, '\n');
+            *end = 0;
+            const char *mj = mj_id2name(s->m, mjOBJ_JOINT, s->jnt[j]);
+            const double *r = kin + ONK_KIN_JOINT(j);
+            if (!mj || strcmp(mj, name) != 0)
+                return onk_fail(ctx, "joint %u is '%s' for urdfdom, '%s' for MuJoCo (%s)", j, name, mj ? mj : "?",
+                                file);
+            if (fabs(r[ONK_KJ_LOWER] - q_min[j]) > 1e-12 || fabs(r[ONK_KJ_UPPER] - q_max[j]) > 1e-12)
+                return onk_fail(ctx, "joint '%s': limits [%g, %g] for urdfdom, [%g, %g] for MuJoCo", name,
+                                r[ONK_KJ_LOWER], r[ONK_KJ_UPPER], q_min[j], q_max[j]);
+            s->effort[j] = r[ONK_KJ_EFFORT];
+            name = end + 1;
+        }
+    }
+    for (int i = 0; i < 3; i++)
+        kin[2 + i] = s->m->opt.gravity[i];
+    ONK_PORT(ctx, robot_mujoco_PORT_NKIN, int32_t)[0] = (int32_t)len;
+    return ONK_OK;
+}
+
 int robot_mujoco_init(onk_ctx *ctx)
 {
     const char *file = onk_mod_str(ctx, robot_mujoco_MOD_model);
     if (!file[0])
-        return onk_fail(ctx, "modifier 'model' is empty: give the robot's MJCF file");
+        return onk_fail(ctx, "modifier 'model' is empty: give the robot's URDF or MJCF file");
 
     robot_state *s = calloc(1, sizeof *s);
     if (!s) return onk_fail(ctx, "out of memory");
@@ -166,16 +267,23 @@ int robot_mujoco_init(onk_ctx *ctx)
         return onk_fail(ctx, "cannot load model '%s': %s", file, err[0] ? err : "unknown MuJoCo error");
     }
 
-    /* NDOF = number of actuators; every NDOF-sized port must hold them
-     * (during Init their port_len is the variable's capacity). */
-    if (s->m->nu < 1)
-        return onk_fail(ctx, "%s: the model has no actuator", file);
-    s->ndof = (uint32_t)s->m->nu;
+    /* NDOF = number of actuators, or (no actuators: a URDF model) of hinge
+     * and slide joints; every NDOF-sized port must hold them (during Init
+     * their port_len is the variable's capacity). */
+    s->actuated = s->m->nu > 0;
+    if (s->actuated) {
+        s->ndof = (uint32_t)s->m->nu;
+    } else {
+        for (int jnt = 0; jnt < s->m->njnt; jnt++)
+            s->ndof += s->m->jnt_type[jnt] == mjJNT_HINGE || s->m->jnt_type[jnt] == mjJNT_SLIDE;
+        if (s->ndof < 1)
+            return onk_fail(ctx, "%s: the model has neither actuators nor hinge or slide joints", file);
+    }
     static const int sized[] = { robot_mujoco_PORT_q_min, robot_mujoco_PORT_q_max, robot_mujoco_PORT_q,
                                  robot_mujoco_PORT_qd, robot_mujoco_PORT_tau };
     for (size_t i = 0; i < sizeof sized / sizeof sized[0]; i++)
         if (s->ndof > ctx->port_len[sized[i]])
-            return onk_fail(ctx, "the model has %u actuators, but the joint variables hold at most %u (%s)",
+            return onk_fail(ctx, "the model has %u driven joints, but the joint variables hold at most %u (%s)",
                             s->ndof, ctx->port_len[sized[i]], file);
 
     /* Whole simulation steps per task period (numbers first in the message:
@@ -187,14 +295,20 @@ int robot_mujoco_init(onk_ctx *ctx)
                         ctx->dt_s, ts, file);
     s->substeps = (int)nr;
 
+    s->jnt = calloc(s->ndof, sizeof *s->jnt);
     s->qadr = calloc(s->ndof, sizeof *s->qadr);
     s->vadr = calloc(s->ndof, sizeof *s->vadr);
     s->scale = calloc(s->ndof, sizeof *s->scale);
+    s->effort = calloc(s->ndof, sizeof *s->effort);
     s->q_hold = calloc(s->ndof, sizeof *s->q_hold);
-    if (!s->qadr || !s->vadr || !s->scale || !s->q_hold)
+    if (!s->jnt || !s->qadr || !s->vadr || !s->scale || !s->effort || !s->q_hold)
         return onk_fail(ctx, "out of memory");
-    if (map_actuators(ctx, s, file) != ONK_OK)
-        return ONK_ERR;
+    if (s->actuated) {
+        if (map_actuators(ctx, s, file) != ONK_OK)
+            return ONK_ERR;
+    } else {
+        map_joints(s);
+    }
 
     s->d = mj_makeData(s->m);
     if (!s->d) return onk_fail(ctx, "%s: mj_makeData failed", file);
@@ -205,7 +319,7 @@ int robot_mujoco_init(onk_ctx *ctx)
     double *q_min = ONK_PORT(ctx, robot_mujoco_PORT_q_min, double);
     double *q_max = ONK_PORT(ctx, robot_mujoco_PORT_q_max, double);
     for (uint32_t j = 0; j < s->ndof; j++) {
-        int jnt = s->m->actuator_trnid[2 * j];
+        int jnt = s->jnt[j];
         if (s->m->jnt_limited[jnt]) {
             q_min[j] = s->m->jnt_range[2 * jnt];
             q_max[j] = s->m->jnt_range[2 * jnt + 1];
@@ -214,6 +328,8 @@ int robot_mujoco_init(onk_ctx *ctx)
             q_max[j] = ROBOT_MUJOCO_UNLIMITED;
         }
     }
+    if (write_kin(ctx, s, file, q_min, q_max) != ONK_OK)
+        return ONK_ERR;
     write_state(s, ONK_PORT(ctx, robot_mujoco_PORT_q, double), ONK_PORT(ctx, robot_mujoco_PORT_qd, double));
     return ONK_OK;
 }
@@ -243,7 +359,7 @@ int robot_mujoco_cycle(onk_ctx *ctx)
     /* A non-finite torque: hold still for this cycle and report it. */
     for (uint32_t j = 0; j < s->ndof; j++) {
         if (!isfinite(tau[j])) {
-            const char *name = mj_id2name(s->m, mjOBJ_JOINT, s->m->actuator_trnid[2 * j]);
+            const char *name = mj_id2name(s->m, mjOBJ_JOINT, s->jnt[j]);
             start_hold(s);
             hold_period(ctx, s);
             write_state(s, q, qd);
@@ -274,7 +390,9 @@ int robot_mujoco_kill(onk_ctx *ctx)
     if (!s) return ONK_OK;
     if (s->d) mj_deleteData(s->d);
     if (s->m) mj_deleteModel(s->m);
+    free(s->jnt);
     free(s->qadr);
+    free(s->effort);
     free(s->vadr);
     free(s->scale);
     free(s->q_hold);

@@ -2,8 +2,9 @@
 kind: module
 name: robot_mujoco
 summary: >-
-  Robot interface to a MuJoCo 2.2 model: loads the model, gives its joint count and limits,
-  applies the joint torques and steps the simulation once per cycle.
+  Robot interface to a MuJoCo 2.2 model (URDF or MJCF): loads the model, gives its joint count,
+  limits and (from a URDF, parsed by urdfdom) its kinematic and dynamic parameters, applies the
+  joint torques and steps the simulation once per cycle.
 timing: periodic
 frequency: 500
 critical: true   # holds the arm still (locally stable) while a reconfiguration takes more than a cycle
@@ -14,12 +15,15 @@ ports:
   - {var: q, type: double, shape: NDOF, mode: out-both, summary: Measured joint positions (rad); the model's initial pose at Init.}
   - {var: qd, type: double, shape: NDOF, mode: out-var, summary: Measured joint velocities (rad/s).}
   - {var: tau, type: double, shape: NDOF, mode: in-var, summary: Joint torques to apply (N*m).}
+  - {var: NKIN, type: int32, mode: out-const, summary: Length of kin.}
+  - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: out-const, summary: "The robot's kinematic and dynamic parameters, from its URDF (layout: modules/common/onika_kin.h); no joints for an MJCF model."}
 modifiers:
-  - {name: model, type: path, summary: The MJCF (or URDF) file of the robot.}
+  - {name: model, type: path, summary: "The robot's URDF file (or an MJCF file with one motor per joint)."}
   - {name: hold_kp, type: double, default: 200, min: 0, max: 100000, unit: N*m/rad, summary: Stiffness of the locally stable hold.}
   - {name: hold_kd, type: double, default: 20, min: 0, max: 10000, unit: N*m*s/rad, summary: Damping of the locally stable hold.}
 resources:
   - {name: simulation, summary: The MuJoCo model and data that the task owns and steps.}
 build:
-  sources: [robot_mujoco.c]
+  sources: [robot_mujoco.c, ../common/onika_kin_urdf.cpp]
   libraries: [mujoco, m]
+  pkg-config: [urdfdom]

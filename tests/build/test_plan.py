@@ -31,11 +31,11 @@ def test_subsystem_settings_override_every_job():
     assert [t.name for t in plan.tasks].count("pid") == 1
     pid = tasks["pid"]
     assert _mod(pid, "kp").default == (300.0,) and _mod(pid, "kp").origin == "application"
-    assert _mod(pid, "kd").default == (40.0,) and _mod(pid, "kd").origin == "job"
+    assert _mod(pid, "kd").default == (4.0,) and _mod(pid, "kd").origin == "job"
     # traj is set in move_to, and the home job's traj (goal 0) differs: two tasks, both with duration 1.0
     assert _mod(tasks["traj"], "duration").default == (1.0,)
     assert _mod(tasks["traj@home"], "duration").default == (1.0,)
-    assert _mod(tasks["robot"], "model").text == "../../examples/arm/arm3.xml"
+    assert _mod(tasks["robot"], "model").text == "../../examples/robots/arm3.urdf"
 
 
 def test_tasks_are_shared_across_jobs_and_init_order_is_global():

@@ -16,7 +16,7 @@ TWO_WRITERS = textwrap.dedent(f"""\
     tasks:
       - task: robot
         module: robot_mujoco
-        set: {{model: {ROOT / 'examples' / 'arm' / 'arm3.xml'}}}
+        set: {{model: {ROOT / 'examples' / 'robots' / 'arm3.urdf'}}}
       - task: hold
         module: joint_hold
       - task: traj

@@ -6,7 +6,7 @@ subsystems:
     set:
       pid.kp: 300
       traj.duration: 1.0
-      robot.model: ../../../examples/arm/arm3.xml
+      robot.model: ../../../examples/robots/arm3.urdf
     icons:
       - job: move_to
       - {object: joint_position, value: [0.2, 0.2, 0.2]}

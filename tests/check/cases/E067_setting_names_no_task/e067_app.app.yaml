@@ -4,6 +4,6 @@ kind: application
 name: e067_app
 subsystems:
   - name: arm
-    set: {robo.model: ../../../../examples/arm/arm3.xml}
+    set: {robo.model: ../../../../examples/robots/arm3.urdf}
     icons:
       - job: home

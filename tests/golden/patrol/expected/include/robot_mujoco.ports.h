@@ -12,7 +12,9 @@ enum {
     robot_mujoco_PORT_q = 3, /* out-both double [NDOF] */
     robot_mujoco_PORT_qd = 4, /* out-var double [NDOF] */
     robot_mujoco_PORT_tau = 5, /* in-var double [NDOF] */
-    robot_mujoco_N_PORTS = 6
+    robot_mujoco_PORT_NKIN = 6, /* out-const int32 scalar */
+    robot_mujoco_PORT_kin = 7, /* out-const double [NKIN] */
+    robot_mujoco_N_PORTS = 8
 };
 enum {
     robot_mujoco_MOD_model = 0, /* path scalar */

@@ -1,0 +1,42 @@
+/*
+ * fk.cpp - forward kinematics and the tool point's Jacobian (module fk).
+ *
+ * Init   checks kin, writes NJAC = 3 NDOF.
+ * Cycle  x_ee and J at the measured q (onk::forward_kinematics, from the
+ *        joint origins, axes and tool frame of kin).  No state, nothing
+ *        allocated.
+ */
+#include "fk.ports.h"
+
+#include "../common/onika_kin.h"
+#include "../common/onika_kin_math.h"
+
+int fk_init(onk_ctx *ctx)
+{
+    const double *kin = ONK_PORT(ctx, fk_PORT_kin, double);
+    int ndof = ONK_PORT(ctx, fk_PORT_NDOF, int32_t)[0];
+    char err[ONK_ERRMSG_MAX];
+    if (onk_kin_check(kin, ctx->port_len[fk_PORT_kin], ndof, err, sizeof err) < 0)
+        return onk_fail(ctx, "%s", err);
+    if ((uint32_t)(3 * ndof) > ctx->port_len[fk_PORT_J])
+        return onk_fail(ctx, "J holds %u values, 3 x %d are needed", ctx->port_len[fk_PORT_J], ndof);
+    ONK_PORT(ctx, fk_PORT_NJAC, int32_t)[0] = 3 * ndof;
+    return ONK_OK;
+}
+
+int fk_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
+
+int fk_cycle(onk_ctx *ctx)
+{
+    onk::Pose tool;
+    onk::forward_kinematics(ONK_PORT(ctx, fk_PORT_kin, double), ONK_PORT(ctx, fk_PORT_q, double), nullptr, &tool,
+                            ONK_PORT(ctx, fk_PORT_J, double));
+    double *x = ONK_PORT(ctx, fk_PORT_x_ee, double);
+    for (int i = 0; i < 3; i++) x[i] = tool.p[i];
+    return ONK_OK;
+}
+
+int fk_off(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
+int fk_kill(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
+int fk_error(onk_ctx *ctx) { (void)ctx; return ONK_ERR; }
+int fk_clear(onk_ctx *ctx) { (void)ctx; return ONK_OK; }

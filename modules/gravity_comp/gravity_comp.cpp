@@ -1,0 +1,52 @@
+/*
+ * gravity_comp.cpp - gravity compensation on Simbody (module gravity_comp).
+ *
+ * Init   checks kin (modules/common/onika_kin.h) and builds the Simbody
+ *        model of the chain from it (onk::SimbodyArm).
+ * Cycle  tau_g = g(q): the joint torques that hold the arm still at the
+ *        measured q (Simbody's residual forces at zero velocity and
+ *        acceleration).  Nothing is allocated.
+ */
+#include "gravity_comp.ports.h"
+
+#include "../common/onika_kin.h"
+#include "../common/onika_simbody.h"
+
+#include <new>
+#include <stdexcept>
+
+int gravity_comp_init(onk_ctx *ctx)
+{
+    const double *kin = ONK_PORT(ctx, gravity_comp_PORT_kin, double);
+    int ndof = ONK_PORT(ctx, gravity_comp_PORT_NDOF, int32_t)[0];
+    char err[ONK_ERRMSG_MAX];
+    if (onk_kin_check(kin, ctx->port_len[gravity_comp_PORT_kin], ndof, err, sizeof err) < 0)
+        return onk_fail(ctx, "%s", err);
+    try {
+        ctx->state = new onk::SimbodyArm(kin);
+    } catch (const std::exception &e) {
+        return onk_fail(ctx, "cannot build the Simbody model: %s", e.what());
+    }
+    return ONK_OK;
+}
+
+int gravity_comp_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
+
+int gravity_comp_cycle(onk_ctx *ctx)
+{
+    onk::SimbodyArm *arm = static_cast<onk::SimbodyArm *>(ctx->state);
+    arm->gravity(ONK_PORT(ctx, gravity_comp_PORT_q, double), ONK_PORT(ctx, gravity_comp_PORT_tau_g, double));
+    return ONK_OK;
+}
+
+int gravity_comp_off(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
+
+int gravity_comp_kill(onk_ctx *ctx)
+{
+    delete static_cast<onk::SimbodyArm *>(ctx->state);
+    ctx->state = nullptr;
+    return ONK_OK;
+}
+
+int gravity_comp_error(onk_ctx *ctx) { (void)ctx; return ONK_ERR; } /* no routine fails after Init */
+int gravity_comp_clear(onk_ctx *ctx) { (void)ctx; return ONK_OK; }

@@ -1,0 +1,56 @@
+/*
+ * joint_limit_guard.c - keep joint references inside the joint limits
+ * (module joint_limit_guard).
+ *
+ * Cycle  for each joint, with lo = q_min + margin and hi = q_max - margin
+ *        (the midpoint if the range is narrower than two margins):
+ *        q_ref = clamp(q_cmd, lo, hi); where clamped, a velocity that
+ *        points further out is zeroed (qd_ref = 0), else qd_ref = qd_cmd.
+ *        limit_active = some joint clamped.  No state.
+ */
+#include "joint_limit_guard.ports.h"
+
+int joint_limit_guard_init(onk_ctx *ctx)
+{
+    uint32_t n = ctx->port_len[joint_limit_guard_PORT_q_ref];
+    if ((uint32_t)ONK_PORT(ctx, joint_limit_guard_PORT_NDOF, int32_t)[0] != n)
+        return onk_fail(ctx, "NDOF=%d but q_ref has %u elements",
+                        ONK_PORT(ctx, joint_limit_guard_PORT_NDOF, int32_t)[0], n);
+    return ONK_OK;
+}
+
+int joint_limit_guard_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
+
+int joint_limit_guard_cycle(onk_ctx *ctx)
+{
+    const double *q_min = ONK_PORT(ctx, joint_limit_guard_PORT_q_min, double);
+    const double *q_max = ONK_PORT(ctx, joint_limit_guard_PORT_q_max, double);
+    const double *q_cmd = ONK_PORT(ctx, joint_limit_guard_PORT_q_cmd, double);
+    const double *qd_cmd = ONK_PORT(ctx, joint_limit_guard_PORT_qd_cmd, double);
+    double *q_ref = ONK_PORT(ctx, joint_limit_guard_PORT_q_ref, double);
+    double *qd_ref = ONK_PORT(ctx, joint_limit_guard_PORT_qd_ref, double);
+    double margin = onk_mod(ctx, joint_limit_guard_MOD_margin, 0);
+    uint8_t active = 0;
+    for (uint32_t j = 0; j < ctx->port_len[joint_limit_guard_PORT_q_ref]; j++) {
+        double lo = q_min[j] + margin, hi = q_max[j] - margin;
+        if (lo > hi) lo = hi = 0.5 * (q_min[j] + q_max[j]);
+        q_ref[j] = q_cmd[j];
+        qd_ref[j] = qd_cmd[j];
+        if (q_cmd[j] < lo) {
+            q_ref[j] = lo;
+            if (qd_cmd[j] < 0) qd_ref[j] = 0;
+            active = 1;
+        } else if (q_cmd[j] > hi) {
+            q_ref[j] = hi;
+            if (qd_cmd[j] > 0) qd_ref[j] = 0;
+            active = 1;
+        }
+    }
+    ONK_PORT(ctx, joint_limit_guard_PORT_limit_active, uint8_t)[0] = active;
+    return ONK_OK;
+}
+
+int joint_limit_guard_off(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
+int joint_limit_guard_kill(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
+int joint_limit_guard_error(onk_ctx *ctx) { (void)ctx; return ONK_ERR; }
+int joint_limit_guard_clear(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
