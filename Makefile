@@ -24,11 +24,11 @@ run: setup
 	mkdir -p build
 	cd build && ../$(ONIKA) run ../$(APP) -o $(notdir $(basename $(basename $(APP)))) -- --report q,q_err --stats
 
-## test: the runtime's C unit tests, then the Python test suite
+## test: the runtime's C unit tests (also under ASan+UBSan and TSan), then the Python test suite
 test: setup test-runtime test-python
 
 test-runtime: deps
-	$(MAKE) -C runtime test
+	$(MAKE) -C runtime test asan-test tsan-test
 
 test-python: setup
 	$(VENV)/bin/python -m pytest -q tests

@@ -7,7 +7,8 @@ Every decision about the generated program is made here, and emission
   the same task when they have the same instance name and the same
   configuration (module, frequency, modifier values, connections): the
   robot interface of every job is one task, created once. Same-named tasks
-  that differ get distinct names, TASK@JOB after the first job using them.
+  that differ get distinct names: TASK@JOB after the first job using them,
+  TASK@SUBSYSTEM for a same-named task of another subsystem.
 - The state variable table is the union of every job's variables; all jobs
   must agree on each one's element type and shape (E081). A symbolic length
   (such as NDOF) reserves MAX_LENGTH elements.
@@ -185,6 +186,22 @@ def _rs(shape: Shape, rn: dict[str, str]) -> Shape:
     return dataclasses.replace(shape, symbol=rn.get(shape.symbol, shape.symbol)) if shape.kind == "symbolic" else shape
 
 
+def _task_name(name: str, si: int, sub: str, job: str, tasks: list[dict]) -> str:
+    """A unique program-wide task name: the task's own name if free; else
+    qualified by its subsystem (a same-named task of another subsystem), or by
+    its job (a differently configured same-named task of this subsystem)."""
+    taken = {x["name"]: x["sub"] for x in tasks}
+    if name not in taken:
+        return name
+    for candidate in (f"{name}@{sub}" if taken[name] != si else f"{name}@{job}", f"{name}@{sub}.{job}"):
+        if candidate not in taken:
+            return candidate
+    i = 2
+    while f"{name}@{sub}.{job}.{i}" in taken:
+        i += 1
+    return f"{name}@{sub}.{job}.{i}"
+
+
 def _config_key(t: Task) -> tuple:
     mods = tuple((mv.modifier.name, mv.origin, mv.value.data if mv.value else None, mv.path) for mv in t.modifiers)
     return (t.module.name, t.frequency, mods, tuple((p.var, v) for p, v in t.ports))
@@ -309,8 +326,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                     t = _with_settings(job.task(tname), settings, rn)
                     key = (si, t.name, _config_key(t))
                     if key not in by_key:
-                        taken = {x["name"] for x in tasks}
-                        name = t.name if t.name not in taken else f"{t.name}@{job.name}"
+                        name = _task_name(t.name, si, sub.name, job.name, tasks)
                         by_key[key] = len(tasks)
                         tasks.append({"name": name, "task": t, "sub": si, "jobs": [], "first": len(tasks)})
                     tasks[by_key[key]]["jobs"].append(job.name)

@@ -258,18 +258,25 @@ def subsystem_jobs(sub: Subsystem) -> list[tuple[Job, dict[str, str]]]:
     return out
 
 
+def _renamed_shape(shape, rn: dict[str, str]):
+    if shape.kind != "symbolic":
+        return shape
+    return type(shape)(shape.kind, shape.length, rn.get(shape.symbol, shape.symbol))
+
+
 def table_use(app: Application) -> list[tuple[Subsystem, dict, dict]]:
-    """Per subsystem: {table variable: (job, writer endpoint)} and
-    {table variable: (job, External)} for what it reads from other subsystems."""
+    """Per subsystem: {table variable: (job, writer endpoint, shape)} and
+    {table variable: (job, External, shape)} for what it reads from other
+    subsystems; shapes with their length variables renamed into the table."""
     out = []
     for sub in app.subsystems:
         writes: dict = {}
         reads: dict = {}
         for job, rn in subsystem_jobs(sub):
             for v in job.variables:
-                writes.setdefault(rn.get(v.name, v.name), (job, v.writer))
+                writes.setdefault(rn.get(v.name, v.name), (job, v.writer, _renamed_shape(v.shape, rn)))
             for x in job.external:
-                reads.setdefault(rn.get(x.name, x.name), (job, x))
+                reads.setdefault(rn.get(x.name, x.name), (job, x, _renamed_shape(x.shape, rn)))
         out.append((sub, writes, reads))
     return out
 
@@ -326,9 +333,9 @@ def one_writer_across_subsystems(app: Application, rep: Reporter) -> None:
     use = table_use(app)
     first_writer: dict[str, tuple] = {}
     for sub, writes, _ in use:
-        for var, (job, w) in sorted(writes.items()):
+        for var, (job, w, shape) in sorted(writes.items()):
             if var in first_writer:
-                fsub, fjob, fw = first_writer[var]
+                fsub, fjob, fw, _ = first_writer[var]
                 rep.error("E091", sub.pos, f"state variable '{var}' could be written by two subsystems: "
                           f"'{fsub.name}' (job {fjob.name}, task {fw.task}) and '{sub.name}' (job {job.name}, "
                           f"task {w.task})",
@@ -337,15 +344,15 @@ def one_writer_across_subsystems(app: Application, rep: Reporter) -> None:
                           help="subsystems share one table: rename the variable in one subsystem "
                                "('rename:' on the subsystem), or read it there as 'external'")
             else:
-                first_writer[var] = (sub, job, w)
+                first_writer[var] = (sub, job, w, shape)
     for sub, _, reads in use:
-        for var, (job, x) in sorted(reads.items()):
+        for var, (job, x, xshape) in sorted(reads.items()):
             if var not in first_writer or first_writer[var][0] is sub:
                 continue
-            wsub, wjob, w = first_writer[var]
-            if (w.port.type, w.port.shape) != (x.type, x.shape):
-                rep.error("E093", sub.pos, f"subsystem '{sub.name}' reads '{var}' as {x.type} {x.shape}, but "
-                          f"subsystem '{wsub.name}' writes it as {w.port.type} {w.port.shape}",
+            wsub, wjob, w, wshape = first_writer[var]
+            if (w.port.type, wshape) != (x.type, xshape):
+                rep.error("E093", sub.pos, f"subsystem '{sub.name}' reads '{var}' as {x.type} {xshape}, but "
+                          f"subsystem '{wsub.name}' writes it as {w.port.type} {wshape}",
                           notes=[Note(x.readers[0].pos, "read here"), Note(w.pos, "written here")])
 
 
@@ -355,7 +362,7 @@ def external_writers(app: Application) -> list[tuple[Subsystem, str, Job, object
     use = table_use(app)
     missing = []
     for sub, _, reads in use:
-        for var, (job, x) in sorted(reads.items()):
+        for var, (job, x, _) in sorted(reads.items()):
             if not any(var in w for s, w, _ in use if s is not sub):
                 missing.append((sub, var, job, x))
     return missing
