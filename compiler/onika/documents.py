@@ -176,7 +176,8 @@ def read_job(root: Node, path: str, folder: str, line_of, rep: Reporter) -> JobD
     return JobDecl(name=root.get("name").value, summary=_text(root.get("summary")), tasks=tuple(tasks),
                    until=cond, timeout=float(post.get("timeout").value), path=path, dir=folder,
                    pos=root.get("name").pos, until_pos=until.pos,
-                   external=tuple((n.value, n.pos) for n in ext.value) if ext else ())
+                   external=tuple((n.value, n.pos) for n in ext.value) if ext else (),
+                   on_error=root.get("on_error").value if root.get("on_error") else "fail")
 
 
 def read_app(root: Node, path: str, folder: str) -> AppDecl:

@@ -177,6 +177,7 @@ class JobDecl:
     pos: Pos                  # the 'name' value
     until_pos: Pos
     external: tuple[tuple[str, Pos], ...] = ()  # variables another subsystem writes
+    on_error: str = "fail"    # job control's policy for a suspended task: "fail" or "clear"
 
 
 @dataclass(frozen=True)

@@ -101,6 +101,7 @@ class PJob:
     post_text: str
     timeout: float
     sinks: tuple[tuple[int, int], ...]  # (task index, modifier index)
+    on_error: str                  # ONK_ON_ERROR_FAIL or ONK_ON_ERROR_CLEAR
 
 
 @dataclass(frozen=True)
@@ -347,7 +348,8 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                     own = job.var(c.var)  # None when another subsystem writes it: nothing to wait for here
                     writer = task_of[own.writer.task] if own is not None else -1
                 jobs.append(PJob(job.name, tuple(idx), pvar, writer, C_OP[c.op], pvalue, c.text,
-                                 job.timeout, tuple(sinks)))
+                                 job.timeout, tuple(sinks),
+                                 "ONK_ON_ERROR_CLEAR" if job.decl.on_error == "clear" else "ONK_ON_ERROR_FAIL"))
             oi = -1
             if obj is not None:
                 oi = len(objects)
