@@ -187,11 +187,11 @@ def _rs(shape: Shape, rn: dict[str, str]) -> Shape:
     return dataclasses.replace(shape, symbol=rn.get(shape.symbol, shape.symbol)) if shape.kind == "symbolic" else shape
 
 
-def _task_name(name: str, si: int, sub: str, job: str, tasks: list[dict]) -> str:
+def _task_name(name: str, si: int, sub: str, job: str, taken: dict[str, int]) -> str:
     """A unique program-wide task name: the task's own name if free; else
     qualified by its subsystem (a same-named task of another subsystem), or by
-    its job (a differently configured same-named task of this subsystem)."""
-    taken = {x["name"]: x["sub"] for x in tasks}
+    its job (a differently configured same-named task of this subsystem).
+    taken: the names given so far, with their subsystems."""
     if name not in taken:
         return name
     for candidate in (f"{name}@{sub}" if taken[name] != si else f"{name}@{job}", f"{name}@{sub}.{job}"):
@@ -312,6 +312,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
 
     # --- tasks: shared across a subsystem's jobs when configured alike --------
     tasks: list[dict] = []
+    taken_names: dict[str, int] = {}
     by_key: dict[tuple, int] = {}
     objects: list[PObject] = []
     psubs = []
@@ -327,7 +328,8 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                     t = _with_settings(job.task(tname), settings, rn)
                     key = (si, t.name, _config_key(t))
                     if key not in by_key:
-                        name = _task_name(t.name, si, sub.name, job.name, tasks)
+                        name = _task_name(t.name, si, sub.name, job.name, taken_names)
+                        taken_names[name] = si
                         by_key[key] = len(tasks)
                         tasks.append({"name": name, "task": t, "sub": si, "jobs": [], "first": len(tasks)})
                     tasks[by_key[key]]["jobs"].append(job.name)
@@ -365,12 +367,11 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
 
     # --- one init order: the union of every job's dependencies ---------------
     edges: dict[int, set[int]] = {i: set() for i in range(len(tasks))}
+    where = {(x["sub"], job, x["task"].name): i for i, x in enumerate(tasks) for job in x["jobs"]}
     for si, seq in enumerate(sequences):
         for job, _, _, _, _ in seq:
             for before, after, _ in job.init_deps:
-                a = next(i for i, x in enumerate(tasks) if x["sub"] == si and job.name in x["jobs"] and x["task"].name == before)
-                b = next(i for i, x in enumerate(tasks) if x["sub"] == si and job.name in x["jobs"] and x["task"].name == after)
-                edges[a].add(b)
+                edges[where[(si, job.name, before)]].add(where[(si, job.name, after)])
     # across subsystems: a const (or a length) read from another subsystem is given first
     givers = {}
     for i, x in enumerate(tasks):

@@ -110,10 +110,30 @@ def document_kind(root: Node, rep: Reporter, expected: Optional[str] = None) -> 
     return k
 
 
+@lru_cache(maxsize=None)
+def fast_validator(kind: str):
+    """fastjsonschema's compiled validator of the same schema: a quick yes for
+    valid documents. jsonschema stays the reference, and gives the diagnostics."""
+    import fastjsonschema
+    return fastjsonschema.compile(_bundled(KINDS[kind][0]))
+
+
+def fast_valid(kind: str, data) -> bool:
+    import fastjsonschema
+    try:
+        fast_validator(kind)(data)
+        return True
+    except fastjsonschema.JsonSchemaException:
+        return False
+
+
 def validate(kind: str, root: Node, rep: Reporter) -> bool:
     """Report every schema violation; True when there were none."""
+    data = root.plain()
+    if not root.bad and fast_valid(kind, data):
+        return True
     ok = True
-    for err in validator(kind).iter_errors(root.plain()):
+    for err in validator(kind).iter_errors(data):
         ok = False
         if rep.full(root.pos.file):
             break

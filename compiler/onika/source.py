@@ -20,6 +20,7 @@ from ruamel.yaml.composer import Composer
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.events import AliasEvent
 from ruamel.yaml.nodes import MappingNode, ScalarNode, SequenceNode
+from ruamel.yaml.resolver import VersionedResolver
 
 from .diagnostics import Note, Pos, Reporter
 
@@ -202,15 +203,36 @@ def _parser_for(text: str) -> YAML:
     longest = max((len(l) for l in text.splitlines()), default=0)
     shallow = text.count("[") + text.count("{") + longest < C_SAFE_DEPTH
     if shallow and not _ALIAS.search(text):
-        try:
-            y = YAML(typ="safe")
-            if "CParser" in y.Parser.__name__:
-                return y
-        except Exception:  # the C extension is optional; fall back to the pure parser
-            pass
+        y = _c_yaml()
+        if y is not None:
+            return y
     y = YAML(typ="safe", pure=True)
     y.Composer = _PositionedComposer
     return y
+
+
+class _Yaml12Resolver(VersionedResolver):
+    """YAML 1.2 resolution, without working out the document's version again
+    for every scalar (ruamel's default does, and it dominates large loads)."""
+
+    @property
+    def processing_version(self):
+        return (1, 2)
+
+
+_C_YAML: list = []
+
+
+def _c_yaml() -> Optional[YAML]:
+    """One libyaml-backed YAML object, made once (making one is costly), or None."""
+    if not _C_YAML:
+        try:
+            y = YAML(typ="safe")
+            y.Resolver = _Yaml12Resolver
+            _C_YAML.append(y if "CParser" in y.Parser.__name__ else None)
+        except Exception:  # the C extension is optional; fall back to the pure parser
+            _C_YAML.append(None)
+    return _C_YAML[0]
 
 
 def parse(path: str, text: str, rep: Reporter) -> SourceFile:

@@ -46,3 +46,23 @@ def test_documents_validate_independently(path: Path):
     assert first.startswith("# yaml-language-server: $schema=")
     target = (path.parent / first.split("=", 1)[1]).resolve()
     assert target.name == f"{KIND_SCHEMA[data['kind']]}.schema.json" and target.is_file()
+
+
+def test_fast_validator_agrees_with_jsonschema_on_the_corpus():
+    """The quick path (fastjsonschema) says 'valid' exactly when jsonschema does."""
+    from onika import schema
+    from onika.check import Workspace
+    corpus = sorted((ROOT / "tests" / "check").rglob("*.yaml")) + _documents()
+    compared = 0
+    for path in corpus:
+        try:
+            data = YAML(typ="safe", pure=True).load(path.read_bytes().decode("utf-8"))
+        except Exception:  # not YAML: the loader's own diagnostics cover it
+            continue
+        if not isinstance(data, dict) or not isinstance(data.get("kind"), str) or data["kind"] not in schema.KINDS:
+            continue
+        kind = data["kind"]
+        ref = not list(schema.validator(kind).iter_errors(data))
+        assert schema.fast_valid(kind, data) == ref, path
+        compared += 1
+    assert compared > 100

@@ -159,5 +159,14 @@ def test_mutated_documents_get_diagnostics_never_an_exception(tree, case):
             if plan is not None:
                 assert "int main(" in program_c(plan)
         assert time.monotonic() - start < TIME_LIMIT
+        # the quick validator and the reference agree on every mutated document
+        from onika import schema
+        try:
+            data = YAML(typ="safe", pure=True).load(text)
+        except Exception:  # not YAML: nothing to compare
+            data = None
+        if isinstance(data, dict) and isinstance(data.get("kind"), str) and data["kind"] in schema.KINDS:
+            ref = not list(schema.validator(data["kind"]).iter_errors(data))
+            assert schema.fast_valid(data["kind"], data) == ref
     finally:
         target.write_bytes(original)
