@@ -13,7 +13,7 @@ DEB_PACKAGES := gcc g++ make pkg-config valgrind libmujoco-dev libsimbody-dev li
 APP          := examples/apps/tour.app.yaml
 SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all run test test-python test-runtime fuzz setup deps venv clean
+.PHONY: all run test test-python test-runtime fuzz bench setup deps venv clean
 
 all: run
 
@@ -32,6 +32,12 @@ test-runtime: deps
 
 test-python: setup
 	$(VENV)/bin/python -m pytest -q tests
+
+## bench: the benchmarks of the executive and the compiler, figures against goals
+##        (see tests/bench/README.md; the suite runs a quick mode)
+bench: setup
+	$(MAKE) -C runtime
+	$(VENV)/bin/python tests/bench/bench.py
 
 ## fuzz: a long pass of the document fuzzer (the suite runs a quick one)
 fuzz: setup
