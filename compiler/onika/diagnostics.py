@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
-from typing import Callable, Iterable, Optional
+from typing import Callable, Iterable, NamedTuple, Optional
 
 
-@dataclass(frozen=True, order=True)
-class Pos:
+class Pos(NamedTuple):
     """A place in a source file. line and col are 1-based; length is the
-    caret width (in characters, on that line)."""
+    caret width (in characters, on that line). A named tuple: immutable,
+    ordered, and cheap to make (every YAML value gets one)."""
 
     file: str
     line: int

@@ -195,20 +195,22 @@ _ALIAS = re.compile(r"(?:^|[\s\[{,:])\*[^\s\[\]{},]")
 C_SAFE_DEPTH = 2000  # libyaml's composer recurses in C: only documents provably shallower go to it
 
 
-def _parser_for(text: str) -> YAML:
-    """libyaml (ruamel.yaml.clib) when the document is provably shallow and
-    has no alias, for speed; otherwise the pure-Python composer, which
-    stops deep nesting with a RecursionError instead of crashing and tells
-    where each alias is written."""
+def _compose(text: str):
+    """(node graph, constructor): libyaml (ruamel.yaml.clib) when the document
+    is provably shallow and has no alias, for speed; otherwise the
+    pure-Python composer, which stops deep nesting with a RecursionError
+    instead of crashing and tells where each alias is written."""
     longest = max((len(l) for l in text.splitlines()), default=0)
     shallow = text.count("[") + text.count("{") + longest < C_SAFE_DEPTH
-    if shallow and not _ALIAS.search(text):
-        y = _c_yaml()
-        if y is not None:
-            return y
+    if shallow and not _ALIAS.search(text) and _CLoader is not None:
+        loader = _CLoader(text)
+        try:
+            return loader.get_single_node(), loader
+        finally:
+            loader.dispose()
     y = YAML(typ="safe", pure=True)
     y.Composer = _PositionedComposer
-    return y
+    return y.compose(text), y.constructor
 
 
 class _Yaml12Resolver(VersionedResolver):
@@ -220,27 +222,29 @@ class _Yaml12Resolver(VersionedResolver):
         return (1, 2)
 
 
-_C_YAML: list = []
+try:  # the C extension is optional; without it every document takes the pure parser
+    from ruamel.yaml.cyaml import CParser
+    from ruamel.yaml.constructor import SafeConstructor
 
+    class _CLoader(CParser, SafeConstructor, _Yaml12Resolver):
+        """libyaml's parser and composer with the safe constructor and YAML 1.2
+        resolution: the loader that ruamel's front end would build anew for
+        every document, built once."""
 
-def _c_yaml() -> Optional[YAML]:
-    """One libyaml-backed YAML object, made once (making one is costly), or None."""
-    if not _C_YAML:
-        try:
-            y = YAML(typ="safe")
-            y.Resolver = _Yaml12Resolver
-            _C_YAML.append(y if "CParser" in y.Parser.__name__ else None)
-        except Exception:  # the C extension is optional; fall back to the pure parser
-            _C_YAML.append(None)
-    return _C_YAML[0]
+        def __init__(self, stream: str) -> None:
+            CParser.__init__(self, stream)
+            self._parser = self._composer = self
+            SafeConstructor.__init__(self, loader=self)
+            _Yaml12Resolver.__init__(self, loadumper=self)
+except ImportError:
+    _CLoader = None
 
 
 def parse(path: str, text: str, rep: Reporter) -> SourceFile:
     """Parse YAML text into a Node tree, reporting problems (E001, E005, E006, E007)."""
-    yaml = _parser_for(text)
     lines = text.splitlines()
     try:
-        graph = yaml.compose(text)
+        graph, constructor = _compose(text)
     except MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         pos = _pos(path, mark, lines) if mark else Pos(path, 1, 1)
@@ -267,14 +271,14 @@ def parse(path: str, text: str, rep: Reporter) -> SourceFile:
         return SourceFile(path, text, None)
     counter = [0, {}]
     try:
-        root = _convert(graph, path, lines, yaml, rep, 0, counter)
+        root = _convert(graph, path, lines, constructor, rep, 0, counter)
     except _TooBig as e:
         rep.error("E007", e.pos, e.why, help=e.help)
         return SourceFile(path, text, None)
     return SourceFile(path, text, root)
 
 
-def _convert(node, path, lines, yaml, rep: Reporter, depth: int, counter: list) -> Node:
+def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter: list) -> Node:
     if isinstance(node, _AliasRef):
         size = _expanded_size(node.target, counter[1])
         if counter[0] + size > MAX_NODES:
@@ -314,13 +318,13 @@ def _convert(node, path, lines, yaml, rep: Reporter, depth: int, counter: list) 
                           notes=[Note(keys[key], f"'{key}' first appears here")],
                           help="remove one of the two; YAML would silently keep only the last")
                 continue
-            out[key] = _convert(vnode, path, lines, yaml, rep, depth + 1, counter)
+            out[key] = _convert(vnode, path, lines, constructor, rep, depth + 1, counter)
             keys[key] = kpos
         return Node(out, pos, keys, bad=tag != "tag:yaml.org,2002:map" or any(v.bad for v in out.values()))
     if isinstance(node, SequenceNode):
         if tag != "tag:yaml.org,2002:seq":
             rep.error("E005", pos, f"unsupported YAML tag '{tag}'", help="remove the tag; Onika documents use plain YAML")
-        items = tuple(_convert(v, path, lines, yaml, rep, depth + 1, counter) for v in node.value)
+        items = tuple(_convert(v, path, lines, constructor, rep, depth + 1, counter) for v in node.value)
         return Node(items, pos, bad=tag != "tag:yaml.org,2002:seq" or any(v.bad for v in items))
     # scalar
     spos = _pos(path, node.start_mark, lines, _scalar_length(node))
@@ -336,7 +340,7 @@ def _convert(node, path, lines, yaml, rep: Reporter, depth: int, counter: list) 
     elif tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool",
                  "tag:yaml.org,2002:null"):
         try:
-            value = yaml.constructor.construct_object(node)
+            value = constructor.construct_object(node)
         except (YAMLError, ValueError, OverflowError):
             rep.error("E005", spos, f"cannot read {node.value!r} as a value")
             value, bad = node.value, True
