@@ -17,11 +17,12 @@ OBJS    := $(SRCS:src/%.c=$(BUILD)/obj/%.o)
 LIB     := $(BUILD)/libonika_rt.a
 TSRCS   := tests/test_main.c tests/stub_modules.c tests/stub_program.c
 TOBJS   := $(TSRCS:tests/%.c=$(BUILD)/tobj/%.o)
-# Test-only modules of the torn-read check (tests/parallel/modules), built
-# against hand-written ports headers (tests/ports) in the generated form.
+# Test-only modules of the torn-read check (tests/parallel/modules) and the
+# fault-injection module (modules/fault), built against hand-written ports
+# headers (tests/ports) in the generated form.
 PMODS   := ../tests/parallel/modules
 PSRCS   := $(PMODS)/stamp_writer/stamp_writer.c $(PMODS)/stamp_checker/stamp_checker.c
-POBJS   := $(BUILD)/tobj/stamp_writer.o $(BUILD)/tobj/stamp_checker.o
+POBJS   := $(BUILD)/tobj/stamp_writer.o $(BUILD)/tobj/stamp_checker.o $(BUILD)/tobj/fault.o
 TOBJS   += $(POBJS)
 TBIN    := $(BUILD)/onk_tests
 HDRS    := include/onika.h src/onk_internal.h
@@ -48,6 +49,11 @@ $(BUILD)/tobj/stamp_writer.o: $(PMODS)/stamp_writer/stamp_writer.c tests/ports/s
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests/ports -c $< -o $@
 $(BUILD)/tobj/stamp_checker.o: $(PMODS)/stamp_checker/stamp_checker.c tests/ports/stamp_checker.ports.h include/onika.h
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests/ports -c $< -o $@
+
+# The fault-injection module of the library (modules/fault), for the fault tests.
+$(BUILD)/tobj/fault.o: ../modules/fault/fault.c tests/ports/fault.ports.h include/onika.h
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests/ports -c $< -o $@
 

@@ -32,7 +32,12 @@
  * simulation sub-step.  The captured pose is forgotten when the flag clears.
  * A non-finite tau is treated the same way for that cycle (the arm is held),
  * and the Cycle fails with a message naming the joint; Error does not
- * recover, so the job's on_error policy decides what happens next.
+ * recover, so the job's on_error policy decides what happens next.  (The
+ * runtime refuses NaN and Inf at every copy-out, so a bad tau from another
+ * task never reaches this port: this check is a second line of defence.)
+ * The runtime raises the same flag during hold ticks, while a task of the
+ * job is suspended under policy CLEAR: the arm is then held instead of
+ * acting on the stale torques of a suspended controller.
  *
  * Assumptions for models with actuators, checked in Init:
  *   - every actuator uses a joint transmission on a hinge or slide joint, and
@@ -50,7 +55,9 @@
  */
 #include "robot_mujoco.ports.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -260,11 +267,18 @@ int robot_mujoco_init(onk_ctx *ctx)
     if (!s) return onk_fail(ctx, "out of memory");
     ctx->state = s; /* from here on Kill frees whatever was allocated */
 
+    /* A missing or unreadable file, then MuJoCo's own message (a parse
+     * error): the file name first, the message is cut at ONK_ERRMSG_MAX. */
+    FILE *probe = fopen(file, "r");
+    if (!probe)
+        return onk_fail(ctx, "model file '%s' (modifier model): %s", file, strerror(errno));
+    fclose(probe);
     char err[1000] = "";
     s->m = mj_loadXML(file, NULL, err, (int)sizeof err);
     if (!s->m) {
         one_line(err);
-        return onk_fail(ctx, "cannot load model '%s': %s", file, err[0] ? err : "unknown MuJoCo error");
+        return onk_fail(ctx, "model file '%s' (modifier model) cannot be loaded: %s", file,
+                        err[0] ? err : "unknown MuJoCo error");
     }
 
     /* NDOF = number of actuators, or (no actuators: a URDF model) of hinge

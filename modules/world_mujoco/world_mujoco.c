@@ -23,7 +23,10 @@
  * compensation (gravity, Coriolis: qfrc_bias), recomputed at every
  * simulation sub-step.  A non-finite torque holds that arm (only) for the
  * cycle, and the Cycle fails with a message naming the joint; Error does not
- * recover, so the job's on_error policy decides.
+ * recover, so the job's on_error policy decides.  (The runtime refuses NaN
+ * and Inf at every copy-out, so this is a second line of defence; it also
+ * raises the reconfiguring flag during hold ticks, while a suspended task
+ * leaves stale torques under policy CLEAR: both arms are then held.)
  *
  * Joints of neither arm are left passive.  Other actuators get control 0.
  * The runtime never calls Init or Kill of two tasks at once, so MuJoCo's XML
@@ -34,7 +37,9 @@
  */
 #include "world_mujoco.ports.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -229,11 +234,18 @@ int world_mujoco_init(onk_ctx *ctx)
     if (!w) return onk_fail(ctx, "out of memory");
     ctx->state = w; /* from here on Kill frees whatever was allocated */
 
+    /* A missing or unreadable file, then MuJoCo's own message (a parse
+     * error): the file name first, the message is cut at ONK_ERRMSG_MAX. */
+    FILE *probe = fopen(file, "r");
+    if (!probe)
+        return onk_fail(ctx, "model file '%s' (modifier model): %s", file, strerror(errno));
+    fclose(probe);
     char err[1000] = "";
     w->m = mj_loadXML(file, NULL, err, (int)sizeof err);
     if (!w->m) {
         one_line(err);
-        return onk_fail(ctx, "cannot load model '%s': %s", file, err[0] ? err : "unknown MuJoCo error");
+        return onk_fail(ctx, "model file '%s' (modifier model) cannot be loaded: %s", file,
+                        err[0] ? err : "unknown MuJoCo error");
     }
     double ts = w->m->opt.timestep, nr = floor(ctx->dt_s / ts + 0.5);
     if (!(ts > 0) || nr < 1 || fabs(nr * ts - ctx->dt_s) > WORLD_MUJOCO_DT_TOL * ctx->dt_s)

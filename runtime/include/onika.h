@@ -58,8 +58,14 @@
  *
  * TASK STATES AND ERRORS (seed 3.4)
  *   NOT_CREATED --Init ok--> CREATED --On--> ON --Off--> OFF --On--> ON ...
- *   Init error: Kill is called at once, the task stays NOT_CREATED, and the
- *   job that needed it fails (exit code ONK_EXIT_ERROR).
+ *   Init error: Kill is called at once, the task stays NOT_CREATED, and
+ *   the program stops: during start-up (before the first tick, e.g. a
+ *   missing or malformed model file) with ONK_EXIT_STARTUP, before any
+ *   transition is printed ("arm: start-up failed: task robot: init failed:
+ *   ..."); during a static reconfiguration the job that needed it fails
+ *   (ONK_EXIT_ERROR).  A task that cannot be created because a length
+ *   disagrees (a symbolic length out of 1..capacity, a list given to a
+ *   modifier of symbolic length that is not that length) is treated alike.
  *   Error from On/Cycle/Off: Error is called.  If Error returns ONK_OK the
  *   task is recovered and keeps its state (after a recovered Cycle error the
  *   out-vars are still copied out: Error may have put safe values there);
@@ -74,9 +80,26 @@
  *                        ERROR; when it passes the task returns to OFF and,
  *                        if the current job needs it, is turned On again in
  *                        that same tick.  The job timeout bounds the retries.
+ *   Hold ticks (policy CLEAR): while a task the current job needs is in
+ *   ERROR, the job is incomplete (that task's outputs are stale), so each
+ *   tick of the subsystem is run like a reconfiguration tick: only
+ *   critical tasks cycle, they see onk_reconfiguring() true (the robot
+ *   interface holds the arm still instead of acting on stale commands),
+ *   and the post-condition is not judged (the timeout is).
  *   Kill is called on every created task (also one in ERROR) at shutdown.
  *   Errors during the final shutdown are printed, and do not change the
  *   exit code.
+ *   Bad numbers: before a copy-out (after Cycle, after a recovered Error,
+ *   after Off; and after Init for out-consts and out-both), every F32/F64
+ *   element of the list is checked.  A NaN or an infinity is never copied
+ *   to the global table (the whole list is withheld, so the table keeps the
+ *   last complete, finite set): it is an error of the task, with the
+ *   message "non-finite value tau[1] = nan (not copied to the table)"
+ *   (the state variable, and the element for a vector).  After Cycle or
+ *   Off, Error is called: if it recovers, the outputs are checked again
+ *   and copied if they are now finite, otherwise the task is suspended;
+ *   job control then applies the job's policy as for any error.  After
+ *   Init it is an Init error (Kill, not created).
  *
  * SCHEDULING
  *   Each subsystem has one base tick (`tick_ns`).  A periodic task
@@ -158,7 +181,15 @@
  *            skipped).  Mean, max and p99 lateness and the overrun count of
  *            all subsystems merged are printed at exit ("onika: realtime: N
  *            ticks, ..."), then, with several subsystems, one such line per
- *            subsystem ("onika: realtime: subsystem arm: ...").  Reported
+ *            subsystem ("onika: realtime: subsystem arm: ...").  A task
+ *            whose Cycle takes longer than its period (tick_ns * divisor)
+ *            overruns: the first time it is printed ("arm: task fault:
+ *            overrun: its Cycle took 6.002 ms, longer than its period
+ *            2.000 ms"), and at exit each such task's count and longest
+ *            Cycle ("onika: realtime: task fault: 5 overruns (...),
+ *            longest Cycle 6.004 ms").  With the simulated clock an
+ *            overrun only costs (wall-clock) time: nothing is counted or
+ *            reported, and the run's results are unchanged.  Reported
  *            times (transitions, log, timeouts) are scheduled times; the
  *            final "at t=" is the last tick of a non-service subsystem.
  *   Data crossing subsystems: a subsystem that reads a variable written by
@@ -195,13 +226,46 @@
  *   line; their order between subsystems at one instant is not fixed.
  *   Signals: the only global variable of the runtime is the lock-free
  *   atomic int that the SIGINT/SIGTERM handler installed by onk_main sets
- *   (on whichever thread receives the signal).  Simulated: checked after
+ *   (on whichever thread receives the signal); the handler does nothing
+ *   else (async-signal-safe).  onk_main installs it, and unblocks both
+ *   signals, before anything else (before the options are read), so a
+ *   signal at any later point ends in the orderly shutdown; one that
+ *   arrives before main (while the dynamic loader runs) has its default
+ *   effect, when nothing exists yet.  A signal during start-up is seen
+ *   before the first tick (the tasks created so far are turned On, Off and
+ *   Killed); one during a tick or a reconfiguration, at the end of that
+ *   lockstep instant (real time: of that subsystem's tick), so a
+ *   reconfiguration is never cut in half and the log's last row is the
+ *   last finished instant.  Simulated: checked after
  *   every instant.  Real time: every thread checks it before and after each
  *   tick and when its sleep is interrupted, and the calling thread waits on
  *   a semaphore that a signal interrupts; the first to see it asks every
  *   thread to stop.  Then the orderly shutdown runs: exit 130 or 143.
  *   The first error or timeout stops the application the same way; in one
  *   simulated instant, the lowest-index subsystem's code wins.
+ *
+ * WATCHDOG
+ *   A monitor thread, started by onk_rt_start before the first Init (and
+ *   stopped after the last Kill), checks every 10 ms how long each task has
+ *   been in its current routine (Init, On, Cycle, Off, Kill, Error, Clear;
+ *   wall-clock time, in both clock modes).  Limits: --watchdog SECONDS for
+ *   every routine; by default max(1 s, 100 task periods), and 30 s for
+ *   Init and Kill (loading a model); --watchdog 0 turns it off.  Past the
+ *   limit it prints "onika: watchdog: task fault (subsystem arm) has been
+ *   in its Cycle routine for 1.007 s (limit 1.000 s): it does not return",
+ *   asks the other subsystem threads to stop, flushes the CSV log (whole
+ *   rows only: every row is written under the log lock, which it then
+ *   keeps), prints "onika: APP: stopped by the watchdog: task fault hangs
+ *   in Cycle; no Off or Kill after a hang, log flushed (exit 6)" and ends
+ *   the process at once with _exit(ONK_EXIT_WATCHDOG).  What is not done,
+ *   and why: the hung thread can be neither joined nor safely cancelled
+ *   (it is inside module code, maybe holding a module's lock), and any
+ *   other routine called now (Off or Kill of another task) could run
+ *   concurrently with it should it return, so no module routine is called
+ *   after a trip: no Off, no Kill, no --stats or --report; the operating
+ *   system reclaims memory and files.  A robot interface must therefore
+ *   not rely on Off or Kill for safety against a hang (real hardware
+ *   needs its own watchdog or brake).
  *
  * COMMAND LINE (parsed by onk_main)
  *   --duration SECONDS    stop after this much (simulated or real) time:
@@ -228,8 +292,25 @@
  *                         element; a string modifier takes the text as is;
  *                         any error -> exit 2 before any task is
  *                         initialized (a value count that disagrees with a
- *                         symbolic length is found at creation: exit 1).
+ *                         symbolic length is found at creation or right
+ *                         after start-up: exit 4).
  *                         May be repeated.
+ *   --watchdog SECONDS    the watchdog's limit for every routine (see
+ *                         WATCHDOG); 0: off
+ *   --trace               print every Init, On, Off, Kill, Error and Clear
+ *                         call ("onika: trace: task robot: Off") on err
+ *
+ * START-UP CHECKS (exit ONK_EXIT_STARTUP = 4, before any transition)
+ *   invalid tables; out of memory; a log file that cannot be opened
+ *   ("onika: cannot open log file X: ..."); an Init that fails during
+ *   start-up creation (a missing model: "task robot: init failed: model
+ *   file 'X' (modifier model): No such file or directory"); a length that
+ *   disagrees at creation; and, right after creation, in both modes:
+ *   every step's object, and every list given to a modifier of symbolic
+ *   length (--set, defaults), against the lengths now known (a 6-joint
+ *   URDF where the application's joint_position objects have 3 values:
+ *   "arm: start-up failed: step 1 (job move_to): object joint_position at
+ *   tour.app.yaml:10 has 3 values, but traj.goal has NDOF=6 elements").
  *   --stats               at the end, print each subsystem's ticks and each
  *                         task's Cycle count ("onika: stats: task pid: 812
  *                         cycles") on stdout
@@ -275,9 +356,15 @@ extern "C" {
                                   under policy FAIL) -> the job failed        */
 #define ONK_EXIT_USAGE     2   /* bad command line (incl. --set errors)        */
 #define ONK_EXIT_TIMEOUT   3   /* a job exceeded its timeout_s                 */
-#define ONK_EXIT_STARTUP   4   /* start-up error: invalid table, ABI mismatch,
-                                  out of memory, cannot open log, mutex...    */
+#define ONK_EXIT_STARTUP   4   /* start-up error, before the first tick:
+                                  invalid table, ABI mismatch, out of memory,
+                                  cannot open the log, a task whose Init
+                                  fails at start-up (e.g. a missing or
+                                  malformed model file), a length (NDOF) that
+                                  disagrees with an object or a modifier     */
 #define ONK_EXIT_DURATION  5   /* --duration elapsed before completion         */
+#define ONK_EXIT_WATCHDOG  6   /* a routine did not return within its limit
+                                  (see WATCHDOG): the program ended at once  */
 #define ONK_EXIT_SIGINT  130   /* stopped by SIGINT (orderly shutdown)         */
 #define ONK_EXIT_SIGTERM 143   /* stopped by SIGTERM (orderly shutdown)        */
 
@@ -611,6 +698,10 @@ typedef struct {
     int help;                  /* --help given                               */
     int stats;                 /* --stats: print Cycle counts at the end     */
     const char *report_vars;   /* --report a,b: final values to print; NULL */
+    double watchdog_s;         /* --watchdog: 0 default limits, > 0 one limit
+                                  for every routine, < 0 off (--watchdog 0) */
+    int trace;                 /* --trace: print every Init/On/Off/Kill/
+                                  Error/Clear call on err                  */
 } onk_config;
 
 /* Fill *cfg from argv (argv[0] is skipped).  Returns 0 or ONK_EXIT_USAGE
@@ -626,10 +717,12 @@ typedef struct onk_rt onk_rt;  /* the runtime's mutable data (opaque)       */
 onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg,
                    FILE *out, FILE *err, int *code);
 
-/* Create (in init order, across subsystems) and turn on the first jobs'
- * tasks, write the log header, then start one thread per subsystem (idle
- * until onk_rt_step or onk_rt_run).  Returns ONK_RUNNING, or an ONK_EXIT_*
- * code if start-up failed (then call onk_rt_shutdown). */
+/* Start the watchdog, create (in init order, across subsystems) the tasks,
+ * check objects and symbolic lengths (START-UP CHECKS), turn on the first
+ * jobs' tasks, write the log header, then start one thread per subsystem
+ * (idle until onk_rt_step or onk_rt_run).  Returns ONK_RUNNING, or an
+ * ONK_EXIT_* code if start-up failed (ONK_EXIT_STARTUP; then call
+ * onk_rt_shutdown). */
 int onk_rt_start(onk_rt *rt);
 
 /* Run one lockstep instant (see THREADS): every subsystem whose next tick
@@ -648,8 +741,8 @@ int onk_rt_step(onk_rt *rt);
 int onk_rt_run(onk_rt *rt);
 
 /* Orderly shutdown: stop and join every subsystem thread, then Off and
- * Kill in reverse init order (on the calling thread), flush the log, print
- * real-time statistics.  Idempotent. */
+ * Kill in reverse init order (on the calling thread), stop the watchdog,
+ * flush the log, print real-time statistics.  Idempotent. */
 void onk_rt_shutdown(onk_rt *rt);
 
 /* Free everything (calls onk_rt_shutdown if needed). */

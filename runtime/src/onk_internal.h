@@ -55,7 +55,17 @@ typedef struct {
     int cycled_in_job;              /* has cycled since its job started       */
     int pending;                    /* aperiodic: woken, cycles next tick     */
     int report;                     /* entered ERROR; job control not told yet */
+    int init_failed;                /* the last creation failed in Init        */
+    _Atomic uint64_t wd;            /* watchdog: (CLOCK_MONOTONIC ns at entry
+                                       << 3) | ONK_R_* while one of the task's
+                                       routines runs, else 0                  */
+    uint64_t overruns;              /* real time: Cycles longer than the
+                                       task's period                          */
+    uint64_t cycle_max_ns;          /* real time: longest Cycle               */
 } onk_task_rt;
+
+/* Routines, as recorded for the watchdog (3 bits). */
+enum { ONK_R_NONE = 0, ONK_R_INIT, ONK_R_ON, ONK_R_CYCLE, ONK_R_OFF, ONK_R_KILL, ONK_R_ERROR, ONK_R_CLEAR };
 
 /* Internal tick result: the tick did not run (stop requested or a signal
  * arrived during the real-time sleep). */
@@ -73,6 +83,8 @@ typedef struct onk_ss_rt {
     uint64_t job_start_tick;        /* first tick of the current job          */
     int reconfig_pending;           /* static: reconfigure at the next tick   */
     int in_reconfig;                /* this tick is a reconfiguration tick    */
+    int in_hold;                    /* this tick is a hold tick (a needed task
+                                       suspended, policy CLEAR)               */
     int done;                       /* every step completed                   */
     uint8_t *need;                  /* [n_tasks] 1 if the current job needs
                                        the task (recomputed at boundaries)    */
@@ -145,6 +157,11 @@ struct onk_rt {
                                        before threads are released            */
     int t0_set;
 
+    /* watchdog */
+    pthread_t wd_thread;            /* the monitor thread                      */
+    int wd_ok;                      /* started (joined at shutdown)            */
+    atomic_int wd_quit;             /* the monitor thread must exit            */
+
     int started;                    /* onk_rt_start called                    */
     int shut;                       /* onk_rt_shutdown done                   */
 };
@@ -158,6 +175,8 @@ uint32_t onk_type_size(onk_type t);
 double onk_elem_as_double(onk_type t, const void *p, uint32_t i);
 int onk_validate(const onk_program *prog, FILE *err);
 int onk_apply_set(onk_rt *rt, const char *spec);
+void onk_watchdog_start(onk_rt *rt);
+void onk_watchdog_stop(onk_rt *rt);
 
 /* onk_main.c */
 int onk_log_open(onk_rt *rt);            /* 0 or ONK_EXIT_USAGE/STARTUP */

@@ -14,6 +14,10 @@
  * delivered to) may set it and every subsystem thread may read it. */
 atomic_int onk_signal_received = 0;
 
+/* Async-signal-safe: one store to a lock-free atomic (C11 7.14.1.1, POSIX),
+ * no errno change, no stdio, no lock.  A second signal while the program
+ * shuts down only overwrites the flag; a shutdown routine that hangs is
+ * ended by the watchdog. */
 static void on_signal(int sig) { atomic_store(&onk_signal_received, sig); }
 
 /* ------------------------------------------------------------------ */
@@ -33,9 +37,12 @@ static void usage(FILE *f, const char *argv0, const onk_program *prog)
             "  --set TASK.MOD=V[,V]   override a task modifier (repeatable)\n"
             "  --stats                print each task's Cycle count and each subsystem's ticks at the end\n"
             "  --report a,b,c         print the final values of these state variables at the end\n"
+            "  --watchdog SECONDS     end the program (exit 6) when a task routine runs longer than this\n"
+            "                         (default: max(1 s, 100 task periods); Init and Kill 30 s; 0: off)\n"
+            "  --trace                print every Init, On, Off, Kill, Error and Clear call\n"
             "  --help                 this text\n"
             "exit codes: 0 done, 1 task/job error, 2 usage, 3 job timeout, 4 start-up error,\n"
-            "            5 duration elapsed, 130 SIGINT, 143 SIGTERM\n",
+            "            5 duration elapsed, 6 watchdog (a routine hangs), 130 SIGINT, 143 SIGTERM\n",
             argv0 ? argv0 : "onika", prog && prog->name ? prog->name : "?", ONK_ABI_VERSION,
             prog && prog->default_mode == ONK_MODE_DYNAMIC ? "dynamic" : "static");
 }
@@ -64,6 +71,17 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) { cfg->help = 1; continue; }
         if (strcmp(a, "--realtime") == 0) { cfg->realtime = 1; continue; }
         if (strcmp(a, "--stats") == 0) { cfg->stats = 1; continue; }
+        if (strcmp(a, "--trace") == 0) { cfg->trace = 1; continue; }
+        if ((v = opt_value(argc, argv, &i, "--watchdog", &m)) || m) {
+            char *end;
+            double d = v ? strtod(v, &end) : -1;
+            if (!v || end == v || *end || !(d >= 0) || d > 1e6) {
+                fprintf(err, "onika: --watchdog needs a number of seconds (0: off)\n");
+                return ONK_EXIT_USAGE;
+            }
+            cfg->watchdog_s = d > 0 ? d : -1;
+            continue;
+        }
         if ((v = opt_value(argc, argv, &i, "--duration", &m)) || m) {
             char *end;
             double d = v ? strtod(v, &end) : 0;
@@ -233,7 +251,9 @@ void onk_log_row(onk_rt *rt, uint64_t t_ns)
 void onk_log_close(onk_rt *rt)
 {
     if (rt->log) {
-        fclose(rt->log);
+        int bad = ferror(rt->log);
+        if (fclose(rt->log) != 0 || bad)
+            fprintf(rt->err, "onika: warning: writing the log file %s failed: it is incomplete\n", rt->cfg.log_path);
         rt->log = NULL;
     }
     free(rt->log_iobuf);
@@ -353,6 +373,15 @@ void onk_rt_stats(onk_rt *rt)
         snprintf(what, sizeof what, " subsystem %s:", rt->ss[s].def->name);
         stats_line(rt, what, s, s + 1);
     }
+    /* Tasks whose Cycle took longer than their period. */
+    for (uint32_t t = 0; t < rt->prog->n_tasks; t++) {
+        const onk_task_rt *ts = &rt->tasks[t];
+        if (!ts->overruns) continue;
+        uint64_t per = rt->prog->subsystems[ts->def->subsystem].tick_ns * (ts->def->divisor ? ts->def->divisor : 1);
+        fprintf(rt->err, "onika: realtime: task %s: %llu overruns (Cycle longer than its period %.3f ms), "
+                "longest Cycle %.3f ms\n", ts->def->name, (unsigned long long)ts->overruns, (double)per / 1e6,
+                (double)ts->cycle_max_ns / 1e6);
+    }
 }
 
 /* ------------------------------------------------------------------ */
@@ -394,6 +423,8 @@ static const char *exit_reason(int rc)
     case ONK_EXIT_DONE: return "application complete";
     case ONK_EXIT_ERROR: return "task or job error";
     case ONK_EXIT_TIMEOUT: return "job timeout";
+    case ONK_EXIT_STARTUP: return "start-up error";
+    case ONK_EXIT_WATCHDOG: return "watchdog";
     case ONK_EXIT_DURATION: return "duration elapsed before completion";
     case ONK_EXIT_SIGINT: return "interrupted (SIGINT)";
     case ONK_EXIT_SIGTERM: return "terminated (SIGTERM)";
@@ -401,7 +432,46 @@ static const char *exit_reason(int rc)
     }
 }
 
+/* The handler first: a signal from here on (even during start-up) ends in
+ * the orderly shutdown.  Both signals are unblocked (a blocked mask can be
+ * inherited through exec). */
+static void signals_install(struct sigaction *old_int, struct sigaction *old_term, sigset_t *old_mask)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    atomic_store(&onk_signal_received, 0);
+    sigaction(SIGINT, &sa, old_int);
+    sigaction(SIGTERM, &sa, old_term);
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_UNBLOCK, &set, old_mask);
+}
+
+static void signals_restore(const struct sigaction *old_int, const struct sigaction *old_term,
+                            const sigset_t *old_mask)
+{
+    sigaction(SIGINT, old_int, NULL);
+    sigaction(SIGTERM, old_term, NULL);
+    pthread_sigmask(SIG_SETMASK, old_mask, NULL);
+}
+
+static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE *err);
+
 int onk_main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE *err)
+{
+    struct sigaction old_int, old_term;
+    sigset_t old_mask;
+    signals_install(&old_int, &old_term, &old_mask);
+    int rc = main_io(prog, argc, argv, out, err);
+    signals_restore(&old_int, &old_term, &old_mask);
+    return rc;
+}
+
+static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE *err)
 {
     onk_config cfg;
     int rc = onk_parse_args(prog, argc, argv, &cfg, err);
@@ -414,15 +484,11 @@ int onk_main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE 
         return ONK_EXIT_USAGE;
     int code;
     onk_rt *rt = onk_rt_new(prog, &cfg, out, err, &code);
-    if (!rt) return code;
-
-    struct sigaction sa, old_int, old_term;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    atomic_store(&onk_signal_received, 0);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    if (!rt) {
+        fprintf(err, "onika: %s: %s, nothing started (exit %d)\n", prog && prog->name ? prog->name : "application",
+                code == ONK_EXIT_USAGE ? "usage error" : "start-up error", code);
+        return code;
+    }
 
     rc = onk_rt_start(rt);
     if (rc == ONK_RUNNING)
@@ -443,9 +509,6 @@ int onk_main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE 
     fflush(out);
     fflush(err);
     onk_rt_free(rt);
-
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
     return rc;
 }
 

@@ -6,6 +6,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "onk_internal.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -716,11 +717,47 @@ static void set_time(onk_rt *rt, onk_task_rt *ts)
     ts->ctx.time_s = ns_to_s(ss->tick * ss->def->tick_ns);
 }
 
-static int call(onk_fn f, onk_ctx *c, int dflt)
+static const char *const routine_name[] = { "?", "Init", "On", "Cycle", "Off", "Kill", "Error", "Clear" };
+
+static uint64_t mono_ns(void)
 {
-    if (!f) return dflt;
-    c->errmsg[0] = 0;
-    return f(c) == ONK_OK ? ONK_OK : ONK_ERR;
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (uint64_t)t.tv_sec * 1000000000u + (uint64_t)t.tv_nsec;
+}
+
+/* A task's period in ns (aperiodic: its subsystem's tick). */
+static uint64_t period_ns(const onk_rt *rt, const onk_task_rt *ts)
+{
+    return rt->prog->subsystems[ts->def->subsystem].tick_ns * (ts->def->divisor ? ts->def->divisor : 1);
+}
+
+/* Call routine r of task ts (ONK_R_*): a NULL routine returns ONK_OK, or
+ * ONK_ERR for Error (not recovered).  While it runs, ts->wd tells the
+ * watchdog since when; with --trace every call but Cycle is printed; in
+ * real time a Cycle longer than the task's period is an overrun. */
+static int call(onk_rt *rt, onk_task_rt *ts, int r)
+{
+    const onk_module *m = ts->def->module;
+    onk_fn f = r == ONK_R_INIT ? m->init : r == ONK_R_ON ? m->on : r == ONK_R_CYCLE ? m->cycle :
+               r == ONK_R_OFF ? m->off : r == ONK_R_KILL ? m->kill : r == ONK_R_ERROR ? m->error : m->clear;
+    if (rt->cfg.trace && r != ONK_R_CYCLE)
+        fprintf(rt->err, "onika: trace: task %s: %s\n", ts->def->name, routine_name[r]);
+    if (!f) return r == ONK_R_ERROR ? ONK_ERR : ONK_OK;
+    ts->ctx.errmsg[0] = 0;
+    uint64_t t0 = mono_ns();
+    atomic_store(&ts->wd, (t0 << 3) | (uint64_t)r);
+    int rc = f(&ts->ctx) == ONK_OK ? ONK_OK : ONK_ERR;
+    atomic_store(&ts->wd, 0);
+    if (r == ONK_R_CYCLE && rt->cfg.realtime) {
+        uint64_t d = mono_ns() - t0, per = period_ns(rt, ts);
+        if (d > ts->cycle_max_ns) ts->cycle_max_ns = d;
+        if (d > per && ts->overruns++ == 0)
+            ss_say(rt->err, &rt->ss[ts->def->subsystem],
+                   "task %s: overrun: its Cycle took %.3f ms, longer than its period %.3f ms (the count is "
+                   "printed at the end)\n", ts->def->name, (double)d / 1e6, (double)per / 1e6);
+    }
+    return rc;
 }
 
 static const char *msg_of(const onk_ctx *c) { return c->errmsg[0] ? c->errmsg : "(no message)"; }
@@ -731,7 +768,7 @@ static int task_error(onk_rt *rt, onk_task_rt *ts, const char *where)
     onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
     char msg[ONK_ERRMSG_MAX];
     snprintf(msg, sizeof msg, "%s", msg_of(&ts->ctx));
-    int rec = call(ts->def->module->error, &ts->ctx, ONK_ERR) == ONK_OK;
+    int rec = call(rt, ts, ONK_R_ERROR) == ONK_OK;
     ss_say(rt->err, ss, "task %s: %s error: %s (%s)\n", ts->def->name, where, msg,
             rec ? "recovered" : "not recovered, task suspended");
     if (!rec) {
@@ -761,6 +798,55 @@ static void set_copy_bytes(onk_rt *rt, onk_task_rt *ts)
     }
 }
 
+/* Is a float or double element of copy list l of task ts (in its local
+ * table) NaN or infinite?  Then why[] names the first one ("non-finite
+ * value tau[1] = nan") and 1 is returned. */
+static int nonfinite(const onk_rt *rt, const onk_task_rt *ts, int l, char *why, size_t n)
+{
+    const onk_copy *c = ts->copies + ts->list_start[l];
+    for (uint32_t i = 0; i < ts->list_len[l]; i++) {
+        const onk_var *v = &rt->prog->vars[ts->def->ports[c[i].port].var];
+        if (v->type != ONK_F64 && v->type != ONK_F32) continue;
+        uint32_t es = onk_type_size(v->type);
+        for (uint32_t e = 0; e < c[i].bytes / es; e++) {
+            double x = onk_elem_as_double(v->type, ts->local + c[i].lofs, e);
+            if (isfinite(x)) continue;
+            char idx[16] = "";
+            if (v->capacity > 1) snprintf(idx, sizeof idx, "[%u]", e);
+            snprintf(why, n, "non-finite value %s%s = %s (not copied to the table)", v->name, idx,
+                     isnan(x) ? "nan" : x > 0 ? "inf" : "-inf");
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Copy out list ONK_L_CYC_OUT of task ts after its `where` routine, unless
+ * it holds a non-finite float: that is an error of the task (Error is
+ * called; if it recovers, the outputs are checked again).  Returns 1 when
+ * copied; 0 when not, and then the task is in ERROR (job control told). */
+static int checked_out(onk_rt *rt, onk_task_rt *ts, const char *where)
+{
+    char why[ONK_ERRMSG_MAX];
+    if (!nonfinite(rt, ts, ONK_L_CYC_OUT, why, sizeof why)) {
+        xfer(rt, ts, ONK_L_CYC_OUT);
+        return 1;
+    }
+    snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", why);
+    if (task_error(rt, ts, where)) {
+        if (!nonfinite(rt, ts, ONK_L_CYC_OUT, why, sizeof why)) {
+            xfer(rt, ts, ONK_L_CYC_OUT);
+            return 1;
+        }
+        ss_say(rt->err, &rt->ss[ts->def->subsystem], "task %s: still a %s after Error (task suspended)\n",
+               ts->def->name, why);
+        ts->state = ONK_TS_ERROR;
+        ts->report = 1;
+        snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", why);
+    }
+    return 0;
+}
+
 /* Create (Init) task t: resolve lengths, in-consts in, Init, out-consts out.
  * Returns 0, or -1 after printing why (Kill already called if Init failed).
  * Called under life_lock (task_create). */
@@ -770,6 +856,7 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
     const onk_task *tk = ts->def;
     onk_ss_rt *ss = &rt->ss[tk->subsystem];
     if (ts->state != ONK_TS_NOT_CREATED) return 0;
+    ts->init_failed = 0;
     for (uint32_t i = 0; i < tk->n_ports; i++) {
         uint32_t v = tk->ports[i].var;
         const onk_var *var = &rt->prog->vars[v];
@@ -779,9 +866,9 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
         }
         int64_t n = var_len_now(rt, v);
         if (n < 1 || n > var->capacity) {
-            ss_say(rt->err, ss, "task %s: cannot create: variable %s has length %s=%lld, not in 1..%u\n",
-                    tk->name, var->name, rt->prog->vars[var->len_var].name, (long long)n,
-                    var->capacity);
+            snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "variable %s has length %s=%lld, not in 1..%u",
+                     var->name, rt->prog->vars[var->len_var].name, (long long)n, var->capacity);
+            ss_say(rt->err, ss, "task %s: cannot create: %s\n", tk->name, ts->ctx.errmsg);
             return -1;
         }
         ts->port_len[i] = (uint32_t)n;
@@ -792,16 +879,17 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
         if (md->len_var >= 0) {
             int64_t n = len_value(rt, md->len_var);
             if (n < 1 || n > md->count) {
-                ss_say(rt->err, ss, "task %s: cannot create: modifier %s has length %s=%lld, not in 1..%u\n",
-                        tk->name, md->name, rt->prog->vars[md->len_var].name, (long long)n, md->count);
+                snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "modifier %s has length %s=%lld, not in 1..%u",
+                         md->name, rt->prog->vars[md->len_var].name, (long long)n, md->count);
+                ss_say(rt->err, ss, "task %s: cannot create: %s\n", tk->name, ts->ctx.errmsg);
                 return -1;
             }
             ts->mod_len[i] = (uint32_t)n;
         }
         if (!mod_len_ok(ts, i)) {
-            ss_say(rt->err, ss, "task %s: cannot create: modifier %s was given %u values, but %s=%u\n",
-                    tk->name, md->name, ts->mod_given[i], rt->prog->vars[md->len_var].name,
-                    ts->mod_len[i]);
+            snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "modifier %s was given %u values, but %s=%u",
+                     md->name, ts->mod_given[i], rt->prog->vars[md->len_var].name, ts->mod_len[i]);
+            ss_say(rt->err, ss, "task %s: cannot create: %s\n", tk->name, ts->ctx.errmsg);
             return -1;
         }
     }
@@ -810,10 +898,17 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
     ts->ctx.state = NULL;
     set_time(rt, ts);
     xfer(rt, ts, ONK_L_INIT_IN);
-    if (call(tk->module->init, &ts->ctx, ONK_OK) != ONK_OK) {
+    char bad[ONK_ERRMSG_MAX] = "";
+    int init_rc = call(rt, ts, ONK_R_INIT);
+    if (init_rc == ONK_OK && nonfinite(rt, ts, ONK_L_INIT_OUT, bad, sizeof bad)) {
+        snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", bad);
+        init_rc = ONK_ERR;
+    }
+    if (init_rc != ONK_OK) {
+        ts->init_failed = 1;
         char msg[ONK_ERRMSG_MAX];
         snprintf(msg, sizeof msg, "%s", msg_of(&ts->ctx));
-        call(tk->module->kill, &ts->ctx, ONK_OK);
+        call(rt, ts, ONK_R_KILL);
         ts->ctx.state = NULL;
         ss_say(rt->err, ss, "task %s: init failed: %s (killed, not created)\n", tk->name, msg);
         snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", msg);
@@ -828,10 +923,11 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
         const onk_var *lv = &rt->prog->vars[var->len_var];
         int64_t n = (int64_t)onk_elem_as_double(lv->type, ts->ctx.port[j], 0);
         if (n < 1 || n > var->capacity) {
-            call(tk->module->kill, &ts->ctx, ONK_OK);
+            call(rt, ts, ONK_R_KILL);
             ts->ctx.state = NULL;
             ss_say(rt->err, ss, "task %s: init gave %s=%lld, but %s holds 1..%u elements (killed, not created)\n",
                     tk->name, lv->name, (long long)n, var->name, var->capacity);
+            ts->init_failed = 1;
             snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s=%lld out of range 1..%u", lv->name,
                      (long long)n, var->capacity);
             return -1;
@@ -862,7 +958,7 @@ static void task_on(onk_rt *rt, onk_task_rt *ts)
     set_time(rt, ts);
     xfer(rt, ts, ONK_L_CYC_IN);
     ts->state = ONK_TS_ON;
-    if (call(ts->def->module->on, &ts->ctx, ONK_OK) != ONK_OK)
+    if (call(rt, ts, ONK_R_ON) != ONK_OK)
         task_error(rt, ts, "on");
     if (ts->state == ONK_TS_ON && ts->snapshot) {
         const onk_var *v = &rt->prog->vars[ts->def->event_var];
@@ -877,9 +973,9 @@ static void task_off(onk_rt *rt, onk_task_rt *ts)
     if (ts->state != ONK_TS_ON) return;
     set_time(rt, ts);
     ts->pending = 0;
-    if (call(ts->def->module->off, &ts->ctx, ONK_OK) == ONK_OK) {
-        xfer(rt, ts, ONK_L_CYC_OUT);
-        ts->state = ONK_TS_OFF;
+    if (call(rt, ts, ONK_R_OFF) == ONK_OK) {
+        if (checked_out(rt, ts, "off")) /* else: suspended (ERROR) */
+            ts->state = ONK_TS_OFF;
     } else if (task_error(rt, ts, "off")) {
         ts->state = ONK_TS_OFF;
     }
@@ -890,7 +986,7 @@ static void task_kill(onk_rt *rt, onk_task_rt *ts)
     if (ts->state == ONK_TS_NOT_CREATED) return;
     set_time(rt, ts);
     pthread_mutex_lock(&rt->life_lock);
-    int krc = call(ts->def->module->kill, &ts->ctx, ONK_OK);
+    int krc = call(rt, ts, ONK_R_KILL);
     pthread_mutex_unlock(&rt->life_lock);
     if (krc != ONK_OK) {
         onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
@@ -906,10 +1002,10 @@ static void task_cycle(onk_rt *rt, onk_task_rt *ts)
     set_time(rt, ts);
     xfer(rt, ts, ONK_L_CYC_IN);
     ts->cycles++;
-    if (call(ts->def->module->cycle, &ts->ctx, ONK_OK) == ONK_OK || task_error(rt, ts, "cycle")) {
-        xfer(rt, ts, ONK_L_CYC_OUT); /* recovered: Error may have put safe outputs */
+    /* recovered: Error may have put safe outputs; non-finite ones never
+     * reach the table */
+    if ((call(rt, ts, ONK_R_CYCLE) == ONK_OK || task_error(rt, ts, "cycle")) && checked_out(rt, ts, "cycle"))
         ts->cycled_in_job = 1;
-    }
 }
 
 /* Clear a task in ERROR; returns 1 if it went back to OFF. */
@@ -917,7 +1013,7 @@ static int task_clear(onk_rt *rt, onk_task_rt *ts)
 {
     if (ts->state != ONK_TS_ERROR) return 0;
     set_time(rt, ts);
-    if (call(ts->def->module->clear, &ts->ctx, ONK_OK) != ONK_OK)
+    if (call(rt, ts, ONK_R_CLEAR) != ONK_OK)
         return 0;
     ts->state = ONK_TS_OFF;
     ts->report = 0;
@@ -1029,11 +1125,72 @@ static int job_failed(onk_rt *rt, onk_ss_rt *ss, const char *why)
 
 static int start_threads(onk_rt *rt);
 
+/* A start-up error of subsystem ss (before any transition is printed). */
+static int startup_failed(onk_rt *rt, onk_ss_rt *ss, const char *why)
+{
+    ss_say(rt->err, ss, "start-up failed: %s\n", why);
+    return ONK_EXIT_STARTUP;
+}
+
+/* Length of symbolic length variable lv now, or -1 if it has no valid value
+ * yet (its producer not created: checked when it is). */
+static int64_t known_len(onk_rt *rt, int32_t lv, uint32_t cap)
+{
+    int64_t n = len_value(rt, lv);
+    return n >= 1 && n <= (int64_t)cap ? n : -1;
+}
+
+/* Right after start-up creation, before the first tick: every step's object
+ * and every list given to a modifier of a symbolic length (NDOF) must fit
+ * the lengths now known, so that a robot with another number of joints
+ * than the application was written for stops the program before anything
+ * moves.  Returns 0, or ONK_EXIT_STARTUP after a message. */
+static int check_lengths(onk_rt *rt)
+{
+    const onk_program *p = rt->prog;
+    for (uint32_t s = 0; s < p->n_subsystems; s++) {
+        const onk_subsystem *sd = &p->subsystems[s];
+        for (uint32_t i = 0; i < sd->n_steps; i++) {
+            const onk_step *st = &sd->steps[i];
+            if (st->object < 0) continue;
+            const onk_object *ob = &p->objects[st->object];
+            const onk_job *job = &sd->jobs[st->job];
+            for (uint32_t k = 0; k < job->n_sinks; k++) {
+                const onk_task *tk = &p->tasks[job->sinks[k].task];
+                const onk_modifier *md = &tk->modifiers[job->sinks[k].modifier];
+                if (md->len_var < 0 || ob->count == 1) continue;
+                int64_t n = known_len(rt, md->len_var, md->count);
+                if (n < 0 || n == ob->count) continue;
+                char why[ONK_ERRMSG_MAX + 256];
+                snprintf(why, sizeof why, "step %u (job %s): object %s has %u values, but %s.%s has %s=%lld elements",
+                         i + 1, job->name, ob->name ? ob->name : "?", ob->count, tk->name, md->name,
+                         p->vars[md->len_var].name, (long long)n);
+                return startup_failed(rt, &rt->ss[s], why);
+            }
+        }
+    }
+    for (uint32_t t = 0; t < p->n_tasks; t++) {
+        onk_task_rt *ts = &rt->tasks[t];
+        for (uint32_t m = 0; m < ts->def->n_modifiers; m++) {
+            const onk_modifier *md = &ts->def->modifiers[m];
+            if (md->len_var < 0 || ts->mod_given[m] <= 1) continue;
+            int64_t n = known_len(rt, md->len_var, md->count);
+            if (n < 0 || n == ts->mod_given[m]) continue;
+            char why[ONK_ERRMSG_MAX + 256];
+            snprintf(why, sizeof why, "task %s: modifier %s was given %u values, but %s=%lld", ts->def->name,
+                     md->name, ts->mod_given[m], p->vars[md->len_var].name, (long long)n);
+            return startup_failed(rt, &rt->ss[ts->def->subsystem], why);
+        }
+    }
+    return 0;
+}
+
 int onk_rt_start(onk_rt *rt)
 {
     const onk_program *p = rt->prog;
     rt->started = 1;
     rt->shut = 0;
+    onk_watchdog_start(rt); /* Init may hang too */
     int dynamic = rt->cfg.mode == ONK_MODE_DYNAMIC;
     /* What to create: static = first job's tasks; dynamic = union of jobs. */
     for (uint32_t s = 0; s < p->n_subsystems; s++) {
@@ -1046,7 +1203,7 @@ int onk_rt_start(onk_rt *rt)
                     ss->need[ss->def->jobs[j].tasks[i]] = 1;
         char why[ONK_ERRMSG_MAX + 64];
         if (!dynamic && deliver_object(rt, ss, why, sizeof why)) /* static: Init sees the object */
-            return job_failed(rt, ss, why);
+            return startup_failed(rt, ss, why);
     }
     /* Creation in program init order across subsystems (consts may cross). */
     for (uint32_t i = 0; i < p->n_tasks; i++) {
@@ -1054,16 +1211,22 @@ int onk_rt_start(onk_rt *rt)
         onk_ss_rt *ss = &rt->ss[p->tasks[t].subsystem];
         if (ss->need[t] && task_create(rt, t)) {
             char why[ONK_ERRMSG_MAX + 64];
-            snprintf(why, sizeof why, "task %s: init failed: %s", p->tasks[t].name, rt->tasks[t].ctx.errmsg);
-            return job_failed(rt, ss, why);
+            snprintf(why, sizeof why, "task %s: %s%s", p->tasks[t].name,
+                     rt->tasks[t].init_failed ? "init failed: " : "cannot create: ", rt->tasks[t].ctx.errmsg);
+            return startup_failed(rt, ss, why);
         }
     }
+    int lrc = check_lengths(rt);
+    if (lrc) return lrc;
     for (uint32_t s = 0; s < p->n_subsystems; s++) {
         onk_ss_rt *ss = &rt->ss[s];
         compute_need(rt, ss);
         char why[ONK_ERRMSG_MAX + 64];
         if (dynamic && deliver_object(rt, ss, why, sizeof why))
-            return job_failed(rt, ss, why);
+            return startup_failed(rt, ss, why);
+    }
+    for (uint32_t s = 0; s < p->n_subsystems; s++) {
+        onk_ss_rt *ss = &rt->ss[s];
         print_transition(rt, ss, "start", cur_job(ss)->name);
         ss->job_start_tick = 0;
         start_job_tasks(rt, ss);
@@ -1174,10 +1337,23 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
         }
     }
 
+    /* A needed task still suspended under policy CLEAR: a hold tick.  The
+     * job is incomplete (its outputs are stale), so, as in a
+     * reconfiguration tick, only critical tasks cycle and they see the
+     * reconfiguring flag (the robot interface holds the arm still). */
+    if (job->on_error == ONK_ON_ERROR_CLEAR && !ss->in_reconfig) {
+        FOR_INIT_ORDER(rt, ts, ss->index) {
+            if (!ss->in_hold && ss->need[task_index(rt, ts)] && ts->state == ONK_TS_ERROR) {
+                ss->in_hold = 1;
+                atomic_fetch_add(&rt->reconfiguring, 1);
+            }
+        }
+    }
+
     /* Cycles: copy-in, Cycle, copy-out, in init order. */
     FOR_INIT_ORDER(rt, ts, ss->index) {
         if (ts->state != ONK_TS_ON) continue;
-        if (ss->in_reconfig && !ts->def->critical) continue;
+        if ((ss->in_reconfig || ss->in_hold) && !ts->def->critical) continue;
         int due = ts->def->divisor ? (ss->tick % ts->def->divisor) == 0 : ts->pending;
         if (!due) continue;
         ts->pending = 0;
@@ -1210,7 +1386,7 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
 
     /* Post-condition (not in a reconfiguration tick: the configuration is
      * incomplete), then timeout. */
-    if (!ss->in_reconfig && postcond_now(rt, &job->post)) {
+    if (!ss->in_reconfig && !ss->in_hold && postcond_now(rt, &job->post)) {
         rc = advance(rt, ss);
     } else if (job->timeout_s > 0) {
         uint64_t ran_ns = (ss->tick + 1 - ss->job_start_tick) * ss->def->tick_ns;
@@ -1224,6 +1400,10 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
 out:
     if (ss->in_reconfig) {
         ss->in_reconfig = 0;
+        atomic_fetch_sub(&rt->reconfiguring, 1);
+    }
+    if (ss->in_hold) {
+        ss->in_hold = 0;
         atomic_fetch_sub(&rt->reconfiguring, 1);
     }
     ss->tick++;
@@ -1518,6 +1698,109 @@ static int run_free(onk_rt *rt)
     return rc;
 }
 
+/* ------------------------------------------------------------------ */
+/* watchdog: a monitor thread                                          */
+/* ------------------------------------------------------------------ */
+
+#define ONK_WD_POLL_NS 10000000u                /* checks every 10 ms           */
+#define ONK_WD_SLOW_NS (30ull * 1000000000u)    /* default limit of Init, Kill  */
+#define ONK_WD_MIN_NS 1000000000u               /* default: at least 1 s        */
+
+/* How long routine r of task ts may run. */
+static uint64_t wd_limit_ns(const onk_rt *rt, const onk_task_rt *ts, int r)
+{
+    if (rt->cfg.watchdog_s > 0) return (uint64_t)llround(rt->cfg.watchdog_s * 1e9);
+    if (r == ONK_R_INIT || r == ONK_R_KILL) return ONK_WD_SLOW_NS;
+    uint64_t l = 100u * period_ns(rt, ts);
+    return l < ONK_WD_MIN_NS ? ONK_WD_MIN_NS : l;
+}
+
+/* One line on the error stream, even if the hung thread holds its lock. */
+static void wd_say(onk_rt *rt, const char *line)
+{
+    if (ftrylockfile(rt->err) == 0) {
+        fputs(line, rt->err);
+        fflush(rt->err);
+        funlockfile(rt->err);
+    } else {
+        ssize_t w = write(2, line, strlen(line));
+        (void)w;
+    }
+}
+
+/* A routine does not return.  Its thread can be neither joined nor safely
+ * cancelled, and any other routine called now could race with it should it
+ * return, so no more module code runs: stop the other threads' ticking,
+ * flush the log (whole rows: each is written under log_lock), say why, and
+ * end the process with ONK_EXIT_WATCHDOG (no Off, no Kill). */
+static void watchdog_trip(onk_rt *rt, const onk_task_rt *ts, int r, uint64_t in_ns, uint64_t limit_ns)
+{
+    request_stop(rt, ONK_EXIT_WATCHDOG);
+    char line[768];
+    snprintf(line, sizeof line,
+             "onika: watchdog: task %s (subsystem %s) has been in its %s routine for %.3f s (limit %.3f s): "
+             "it does not return\n",
+             ts->def->name, rt->prog->subsystems[ts->def->subsystem].name, routine_name[r], (double)in_ns / 1e9,
+             (double)limit_ns / 1e9);
+    wd_say(rt, line);
+    if (rt->log) {
+        struct timespec dl;
+        clock_gettime(CLOCK_REALTIME, &dl);
+        dl.tv_sec += 1;
+        if (pthread_mutex_timedlock(&rt->log_lock, &dl) == 0)
+            fflush(rt->log); /* kept locked: no row after this one */
+    }
+    if (ftrylockfile(rt->out) == 0) {
+        fflush(rt->out);
+        funlockfile(rt->out);
+    }
+    snprintf(line, sizeof line,
+             "onika: %s: stopped by the watchdog: task %s hangs in %s; no Off or Kill after a hang, log flushed "
+             "(exit %d)\n",
+             rt->prog->name ? rt->prog->name : "application", ts->def->name, routine_name[r], ONK_EXIT_WATCHDOG);
+    wd_say(rt, line);
+    _exit(ONK_EXIT_WATCHDOG);
+}
+
+static void *wd_main(void *arg)
+{
+    onk_rt *rt = arg;
+    const struct timespec poll = { 0, ONK_WD_POLL_NS };
+    while (!atomic_load(&rt->wd_quit)) {
+        nanosleep(&poll, NULL); /* EINTR (a signal): just an earlier check */
+        uint64_t now = mono_ns();
+        for (uint32_t t = 0; t < rt->prog->n_tasks; t++) {
+            const onk_task_rt *ts = &rt->tasks[t];
+            uint64_t w = atomic_load(&ts->wd);
+            if (!w) continue;
+            int r = (int)(w & 7u);
+            uint64_t since = w >> 3, limit = wd_limit_ns(rt, ts, r);
+            if (now > since && now - since > limit)
+                watchdog_trip(rt, ts, r, now - since, limit);
+        }
+    }
+    return NULL;
+}
+
+void onk_watchdog_start(onk_rt *rt)
+{
+    if (rt->wd_ok || rt->cfg.watchdog_s < 0) return;
+    atomic_store(&rt->wd_quit, 0);
+    if (pthread_create(&rt->wd_thread, NULL, wd_main, rt) != 0) {
+        fprintf(rt->err, "onika: warning: cannot start the watchdog thread: running without it\n");
+        return;
+    }
+    rt->wd_ok = 1;
+}
+
+void onk_watchdog_stop(onk_rt *rt)
+{
+    if (!rt->wd_ok) return;
+    atomic_store(&rt->wd_quit, 1);
+    pthread_join(rt->wd_thread, NULL);
+    rt->wd_ok = 0;
+}
+
 int onk_rt_run(onk_rt *rt)
 {
     return rt->cfg.realtime ? run_free(rt) : run_instants(rt, UINT64_MAX);
@@ -1534,6 +1817,7 @@ void onk_rt_shutdown(onk_rt *rt)
     for (uint32_t i = p->n_tasks; i-- > 0;)
         task_kill(rt, &rt->tasks[p->init_order[i]]);
     atomic_store(&rt->reconfiguring, 0);
+    onk_watchdog_stop(rt);
     if (rt->log) fflush(rt->log);
     if (rt->cfg.realtime) onk_rt_stats(rt);
     fflush(rt->out);

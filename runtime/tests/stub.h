@@ -31,9 +31,10 @@ ONK_MODULE_DECLARE(lagcheck);   /* in-var other: checks lockstep time bounds  */
 ONK_MODULE_DECLARE(where);      /* out-var n += 1; records its threads        */
 ONK_MODULE_DECLARE(stamp_writer);  /* tests/parallel/modules: stamp[64] = k    */
 ONK_MODULE_DECLARE(stamp_checker); /* counts torn stamp vectors               */
+ONK_MODULE_DECLARE(fault);         /* modules/fault: fault injection           */
 extern const onk_module mod_counter, mod_follower, mod_cproducer, mod_cconsumer, mod_badinit,
     mod_flaky, mod_guard, mod_target, mod_waiter, mod_sigraiser, mod_accum, mod_mirror, mod_lagcheck,
-    mod_where, mod_stamp_writer, mod_stamp_checker;
+    mod_where, mod_stamp_writer, mod_stamp_checker, mod_fault;
 
 /* ---- what the modules observed (reset by probes_reset) ---- */
 #define TRACE_MAX 8192
@@ -93,6 +94,12 @@ extern const onk_program prog_xinit;     /* arm reads consts given by a service 
 extern const onk_program prog_sig2;      /* two subsystems, a signal              */
 extern const onk_program prog_torn;      /* stamp writer / checker, 20000 ticks   */
 extern const onk_program prog_torn_rt;   /* the same, 3000 ticks (real time)      */
+/* faults (modules/fault) */
+extern const onk_program prog_fault;       /* guard (critical) + fault, policy FAIL  */
+extern const onk_program prog_fault_clear; /* the same, policy CLEAR                 */
+extern const onk_program prog_lenobj;      /* an object that disagrees with NDOF    */
+enum { FV_NDOF = 0, FV_XIN, FV_XOUT, FV_GUARD };
+enum { F_GUARD = 0, F_FAULT };
 enum { L_A_CNT = 0, L_B_CNT, L_B_LAG, L_A_LAG };
 enum { T_STAMP = 0, T_TORN, T_CHECKED };
 enum { X_CONS = 0, X_PROD, X_WHERE_A, X_WHERE_P };

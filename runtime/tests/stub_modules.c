@@ -375,3 +375,4 @@ const onk_module mod_where = ONK_MODULE_TABLE(where);
 /* test-only modules of tests/parallel/modules (compiled in by the Makefile) */
 const onk_module mod_stamp_writer = ONK_MODULE_TABLE(stamp_writer);
 const onk_module mod_stamp_checker = ONK_MODULE_TABLE(stamp_checker);
+const onk_module mod_fault = ONK_MODULE_TABLE(fault);

@@ -581,3 +581,97 @@ const onk_program prog_torn_rt = {
     .abi_version = ONK_ABI_VERSION, .name = "torn_rt", .vars = torn_vars, .n_vars = 3, .table_size = 520,
     .tasks = torn_tasks, .n_tasks = 2, .init_order = order01, .subsystems = torn_rt_ss, .n_subsystems = 2,
 };
+
+/* ===================== prog_fault / prog_fault_clear (modules/fault) ===================== */
+/* guard (critical) counts; fault passes x_in to x_out and injects what
+ * --set fault.kind=... says.  10 ms ticks; the job ends at guard_n >= 20. */
+static const int32_t fault_ndof[] = { 3 };
+static const double fault_xin[8] = { 1, 2, 3, 4, 5, 6, 7, 8 };
+static const onk_var fault_vars[] = {
+    [FV_NDOF] = { .name = "NDOF", .type = ONK_I32, .offset = 0, .capacity = 1, .count = 1, .len_var = -1, .init = fault_ndof },
+    [FV_XIN] = { .name = "x_in", .type = ONK_F64, .offset = 8, .capacity = 8, .count = 0, .len_var = FV_NDOF, .init = fault_xin },
+    [FV_XOUT] = { .name = "x_out", .type = ONK_F64, .offset = 72, .capacity = 8, .count = 0, .len_var = FV_NDOF },
+    [FV_GUARD] = { .name = "guard_n", .type = ONK_I64, .offset = 136, .capacity = 1, .count = 1, .len_var = -1 },
+};
+static const onk_port fguard_ports[] = { { FV_GUARD, ONK_OUT_VAR } };
+static const onk_port fault_ports[] = { { FV_NDOF, ONK_IN_CONST }, { FV_XIN, ONK_IN_VAR }, { FV_XOUT, ONK_OUT_VAR } };
+static const double f_one[] = { 1 }, f_zero[] = { 0 }, f_three[] = { 3 };
+static const onk_modifier fault_mods[] = { /* as modules/fault/fault.module.yaml */
+    { .name = "kind", .kind = ONK_MOD_STRING, .count = 1, .len_var = -1, .str_dflt = "none" },
+    { .name = "at_cycle", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = f_zero, .n_dflt = 1, .min = 0, .max = 1e9 },
+    { .name = "times", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = f_one, .n_dflt = 1, .min = 0, .max = 1e9 },
+    { .name = "elem", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = f_zero, .n_dflt = 1, .min = 0, .max = 1023 },
+    { .name = "busy", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = f_three, .n_dflt = 1, .min = 0, .max = 1000 },
+    { .name = "clear_after", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = f_zero, .n_dflt = 1, .min = 0, .max = 1e6 },
+    { .name = "recover", .kind = ONK_MOD_BOOL, .count = 1, .len_var = -1, .dflt = f_zero, .n_dflt = 1, .min = 0, .max = 1 },
+};
+static const onk_task fault_tasks[] = {
+    [F_GUARD] = { .name = "guard", .module = &mod_guard, .ports = fguard_ports, .n_ports = 1, .divisor = 1,
+                  .event_var = -1, .critical = 1 },
+    [F_FAULT] = { .name = "fault", .module = &mod_fault, .ports = fault_ports, .n_ports = N(fault_ports),
+                  .modifiers = fault_mods, .n_modifiers = N(fault_mods), .divisor = 1, .event_var = -1 },
+};
+static const uint32_t fault_order[] = { F_GUARD, F_FAULT };
+static const onk_job fault_jobs[] = {
+    { .name = "work", .tasks = fault_order, .n_tasks = 2, .post = { .writer = F_GUARD, .var = FV_GUARD, .op = ONK_OP_GE, .value = 20 },
+      .timeout_s = 0.5, .on_error = ONK_ON_ERROR_FAIL },
+};
+static const onk_job fault_clear_jobs[] = {
+    { .name = "work", .tasks = fault_order, .n_tasks = 2, .post = { .writer = F_GUARD, .var = FV_GUARD, .op = ONK_OP_GE, .value = 20 },
+      .timeout_s = 0.5, .on_error = ONK_ON_ERROR_CLEAR },
+};
+static const onk_step fault_steps[] = { { .job = 0, .object = -1 } };
+static const onk_subsystem fault_ss[] = {
+    { .name = "arm", .tick_ns = MS(10), .jobs = fault_jobs, .n_jobs = 1, .steps = fault_steps, .n_steps = 1 },
+};
+static const onk_subsystem fault_clear_ss[] = {
+    { .name = "arm", .tick_ns = MS(10), .jobs = fault_clear_jobs, .n_jobs = 1, .steps = fault_steps, .n_steps = 1 },
+};
+const onk_program prog_fault = {
+    .abi_version = ONK_ABI_VERSION, .name = "fault",
+    .vars = fault_vars, .n_vars = N(fault_vars), .table_size = 144,
+    .tasks = fault_tasks, .n_tasks = N(fault_tasks), .init_order = fault_order,
+    .subsystems = fault_ss, .n_subsystems = 1, .default_mode = ONK_MODE_DYNAMIC,
+};
+const onk_program prog_fault_clear = {
+    .abi_version = ONK_ABI_VERSION, .name = "fault_clear",
+    .vars = fault_vars, .n_vars = N(fault_vars), .table_size = 144,
+    .tasks = fault_tasks, .n_tasks = N(fault_tasks), .init_order = fault_order,
+    .subsystems = fault_clear_ss, .n_subsystems = 1, .default_mode = ONK_MODE_DYNAMIC,
+};
+
+/* ===================== prog_lenobj: objects checked against NDOF at start-up ===================== */
+/* NDOF = 3 (initial value); cons.w[NDOF] takes each step's object; the
+ * second step's object has 2 values: a start-up error, before any tick. */
+static const uint32_t lo_ndof[] = { 3 };
+static const onk_var lenobj_vars[] = {
+    { .name = "NDOF", .type = ONK_U32, .offset = 0, .capacity = 1, .count = 1, .len_var = -1, .init = lo_ndof },
+    { .name = "gain", .type = ONK_F64, .offset = 8, .capacity = 1, .count = 1, .len_var = -1 },
+    { .name = "q", .type = ONK_F64, .offset = 16, .capacity = 8, .count = 0, .len_var = 0 },
+};
+static const onk_port lenobj_ports[] = { { 0, ONK_IN_CONST }, { 1, ONK_IN_CONST }, { 2, ONK_OUT_VAR } };
+static const onk_task lenobj_tasks[] = {
+    { .name = "cons", .module = &mod_cconsumer, .ports = lenobj_ports, .n_ports = 3, .modifiers = cons_mods,
+      .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+};
+static const uint32_t lenobj_order[] = { 0 };
+static const onk_sink lenobj_sinks[] = { { .task = 0, .modifier = 0 } };
+static const onk_job lenobj_jobs[] = {
+    { .name = "move", .tasks = lenobj_order, .n_tasks = 1, .post = { .writer = -1, .var = -1 }, .timeout_s = 0.05,
+      .sinks = lenobj_sinks, .n_sinks = 1 },
+};
+static const double lo_v3[] = { 1, 2, 3 }, lo_v2[] = { 1, 2 };
+static const onk_object lenobj_objects[] = {
+    { .name = "three", .values = lo_v3, .count = 3 },
+    { .name = "two", .values = lo_v2, .count = 2 },
+};
+static const onk_step lenobj_steps[] = { { .job = 0, .object = 0 }, { .job = 0, .object = 1 } };
+static const onk_subsystem lenobj_ss[] = {
+    { .name = "arm", .tick_ns = MS(10), .jobs = lenobj_jobs, .n_jobs = 1, .steps = lenobj_steps, .n_steps = 2 },
+};
+const onk_program prog_lenobj = {
+    .abi_version = ONK_ABI_VERSION, .name = "lenobj",
+    .vars = lenobj_vars, .n_vars = N(lenobj_vars), .table_size = 80,
+    .tasks = lenobj_tasks, .n_tasks = 1, .init_order = lenobj_order,
+    .subsystems = lenobj_ss, .n_subsystems = 1, .objects = lenobj_objects, .n_objects = 2,
+};

@@ -14,6 +14,8 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 /* ------------------------------------------------------------------ */
 /* harness                                                             */
@@ -237,8 +239,11 @@ static void test_set_changes_const_and_length(void)
 
 static void test_symbolic_length_beyond_capacity(void)
 {
-    CHECK_INT(run_main(&prog_basic, "--set prod.ndof=9"), ONK_EXIT_ERROR);
+    CHECK_INT(run_main(&prog_basic, "--set prod.ndof=9"), ONK_EXIT_STARTUP); /* at start-up */
     CHECK_HAS(g_err, "task cons: cannot create: variable q has length NDOF=9, not in 1..8");
+    CHECK_HAS(g_err, "arm: start-up failed: task cons: cannot create: variable q has length NDOF=9, not in 1..8");
+    CHECK_HAS(g_err, "onika: basic: start-up error at t=0.000000 s (exit 4)");
+    CHECK_LACKS(g_out, "start ->");
     CHECK_STR(g_trace, "prod.init prod.kill ");
 }
 
@@ -257,7 +262,7 @@ static void test_symbolic_length_modifier(void)
         CHECK_DBL(g_probe.cons_wsum, ok[i].sum);
     }
     probes_reset();
-    CHECK_INT(run_main(&prog_basic, "--set cons.w=1,2"), ONK_EXIT_ERROR);
+    CHECK_INT(run_main(&prog_basic, "--set cons.w=1,2"), ONK_EXIT_STARTUP);
     CHECK_HAS(g_err, "arm: task cons: cannot create: modifier w was given 2 values, but NDOF=3");
     CHECK_STR(g_trace, "prod.init prod.kill ");
 }
@@ -578,7 +583,7 @@ static void test_init_error_kills_and_not_created(void)
     for (int dyn = 0; dyn < 2; dyn++) {
         probes_reset();
         MK(rt, &prog_initfail, dyn ? "--mode dynamic" : "--mode static");
-        CHECK_INT(onk_rt_start(rt), ONK_EXIT_ERROR);
+        CHECK_INT(onk_rt_start(rt), ONK_EXIT_STARTUP); /* at start-up: a start-up error */
         CHECK_INT(onk_rt_task_state(rt, 0), ONK_TS_CREATED);
         CHECK_INT(onk_rt_task_state(rt, 1), ONK_TS_NOT_CREATED);
         CHECK_INT(onk_rt_task_state(rt, 2), ONK_TS_NOT_CREATED);   /* never reached */
@@ -589,9 +594,11 @@ static void test_init_error_kills_and_not_created(void)
         mk_done(rt);
         CHECK_STR(g_trace, "c1.init bad.init bad.kill c1.kill ");
         CHECK_HAS(g_err, "arm: task bad: init failed: no device on port 3 (killed, not created)");
-        CHECK_HAS(g_err, "arm: job run failed: task bad: init failed: no device on port 3");
+        CHECK_HAS(g_err, "arm: start-up failed: task bad: init failed: no device on port 3");
+        CHECK_LACKS(g_out, "start ->");                             /* before any transition */
     }
-    CHECK_INT(run_main(&prog_initfail, ""), ONK_EXIT_ERROR);
+    CHECK_INT(run_main(&prog_initfail, ""), ONK_EXIT_STARTUP);
+    CHECK_HAS(g_err, "onika: initfail: start-up error at t=0.000000 s (exit 4)");
 }
 
 static void test_error_recovered(void)
@@ -639,12 +646,16 @@ static void test_error_clear_policy(void)
     CHECK_INT(run_steps(rt, 1), ONK_RUNNING);                /* tick 5: fails again */
     CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ERROR);
     CHECK_INT(onk_rt_cycles(rt, E_FLAKY), 4);                /* not cycled while in error */
+    /* ticks 4, 5 were hold ticks: only critical tasks cycle (cnt is not) */
+    CHECK_INT(onk_rt_cycles(rt, E_CNT), 4);
     CHECK_INT(run_steps(rt, 1), ONK_RUNNING);                /* tick 6: passes -> off -> on */
     CHECK_INT(onk_rt_task_state(rt, E_FLAKY), ONK_TS_ON);
     CHECK_INT(g_probe.flaky_clears, 3);
     CHECK_INT(onk_rt_cycles(rt, E_FLAKY), 5);                /* cycled again in tick 6 */
-    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);
-    CHECK_INT(onk_rt_cycles(rt, E_FLAKY), 8);
+    CHECK_INT(onk_rt_cycles(rt, E_CNT), 5);                  /* and the job runs fully again */
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);            /* n >= 10 two ticks later than without holds */
+    CHECK_INT(onk_rt_cycles(rt, E_FLAKY), 10);
+    CHECK_INT(onk_rt_ticks(rt, 0), 12);
     mk_done(rt);
     CHECK_HAS(g_trace, "fl.error fl.clear fl.clear fl.clear fl.on ");
     CHECK_HAS(g_err, "[t=0.060000 s, cycle 6] arm: task fl: error cleared");
@@ -993,6 +1004,206 @@ static void test_no_torn_read(void)
     CHECK_HAS(g_out, "onika: final checked = 3000\n");
 }
 
+
+/* ------------------------------------------------------------------ */
+/* faults (modules/fault): bad numbers, hold ticks, overruns, watchdog  */
+/* ------------------------------------------------------------------ */
+
+static int x_out_finite(const onk_rt *rt)
+{
+    for (uint32_t e = 0; e < 3; e++)
+        if (!isfinite(var_f64(rt, FV_XOUT, e))) return 0;
+    return 1;
+}
+
+static void test_nonfinite_caught_at_copy_out(void)
+{
+    MK(rt, &prog_fault, "--set fault.kind=nan --set fault.at_cycle=3 --set fault.elem=1");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 3), ONK_RUNNING);
+    CHECK_DBL(var_f64(rt, FV_XOUT, 1), 2);                   /* passed through */
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_ERROR);           /* tick 3: NaN, not recovered: FAIL */
+    CHECK_INT(onk_rt_ticks(rt, 0), 4);
+    CHECK(x_out_finite(rt));                                 /* never reached the table */
+    CHECK_DBL(var_f64(rt, FV_XOUT, 1), 2);                   /* the last good value */
+    CHECK_INT(onk_rt_task_state(rt, F_FAULT), ONK_TS_ERROR);
+    CHECK_INT(onk_rt_task_state(rt, F_GUARD), ONK_TS_ON);
+    mk_done(rt);
+    CHECK_HAS(g_err, "[t=0.030000 s, cycle 3] arm: task fault: cycle error: non-finite value x_out[1] = nan "
+                     "(not copied to the table) (not recovered, task suspended)");
+    CHECK_HAS(g_err, "[t=0.030000 s, cycle 3] arm: job work failed: task fault: non-finite value x_out[1] = nan");
+
+    /* Inf, and Error recovers by putting good values back: they are copied out */
+    probes_reset();
+    rt = mk(&prog_fault, "--set fault.kind=inf --set fault.at_cycle=2 --set fault.times=3 --set fault.recover=true");
+    CHECK(rt != NULL);
+    if (!rt) return;
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    int finite = 1, rc = ONK_RUNNING;
+    while (rc == ONK_RUNNING) {
+        rc = onk_rt_step(rt);
+        finite &= x_out_finite(rt);
+    }
+    CHECK_INT(rc, ONK_EXIT_DONE);
+    CHECK(finite);
+    CHECK_INT(onk_rt_cycles(rt, F_FAULT), 20);
+    mk_done(rt);
+    CHECK_HAS(g_err, "[t=0.020000 s, cycle 2] arm: task fault: cycle error: non-finite value x_out[0] = inf "
+                     "(not copied to the table) (recovered)");
+    CHECK_HAS(g_err, "[t=0.040000 s, cycle 4] arm: task fault: cycle error: non-finite value x_out[0] = inf");
+    CHECK_LACKS(g_err, "cycle 5] arm: task fault");
+}
+
+static void test_clear_policy_hold_ticks(void)
+{
+    /* Clear fails twice, then passes; meanwhile only the critical guard
+     * cycles, and it sees the reconfiguring flag (hold ticks). */
+    MK(rt, &prog_fault_clear, "--set fault.kind=clear --set fault.at_cycle=3 --set fault.clear_after=2");
+    CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
+    CHECK_INT(run_steps(rt, 4), ONK_RUNNING);                /* ticks 0..3: the error at 3 */
+    CHECK_INT(onk_rt_task_state(rt, F_FAULT), ONK_TS_ERROR);
+    CHECK_INT(g_probe.guard_flag_cycles, 0);
+    CHECK_INT(run_steps(rt, 2), ONK_RUNNING);                /* ticks 4, 5: Clear fails */
+    CHECK_INT(onk_rt_task_state(rt, F_FAULT), ONK_TS_ERROR);
+    CHECK_INT(g_probe.guard_flag_cycles, 2);                 /* held */
+    CHECK_INT(onk_rt_cycles(rt, F_GUARD), 6);
+    CHECK_INT(onk_rt_cycles(rt, F_FAULT), 4);
+    CHECK(onk_rt_reconfiguring(rt) == 0);                    /* lowered after each hold tick */
+    CHECK_INT(run_steps(rt, 1), ONK_RUNNING);                /* tick 6: Clear passes, On, Cycle */
+    CHECK_INT(onk_rt_task_state(rt, F_FAULT), ONK_TS_ON);
+    CHECK_INT(onk_rt_cycles(rt, F_FAULT), 5);
+    CHECK_INT(g_probe.guard_flag_cycles, 2);
+    CHECK_INT(run_steps(rt, 100), ONK_EXIT_DONE);            /* guard_n >= 20: not judged in hold ticks */
+    mk_done(rt);
+    CHECK_HAS(g_err, "[t=0.030000 s, cycle 3] arm: task fault: cycle error: fault injected: Cycle fails at cycle 3 "
+                     "(not recovered, task suspended)");
+    CHECK_HAS(g_err, "[t=0.060000 s, cycle 6] arm: task fault: error cleared");
+    CHECK_LACKS(g_err, "job work failed");
+
+    /* Clear never passes: held until the job's timeout (exit 3) */
+    probes_reset();
+    CHECK_INT(run_main(&prog_fault_clear, "--set fault.kind=clear_fail --set fault.at_cycle=3"), ONK_EXIT_TIMEOUT);
+    CHECK_HAS(g_err, "arm: job work timed out");
+    CHECK_LACKS(g_err, "error cleared");
+    CHECK(g_probe.guard_flag_cycles >= 40);                  /* held from tick 4 to the timeout */
+
+    /* the same fault under policy FAIL: exit 1, Clear never called */
+    probes_reset();
+    CHECK_INT(run_main(&prog_fault, "--set fault.kind=clear --set fault.at_cycle=3"), ONK_EXIT_ERROR);
+    CHECK_HAS(g_err, "[t=0.030000 s, cycle 3] arm: job work failed: task fault: fault injected: Cycle fails at cycle 3");
+    CHECK_HAS(g_err, "onika: fault: task or job error at t=0.030000 s (exit 1)");
+}
+
+static void test_fault_init_and_cycle_kinds(void)
+{
+    CHECK_INT(run_main(&prog_fault, "--set fault.kind=init --stats --trace"), ONK_EXIT_STARTUP);
+    CHECK_HAS(g_err, "[t=0.000000 s, cycle 0] arm: task fault: init failed: fault injected: Init fails (kind init) "
+                     "(killed, not created)");
+    CHECK_HAS(g_err, "onika: trace: task fault: Init\nonika: trace: task fault: Kill\n"); /* Kill at once */
+    CHECK_HAS(g_err, "onika: trace: task guard: Kill\n");
+    CHECK_HAS(g_out, "onika: stats: task fault: 0 cycles");
+    CHECK_LACKS(g_out, "start ->");
+    CHECK_INT(run_main(&prog_fault, "--set fault.kind=sideways"), ONK_EXIT_STARTUP);
+    CHECK_HAS(g_err, "task fault: init failed: unknown kind 'sideways'");
+    CHECK_INT(run_main(&prog_fault, "--set fault.kind=cycle --set fault.at_cycle=5"), ONK_EXIT_DONE);
+    CHECK_HAS(g_err, "[t=0.050000 s, cycle 5] arm: task fault: cycle error: fault injected: Cycle fails at cycle 5 "
+                     "(recoverable) (recovered)");
+    CHECK_INT(run_main(&prog_fault, "--set fault.kind=cycle_fatal --set fault.at_cycle=5"), ONK_EXIT_ERROR);
+    CHECK_HAS(g_err, "(not recovered, task suspended)");
+}
+
+static void test_overrun_reported_in_real_time(void)
+{
+    CHECK_INT(run_main(&prog_fault, "--realtime --set fault.kind=overrun --set fault.at_cycle=2 --set fault.times=3 "
+                                    "--set fault.busy=1.5"), ONK_EXIT_DONE);
+    CHECK_HAS(g_err, "[t=0.020000 s, cycle 2] arm: task fault: overrun: its Cycle took 1");
+    CHECK_HAS(g_err, "longer than its period 10.000 ms");
+    CHECK_HAS(g_err, "onika: realtime: task fault: 3 overruns (Cycle longer than its period 10.000 ms), longest Cycle 1");
+    CHECK_LACKS(g_err, "task guard: ");
+    /* simulated: it only costs time */
+    CHECK_INT(run_main(&prog_fault, "--set fault.kind=overrun --set fault.at_cycle=2 --set fault.times=3"), ONK_EXIT_DONE);
+    CHECK_LACKS(g_err, "overrun");
+}
+
+/* Run prog_fault with args in a child process (the watchdog ends it with
+ * _exit); its stdout/stderr go to files.  Returns the exit status. */
+static int run_child(const char *args, const char *out_path, const char *err_path)
+{
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid == 0) {
+        FILE *out = fopen(out_path, "w"), *err = fopen(err_path, "w");
+        if (!out || !err) _exit(99);
+        char store[1024], *argv[64];
+        int argc = split(args, store, sizeof store, argv, 63);
+        int rc = onk_main_io(&prog_fault, argc, argv, out, err);
+        fclose(out);
+        fclose(err);
+        _exit(rc);
+    }
+    int st = 0;
+    if (pid < 0 || waitpid(pid, &st, 0) != pid) return -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+static void test_watchdog_ends_a_hang(void)
+{
+    struct timespec t0, t1;
+    remove("wd.csv");
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    CHECK_INT(run_child("--set fault.kind=hang --set fault.at_cycle=3 --watchdog 0.2 --log wd.csv", "wd_out.txt",
+                        "wd_err.txt"), ONK_EXIT_WATCHDOG);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    double took = (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) / 1e9;
+    CHECK(took > 0.2 && took < 2.0);
+    const char *err = read_file("wd_err.txt");
+    CHECK_HAS(err, "onika: watchdog: task fault (subsystem arm) has been in its Cycle routine for 0.2");
+    CHECK_HAS(err, "(limit 0.200 s): it does not return\n");
+    CHECK_HAS(err, "onika: fault: stopped by the watchdog: task fault hangs in Cycle; no Off or Kill after a hang, "
+                   "log flushed (exit 6)\n");
+    const char *csv = read_file("wd.csv");
+    CHECK_INT(count_lines(csv), 4);                          /* header + ticks 0, 1, 2: whole rows */
+    CHECK_STR(line_of(csv, 0), "time,cycle,NDOF,x_in[0],x_in[1],x_in[2],x_out[0],x_out[1],x_out[2],guard_n");
+    CHECK_STR(line_of(csv, 3), "0.020000,2,3,1,2,3,1,2,3,3");
+    CHECK(csv[strlen(csv) - 1] == '\n');
+
+    /* a hang in Init, at start-up */
+    CHECK_INT(run_child("--set fault.kind=hang_init --watchdog 0.2", "wd_out.txt", "wd_err.txt"), ONK_EXIT_WATCHDOG);
+    CHECK_HAS(read_file("wd_err.txt"), "onika: watchdog: task fault (subsystem arm) has been in its Init routine");
+    CHECK_LACKS(read_file("wd_out.txt"), "start ->");
+
+    /* the default limit is max(1 s, 100 periods): a 0.3 s overrun is not a hang */
+    CHECK_INT(run_child("--set fault.kind=overrun --set fault.busy=30", "wd_out.txt", "wd_err.txt"), ONK_EXIT_DONE);
+    /* --watchdog 0: off */
+    CHECK_INT(run_child("--set fault.kind=overrun --set fault.busy=30 --watchdog 0.1", "wd_out.txt", "wd_err.txt"),
+              ONK_EXIT_WATCHDOG);
+    CHECK_INT(run_child("--set fault.kind=overrun --set fault.busy=30 --watchdog 0", "wd_out.txt", "wd_err.txt"),
+              ONK_EXIT_DONE);
+    CHECK_INT(run_main(&prog_fault, "--watchdog -1"), ONK_EXIT_USAGE);
+    CHECK_HAS(g_err, "--watchdog needs a number of seconds (0: off)");
+}
+
+static void test_objects_checked_against_lengths_at_start_up(void)
+{
+    for (int dyn = 0; dyn < 2; dyn++) {
+        CHECK_INT(run_main(&prog_lenobj, dyn ? "--mode dynamic" : "--mode static"), ONK_EXIT_STARTUP);
+        CHECK_HAS(g_err, "[t=0.000000 s, cycle 0] arm: start-up failed: step 2 (job move): object two has 2 values, "
+                         "but cons.w has NDOF=3 elements");
+        CHECK_HAS(g_err, "onika: lenobj: start-up error at t=0.000000 s (exit 4)");
+        CHECK_LACKS(g_out, "start ->");                      /* before any transition */
+    }
+}
+
+static void test_trace_shows_off_then_kill(void)
+{
+    CHECK_INT(run_main(&prog_signal, "--trace"), ONK_EXIT_SIGINT);
+    CHECK_HAS(g_err, "onika: trace: task cnt: Init\nonika: trace: task sig: Init\nonika: trace: task cnt: On\n"
+                     "onika: trace: task sig: On\nonika: stopped by SIGINT at t=0.003000 s\n");
+    CHECK_HAS(g_err, "onika: stopped by SIGINT at t=0.003000 s\nonika: trace: task sig: Off\n"
+                     "onika: trace: task cnt: Off\nonika: trace: task sig: Kill\nonika: trace: task cnt: Kill\n"
+                     "onika: signal: interrupted (SIGINT) at t=0.003000 s (exit 130)\n");
+}
+
 /* ------------------------------------------------------------------ */
 
 static const struct { const char *name; void (*fn)(void); } tests[] = {
@@ -1037,6 +1248,13 @@ static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "signals with two subsystems running", test_signals_two_subsystems },
     { "stamp_checker counts a torn vector fed by hand", test_stamp_checker_counts_torn },
     { "no torn read between two subsystem threads", test_no_torn_read },
+    { "NaN / Inf caught at the copy-out, handled as the task's error", test_nonfinite_caught_at_copy_out },
+    { "policy CLEAR: hold ticks until Clear passes; Clear never passing", test_clear_policy_hold_ticks },
+    { "fault module: init, unknown kind, cycle (recovered / fatal)", test_fault_init_and_cycle_kinds },
+    { "overruns counted per task in real time, not in simulated time", test_overrun_reported_in_real_time },
+    { "watchdog: a hang in Cycle or Init ends the program (exit 6), log whole", test_watchdog_ends_a_hang },
+    { "objects checked against symbolic lengths right after start-up", test_objects_checked_against_lengths_at_start_up },
+    { "--trace: Off then Kill, in reverse init order", test_trace_shows_off_then_kill },
 };
 
 int main(void)

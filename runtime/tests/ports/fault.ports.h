@@ -1,0 +1,29 @@
+/* fault.ports.h - written by hand for the runtime's tests, in the form
+ * onika generates from modules/fault/fault.module.yaml */
+#ifndef FAULT_PORTS_H
+#define FAULT_PORTS_H
+#include "onika.h"
+#ifdef __cplusplus
+extern "C" {
+#endif
+enum {
+    fault_PORT_NDOF = 0, /* in-const int32 scalar */
+    fault_PORT_x_in = 1, /* in-var double [NDOF] */
+    fault_PORT_x_out = 2, /* out-var double [NDOF] */
+    fault_N_PORTS = 3
+};
+enum {
+    fault_MOD_kind = 0, /* string scalar */
+    fault_MOD_at_cycle = 1, /* int32 scalar */
+    fault_MOD_times = 2, /* int32 scalar */
+    fault_MOD_elem = 3, /* int32 scalar */
+    fault_MOD_busy = 4, /* double scalar */
+    fault_MOD_clear_after = 5, /* int32 scalar */
+    fault_MOD_recover = 6, /* bool scalar */
+    fault_N_MODS = 7
+};
+ONK_MODULE_DECLARE(fault);
+#ifdef __cplusplus
+}
+#endif
+#endif
