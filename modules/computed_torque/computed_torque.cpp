@@ -17,6 +17,7 @@
 #include "../common/onika_simbody.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace {
@@ -66,7 +67,18 @@ int computed_torque_cycle(onk_ctx *ctx)
         s->a[j] = qdd_ref[j] + kp * e + kd * (qd_ref[j] - qd[j]);
         if (std::fabs(e) > err_max || std::isnan(e)) err_max = std::fabs(e);
     }
-    s->arm.inverse_dynamics(q, qd, s->a.data(), with_gravity, tau);
+    ONK_PORT(ctx, computed_torque_PORT_q_err, double)[0] = err_max;
+    /* Simbody throws on a non-finite state; an exception must never cross
+     * this C interface, so refuse the input here and catch the rest. */
+    for (int j = 0; j < n; j++)
+        if (!std::isfinite(q[j]) || !std::isfinite(qd[j]) || !std::isfinite(s->a[j]))
+            return onk_fail(ctx, "joint %d: q %g, qd %g, reference acceleration %g: not finite, no torque", j, q[j],
+                            qd[j], s->a[j]);
+    try {
+        s->arm.inverse_dynamics(q, qd, s->a.data(), with_gravity, tau);
+    } catch (const std::exception &e) {
+        return onk_fail(ctx, "Simbody: %s", e.what());
+    }
     for (int j = 0; j < n; j++) tau[j] += s->damping[j] * qd[j];
     ONK_PORT(ctx, computed_torque_PORT_q_err, double)[0] = err_max;
     return ONK_OK;

@@ -13,6 +13,7 @@
 #include "../common/onika_simbody.h"
 
 #include <new>
+#include <cmath>
 #include <stdexcept>
 
 int gravity_comp_init(onk_ctx *ctx)
@@ -35,7 +36,16 @@ int gravity_comp_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
 int gravity_comp_cycle(onk_ctx *ctx)
 {
     onk::SimbodyArm *arm = static_cast<onk::SimbodyArm *>(ctx->state);
-    arm->gravity(ONK_PORT(ctx, gravity_comp_PORT_q, double), ONK_PORT(ctx, gravity_comp_PORT_tau_g, double));
+    const double *q = ONK_PORT(ctx, gravity_comp_PORT_q, double);
+    /* Simbody throws on a non-finite configuration; an exception must never
+     * cross this C interface, so refuse the input here and catch the rest. */
+    for (int j = 0; j < arm->ndof(); j++)
+        if (!std::isfinite(q[j])) return onk_fail(ctx, "q[%d] is not finite (%g): no gravity torque", j, q[j]);
+    try {
+        arm->gravity(q, ONK_PORT(ctx, gravity_comp_PORT_tau_g, double));
+    } catch (const std::exception &e) {
+        return onk_fail(ctx, "Simbody: %s", e.what());
+    }
     return ONK_OK;
 }
 

@@ -123,13 +123,21 @@ static void hold_period(onk_ctx *ctx, robot_state *s)
 {
     double kp = onk_mod(ctx, robot_mujoco_MOD_hold_kp, 0);
     double kd = onk_mod(ctx, robot_mujoco_MOD_hold_kd, 0);
+    double dt = s->m->opt.timestep;
     for (int k = 0; k < s->substeps; k++) {
         for (uint32_t j = 0; j < s->ndof; j++) {
             double e = s->q_hold[j] - s->d->qpos[s->qadr[j]];
             double v = s->d->qvel[s->vadr[j]];
+            /* An explicit PD at the simulation timestep is stable only while
+             * kd*dt/I and kp*dt^2/I stay well below 2 and 4, for the joint's
+             * inertia I (the mass matrix diagonal, armature included). A URDF
+             * has no rotor inertia, so I can be tiny: cap the gains per joint. */
+            double inertia = s->d->qM[s->m->dof_Madr[s->vadr[j]]];
+            double kpj = fmin(kp, 0.5 * inertia / (dt * dt));
+            double kdj = fmin(kd, 0.5 * inertia / dt);
             /* qfrc_bias is from the last mj_forward (state of the previous
              * sub-step): good enough for gravity compensation. */
-            set_ctrl(s, j, kp * e - kd * v + s->d->qfrc_bias[s->vadr[j]]);
+            set_ctrl(s, j, kpj * e - kdj * v + s->d->qfrc_bias[s->vadr[j]]);
         }
         mj_step(s->m, s->d);
     }

@@ -130,11 +130,16 @@ static void start_hold(const world_state *w, arm_state *a)
 
 static void hold_forces(const world_state *w, const arm_state *a, double kp, double kd)
 {
+    double dt = w->m->opt.timestep;
     for (uint32_t k = 0; k < a->n; k++) {
         double e = a->q_hold[k] - w->d->qpos[a->qadr[k]];
+        /* Gains capped per joint for an explicit PD at the timestep (see
+         * robot_mujoco's hold_period): kd*dt/I and kp*dt^2/I well below 2 and 4. */
+        double inertia = w->d->qM[w->m->dof_Madr[a->vadr[k]]];
+        double kpk = fmin(kp, 0.5 * inertia / (dt * dt)), kdk = fmin(kd, 0.5 * inertia / dt);
         /* qfrc_bias is from the last mj_step's forward pass: good enough
          * for gravity compensation (as in robot_mujoco). */
-        apply(w, a, k, kp * e - kd * w->d->qvel[a->vadr[k]] + w->d->qfrc_bias[a->vadr[k]]);
+        apply(w, a, k, kpk * e - kdk * w->d->qvel[a->vadr[k]] + w->d->qfrc_bias[a->vadr[k]]);
     }
 }
 
