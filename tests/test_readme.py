@@ -1,0 +1,23 @@
+"""The README is part of the work: it shows the two commands, every onika
+command, and every exit code the runtime defines."""
+
+from __future__ import annotations
+
+import re
+
+from conftest import ROOT
+
+
+def test_readme_documents_the_commands_and_exit_codes():
+    text = (ROOT / "README.md").read_text()
+    assert "make run" in text and "make test" in text
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert "make test" in ci
+    for command in ("check", "explain", "lexicon", "build", "run"):
+        assert f"onika {command}" in text, command
+    header = (ROOT / "runtime" / "include" / "onika.h").read_text()
+    codes = sorted({int(c) for c in re.findall(r"#define ONK_EXIT_\w+\s+(\d+)", header)})
+    assert codes, "onika.h defines the exit codes"
+    table = re.findall(r"^\| ([\d, ]+) \|", text, re.M)
+    documented = {int(c) for row in table for c in row.split(",")}
+    assert set(codes) <= documented, f"exit codes missing from the README: {set(codes) - documented}"
