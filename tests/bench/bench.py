@@ -151,18 +151,18 @@ def build_harness(build: Path, n_switches: int) -> tuple[Path, dict]:
         s = BENCH / "harness" / src
         jobs.append(([CC, *C_FLAGS, "-Wno-missing-field-initializers", *includes, "-I", str(hdir), "-c", str(s),
                       "-o", str(obj / (src + ".o"))], obj / (src + ".o"), [s, hdr, hdir / "progs.h"]))
-    todo = [(cmd, o) for cmd, o, deps in jobs if stale(o, deps)]
+    stale_jobs = [(cmd, o) for cmd, o, deps in jobs if stale(o, deps)]
     if os.environ.get("BENCH_VERBOSE"):
-        log("bench: compiling " + " ".join(o.name for _, o in todo))
-    for _, o in todo:
+        log("bench: compiling " + " ".join(o.name for _, o in stale_jobs))
+    for _, o in stale_jobs:
         o.parent.mkdir(parents=True, exist_ok=True)
     with concurrent.futures.ThreadPoolExecutor(max(2, os.cpu_count() or 2)) as ex:
-        list(ex.map(lambda j: run(j[0]), todo))
+        list(ex.map(lambda j: run(j[0]), stale_jobs))
     exe = hdir / "harness"
     objs = [str(o) for _, o, _ in jobs]
     run([CXX, "-o", str(exe), *objs, str(lib), *libs, *pkg_config(pkgs, "--libs"), "-lpthread", "-lm",
          *[f"-Wl,--wrap={w}" for w in WRAPPED]])
-    log(f"bench: built {exe.relative_to(ROOT)} ({len(todo)} compiler runs, {time.perf_counter() - t0:.1f} s)")
+    log(f"bench: built {exe.relative_to(ROOT)} ({len(stale_jobs)} compiler runs, {time.perf_counter() - t0:.1f} s)")
     return exe, tasks
 
 
