@@ -335,7 +335,7 @@ def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter:
         bad_char = next((c for c in value if "\ud800" <= c <= "\udfff"), None)
         if bad_char is not None:
             rep.error("E005", spos, f"string holds a lone UTF-16 surrogate (\\u{ord(bad_char):04x}), which is not "
-                      "a character", help="write the character itself, or escape it as one \\U00XXXXXX code point")
+                      "a character", help="write the character itself, or one \\U escape with eight hex digits")
             bad = True
     elif tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool",
                  "tag:yaml.org,2002:null"):
