@@ -209,7 +209,14 @@
  *   never called from two threads at once.  Shutdown (Off then Kill in
  *   reverse init order) runs on the calling thread after every subsystem
  *   thread has stopped and been joined.
+ *   With one subsystem and the simulated clock, the ticks run on the
+ *   thread that calls onk_rt_step or onk_rt_run (the subsystem's thread
+ *   stays idle): an instant is that subsystem's tick, so there is nothing
+ *   to hand over or wait for.
  *   Shared data: the global state variable table, under its one mutex.
+ *   (With one subsystem only one thread at a time ever touches the table,
+ *   start-up, ticks and shutdown one after the other, so the mutex is not
+ *   taken; each transfer is still one complete set.)
  *   Every transfer (a task's copy-in or copy-out list, the log snapshot, a
  *   post-condition or event check) is one complete set under the lock,
  *   taken once per copy list, never per variable, so no read can see a
@@ -224,6 +231,12 @@
  *   Messages: every line (transition, error) is written with one stdio
  *   call, so lines printed by different threads never interleave within a
  *   line; their order between subsystems at one instant is not fixed.
+ *   Transition lines are not flushed inside the tick: the watchdog thread
+ *   flushes stdout within its 10 ms poll, and it is flushed at the end of
+ *   every onk_rt_step and onk_rt_run, at the end of the instant that
+ *   printed when the watchdog is off, before any line on stderr (both
+ *   streams sent to one file keep their order), at shutdown (also after a
+ *   signal) and on a watchdog trip.
  *   Signals: the only global variable of the runtime is the lock-free
  *   atomic int that the SIGINT/SIGTERM handler installed by onk_main sets
  *   (on whichever thread receives the signal); the handler does nothing
@@ -248,7 +261,12 @@
  *   A monitor thread, started by onk_rt_start before the first Init (and
  *   stopped after the last Kill), checks every 10 ms how long each task has
  *   been in its current routine (Init, On, Cycle, Off, Kill, Error, Clear;
- *   wall-clock time, in both clock modes).  Limits: --watchdog SECONDS for
+ *   wall-clock time, in both clock modes).  The routine's caller only
+ *   stores the number of the entry (a relaxed atomic store on entry and on
+ *   return, no clock call); the monitor times how long it sees the same
+ *   entry with its own clock, from the poll that first saw it (so the time
+ *   is at most one poll short, and a routine is never tripped before its
+ *   limit).  Limits: --watchdog SECONDS for
  *   every routine; by default max(1 s, 100 task periods), and 30 s for
  *   Init and Kill (loading a model); --watchdog 0 turns it off.  Past the
  *   limit it prints "onika: watchdog: task fault (subsystem arm) has been

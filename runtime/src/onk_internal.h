@@ -27,6 +27,14 @@ typedef struct {
 /* The four copy lists of a task, as ranges of onk_task_rt.copies. */
 enum { ONK_L_INIT_IN = 0, ONK_L_INIT_OUT, ONK_L_CYC_IN, ONK_L_CYC_OUT, ONK_L_N };
 
+/* One float slot of a copy list, for the non-finite check before a
+ * copy-out (built when the task is created, from the resolved lengths). */
+typedef struct {
+    uint32_t lofs;   /* bytes, offset in the local table                     */
+    uint32_t n;      /* elements                                             */
+    uint32_t f64;    /* 1: double, 0: float                                  */
+} onk_fchk;
+
 /* Mutable data of one task. */
 typedef struct {
     const onk_task *def;            /* table row                              */
@@ -48,6 +56,10 @@ typedef struct {
     onk_copy *copies;               /* [<= 2 * n_ports], start-up             */
     uint32_t list_start[ONK_L_N];   /* first entry of each list in `copies`   */
     uint32_t list_len[ONK_L_N];     /* entries of each list                   */
+    onk_fchk *fchk;                 /* [<= 2 * n_ports]: the F32/F64 entries of
+                                       each copy list (set at creation)       */
+    uint32_t fchk_start[ONK_L_N];   /* first entry of each list in `fchk`     */
+    uint32_t fchk_len[ONK_L_N];     /* entries of each list                   */
     uint8_t *snapshot;              /* ONK_EV_VAR_CHANGE: capacity bytes of
                                        event_var as of the last check         */
     uint32_t snapshot_bytes;        /* bytes of snapshot                      */
@@ -56,9 +68,14 @@ typedef struct {
     int pending;                    /* aperiodic: woken, cycles next tick     */
     int report;                     /* entered ERROR; job control not told yet */
     int init_failed;                /* the last creation failed in Init        */
-    _Atomic uint64_t wd;            /* watchdog: (CLOCK_MONOTONIC ns at entry
-                                       << 3) | ONK_R_* while one of the task's
-                                       routines runs, else 0                  */
+    _Atomic uint64_t wd;            /* watchdog: (entry number << 3) | ONK_R_*
+                                       while one of the task's routines runs,
+                                       else 0 (relaxed stores, no clock)     */
+    uint64_t wd_entries;            /* routine entries so far (the task's
+                                       running thread only)                  */
+    uint64_t wd_seen;               /* watchdog thread only: last `wd` seen  */
+    uint64_t wd_since_ns;           /* watchdog thread only: when it first saw
+                                       wd_seen (its own clock)                */
     uint64_t overruns;              /* real time: Cycles longer than the
                                        task's period                          */
     uint64_t cycle_max_ns;          /* real time: longest Cycle               */
@@ -88,6 +105,22 @@ typedef struct onk_ss_rt {
     int done;                       /* every step completed                   */
     uint8_t *need;                  /* [n_tasks] 1 if the current job needs
                                        the task (recomputed at boundaries)    */
+    uint64_t timeout_ns;            /* the current job's timeout_s in ns (0:
+                                       none), set when the job starts         */
+    double time_s;                  /* tick * tick_ns in seconds, for `tick`  */
+    uint64_t time_tick;             /* the tick time_s is for                 */
+
+    /* the subsystem's tasks, for the tick path (owned like the fields above) */
+    onk_task_rt **order;            /* [n_order] its tasks in init order      */
+    uint32_t n_order;
+    onk_task_rt **on;               /* [n_on] those ON, in init order; rebuilt
+                                       when on_dirty                          */
+    uint32_t n_on;
+    int on_dirty;                   /* a task's state changed since          */
+    onk_task_rt **ev;               /* [n_ev] its ONK_EV_VAR_CHANGE tasks     */
+    uint32_t n_ev;
+    uint32_t n_err;                 /* its tasks in ERROR                     */
+    int report_any;                 /* some task has `report` set            */
 
     /* thread */
     pthread_t thread;               /* the subsystem's pthread                */
@@ -115,6 +148,14 @@ struct onk_rt {
     FILE *out, *err;                /* transitions / errors and statistics    */
 
     pthread_mutex_t lock;           /* protects `global` (one per table)      */
+    int table_shared;               /* several subsystems: `lock` is taken.
+                                       With one, a single thread at a time
+                                       touches the table (start-up, its
+                                       ticks, shutdown, in that order), so
+                                       the lock is skipped                    */
+    uint64_t dur_ns;                /* --duration in ns (UINT64_MAX: none)    */
+    atomic_int out_pending;         /* transition lines in `out`'s buffer,
+                                       not flushed yet                        */
     int lock_ok;                    /* lock initialized                       */
     pthread_mutex_t life_lock;      /* serializes Init and Kill routines      */
     pthread_mutex_t log_lock;       /* serializes CSV rows                    */
@@ -170,7 +211,19 @@ struct onk_rt {
  * lock-free atomic (async-signal-safe, C11 7.14.1.1), read by every thread. */
 extern atomic_int onk_signal_received;
 
+/* The table lock, taken only when several subsystem threads may touch the
+ * table (rt->table_shared). */
+static inline void onk_table_lock(onk_rt *rt)
+{
+    if (rt->table_shared) pthread_mutex_lock(&rt->lock);
+}
+static inline void onk_table_unlock(onk_rt *rt)
+{
+    if (rt->table_shared) pthread_mutex_unlock(&rt->lock);
+}
+
 /* onk_rt.c */
+void onk_out_sync(onk_rt *rt);           /* flush `out` if lines are pending */
 uint32_t onk_type_size(onk_type t);
 double onk_elem_as_double(onk_type t, const void *p, uint32_t i);
 int onk_validate(const onk_program *prog, FILE *err);

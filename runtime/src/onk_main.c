@@ -227,9 +227,9 @@ void onk_log_row(onk_rt *rt, uint64_t t_ns)
     if (!rt->log) return;
     const onk_program *p = rt->prog;
     pthread_mutex_lock(&rt->log_lock);
-    pthread_mutex_lock(&rt->lock);
+    onk_table_lock(rt);
     memcpy(rt->log_snap, rt->global, p->table_size);
-    pthread_mutex_unlock(&rt->lock);
+    onk_table_unlock(rt);
     fprintf(rt->log, "%.6f,%llu", (double)t_ns / 1e9, (unsigned long long)rt->steps++);
     for (uint32_t i = 0; i < rt->n_log_vars; i++) {
         const onk_var *v = &p->vars[rt->log_vars[i]];

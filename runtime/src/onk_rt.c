@@ -100,26 +100,100 @@ const char *onk_task_state_name(onk_task_state s)
 
 static double ns_to_s(uint64_t ns) { return (double)ns / 1e9; }
 
+/* Decimal digits of v at p; returns their count. */
+static size_t put_u64(char *p, uint64_t v)
+{
+    char tmp[20];
+    size_t n = 0;
+    do {
+        tmp[n++] = (char)('0' + v % 10u);
+        v /= 10u;
+    } while (v);
+    for (size_t i = 0; i < n; i++) p[i] = tmp[n - 1 - i];
+    return n;
+}
+
+/* The prefix "[t=1.234000 s, cycle 617] arm: " of a line of subsystem ss
+ * at its current tick into line[cap]; returns its length (< cap), or -1.
+ * A whole number of microseconds below 1e17 ns is written with integer
+ * arithmetic: the same digits as "%.6f" of ns / 1e9 (the double is then
+ * within 1e-8 s of the decimal value), without the cost of printf. */
+static int say_prefix(char *line, size_t cap, const onk_ss_rt *ss)
+{
+    uint64_t ns = ss->tick * ss->def->tick_ns;
+    const char *name = ss->def->name;
+    size_t nl = strlen(name);
+    if (ns % 1000u == 0 && ns < 100000000000000000ull && nl + 80 < cap) {
+        char *p = line;
+        memcpy(p, "[t=", 3);
+        p += 3;
+        p += put_u64(p, ns / 1000000000u);
+        *p++ = '.';
+        uint64_t us = (ns / 1000u) % 1000000u;
+        for (int d = 5; d >= 0; d--) {
+            p[d] = (char)('0' + us % 10u);
+            us /= 10u;
+        }
+        p += 6;
+        memcpy(p, " s, cycle ", 10);
+        p += 10;
+        p += put_u64(p, ss->tick);
+        *p++ = ']';
+        *p++ = ' ';
+        memcpy(p, name, nl);
+        p += nl;
+        *p++ = ':';
+        *p++ = ' ';
+        return (int)(p - line);
+    }
+    int n = snprintf(line, cap, "[t=%.6f s, cycle %llu] %s: ", ns_to_s(ns), (unsigned long long)ss->tick, name);
+    if (n < 0) return -1;
+    return (size_t)n < cap ? n : (int)cap - 1; /* truncated: ss_say still ends the line */
+}
+
+/* Lines to `out` go to its stdio buffer (one call per line, so lines of
+ * different threads never interleave within a line) and are flushed off
+ * the cycle path: by the watchdog thread within its poll period, at the
+ * end of every onk_rt_step / onk_rt_run, at the end of the instant that
+ * wrote them when no watchdog thread runs, before any line to `err` (so
+ * that both streams sent to one file keep their order), and at shutdown
+ * and on a watchdog trip. */
+static void out_line(onk_rt *rt, const char *line, size_t len)
+{
+    fwrite(line, 1, len, rt->out);
+    atomic_store_explicit(&rt->out_pending, 1, memory_order_relaxed);
+}
+
+void onk_out_sync(onk_rt *rt)
+{
+    if (atomic_load_explicit(&rt->out_pending, memory_order_relaxed) &&
+        atomic_exchange(&rt->out_pending, 0))
+        fflush(rt->out);
+}
+
 /* One line "[t=1.234000 s, cycle 617] arm: ..." for subsystem ss at its
- * current tick (fmt ends with a newline).  Formatted on the stack and
- * written with one stdio call, so that lines printed by different
- * subsystem threads never interleave within a line. */
+ * current tick (fmt ends with a newline), on rt->out or rt->err.
+ * Formatted on the stack and written with one stdio call, so that lines
+ * printed by different subsystem threads never interleave within a line. */
 static void ss_say(FILE *f, const onk_ss_rt *ss, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static void ss_say(FILE *f, const onk_ss_rt *ss, const char *fmt, ...)
 {
     char line[1024];
-    int n = snprintf(line, sizeof line, "[t=%.6f s, cycle %llu] %s: ", ns_to_s(ss->tick * ss->def->tick_ns),
-                     (unsigned long long)ss->tick, ss->def->name);
+    int n = say_prefix(line, sizeof line, ss);
     if (n < 0) return;
-    if ((size_t)n < sizeof line) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(line + n, sizeof line - (size_t)n, fmt, ap);
-        va_end(ap);
-    }
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(line + n, sizeof line - (size_t)n, fmt, ap);
+    va_end(ap);
     size_t len = strlen(line);
     if (len == sizeof line - 1) line[len - 1] = '\n'; /* truncated: still one line */
-    fputs(line, f);
+    onk_rt *rt = ss->rt;
+    if (f == rt->out) {
+        out_line(rt, line, len);
+    } else {
+        if (f == rt->err) onk_out_sync(rt);
+        fputs(line, f);
+    }
 }
 
 static const onk_job *cur_job(const onk_ss_rt *ss)
@@ -343,12 +417,13 @@ static int task_alloc(onk_rt *rt, uint32_t t, uint32_t mod_base)
     ts->port_ptr = calloc(np ? np : 1, sizeof *ts->port_ptr);
     ts->port_len = calloc(np ? np : 1, sizeof *ts->port_len);
     ts->copies = calloc(np ? 2 * np : 1, sizeof *ts->copies);
+    ts->fchk = calloc(np ? 2 * np : 1, sizeof *ts->fchk);
     ts->mod_ptr = calloc(nm ? nm : 1, sizeof *ts->mod_ptr);
     ts->mod_len = calloc(nm ? nm : 1, sizeof *ts->mod_len);
     ts->mod_str = calloc(nm ? nm : 1, sizeof *ts->mod_str);
     ts->mod_given = calloc(nm ? nm : 1, sizeof *ts->mod_given);
     ts->mod_own = calloc(nm ? nm : 1, sizeof *ts->mod_own);
-    if (!ts->local || !ts->port_ptr || !ts->port_len || !ts->copies || !ts->mod_ptr || !ts->mod_len ||
+    if (!ts->local || !ts->port_ptr || !ts->port_len || !ts->copies || !ts->fchk || !ts->mod_ptr || !ts->mod_len ||
         !ts->mod_str || !ts->mod_given || !ts->mod_own) {
         free(lofs);
         return -1;
@@ -441,6 +516,9 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
         return NULL;
     }
     rt->lock_ok = 1;
+    rt->table_shared = prog->n_subsystems > 1;
+    rt->dur_ns = rt->cfg.duration_s > 0 ? (uint64_t)llround(rt->cfg.duration_s * 1e9) : UINT64_MAX;
+    atomic_init(&rt->out_pending, 0);
     if (pthread_mutex_init(&rt->life_lock, NULL) != 0 || pthread_mutex_init(&rt->log_lock, NULL) != 0 ||
         pthread_mutex_init(&rt->sync, NULL) != 0 || pthread_cond_init(&rt->main_cv, NULL) != 0 ||
         sem_init(&rt->doorbell, 0, 0) != 0) {
@@ -488,8 +566,24 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
         ss->rc = ONK_RUNNING;
         ss->need = calloc(prog->n_tasks ? prog->n_tasks : 1, 1);
         ss->hist = calloc(ONK_HIST_BINS + 1, sizeof *ss->hist);
-        if (!ss->need || !ss->hist)
+        uint32_t n_own = 0, n_ev = 0;
+        for (uint32_t t = 0; t < prog->n_tasks; t++)
+            if (prog->tasks[t].subsystem == s) {
+                n_own++;
+                n_ev += rt->tasks[t].snapshot != NULL;
+            }
+        ss->order = calloc(n_own ? n_own : 1, sizeof *ss->order);
+        ss->on = calloc(n_own ? n_own : 1, sizeof *ss->on);
+        ss->ev = calloc(n_ev ? n_ev : 1, sizeof *ss->ev);
+        if (!ss->need || !ss->hist || !ss->order || !ss->on || !ss->ev)
             goto oom;
+        for (uint32_t i = 0; i < prog->n_tasks; i++) {
+            onk_task_rt *ts = &rt->tasks[prog->init_order[i]];
+            if (ts->def->subsystem != s) continue;
+            ss->order[ss->n_order++] = ts;
+            if (ts->snapshot) ss->ev[ss->n_ev++] = ts;
+        }
+        ss->on_dirty = 1;
         if (pthread_cond_init(&ss->go, NULL) != 0) {
             fprintf(err, "onika: cannot create the runtime's locks\n");
             onk_rt_free(rt);
@@ -532,6 +626,7 @@ void onk_rt_free(onk_rt *rt)
             free(ts->port_ptr);
             free(ts->port_len);
             free(ts->copies);
+            free(ts->fchk);
             free(ts->mod_ptr);
             free(ts->mod_len);
             free(ts->mod_str);
@@ -545,6 +640,9 @@ void onk_rt_free(onk_rt *rt)
     if (rt->ss)
         for (uint32_t s = 0; s < rt->prog->n_subsystems; s++) {
             free(rt->ss[s].need);
+            free(rt->ss[s].order);
+            free(rt->ss[s].on);
+            free(rt->ss[s].ev);
             free(rt->ss[s].hist);
             if (rt->ss[s].go_ok)
                 pthread_cond_destroy(&rt->ss[s].go);
@@ -673,23 +771,23 @@ static void xfer(onk_rt *rt, onk_task_rt *ts, int l)
     if (n == 0) return;
     const onk_copy *c = ts->copies + ts->list_start[l];
     int in = (l == ONK_L_INIT_IN || l == ONK_L_CYC_IN);
-    pthread_mutex_lock(&rt->lock);
+    onk_table_lock(rt);
     if (in)
         for (uint32_t i = 0; i < n; i++)
             memcpy(ts->local + c[i].lofs, rt->global + c[i].gofs, c[i].bytes);
     else
         for (uint32_t i = 0; i < n; i++)
             memcpy(rt->global + c[i].gofs, ts->local + c[i].lofs, c[i].bytes);
-    pthread_mutex_unlock(&rt->lock);
+    onk_table_unlock(rt);
 }
 
 /* Current value of the length variable lv in the global table. */
 static int64_t len_value(onk_rt *rt, int32_t lv)
 {
     const onk_var *v = &rt->prog->vars[lv];
-    pthread_mutex_lock(&rt->lock);
+    onk_table_lock(rt);
     double d = onk_elem_as_double(v->type, rt->global + v->offset, 0);
-    pthread_mutex_unlock(&rt->lock);
+    onk_table_unlock(rt);
     return (int64_t)d;
 }
 
@@ -710,11 +808,40 @@ static int mod_len_ok(const onk_task_rt *ts, uint32_t m)
 /* task life cycle                                                     */
 /* ------------------------------------------------------------------ */
 
+/* The subsystem's current time in seconds (computed once per tick). */
+static double ss_time_s(onk_ss_rt *ss)
+{
+    if (ss->time_tick != ss->tick + 1) {
+        ss->time_s = ns_to_s(ss->tick * ss->def->tick_ns);
+        ss->time_tick = ss->tick + 1;
+    }
+    return ss->time_s;
+}
+
 static void set_time(onk_rt *rt, onk_task_rt *ts)
 {
-    const onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
+    onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
     ts->ctx.tick = ss->tick;
-    ts->ctx.time_s = ns_to_s(ss->tick * ss->def->tick_ns);
+    ts->ctx.time_s = ss_time_s(ss);
+}
+
+/* Every change of a task's state goes through here: the subsystem's list
+ * of ON tasks is rebuilt before its next cycle pass, and its count of
+ * tasks in ERROR kept (job control's passes run only when it is > 0). */
+static void set_state(onk_rt *rt, onk_task_rt *ts, onk_task_state st)
+{
+    onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
+    if (ts->state == ONK_TS_ERROR) ss->n_err--;
+    if (st == ONK_TS_ERROR) ss->n_err++;
+    ts->state = st;
+    ss->on_dirty = 1;
+}
+
+/* The task entered ERROR: job control is told at the end of the tick. */
+static void set_report(onk_rt *rt, onk_task_rt *ts)
+{
+    ts->report = 1;
+    rt->ss[ts->def->subsystem].report_any = 1;
 }
 
 static const char *const routine_name[] = { "?", "Init", "On", "Cycle", "Off", "Kill", "Error", "Clear" };
@@ -733,8 +860,9 @@ static uint64_t period_ns(const onk_rt *rt, const onk_task_rt *ts)
 }
 
 /* Call routine r of task ts (ONK_R_*): a NULL routine returns ONK_OK, or
- * ONK_ERR for Error (not recovered).  While it runs, ts->wd tells the
- * watchdog since when; with --trace every call but Cycle is printed; in
+ * ONK_ERR for Error (not recovered).  While it runs, ts->wd holds the
+ * number of this entry and the routine (the watchdog thread times how long
+ * it stays the same with its own clock: no clock call here); with --trace every call but Cycle is printed; in
  * real time a Cycle longer than the task's period is an overrun. */
 static int call(onk_rt *rt, onk_task_rt *ts, int r)
 {
@@ -745,11 +873,13 @@ static int call(onk_rt *rt, onk_task_rt *ts, int r)
         fprintf(rt->err, "onika: trace: task %s: %s\n", ts->def->name, routine_name[r]);
     if (!f) return r == ONK_R_ERROR ? ONK_ERR : ONK_OK;
     ts->ctx.errmsg[0] = 0;
-    uint64_t t0 = mono_ns();
-    atomic_store(&ts->wd, (t0 << 3) | (uint64_t)r);
+    int timed = r == ONK_R_CYCLE && rt->cfg.realtime;
+    uint64_t t0 = timed ? mono_ns() : 0;
+    /* the watchdog samples this: the same entry seen for too long is a hang */
+    atomic_store_explicit(&ts->wd, (++ts->wd_entries << 3) | (uint64_t)r, memory_order_relaxed);
     int rc = f(&ts->ctx) == ONK_OK ? ONK_OK : ONK_ERR;
-    atomic_store(&ts->wd, 0);
-    if (r == ONK_R_CYCLE && rt->cfg.realtime) {
+    atomic_store_explicit(&ts->wd, 0, memory_order_relaxed);
+    if (timed) {
         uint64_t d = mono_ns() - t0, per = period_ns(rt, ts);
         if (d > ts->cycle_max_ns) ts->cycle_max_ns = d;
         if (d > per && ts->overruns++ == 0)
@@ -772,8 +902,8 @@ static int task_error(onk_rt *rt, onk_task_rt *ts, const char *where)
     ss_say(rt->err, ss, "task %s: %s error: %s (%s)\n", ts->def->name, where, msg,
             rec ? "recovered" : "not recovered, task suspended");
     if (!rec) {
-        ts->state = ONK_TS_ERROR;
-        ts->report = 1;
+        set_state(rt, ts, ONK_TS_ERROR);
+        set_report(rt, ts);
         snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", msg);
     }
     return rec;
@@ -796,6 +926,51 @@ static void set_copy_bytes(onk_rt *rt, onk_task_rt *ts)
         const onk_var *var = &rt->prog->vars[ts->def->ports[c->port].var];
         c->bytes = ts->port_len[c->port] * onk_type_size(var->type);
     }
+    /* the float slots of each list, for the check before a copy-out */
+    uint32_t n = 0;
+    for (int l = 0; l < ONK_L_N; l++) {
+        ts->fchk_start[l] = n;
+        const onk_copy *c = ts->copies + ts->list_start[l];
+        for (uint32_t i = 0; i < ts->list_len[l]; i++) {
+            onk_type ty = rt->prog->vars[ts->def->ports[c[i].port].var].type;
+            if (ty != ONK_F64 && ty != ONK_F32) continue;
+            ts->fchk[n].lofs = c[i].lofs;
+            ts->fchk[n].n = ts->port_len[c[i].port];
+            ts->fchk[n].f64 = ty == ONK_F64;
+            n++;
+        }
+        ts->fchk_len[l] = n - ts->fchk_start[l];
+    }
+}
+
+/* Quick test: does a float slot of copy list l hold a NaN or an infinity
+ * (every exponent bit set)?  No branch per element; nonfinite() then
+ * names the first one. */
+static int any_nonfinite(const onk_task_rt *ts, int l)
+{
+    const onk_fchk *f = ts->fchk + ts->fchk_start[l];
+    /* (bits & EXP) + the exponent's lowest bit carries into the sign bit
+     * exactly when every exponent bit is set */
+    uint64_t bad = 0;
+    uint32_t bad32 = 0;
+    for (uint32_t i = 0, nf = ts->fchk_len[l]; i < nf; i++) {
+        const uint8_t *p = ts->local + f[i].lofs;
+        uint32_t n = f[i].n;
+        if (f[i].f64) {
+            for (uint32_t e = 0; e < n; e++) {
+                uint64_t b;
+                memcpy(&b, p + 8u * e, 8);
+                bad |= (b & 0x7ff0000000000000ull) + 0x0010000000000000ull;
+            }
+        } else {
+            for (uint32_t e = 0; e < n; e++) {
+                uint32_t b;
+                memcpy(&b, p + 4u * e, 4);
+                bad32 |= (b & 0x7f800000u) + 0x00800000u;
+            }
+        }
+    }
+    return ((bad >> 63) | (bad32 >> 31)) != 0;
 }
 
 /* Is a float or double element of copy list l of task ts (in its local
@@ -828,7 +1003,7 @@ static int nonfinite(const onk_rt *rt, const onk_task_rt *ts, int l, char *why, 
 static int checked_out(onk_rt *rt, onk_task_rt *ts, const char *where)
 {
     char why[ONK_ERRMSG_MAX];
-    if (!nonfinite(rt, ts, ONK_L_CYC_OUT, why, sizeof why)) {
+    if (!any_nonfinite(ts, ONK_L_CYC_OUT) || !nonfinite(rt, ts, ONK_L_CYC_OUT, why, sizeof why)) {
         xfer(rt, ts, ONK_L_CYC_OUT);
         return 1;
     }
@@ -840,8 +1015,8 @@ static int checked_out(onk_rt *rt, onk_task_rt *ts, const char *where)
         }
         ss_say(rt->err, &rt->ss[ts->def->subsystem], "task %s: still a %s after Error (task suspended)\n",
                ts->def->name, why);
-        ts->state = ONK_TS_ERROR;
-        ts->report = 1;
+        set_state(rt, ts, ONK_TS_ERROR);
+        set_report(rt, ts);
         snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", why);
     }
     return 0;
@@ -900,7 +1075,7 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
     xfer(rt, ts, ONK_L_INIT_IN);
     char bad[ONK_ERRMSG_MAX] = "";
     int init_rc = call(rt, ts, ONK_R_INIT);
-    if (init_rc == ONK_OK && nonfinite(rt, ts, ONK_L_INIT_OUT, bad, sizeof bad)) {
+    if (init_rc == ONK_OK && any_nonfinite(ts, ONK_L_INIT_OUT) && nonfinite(rt, ts, ONK_L_INIT_OUT, bad, sizeof bad)) {
         snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "%s", bad);
         init_rc = ONK_ERR;
     }
@@ -937,7 +1112,7 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
     }
     set_copy_bytes(rt, ts);
     xfer(rt, ts, ONK_L_INIT_OUT);
-    ts->state = ONK_TS_CREATED;
+    set_state(rt, ts, ONK_TS_CREATED);
     return 0;
 }
 
@@ -957,14 +1132,14 @@ static void task_on(onk_rt *rt, onk_task_rt *ts)
     if (ts->state != ONK_TS_CREATED && ts->state != ONK_TS_OFF) return;
     set_time(rt, ts);
     xfer(rt, ts, ONK_L_CYC_IN);
-    ts->state = ONK_TS_ON;
+    set_state(rt, ts, ONK_TS_ON);
     if (call(rt, ts, ONK_R_ON) != ONK_OK)
         task_error(rt, ts, "on");
     if (ts->state == ONK_TS_ON && ts->snapshot) {
         const onk_var *v = &rt->prog->vars[ts->def->event_var];
-        pthread_mutex_lock(&rt->lock);
+        onk_table_lock(rt);
         memcpy(ts->snapshot, rt->global + v->offset, ts->snapshot_bytes);
-        pthread_mutex_unlock(&rt->lock);
+        onk_table_unlock(rt);
     }
 }
 
@@ -975,9 +1150,9 @@ static void task_off(onk_rt *rt, onk_task_rt *ts)
     ts->pending = 0;
     if (call(rt, ts, ONK_R_OFF) == ONK_OK) {
         if (checked_out(rt, ts, "off")) /* else: suspended (ERROR) */
-            ts->state = ONK_TS_OFF;
+            set_state(rt, ts, ONK_TS_OFF);
     } else if (task_error(rt, ts, "off")) {
-        ts->state = ONK_TS_OFF;
+        set_state(rt, ts, ONK_TS_OFF);
     }
 }
 
@@ -992,9 +1167,22 @@ static void task_kill(onk_rt *rt, onk_task_rt *ts)
         onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
         ss_say(rt->err, ss, "task %s: kill error: %s\n", ts->def->name, msg_of(&ts->ctx));
     }
-    ts->state = ONK_TS_NOT_CREATED;
+    set_state(rt, ts, ONK_TS_NOT_CREATED);
     ts->pending = 0;
     ts->report = 0;
+}
+
+/* call(rt, ts, ONK_R_CYCLE) on the tick path: the same, without the
+ * routine lookup and --trace test (Cycle is never traced). */
+static inline int call_cycle(onk_rt *rt, onk_task_rt *ts)
+{
+    onk_fn f = ts->def->module->cycle;
+    if (!f || rt->cfg.realtime) return call(rt, ts, ONK_R_CYCLE);
+    ts->ctx.errmsg[0] = 0;
+    atomic_store_explicit(&ts->wd, (++ts->wd_entries << 3) | (uint64_t)ONK_R_CYCLE, memory_order_relaxed);
+    int rc = f(&ts->ctx) == ONK_OK ? ONK_OK : ONK_ERR;
+    atomic_store_explicit(&ts->wd, 0, memory_order_relaxed);
+    return rc;
 }
 
 static void task_cycle(onk_rt *rt, onk_task_rt *ts)
@@ -1004,7 +1192,7 @@ static void task_cycle(onk_rt *rt, onk_task_rt *ts)
     ts->cycles++;
     /* recovered: Error may have put safe outputs; non-finite ones never
      * reach the table */
-    if ((call(rt, ts, ONK_R_CYCLE) == ONK_OK || task_error(rt, ts, "cycle")) && checked_out(rt, ts, "cycle"))
+    if ((call_cycle(rt, ts) == ONK_OK || task_error(rt, ts, "cycle")) && checked_out(rt, ts, "cycle"))
         ts->cycled_in_job = 1;
 }
 
@@ -1015,7 +1203,7 @@ static int task_clear(onk_rt *rt, onk_task_rt *ts)
     set_time(rt, ts);
     if (call(rt, ts, ONK_R_CLEAR) != ONK_OK)
         return 0;
-    ts->state = ONK_TS_OFF;
+    set_state(rt, ts, ONK_TS_OFF);
     ts->report = 0;
     onk_ss_rt *ss = &rt->ss[ts->def->subsystem];
     ss_say(rt->err, ss, "task %s: error cleared\n", ts->def->name);
@@ -1074,16 +1262,14 @@ static int deliver_object(onk_rt *rt, onk_ss_rt *ss, char *why, size_t why_size)
     return 0;
 }
 
-/* Iterate the tasks of subsystem sidx in init order (or reverse).  The body
+/* Iterate the tasks of subsystem ss in init order (or reverse).  The body
  * may use `continue`, `return` and `goto`, but not `break`. */
-#define FOR_INIT_ORDER(rt, ts, sidx)                                                     \
-    for (uint32_t i_ = 0; i_ < (rt)->prog->n_tasks; i_++)                                \
-        for (onk_task_rt *ts = &(rt)->tasks[(rt)->prog->init_order[i_]]; ts; ts = NULL)  \
-            if (ts->def->subsystem == (sidx))
-#define FOR_REVERSE_ORDER(rt, ts, sidx)                                                  \
-    for (uint32_t i_ = (rt)->prog->n_tasks; i_-- > 0;)                                   \
-        for (onk_task_rt *ts = &(rt)->tasks[(rt)->prog->init_order[i_]]; ts; ts = NULL)  \
-            if (ts->def->subsystem == (sidx))
+#define FOR_INIT_ORDER(rt, ts, ss_)                                                      \
+    for (uint32_t i_ = 0; i_ < (ss_)->n_order; i_++)                                     \
+        for (onk_task_rt *ts = (ss_)->order[i_]; ts; ts = NULL)
+#define FOR_REVERSE_ORDER(rt, ts, ss_)                                                   \
+    for (uint32_t i_ = (ss_)->n_order; i_-- > 0;)                                        \
+        for (onk_task_rt *ts = (ss_)->order[i_]; ts; ts = NULL)
 
 static uint32_t task_index(const onk_rt *rt, const onk_task_rt *ts) { return (uint32_t)(ts - rt->tasks); }
 
@@ -1091,7 +1277,7 @@ static uint32_t task_index(const onk_rt *rt, const onk_task_rt *ts) { return (ui
  * aperiodic ones (job start event). */
 static void start_job_tasks(onk_rt *rt, onk_ss_rt *ss)
 {
-    FOR_INIT_ORDER(rt, ts, ss->index) {
+    FOR_INIT_ORDER(rt, ts, ss) {
         if (!ss->need[task_index(rt, ts)]) continue;
         ts->cycled_in_job = 0;
         task_on(rt, ts);
@@ -1103,7 +1289,7 @@ static void start_job_tasks(onk_rt *rt, onk_ss_rt *ss)
 /* Create needed tasks that do not exist yet (init order). */
 static int create_needed(onk_rt *rt, onk_ss_rt *ss)
 {
-    FOR_INIT_ORDER(rt, ts, ss->index) {
+    FOR_INIT_ORDER(rt, ts, ss) {
         if (ss->need[task_index(rt, ts)] && ts->state == ONK_TS_NOT_CREATED)
             if (task_create(rt, task_index(rt, ts)))
                 return -1;
@@ -1111,10 +1297,35 @@ static int create_needed(onk_rt *rt, onk_ss_rt *ss)
     return 0;
 }
 
+/* "[t=..., cycle N] arm: from -> to" on out, formatted without printf
+ * (this is on the path of a switch tick); flushed as out_line says. */
 static void print_transition(onk_rt *rt, onk_ss_rt *ss, const char *from, const char *to)
 {
-    ss_say(rt->out, ss, "%s -> %s\n", from, to);
-    fflush(rt->out);
+    char line[1024];
+    int n = say_prefix(line, sizeof line, ss);
+    size_t lf = strlen(from), lt = strlen(to);
+    if (n < 0 || (size_t)n + lf + lt + 6 > sizeof line - 1) {
+        ss_say(rt->out, ss, "%s -> %s\n", from, to);
+        return;
+    }
+    char *p = line + n;
+    memcpy(p, from, lf);
+    p += lf;
+    memcpy(p, " -> ", 4);
+    p += 4;
+    memcpy(p, to, lt);
+    p += lt;
+    *p++ = '\n';
+    out_line(rt, line, (size_t)(p - line));
+}
+
+/* The current job starts at tick `start`: its timeout in ns, once. */
+static void job_begins(onk_ss_rt *ss, uint64_t start)
+{
+    ss->job_start_tick = start;
+    if (ss->step >= ss->def->n_steps) return;
+    double to = cur_job(ss)->timeout_s;
+    ss->timeout_ns = to > 0 ? (uint64_t)llround(to * 1e9) : 0;
 }
 
 static int job_failed(onk_rt *rt, onk_ss_rt *ss, const char *why)
@@ -1228,7 +1439,7 @@ int onk_rt_start(onk_rt *rt)
     for (uint32_t s = 0; s < p->n_subsystems; s++) {
         onk_ss_rt *ss = &rt->ss[s];
         print_transition(rt, ss, "start", cur_job(ss)->name);
-        ss->job_start_tick = 0;
+        job_begins(ss, 0);
         start_job_tasks(rt, ss);
     }
     onk_log_header(rt);
@@ -1240,7 +1451,7 @@ int onk_rt_start(onk_rt *rt)
 static int static_reconfigure(onk_rt *rt, onk_ss_rt *ss)
 {
     compute_need(rt, ss);
-    FOR_REVERSE_ORDER(rt, ts, ss->index) {
+    FOR_REVERSE_ORDER(rt, ts, ss) {
         uint32_t t = task_index(rt, ts);
         if (!ss->need[t]) {
             task_off(rt, ts);
@@ -1269,7 +1480,7 @@ static int static_reconfigure(onk_rt *rt, onk_ss_rt *ss)
 static int dynamic_switch(onk_rt *rt, onk_ss_rt *ss)
 {
     compute_need(rt, ss);
-    FOR_REVERSE_ORDER(rt, ts, ss->index) {
+    FOR_REVERSE_ORDER(rt, ts, ss) {
         uint32_t t = task_index(rt, ts);
         if (!ss->need[t] || is_sink(ss, t))
             task_off(rt, ts);
@@ -1288,14 +1499,14 @@ static int advance(onk_rt *rt, onk_ss_rt *ss)
     ss->step++;
     if (ss->step >= ss->def->n_steps) {
         print_transition(rt, ss, from, "done");
-        FOR_REVERSE_ORDER(rt, ts, ss->index)
+        FOR_REVERSE_ORDER(rt, ts, ss)
             task_off(rt, ts);
         compute_need(rt, ss);
         ss->done = 1;
         return ONK_RUNNING;
     }
     print_transition(rt, ss, from, cur_job(ss)->name);
-    ss->job_start_tick = ss->tick + 1;
+    job_begins(ss, ss->tick + 1);
     if (rt->cfg.mode == ONK_MODE_DYNAMIC)
         return dynamic_switch(rt, ss);
     ss->reconfig_pending = 1;
@@ -1308,10 +1519,20 @@ static int postcond_now(onk_rt *rt, const onk_postcond *pc)
     if (pc->var < 0) return 0;
     if (pc->writer >= 0 && !rt->tasks[pc->writer].cycled_in_job) return 0; /* not this job's value yet */
     const onk_var *v = &rt->prog->vars[pc->var];
-    pthread_mutex_lock(&rt->lock);
+    onk_table_lock(rt);
     double x = onk_elem_as_double(v->type, rt->global + v->offset, pc->elem);
-    pthread_mutex_unlock(&rt->lock);
+    onk_table_unlock(rt);
     return onk_postcond_holds(pc, x);
+}
+
+/* The subsystem's ON tasks in init order (after a state change). */
+static void rebuild_on(onk_ss_rt *ss)
+{
+    uint32_t n = 0;
+    for (uint32_t i = 0; i < ss->n_order; i++)
+        if (ss->order[i]->state == ONK_TS_ON) ss->on[n++] = ss->order[i];
+    ss->n_on = n;
+    ss->on_dirty = 0;
 }
 
 /* One base tick of subsystem ss.  Returns ONK_RUNNING or an exit code. */
@@ -1326,9 +1547,10 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
     }
     const onk_job *job = cur_job(ss);
 
-    /* Job control, policy CLEAR: try to clear suspended tasks. */
-    if (job->on_error == ONK_ON_ERROR_CLEAR) {
-        FOR_INIT_ORDER(rt, ts, ss->index) {
+    /* Job control, policy CLEAR: try to clear suspended tasks (none in
+     * ERROR: nothing to do). */
+    if (job->on_error == ONK_ON_ERROR_CLEAR && ss->n_err) {
+        FOR_INIT_ORDER(rt, ts, ss) {
             if (ss->need[task_index(rt, ts)] && ts->state == ONK_TS_ERROR && task_clear(rt, ts)) {
                 task_on(rt, ts);
                 if (ts->state == ONK_TS_ON && ts->def->divisor == 0)
@@ -1341,8 +1563,8 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
      * job is incomplete (its outputs are stale), so, as in a
      * reconfiguration tick, only critical tasks cycle and they see the
      * reconfiguring flag (the robot interface holds the arm still). */
-    if (job->on_error == ONK_ON_ERROR_CLEAR && !ss->in_reconfig) {
-        FOR_INIT_ORDER(rt, ts, ss->index) {
+    if (job->on_error == ONK_ON_ERROR_CLEAR && !ss->in_reconfig && ss->n_err) {
+        FOR_INIT_ORDER(rt, ts, ss) {
             if (!ss->in_hold && ss->need[task_index(rt, ts)] && ts->state == ONK_TS_ERROR) {
                 ss->in_hold = 1;
                 atomic_fetch_add(&rt->reconfiguring, 1);
@@ -1350,37 +1572,48 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
         }
     }
 
-    /* Cycles: copy-in, Cycle, copy-out, in init order. */
-    FOR_INIT_ORDER(rt, ts, ss->index) {
+    /* Cycles: copy-in, Cycle, copy-out, in init order, over the tasks that
+     * are ON (a task may leave ON during the pass, none can enter it). */
+    if (ss->on_dirty) rebuild_on(ss);
+    int only_critical = ss->in_reconfig || ss->in_hold;
+    uint64_t tick = ss->tick;
+    for (uint32_t i = 0; i < ss->n_on; i++) {
+        onk_task_rt *ts = ss->on[i];
         if (ts->state != ONK_TS_ON) continue;
-        if ((ss->in_reconfig || ss->in_hold) && !ts->def->critical) continue;
-        int due = ts->def->divisor ? (ss->tick % ts->def->divisor) == 0 : ts->pending;
+        if (only_critical && !ts->def->critical) continue;
+        uint32_t div = ts->def->divisor;
+        int due = div == 1 ? 1 : div ? (tick % div) == 0 : ts->pending;
         if (!due) continue;
         ts->pending = 0;
         task_cycle(rt, ts);
     }
 
     /* Aperiodic wake-ups on variable change (after all copy-outs). */
-    FOR_INIT_ORDER(rt, ts, ss->index) {
-        if (!ts->snapshot || ts->state != ONK_TS_ON) continue;
+    for (uint32_t i = 0; i < ss->n_ev; i++) {
+        onk_task_rt *ts = ss->ev[i];
+        if (ts->state != ONK_TS_ON) continue;
         const onk_var *v = &rt->prog->vars[ts->def->event_var];
-        pthread_mutex_lock(&rt->lock);
+        onk_table_lock(rt);
         if (memcmp(ts->snapshot, rt->global + v->offset, ts->snapshot_bytes) != 0) {
             memcpy(ts->snapshot, rt->global + v->offset, ts->snapshot_bytes);
             ts->pending = 1;
         }
-        pthread_mutex_unlock(&rt->lock);
+        onk_table_unlock(rt);
     }
 
-    /* Job control: tasks that entered ERROR this tick. */
-    FOR_INIT_ORDER(rt, ts, ss->index) {
-        if (!ts->report) continue;
-        ts->report = 0;
-        if (job->on_error == ONK_ON_ERROR_FAIL) {
-            char why[ONK_ERRMSG_MAX + 64];
-            snprintf(why, sizeof why, "task %s: %s", ts->def->name, ts->ctx.errmsg);
-            rc = job_failed(rt, ss, why);
-            goto out;
+    /* Job control: tasks that entered ERROR (since the last tick). */
+    if (ss->report_any) {
+        ss->report_any = 0;
+        FOR_INIT_ORDER(rt, ts, ss) {
+            if (!ts->report) continue;
+            ts->report = 0;
+            if (job->on_error == ONK_ON_ERROR_FAIL) {
+                char why[ONK_ERRMSG_MAX + 64];
+                snprintf(why, sizeof why, "task %s: %s", ts->def->name, ts->ctx.errmsg);
+                ss->report_any = 1; /* later tasks may still have theirs */
+                rc = job_failed(rt, ss, why);
+                goto out;
+            }
         }
     }
 
@@ -1390,8 +1623,7 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
         rc = advance(rt, ss);
     } else if (job->timeout_s > 0) {
         uint64_t ran_ns = (ss->tick + 1 - ss->job_start_tick) * ss->def->tick_ns;
-        uint64_t limit_ns = (uint64_t)llround(job->timeout_s * 1e9);
-        if (ran_ns > limit_ns) {
+        if (ran_ns > ss->timeout_ns) {
             ss_say(rt->err, ss, "job %s timed out after %.6f s (timeout %.6f s)\n", job->name,
                     ns_to_s(ran_ns), job->timeout_s);
             rc = ONK_EXIT_TIMEOUT;
@@ -1422,6 +1654,7 @@ static int sig_exit_code(int sig)
 static int signal_code(onk_rt *rt)
 {
     int sig = atomic_load(&onk_signal_received);
+    onk_out_sync(rt);
     fprintf(rt->err, "onika: stopped by %s at t=%.6f s\n",
             sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal", ns_to_s(rt->now_ns));
     return sig_exit_code(sig);
@@ -1444,12 +1677,13 @@ static int main_done(const onk_rt *rt)
 
 static uint64_t duration_ns(const onk_rt *rt)
 {
-    return rt->cfg.duration_s > 0 ? (uint64_t)llround(rt->cfg.duration_s * 1e9) : UINT64_MAX;
+    return rt->dur_ns; /* computed once, in onk_rt_new */
 }
 
 /* Threads idle: every ss field is stable. */
 static int duration_code(onk_rt *rt)
 {
+    onk_out_sync(rt);
     flockfile(rt->err);
     fprintf(rt->err, "onika: --duration %g s elapsed before the application completed:", rt->cfg.duration_s);
     for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
@@ -1487,7 +1721,9 @@ static int ss_run_tick(onk_rt *rt, onk_ss_rt *ss)
 /* Under sync, all threads idle: start the instant t = the earliest next
  * tick of the running subsystems; wake each subsystem due at t.  Returns
  * ONK_RUNNING, or the code that ends the sequence before it starts. */
-static int begin_instant(onk_rt *rt)
+/* The checks before an instant (signal, completion, --duration); sets
+ * rt->now_ns to the instant's time.  Returns ONK_RUNNING or the code. */
+static int instant_time(onk_rt *rt)
 {
     if (atomic_load(&onk_signal_received)) return signal_code(rt);
     if (main_done(rt)) return ONK_EXIT_DONE;
@@ -1495,6 +1731,14 @@ static int begin_instant(onk_rt *rt)
     if (t == UINT64_MAX) return ONK_EXIT_DONE;
     if (t >= duration_ns(rt)) return duration_code(rt);
     rt->now_ns = t;
+    return ONK_RUNNING;
+}
+
+static int begin_instant(onk_rt *rt)
+{
+    int rc = instant_time(rt);
+    if (rc != ONK_RUNNING) return rc;
+    uint64_t t = rt->now_ns;
     uint32_t n = 0;
     for (uint32_t s = 0; s < rt->prog->n_subsystems; s++) {
         onk_ss_rt *ss = &rt->ss[s];
@@ -1524,6 +1768,7 @@ static void end_instant(onk_rt *rt)
     }
     if (!stopped)
         onk_log_row(rt, rt->now_ns);
+    if (!rt->wd_ok) onk_out_sync(rt); /* else the watchdog thread flushes */
     if (rc == ONK_RUNNING && stopped) rc = signal_code(rt);
     if (rc == ONK_RUNNING && main_done(rt)) rc = ONK_EXIT_DONE;
     if (rc == ONK_RUNNING && atomic_load(&onk_signal_received)) rc = signal_code(rt);
@@ -1549,6 +1794,7 @@ static int free_run(onk_rt *rt, onk_ss_rt *ss)
         int rc = ss_run_tick(rt, ss);
         if (rc == ONK_STOPPED) break;
         onk_log_row(rt, t);
+        if (!rt->wd_ok) onk_out_sync(rt); /* else the watchdog thread flushes */
         if (rc != ONK_RUNNING) {
             request_stop(rt, rc);
             return rc;
@@ -1624,10 +1870,36 @@ static void stop_threads(onk_rt *rt)
     rt->threads_started = 0;
 }
 
-/* Run up to `budget` lockstep instants; returns ONK_RUNNING or the code. */
+/* One subsystem, simulated clock: an instant is that subsystem's tick, so
+ * the calling thread runs it (the subsystem's thread stays idle) with the
+ * same checks and log row as begin_instant and end_instant, without the
+ * hand-over through condition variables. */
+static int run_direct(onk_rt *rt, uint64_t budget)
+{
+    onk_ss_rt *ss = &rt->ss[0];
+    int rc = instant_time(rt);
+    while (rc == ONK_RUNNING) {
+        rc = ss_tick(rt, ss);
+        onk_log_row(rt, rt->now_ns);
+        if (!rt->wd_ok) onk_out_sync(rt); /* else the watchdog thread flushes */
+        if (rc == ONK_RUNNING && main_done(rt)) rc = ONK_EXIT_DONE;
+        if (rc == ONK_RUNNING && atomic_load(&onk_signal_received)) rc = signal_code(rt);
+        if (rc != ONK_RUNNING || --budget == 0) break;
+        rc = instant_time(rt);
+    }
+    return rc;
+}
+
+/* Run up to `budget` lockstep instants; returns ONK_RUNNING or the code.
+ * The lines printed on `out` are flushed before it returns. */
 static int run_instants(onk_rt *rt, uint64_t budget)
 {
     if (!rt->threads_started) return ONK_EXIT_STARTUP;
+    if (rt->prog->n_subsystems == 1 && !rt->cfg.realtime) {
+        int rc = run_direct(rt, budget);
+        onk_out_sync(rt);
+        return rc;
+    }
     pthread_mutex_lock(&rt->sync);
     if (rt->cfg.realtime && !rt->t0_set) onk_rt_set_t0(rt);
     rt->budget = budget;
@@ -1640,6 +1912,7 @@ static int run_instants(onk_rt *rt, uint64_t budget)
     }
     rt->busy = 0;
     pthread_mutex_unlock(&rt->sync);
+    onk_out_sync(rt);
     return rc;
 }
 
@@ -1762,6 +2035,13 @@ static void watchdog_trip(onk_rt *rt, const onk_task_rt *ts, int r, uint64_t in_
     _exit(ONK_EXIT_WATCHDOG);
 }
 
+/* The monitor thread.  Each poll it samples every task's `wd` (the number
+ * of the routine entry in progress, or 0): an entry seen again is timed
+ * from the poll that first saw it, with this thread's clock, so the tick
+ * path calls no clock for the watchdog.  The time is at most one poll
+ * short of the truth, never longer: a routine is never said to hang before
+ * it has run for its limit.  It also flushes the lines waiting in `out`
+ * (never waiting for its lock: a hung routine may hold it). */
 static void *wd_main(void *arg)
 {
     onk_rt *rt = arg;
@@ -1770,13 +2050,22 @@ static void *wd_main(void *arg)
         nanosleep(&poll, NULL); /* EINTR (a signal): just an earlier check */
         uint64_t now = mono_ns();
         for (uint32_t t = 0; t < rt->prog->n_tasks; t++) {
-            const onk_task_rt *ts = &rt->tasks[t];
-            uint64_t w = atomic_load(&ts->wd);
+            onk_task_rt *ts = &rt->tasks[t];
+            uint64_t w = atomic_load_explicit(&ts->wd, memory_order_relaxed);
+            if (w != ts->wd_seen) {
+                ts->wd_seen = w;
+                ts->wd_since_ns = now;
+                continue;
+            }
             if (!w) continue;
             int r = (int)(w & 7u);
-            uint64_t since = w >> 3, limit = wd_limit_ns(rt, ts, r);
-            if (now > since && now - since > limit)
-                watchdog_trip(rt, ts, r, now - since, limit);
+            uint64_t limit = wd_limit_ns(rt, ts, r);
+            if (now - ts->wd_since_ns > limit)
+                watchdog_trip(rt, ts, r, now - ts->wd_since_ns, limit);
+        }
+        if (atomic_load_explicit(&rt->out_pending, memory_order_relaxed) && ftrylockfile(rt->out) == 0) {
+            onk_out_sync(rt);
+            funlockfile(rt->out);
         }
     }
     return NULL;
@@ -1786,6 +2075,10 @@ void onk_watchdog_start(onk_rt *rt)
 {
     if (rt->wd_ok || rt->cfg.watchdog_s < 0) return;
     atomic_store(&rt->wd_quit, 0);
+    for (uint32_t t = 0; t < rt->prog->n_tasks; t++) {
+        rt->tasks[t].wd_seen = 0;
+        rt->tasks[t].wd_since_ns = 0;
+    }
     if (pthread_create(&rt->wd_thread, NULL, wd_main, rt) != 0) {
         fprintf(rt->err, "onika: warning: cannot start the watchdog thread: running without it\n");
         return;
@@ -1819,6 +2112,7 @@ void onk_rt_shutdown(onk_rt *rt)
     atomic_store(&rt->reconfiguring, 0);
     onk_watchdog_stop(rt);
     if (rt->log) fflush(rt->log);
+    onk_out_sync(rt);
     if (rt->cfg.realtime) onk_rt_stats(rt);
     fflush(rt->out);
     fflush(rt->err);
