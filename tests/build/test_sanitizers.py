@@ -11,7 +11,7 @@ import pytest
 
 from conftest import ROOT, run_onika
 
-APPS = ["tour", "patrol"]
+APPS = ["tour", "patrol", "reach_arm3", "reach_arm6", "two_arms"]  # every complete example application
 
 
 @pytest.mark.parametrize("app", APPS)
@@ -28,14 +28,16 @@ def test_runs_clean_under_asan_and_ubsan(app, tmp_path):
         assert "ERROR: AddressSanitizer" not in p.stderr and "runtime error:" not in p.stderr
 
 
-def test_runs_clean_under_valgrind_memcheck(tmp_path):
+@pytest.mark.parametrize("app,duration,seen", [("tour", "1.7", "move_to -> hold"),
+                                               ("reach_arm6", "0.4", "start -> reach")])
+def test_runs_clean_under_valgrind_memcheck(app, duration, seen, tmp_path):
     assert shutil.which("valgrind"), "valgrind is installed by make test (DEB_PACKAGES)"
     out = tmp_path / "b"
-    r = run_onika(["build", ROOT / "examples" / "apps" / "tour.app.yaml", "-o", out], cwd=tmp_path, timeout=600)
+    r = run_onika(["build", ROOT / "examples" / "apps" / f"{app}.app.yaml", "-o", out], cwd=tmp_path, timeout=600)
     assert r.returncode == 0, r.stderr
     p = subprocess.run(["valgrind", "--error-exitcode=97", "--leak-check=full", "--errors-for-leak-kinds=definite",
-                        "-q", str(out / "tour"), "--duration", "1.7"], cwd=tmp_path, capture_output=True, text=True,
+                        "-q", str(out / app), "--duration", duration], cwd=tmp_path, capture_output=True, text=True,
                        timeout=600)
-    # the duration ends the run during the first hold: exit 5, with a clean shutdown
+    # the duration ends the run early: exit 5, after a clean shutdown
     assert p.returncode == 5, p.stderr[-3000:]
-    assert "move_to -> hold" in p.stdout
+    assert seen in p.stdout

@@ -2,8 +2,9 @@
 (wrong types, unknown keys, unicode, deep nesting, huge numbers, duplicate
 keys, anchor/alias bombs, binary data) and `onika check` must answer with
 diagnostics or success -- never an exception -- within a bounded time. When
-a mutated application is still valid and complete, the plan and the C are
-generated too.
+a mutated application is still valid and complete, its program is planned
+and generated as `onika build` would, and the C must compile with warnings
+as errors (-fsyntax-only: linking each would only repeat the module builds).
 
 The suite runs a quick pass with a fixed seed. A long pass:
 
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import subprocess
 import time
 from pathlib import Path
 
@@ -23,7 +25,7 @@ from ruamel.yaml import YAML
 
 from conftest import ROOT
 from onika.check import Workspace
-from onika.emit import program_c
+from onika.build import write_sources
 from onika.plan import make_plan
 
 EXAMPLES = int(os.environ.get("ONIKA_FUZZ_EXAMPLES", "150"))
@@ -157,7 +159,13 @@ def test_mutated_documents_get_diagnostics_never_an_exception(tree, case):
         if isinstance(result, Application) and result.complete and ws.rep.error_count == 0:
             plan = make_plan(result, ws.shown(target), str(tree / "build"), ws.rep)
             if plan is not None:
-                assert "int main(" in program_c(plan)
+                # what onika build would compile: it must compile, warnings as errors
+                out = tree / "build" / "fuzz"
+                write_sources(plan, out)
+                r = subprocess.run(["cc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-fsyntax-only",
+                                    "-I", str(ROOT / "runtime" / "include"), "-I", str(out / "include"),
+                                    str(out / f"{plan.name}.c")], capture_output=True, text=True)
+                assert r.returncode == 0, r.stderr
         assert time.monotonic() - start < TIME_LIMIT
         # the quick validator and the reference agree on every mutated document
         from onika import schema
