@@ -248,7 +248,7 @@ def fig1(exe, q):
            f"executive's cost per tick {us(ma2 - mb2)}")
     rs, ms, _ = compare_cycles(exe, reps, nc, "step:p_cheap", "hand:cheap", "STEP API, one onk_rt_step per tick",
                                "hand-written loop")
-    detail(f"through the STEP API (onk_rt_step wakes the subsystem's thread every instant): ratio {rs:.3f}")
+    detail(f"through the STEP API (one onk_rt_step call per tick; with one subsystem it runs on the caller's thread): ratio {rs:.3f}")
     r, ma, mb = compare_cycles(exe, reps, nm, "gen:p_arm7", f"bare:{ARM['arm7']}",
                                "generated move_to (MuJoCo arm7, 7 DOF)", "bare loop, same modules, no table")
     figure("1b executive vs bare loop without table (7-DOF, MuJoCo)", r, 1.02)
