@@ -14,6 +14,7 @@ a traceback, unless ONIKA_DEBUG=1 is set).
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import sys
 import traceback
@@ -191,6 +192,9 @@ def cmd_run(args) -> int:
 
 
 def main(argv: Optional[list[str]] = None) -> int:
+    # A run is short and builds many objects without cycles (a node per YAML
+    # value): collect cycles less often, which saves a tenth of a large check.
+    gc.set_threshold(100_000, 50, 100)
     argv = sys.argv[1:] if argv is None else list(argv)
     program_args: list[str] = []
     if argv[:1] == ["run"] and "--" in argv:  # `onika run APP -- ARGS`: ARGS are the program's
