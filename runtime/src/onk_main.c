@@ -514,5 +514,12 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
 
 int onk_main(const onk_program *prog, int argc, char **argv)
 {
-    return onk_main_io(prog, argc, argv, stdout, stderr);
+    /* The program's main returns this straight to exit: the handler stays
+     * installed to the end, so a signal that arrives after the application
+     * completed only sets the flag (exit 0), instead of killing the process
+     * with the default action once the old handlers were put back. */
+    struct sigaction old_int, old_term;
+    sigset_t old_mask;
+    signals_install(&old_int, &old_term, &old_mask);
+    return main_io(prog, argc, argv, stdout, stderr);
 }
