@@ -278,6 +278,15 @@ def parse(path: str, text: str, rep: Reporter) -> SourceFile:
     return SourceFile(path, text, root)
 
 
+def _tag(node) -> str:
+    """A node's tag as text. A resolved tag without URI escapes is its suffix
+    as is; ruamel would URI-decode it again on every access."""
+    t = node.ctag
+    if t is not None and t.handle is None and "%" not in t.suffix:
+        return t.suffix
+    return str(node.tag)
+
+
 def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter: list) -> Node:
     if isinstance(node, _AliasRef):
         size = _expanded_size(node.target, counter[1])
@@ -293,7 +302,7 @@ def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter:
     if depth > MAX_DEPTH:
         raise _TooBig(pos, f"document is nested too deeply (the limit is {MAX_DEPTH} levels)",
                       "flatten the document; Onika documents need only a few levels")
-    tag = str(node.tag)
+    tag = _tag(node)
     if isinstance(node, MappingNode):
         if tag != "tag:yaml.org,2002:map":
             rep.error("E005", pos, f"unsupported YAML tag '{tag}'", help="remove the tag; Onika documents use plain YAML")
@@ -302,11 +311,11 @@ def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter:
         for knode, vnode in node.value:
             kpos = _pos(path, knode.start_mark, lines,
                         _scalar_length(knode) if isinstance(knode, ScalarNode) else 1)
-            if str(knode.tag) == "tag:yaml.org,2002:merge":
+            if _tag(knode) == "tag:yaml.org,2002:merge":
                 rep.error("E005", kpos, "YAML merge keys ('<<') are not supported",
                           help="write the keys out; Onika documents are small")
                 continue
-            if not isinstance(knode, ScalarNode) or str(knode.tag) != "tag:yaml.org,2002:str":
+            if not isinstance(knode, ScalarNode) or _tag(knode) != "tag:yaml.org,2002:str":
                 shown = knode.value if isinstance(knode, ScalarNode) else "a collection"
                 rep.error("E005", kpos, f"mapping key {shown!r} is not a string" if isinstance(knode, ScalarNode)
                           else "mapping key is a collection, not a string",
