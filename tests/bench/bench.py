@@ -371,12 +371,15 @@ def fig6(build, q):
     comp = gen.write_documents(build / "docs")["compiler"]
     keys = ["job100", "job1000", "icons"]
     ts = {k: [] for k in keys}
+    from onika.cli import tune_gc
+    tune_gc()  # as the onika command runs (cli.main)
     time_compile(comp["job100"], build)   # warm-up (imports, schema caches)
     for _ in range(reps):
         for k in keys:
             ts[k].append(time_compile(comp[k], build))
     t100, t1000, ticons = (statistics.median(ts[k]) for k in keys)
     figure("6a check+generate, 1000-task job vs 100-task job", t1000 / t100, 12)
+    detail("the garbage collector set as the onika command sets it (onika.cli.tune_gc)")
     detail(f"100 tasks: {t100 * 1000:.0f} ms; 1000 tasks: {t1000 * 1000:.0f} ms; "
            f"application of 1000 icons: {ticons * 1000:.0f} ms (medians of {reps}, in process: "
            f"Workspace.check_file, make_plan, program_c)")
