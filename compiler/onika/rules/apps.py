@@ -13,7 +13,7 @@ from typing import Callable, Optional
 from ..diagnostics import Note, Pos, Reporter, suggest
 from ..model import (AppDecl, Application, Gap, IconDecl, Job, ModifierValue, ObjectType, ObjectValue, Step,
                      Subsystem, SubsystemDecl)
-from .jobs import rates, resolve_path
+from .jobs import rates, resolve_path, value_fits
 from .values import range_problem, type_problem
 
 JobLookup = Callable[[str, Pos], Optional[Job]]
@@ -116,13 +116,7 @@ def subsystem_settings(sub, app: AppDecl, steps: list[Step], rep: Reporter) -> t
             rep.error("E016", s.value.pos, f"modifier '{s.modifier}' is filled by a '{m.object_type}' object; "
                       "give the object after the job instead")
             continue
-        why = type_problem(s.value, m.type, m.shape, broadcast=True)
-        if why:
-            rep.error("E016", s.value.pos, f"modifier '{s.modifier}': {why}")
-            continue
-        why = range_problem(s.value, m.min, m.max)
-        if why:
-            rep.error("E017", s.value.pos, f"modifier '{s.modifier}': {why}")
+        if not value_fits(s.value, m, s.modifier, t.module.name, rep):
             continue
         path = None
         if m.type == "path":

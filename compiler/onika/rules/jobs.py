@@ -59,6 +59,21 @@ def resolve_path(value: Value, base_dir: str, what: str, rep: Reporter) -> Optio
     return p
 
 
+def value_fits(value: Value, mod, what: str, module: str, rep: Reporter) -> bool:
+    """E016 a value of the wrong type or shape for the modifier, E017 one out
+    of its range (for a value under a task's 'set:' or a subsystem's 'set:')."""
+    why = type_problem(value, mod.type, mod.shape, broadcast=True)
+    if why:
+        rep.error("E016", value.pos, f"modifier '{what}': {why}")
+        return False
+    why = range_problem(value, mod.min, mod.max)
+    if why:
+        rep.error("E017", value.pos, f"modifier '{what}': {why}",
+                  notes=[Note(mod.pos, f"the range is declared in module '{module}'")])
+        return False
+    return True
+
+
 def modifier_settings(t: TaskDecl, m: Module, job_dir: str, rep: Reporter) -> tuple[ModifierValue, ...]:
     """E014 unknown modifier, E016 wrong type or shape, E017 out of range,
     E018 a modifier without default that the job does not set."""
@@ -70,14 +85,7 @@ def modifier_settings(t: TaskDecl, m: Module, job_dir: str, rep: Reporter) -> tu
             rep.error("E014", s.pos, f"module '{m.name}' has no modifier '{s.modifier}'{suggest(s.modifier, names)}",
                       help=f"the modifiers of '{m.name}' are: {', '.join(names) or '(none)'}")
             continue
-        why = type_problem(s.value, mod.type, mod.shape, broadcast=True)
-        if why:
-            rep.error("E016", s.value.pos, f"modifier '{t.name}.{s.modifier}': {why}")
-            continue
-        why = range_problem(s.value, mod.min, mod.max)
-        if why:
-            rep.error("E017", s.value.pos, f"modifier '{t.name}.{s.modifier}': {why}",
-                      notes=[Note(mod.pos, f"the range is declared in module '{m.name}'")])
+        if not value_fits(s.value, mod, f"{t.name}.{s.modifier}", m.name, rep):
             continue
         given[s.modifier] = s.value
     out = []
