@@ -64,6 +64,7 @@
 #include <mujoco/mujoco.h>
 
 #include "../common/onika_kin.h"
+#include "../common/onika_mj_load.h"
 
 /* q_min / q_max reported for a joint without limits (rad or m): "no limit"
  * for the joint_traj goal clamp, while keeping logs readable. */
@@ -152,15 +153,6 @@ static void start_hold(robot_state *s)
     s->holding = 1;
 }
 
-/* MuJoCo's messages span lines: make one line of it (newlines -> spaces,
- * trailing blanks removed) for the runtime's one-line error reports. */
-static void one_line(char *msg)
-{
-    size_t n = strlen(msg);
-    for (size_t i = 0; i < n; i++)
-        if (msg[i] == '\n' || msg[i] == '\r') msg[i] = ' ';
-    while (n > 0 && msg[n - 1] == ' ') msg[--n] = 0;
-}
 
 /* Check the model's actuators and fill the per-joint tables.  Returns
  * ONK_OK or onk_fail(). */
@@ -275,19 +267,8 @@ int robot_mujoco_init(onk_ctx *ctx)
     if (!s) return onk_fail(ctx, "out of memory");
     ctx->state = s; /* from here on Kill frees whatever was allocated */
 
-    /* A missing or unreadable file, then MuJoCo's own message (a parse
-     * error): the file name first, the message is cut at ONK_ERRMSG_MAX. */
-    FILE *probe = fopen(file, "r");
-    if (!probe)
-        return onk_fail(ctx, "model file '%s' (modifier model): %s", file, strerror(errno));
-    fclose(probe);
-    char err[1000] = "";
-    s->m = mj_loadXML(file, NULL, err, (int)sizeof err);
-    if (!s->m) {
-        one_line(err);
-        return onk_fail(ctx, "model file '%s' (modifier model) cannot be loaded: %s", file,
-                        err[0] ? err : "unknown MuJoCo error");
-    }
+    s->m = onk_mj_load(ctx, file);
+    if (!s->m) return ONK_ERR;
 
     /* NDOF = number of actuators, or (no actuators: a URDF model) of hinge
      * and slide joints; every NDOF-sized port must hold them (during Init

@@ -45,6 +45,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "../common/onika_mj_load.h"
+
 /* q_min / q_max reported for a joint without limits (rad or m). */
 #define WORLD_MUJOCO_UNLIMITED 1e3
 
@@ -84,14 +86,6 @@ typedef struct {
     int substeps;
     arm_state arm[N_ARMS];
 } world_state;
-
-static void one_line(char *msg)
-{
-    size_t n = strlen(msg);
-    for (size_t i = 0; i < n; i++)
-        if (msg[i] == '\n' || msg[i] == '\r') msg[i] = ' ';
-    while (n > 0 && msg[n - 1] == ' ') msg[--n] = 0;
-}
 
 static int starts_with(const char *s, const char *prefix)
 {
@@ -239,19 +233,8 @@ int world_mujoco_init(onk_ctx *ctx)
     if (!w) return onk_fail(ctx, "out of memory");
     ctx->state = w; /* from here on Kill frees whatever was allocated */
 
-    /* A missing or unreadable file, then MuJoCo's own message (a parse
-     * error): the file name first, the message is cut at ONK_ERRMSG_MAX. */
-    FILE *probe = fopen(file, "r");
-    if (!probe)
-        return onk_fail(ctx, "model file '%s' (modifier model): %s", file, strerror(errno));
-    fclose(probe);
-    char err[1000] = "";
-    w->m = mj_loadXML(file, NULL, err, (int)sizeof err);
-    if (!w->m) {
-        one_line(err);
-        return onk_fail(ctx, "model file '%s' (modifier model) cannot be loaded: %s", file,
-                        err[0] ? err : "unknown MuJoCo error");
-    }
+    w->m = onk_mj_load(ctx, file);
+    if (!w->m) return ONK_ERR;
     double ts = w->m->opt.timestep, nr = floor(ctx->dt_s / ts + 0.5);
     if (!(ts > 0) || nr < 1 || fabs(nr * ts - ctx->dt_s) > WORLD_MUJOCO_DT_TOL * ctx->dt_s)
         return onk_fail(ctx, "task period %.9g s is not an integer multiple of the model's timestep %.9g s (%s)",
