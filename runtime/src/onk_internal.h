@@ -15,10 +15,12 @@
 #include <stdatomic.h>
 #include <time.h>
 
-/* One entry of a flat copy list between the global and a local table. */
+/* One entry of a flat copy list between the global and a local table.
+ * The addresses are absolute (both tables are allocated once, at start-up),
+ * so that a copy on the tick path is one memcpy with nothing to add. */
 typedef struct {
-    uint32_t gofs;   /* bytes, offset in the global table (set at start-up)  */
-    uint32_t lofs;   /* bytes, offset in the local table (set at start-up)   */
+    uint8_t *g;      /* in the global table (set at start-up)                */
+    uint8_t *l;      /* in the local table (set at start-up)                 */
     uint32_t bytes;  /* bytes to copy (set when the task is created, from the
                         resolved element count)                              */
     uint32_t port;   /* port index, used only to compute `bytes`             */
@@ -28,11 +30,12 @@ typedef struct {
 enum { ONK_L_INIT_IN = 0, ONK_L_INIT_OUT, ONK_L_CYC_IN, ONK_L_CYC_OUT, ONK_L_N };
 
 /* One float slot of a copy list, for the non-finite check before a
- * copy-out (built when the task is created, from the resolved lengths). */
+ * copy-out (built when the task is created, from the resolved lengths).
+ * In each list the double slots come first, then the float ones, so that
+ * the check runs two branch-free loops. */
 typedef struct {
-    uint32_t lofs;   /* bytes, offset in the local table                     */
-    uint32_t n;      /* elements                                             */
-    uint32_t f64;    /* 1: double, 0: float                                  */
+    const uint8_t *p; /* the slot in the local table                         */
+    uint32_t n;       /* elements                                            */
 } onk_fchk;
 
 /* Mutable data of one task. */
@@ -59,7 +62,8 @@ typedef struct {
     onk_fchk *fchk;                 /* [<= 2 * n_ports]: the F32/F64 entries of
                                        each copy list (set at creation)       */
     uint32_t fchk_start[ONK_L_N];   /* first entry of each list in `fchk`     */
-    uint32_t fchk_len[ONK_L_N];     /* entries of each list                   */
+    uint32_t fchk_n64[ONK_L_N];     /* its double entries (first)             */
+    uint32_t fchk_n32[ONK_L_N];     /* its float entries (after them)         */
     uint8_t *snapshot;              /* ONK_EV_VAR_CHANGE: capacity bytes of
                                        event_var as of the last check         */
     uint32_t snapshot_bytes;        /* bytes of snapshot                      */

@@ -438,8 +438,8 @@ static int task_alloc(onk_rt *rt, uint32_t t, uint32_t mod_base)
         ts->list_start[l] = n;
         for (uint32_t i = 0; i < np; i++) {
             if (!sel[l](tk->ports[i].dir)) continue;
-            ts->copies[n].gofs = p->vars[tk->ports[i].var].offset;
-            ts->copies[n].lofs = lofs[i];
+            ts->copies[n].g = rt->global + p->vars[tk->ports[i].var].offset;
+            ts->copies[n].l = ts->local + lofs[i];
             ts->copies[n].bytes = 0; /* set at creation */
             ts->copies[n].port = i;
             n++;
@@ -764,21 +764,33 @@ int onk_apply_set(onk_rt *rt, const char *spec)
 /* state variable transfers                                            */
 /* ------------------------------------------------------------------ */
 
-/* Copy list l of task ts as one complete set under the table lock. */
+/* Copy list l of task ts in (global -> local) or out, as one complete set
+ * under the table lock; `shared` is rt->table_shared (read once by the
+ * caller: it does not change after start-up). */
+static inline void copy_in(onk_rt *rt, const onk_task_rt *ts, int l, int shared)
+{
+    const onk_copy *c = ts->copies + ts->list_start[l], *end = c + ts->list_len[l];
+    if (c == end) return;
+    if (shared) pthread_mutex_lock(&rt->lock);
+    for (; c < end; c++)
+        memcpy(c->l, c->g, c->bytes);
+    if (shared) pthread_mutex_unlock(&rt->lock);
+}
+
+static inline void copy_out(onk_rt *rt, const onk_task_rt *ts, int l, int shared)
+{
+    const onk_copy *c = ts->copies + ts->list_start[l], *end = c + ts->list_len[l];
+    if (c == end) return;
+    if (shared) pthread_mutex_lock(&rt->lock);
+    for (; c < end; c++)
+        memcpy(c->g, c->l, c->bytes);
+    if (shared) pthread_mutex_unlock(&rt->lock);
+}
+
 static void xfer(onk_rt *rt, onk_task_rt *ts, int l)
 {
-    uint32_t n = ts->list_len[l];
-    if (n == 0) return;
-    const onk_copy *c = ts->copies + ts->list_start[l];
-    int in = (l == ONK_L_INIT_IN || l == ONK_L_CYC_IN);
-    onk_table_lock(rt);
-    if (in)
-        for (uint32_t i = 0; i < n; i++)
-            memcpy(ts->local + c[i].lofs, rt->global + c[i].gofs, c[i].bytes);
-    else
-        for (uint32_t i = 0; i < n; i++)
-            memcpy(rt->global + c[i].gofs, ts->local + c[i].lofs, c[i].bytes);
-    onk_table_unlock(rt);
+    if (l == ONK_L_INIT_IN || l == ONK_L_CYC_IN) copy_in(rt, ts, l, rt->table_shared);
+    else copy_out(rt, ts, l, rt->table_shared);
 }
 
 /* Current value of the length variable lv in the global table. */
@@ -926,49 +938,60 @@ static void set_copy_bytes(onk_rt *rt, onk_task_rt *ts)
         const onk_var *var = &rt->prog->vars[ts->def->ports[c->port].var];
         c->bytes = ts->port_len[c->port] * onk_type_size(var->type);
     }
-    /* the float slots of each list, for the check before a copy-out */
+    /* the float slots of each list, for the check before a copy-out:
+     * doubles first, then floats */
     uint32_t n = 0;
     for (int l = 0; l < ONK_L_N; l++) {
         ts->fchk_start[l] = n;
         const onk_copy *c = ts->copies + ts->list_start[l];
-        for (uint32_t i = 0; i < ts->list_len[l]; i++) {
-            onk_type ty = rt->prog->vars[ts->def->ports[c[i].port].var].type;
-            if (ty != ONK_F64 && ty != ONK_F32) continue;
-            ts->fchk[n].lofs = c[i].lofs;
-            ts->fchk[n].n = ts->port_len[c[i].port];
-            ts->fchk[n].f64 = ty == ONK_F64;
-            n++;
+        for (int pass = 0; pass < 2; pass++) {
+            onk_type want = pass == 0 ? ONK_F64 : ONK_F32;
+            uint32_t first = n;
+            for (uint32_t i = 0; i < ts->list_len[l]; i++) {
+                if (rt->prog->vars[ts->def->ports[c[i].port].var].type != want || ts->port_len[c[i].port] == 0)
+                    continue;
+                ts->fchk[n].p = c[i].l;
+                ts->fchk[n].n = ts->port_len[c[i].port];
+                n++;
+            }
+            if (pass == 0) ts->fchk_n64[l] = n - first;
+            else ts->fchk_n32[l] = n - first;
         }
-        ts->fchk_len[l] = n - ts->fchk_start[l];
     }
 }
 
 /* Quick test: does a float slot of copy list l hold a NaN or an infinity
  * (every exponent bit set)?  No branch per element; nonfinite() then
  * names the first one. */
-static int any_nonfinite(const onk_task_rt *ts, int l)
+static inline int any_nonfinite(const onk_task_rt *ts, int l)
 {
     const onk_fchk *f = ts->fchk + ts->fchk_start[l];
+    const onk_fchk *e64 = f + ts->fchk_n64[l], *e32 = e64 + ts->fchk_n32[l];
     /* (bits & EXP) + the exponent's lowest bit carries into the sign bit
-     * exactly when every exponent bit is set */
+     * exactly when every exponent bit is set; every slot has n >= 1 */
+    const uint64_t E = 0x7ff0000000000000ull, L = 0x0010000000000000ull;
     uint64_t bad = 0;
-    uint32_t bad32 = 0;
-    for (uint32_t i = 0, nf = ts->fchk_len[l]; i < nf; i++) {
-        const uint8_t *p = ts->local + f[i].lofs;
-        uint32_t n = f[i].n;
-        if (f[i].f64) {
-            for (uint32_t e = 0; e < n; e++) {
-                uint64_t b;
-                memcpy(&b, p + 8u * e, 8);
-                bad |= (b & 0x7ff0000000000000ull) + 0x0010000000000000ull;
-            }
-        } else {
-            for (uint32_t e = 0; e < n; e++) {
-                uint32_t b;
-                memcpy(&b, p + 4u * e, 4);
-                bad32 |= (b & 0x7f800000u) + 0x00800000u;
-            }
+    for (; f < e64; f++) { /* two elements at a time, then the odd one */
+        const uint8_t *p = f->p, *end = p + 8u * (f->n & ~1u);
+        for (; p < end; p += 16) {
+            uint64_t b[2];
+            memcpy(b, p, 16);
+            bad |= ((b[0] & E) + L) | ((b[1] & E) + L);
         }
+        if (f->n & 1u) {
+            uint64_t b;
+            memcpy(&b, p, 8);
+            bad |= (b & E) + L;
+        }
+    }
+    uint32_t bad32 = 0;
+    for (; f < e32; f++) {
+        const uint8_t *p = f->p, *end = p + 4u * f->n;
+        do {
+            uint32_t b;
+            memcpy(&b, p, 4);
+            bad32 |= (b & 0x7f800000u) + 0x00800000u;
+        } while ((p += 4) < end);
     }
     return ((bad >> 63) | (bad32 >> 31)) != 0;
 }
@@ -984,7 +1007,7 @@ static int nonfinite(const onk_rt *rt, const onk_task_rt *ts, int l, char *why, 
         if (v->type != ONK_F64 && v->type != ONK_F32) continue;
         uint32_t es = onk_type_size(v->type);
         for (uint32_t e = 0; e < c[i].bytes / es; e++) {
-            double x = onk_elem_as_double(v->type, ts->local + c[i].lofs, e);
+            double x = onk_elem_as_double(v->type, c[i].l, e);
             if (isfinite(x)) continue;
             char idx[16] = "";
             if (v->capacity > 1) snprintf(idx, sizeof idx, "[%u]", e);
@@ -1185,15 +1208,31 @@ static inline int call_cycle(onk_rt *rt, onk_task_rt *ts)
     return rc;
 }
 
-static void task_cycle(onk_rt *rt, onk_task_rt *ts)
+/* After a Cycle that failed (rc) or left a non-finite output: Error, and
+ * the checked copy-out if it recovered (Error may have put safe outputs;
+ * non-finite ones never reach the table). */
+static __attribute__((noinline)) void task_cycle_trouble(onk_rt *rt, onk_task_rt *ts, int rc)
 {
-    set_time(rt, ts);
-    xfer(rt, ts, ONK_L_CYC_IN);
-    ts->cycles++;
-    /* recovered: Error may have put safe outputs; non-finite ones never
-     * reach the table */
-    if ((call_cycle(rt, ts) == ONK_OK || task_error(rt, ts, "cycle")) && checked_out(rt, ts, "cycle"))
+    if ((rc == ONK_OK || task_error(rt, ts, "cycle")) && checked_out(rt, ts, "cycle"))
         ts->cycled_in_job = 1;
+}
+
+/* Copy-in, Cycle, copy-out of task ts at its subsystem's tick `tick`
+ * (time_s seconds).  The common case (Cycle returns ONK_OK with finite
+ * outputs) stays on this short path. */
+static inline void task_cycle(onk_rt *rt, onk_task_rt *ts, uint64_t tick, double time_s, int shared)
+{
+    ts->ctx.tick = tick;
+    ts->ctx.time_s = time_s;
+    copy_in(rt, ts, ONK_L_CYC_IN, shared);
+    ts->cycles++;
+    int rc = call_cycle(rt, ts);
+    if (rc == ONK_OK && !any_nonfinite(ts, ONK_L_CYC_OUT)) {
+        copy_out(rt, ts, ONK_L_CYC_OUT, shared);
+        ts->cycled_in_job = 1;
+    } else {
+        task_cycle_trouble(rt, ts, rc);
+    }
 }
 
 /* Clear a task in ERROR; returns 1 if it went back to OFF. */
@@ -1577,6 +1616,8 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
     if (ss->on_dirty) rebuild_on(ss);
     int only_critical = ss->in_reconfig || ss->in_hold;
     uint64_t tick = ss->tick;
+    double time_s = ss_time_s(ss);
+    int shared = rt->table_shared;
     for (uint32_t i = 0; i < ss->n_on; i++) {
         onk_task_rt *ts = ss->on[i];
         if (ts->state != ONK_TS_ON) continue;
@@ -1585,7 +1626,7 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
         int due = div == 1 ? 1 : div ? (tick % div) == 0 : ts->pending;
         if (!due) continue;
         ts->pending = 0;
-        task_cycle(rt, ts);
+        task_cycle(rt, ts, tick, time_s, shared);
     }
 
     /* Aperiodic wake-ups on variable change (after all copy-outs). */
@@ -1880,12 +1921,15 @@ static int run_direct(onk_rt *rt, uint64_t budget)
     int rc = instant_time(rt);
     while (rc == ONK_RUNNING) {
         rc = ss_tick(rt, ss);
-        onk_log_row(rt, rt->now_ns);
+        if (rt->log) onk_log_row(rt, rt->now_ns);
         if (!rt->wd_ok) onk_out_sync(rt); /* else the watchdog thread flushes */
-        if (rc == ONK_RUNNING && main_done(rt)) rc = ONK_EXIT_DONE;
+        if (rc == ONK_RUNNING && (ss->def->service || ss->done)) rc = ONK_EXIT_DONE; /* main_done */
         if (rc == ONK_RUNNING && atomic_load(&onk_signal_received)) rc = signal_code(rt);
         if (rc != ONK_RUNNING || --budget == 0) break;
-        rc = instant_time(rt);
+        /* instant_time, whose other checks were just made */
+        uint64_t t = ss->tick * ss->def->tick_ns;
+        if (t >= rt->dur_ns) rc = duration_code(rt);
+        else rt->now_ns = t;
     }
     return rc;
 }
