@@ -92,6 +92,17 @@ enum { ONK_R_NONE = 0, ONK_R_INIT, ONK_R_ON, ONK_R_CYCLE, ONK_R_OFF, ONK_R_KILL,
  * arrived during the real-time sleep). */
 #define ONK_STOPPED (-2)
 
+/* One job transition of a subsystem, recorded on its tick path and
+ * formatted into a line of `out` by whoever flushes (onk_out_sync). */
+typedef struct {
+    uint64_t tick;                  /* the subsystem's tick at the transition */
+    int32_t from;                   /* step index, or -1: "start"             */
+    int32_t to;                     /* step index, or n_steps: "done"         */
+} onk_trans;
+
+#define ONK_TRANS_CAP 256u          /* records per subsystem before the
+                                       producer formats them itself          */
+
 /* Mutable data of one subsystem.  Everything but the fields marked "sync"
  * is touched only by the subsystem's own thread while threads run (and by
  * the main thread before they start and after they stopped). */
@@ -111,6 +122,7 @@ typedef struct onk_ss_rt {
                                        the task (recomputed at boundaries)    */
     uint64_t timeout_ns;            /* the current job's timeout_s in ns (0:
                                        none), set when the job starts         */
+    uint64_t *job_timeout_ns;       /* [def->n_jobs] each job's, start-up     */
     double time_s;                  /* tick * tick_ns in seconds, for `tick`  */
     uint64_t time_tick;             /* the tick time_s is for                 */
 
@@ -125,6 +137,13 @@ typedef struct onk_ss_rt {
     uint32_t n_ev;
     uint32_t n_err;                 /* its tasks in ERROR                     */
     int report_any;                 /* some task has `report` set            */
+
+    /* transitions not yet written to `out`: a single-producer (the
+     * subsystem's ticking thread), single-consumer (the holder of
+     * rt->out_lock) ring */
+    onk_trans trans[ONK_TRANS_CAP];
+    _Atomic uint64_t trans_head;    /* records pushed (producer)              */
+    _Atomic uint64_t trans_tail;    /* records written (consumer)             */
 
     /* thread */
     pthread_t thread;               /* the subsystem's pthread                */
@@ -158,6 +177,8 @@ struct onk_rt {
                                        ticks, shutdown, in that order), so
                                        the lock is skipped                    */
     uint64_t dur_ns;                /* --duration in ns (UINT64_MAX: none)    */
+    pthread_mutex_t out_lock;       /* held while transition records are
+                                       written to `out` (onk_out_sync)       */
     atomic_int out_pending;         /* transition lines in `out`'s buffer,
                                        not flushed yet                        */
     int lock_ok;                    /* lock initialized                       */

@@ -118,9 +118,9 @@ static size_t put_u64(char *p, uint64_t v)
  * A whole number of microseconds below 1e17 ns is written with integer
  * arithmetic: the same digits as "%.6f" of ns / 1e9 (the double is then
  * within 1e-8 s of the decimal value), without the cost of printf. */
-static int say_prefix(char *line, size_t cap, const onk_ss_rt *ss)
+static int say_prefix_at(char *line, size_t cap, const onk_ss_rt *ss, uint64_t tick)
 {
-    uint64_t ns = ss->tick * ss->def->tick_ns;
+    uint64_t ns = tick * ss->def->tick_ns;
     const char *name = ss->def->name;
     size_t nl = strlen(name);
     if (ns % 1000u == 0 && ns < 100000000000000000ull && nl + 80 < cap) {
@@ -137,7 +137,7 @@ static int say_prefix(char *line, size_t cap, const onk_ss_rt *ss)
         p += 6;
         memcpy(p, " s, cycle ", 10);
         p += 10;
-        p += put_u64(p, ss->tick);
+        p += put_u64(p, tick);
         *p++ = ']';
         *p++ = ' ';
         memcpy(p, name, nl);
@@ -146,9 +146,14 @@ static int say_prefix(char *line, size_t cap, const onk_ss_rt *ss)
         *p++ = ' ';
         return (int)(p - line);
     }
-    int n = snprintf(line, cap, "[t=%.6f s, cycle %llu] %s: ", ns_to_s(ns), (unsigned long long)ss->tick, name);
+    int n = snprintf(line, cap, "[t=%.6f s, cycle %llu] %s: ", ns_to_s(ns), (unsigned long long)tick, name);
     if (n < 0) return -1;
     return (size_t)n < cap ? n : (int)cap - 1; /* truncated: ss_say still ends the line */
+}
+
+static int say_prefix(char *line, size_t cap, const onk_ss_rt *ss)
+{
+    return say_prefix_at(line, cap, ss, ss->tick);
 }
 
 /* Lines to `out` go to its stdio buffer (one call per line, so lines of
@@ -158,17 +163,34 @@ static int say_prefix(char *line, size_t cap, const onk_ss_rt *ss)
  * wrote them when no watchdog thread runs, before any line to `err` (so
  * that both streams sent to one file keep their order), and at shutdown
  * and on a watchdog trip. */
+static void write_transitions(onk_rt *rt);
+
 static void out_line(onk_rt *rt, const char *line, size_t len)
 {
+    pthread_mutex_lock(&rt->out_lock);
+    write_transitions(rt); /* the lines recorded before this one first */
     fwrite(line, 1, len, rt->out);
     atomic_store_explicit(&rt->out_pending, 1, memory_order_relaxed);
+    pthread_mutex_unlock(&rt->out_lock);
+}
+
+/* Write out the recorded transitions and flush `out`, under out_lock
+ * (held by the caller).  out_pending is set after every record pushed and
+ * every line written, and cleared here before the records are read: a
+ * record pushed meanwhile leaves it set for the next flush. */
+static void out_flush_locked(onk_rt *rt)
+{
+    if (!atomic_exchange(&rt->out_pending, 0)) return;
+    write_transitions(rt);
+    fflush(rt->out);
 }
 
 void onk_out_sync(onk_rt *rt)
 {
-    if (atomic_load_explicit(&rt->out_pending, memory_order_relaxed) &&
-        atomic_exchange(&rt->out_pending, 0))
-        fflush(rt->out);
+    if (!atomic_load_explicit(&rt->out_pending, memory_order_relaxed)) return;
+    pthread_mutex_lock(&rt->out_lock);
+    out_flush_locked(rt);
+    pthread_mutex_unlock(&rt->out_lock);
 }
 
 /* One line "[t=1.234000 s, cycle 617] arm: ..." for subsystem ss at its
@@ -521,7 +543,7 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
     atomic_init(&rt->out_pending, 0);
     if (pthread_mutex_init(&rt->life_lock, NULL) != 0 || pthread_mutex_init(&rt->log_lock, NULL) != 0 ||
         pthread_mutex_init(&rt->sync, NULL) != 0 || pthread_cond_init(&rt->main_cv, NULL) != 0 ||
-        sem_init(&rt->doorbell, 0, 0) != 0) {
+        pthread_mutex_init(&rt->out_lock, NULL) != 0 || sem_init(&rt->doorbell, 0, 0) != 0) {
         fprintf(err, "onika: cannot create the runtime's locks\n");
         pthread_mutex_destroy(&rt->lock);
         free(rt);
@@ -561,10 +583,18 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
     for (uint32_t s = 0; s < prog->n_subsystems; s++) {
         onk_ss_rt *ss = &rt->ss[s];
         ss->rt = rt;
+        atomic_init(&ss->trans_head, 0);
+        atomic_init(&ss->trans_tail, 0);
         ss->def = &prog->subsystems[s];
         ss->index = s;
         ss->rc = ONK_RUNNING;
         ss->need = calloc(prog->n_tasks ? prog->n_tasks : 1, 1);
+        ss->job_timeout_ns = calloc(ss->def->n_jobs ? ss->def->n_jobs : 1, sizeof *ss->job_timeout_ns);
+        if (ss->job_timeout_ns)
+            for (uint32_t j = 0; j < ss->def->n_jobs; j++) {
+                double to = ss->def->jobs[j].timeout_s;
+                ss->job_timeout_ns[j] = to > 0 ? (uint64_t)llround(to * 1e9) : 0;
+            }
         ss->hist = calloc(ONK_HIST_BINS + 1, sizeof *ss->hist);
         uint32_t n_own = 0, n_ev = 0;
         for (uint32_t t = 0; t < prog->n_tasks; t++)
@@ -575,7 +605,7 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
         ss->order = calloc(n_own ? n_own : 1, sizeof *ss->order);
         ss->on = calloc(n_own ? n_own : 1, sizeof *ss->on);
         ss->ev = calloc(n_ev ? n_ev : 1, sizeof *ss->ev);
-        if (!ss->need || !ss->hist || !ss->order || !ss->on || !ss->ev)
+        if (!ss->need || !ss->job_timeout_ns || !ss->hist || !ss->order || !ss->on || !ss->ev)
             goto oom;
         for (uint32_t i = 0; i < prog->n_tasks; i++) {
             onk_task_rt *ts = &rt->tasks[prog->init_order[i]];
@@ -640,6 +670,7 @@ void onk_rt_free(onk_rt *rt)
     if (rt->ss)
         for (uint32_t s = 0; s < rt->prog->n_subsystems; s++) {
             free(rt->ss[s].need);
+            free(rt->ss[s].job_timeout_ns);
             free(rt->ss[s].order);
             free(rt->ss[s].on);
             free(rt->ss[s].ev);
@@ -658,6 +689,7 @@ void onk_rt_free(onk_rt *rt)
         pthread_mutex_destroy(&rt->life_lock);
         pthread_mutex_destroy(&rt->log_lock);
         pthread_mutex_destroy(&rt->sync);
+        pthread_mutex_destroy(&rt->out_lock);
         pthread_cond_destroy(&rt->main_cv);
         sem_destroy(&rt->doorbell);
     }
@@ -1336,16 +1368,22 @@ static int create_needed(onk_rt *rt, onk_ss_rt *ss)
     return 0;
 }
 
-/* "[t=..., cycle N] arm: from -> to" on out, formatted without printf
- * (this is on the path of a switch tick); flushed as out_line says. */
-static void print_transition(onk_rt *rt, onk_ss_rt *ss, const char *from, const char *to)
+/* The line "[t=..., cycle N] arm: from -> to" of record r of subsystem
+ * ss, into line[cap] (cap >= 64); returns its length, newline included. */
+static size_t transition_line(char *line, size_t cap, const onk_ss_rt *ss, const onk_trans *r)
 {
-    char line[1024];
-    int n = say_prefix(line, sizeof line, ss);
+    const onk_subsystem *d = ss->def;
+    const char *from = r->from < 0 ? "start" : d->jobs[d->steps[r->from].job].name;
+    const char *to = (uint32_t)r->to >= d->n_steps ? "done" : d->jobs[d->steps[r->to].job].name;
+    int n = say_prefix_at(line, cap, ss, r->tick);
     size_t lf = strlen(from), lt = strlen(to);
-    if (n < 0 || (size_t)n + lf + lt + 6 > sizeof line - 1) {
-        ss_say(rt->out, ss, "%s -> %s\n", from, to);
-        return;
+    if (n < 0) n = 0;
+    if ((size_t)n + lf + lt + 6 > cap - 1) { /* a long name: cut, still one line */
+        int m = snprintf(line + n, cap - (size_t)n, "%s -> %s", from, to);
+        size_t len = m < 0 ? (size_t)n : (size_t)n + (size_t)m;
+        if (len > cap - 2) len = cap - 2;
+        line[len++] = '\n';
+        return len;
     }
     char *p = line + n;
     memcpy(p, from, lf);
@@ -1355,7 +1393,51 @@ static void print_transition(onk_rt *rt, onk_ss_rt *ss, const char *from, const 
     memcpy(p, to, lt);
     p += lt;
     *p++ = '\n';
-    out_line(rt, line, (size_t)(p - line));
+    return (size_t)(p - line);
+}
+
+/* Under out_lock: every recorded transition of every subsystem, in the
+ * order of their times (then subsystem index), as lines on `out`. */
+static void write_transitions(onk_rt *rt)
+{
+    const onk_program *p = rt->prog;
+    for (;;) {
+        onk_ss_rt *best = NULL;
+        uint64_t best_ns = 0;
+        for (uint32_t s = 0; s < p->n_subsystems; s++) {
+            onk_ss_rt *ss = &rt->ss[s];
+            uint64_t tail = atomic_load_explicit(&ss->trans_tail, memory_order_relaxed);
+            if (tail == atomic_load_explicit(&ss->trans_head, memory_order_acquire)) continue;
+            uint64_t ns = ss->trans[tail % ONK_TRANS_CAP].tick * ss->def->tick_ns;
+            if (!best || ns < best_ns) best = ss, best_ns = ns;
+        }
+        if (!best) return;
+        uint64_t tail = atomic_load_explicit(&best->trans_tail, memory_order_relaxed);
+        char line[1024];
+        size_t len = transition_line(line, sizeof line, best, &best->trans[tail % ONK_TRANS_CAP]);
+        fwrite(line, 1, len, rt->out);
+        atomic_store_explicit(&best->trans_tail, tail + 1, memory_order_release);
+    }
+}
+
+/* The transition from step `from` (-1: start) to step `to` (n_steps:
+ * done) at this tick: recorded here, on the tick path, and written to
+ * `out` by whoever flushes it next (see out_line); a full ring is written
+ * out first, so no line is ever dropped. */
+static void print_transition(onk_rt *rt, onk_ss_rt *ss, int32_t from, int32_t to)
+{
+    uint64_t head = atomic_load_explicit(&ss->trans_head, memory_order_relaxed);
+    if (head - atomic_load_explicit(&ss->trans_tail, memory_order_acquire) >= ONK_TRANS_CAP) {
+        pthread_mutex_lock(&rt->out_lock);
+        write_transitions(rt); /* flushed with the next flush: out_pending is set below */
+        pthread_mutex_unlock(&rt->out_lock);
+    }
+    onk_trans *r = &ss->trans[head % ONK_TRANS_CAP];
+    r->tick = ss->tick;
+    r->from = from;
+    r->to = to;
+    atomic_store_explicit(&ss->trans_head, head + 1, memory_order_release);
+    atomic_store_explicit(&rt->out_pending, 1, memory_order_relaxed);
 }
 
 /* The current job starts at tick `start`: its timeout in ns, once. */
@@ -1363,8 +1445,7 @@ static void job_begins(onk_ss_rt *ss, uint64_t start)
 {
     ss->job_start_tick = start;
     if (ss->step >= ss->def->n_steps) return;
-    double to = cur_job(ss)->timeout_s;
-    ss->timeout_ns = to > 0 ? (uint64_t)llround(to * 1e9) : 0;
+    ss->timeout_ns = ss->job_timeout_ns[ss->def->steps[ss->step].job];
 }
 
 static int job_failed(onk_rt *rt, onk_ss_rt *ss, const char *why)
@@ -1477,7 +1558,7 @@ int onk_rt_start(onk_rt *rt)
     }
     for (uint32_t s = 0; s < p->n_subsystems; s++) {
         onk_ss_rt *ss = &rt->ss[s];
-        print_transition(rt, ss, "start", cur_job(ss)->name);
+        print_transition(rt, ss, -1, (int32_t)ss->step);
         job_begins(ss, 0);
         start_job_tasks(rt, ss);
     }
@@ -1516,12 +1597,18 @@ static int static_reconfigure(onk_rt *rt, onk_ss_rt *ss)
 
 /* Dynamic mode, end of tick n: Off what is not needed (and object sinks),
  * deliver the object, On the needed tasks; they cycle at tick n+1. */
+static void rebuild_on(onk_ss_rt *ss);
+
 static int dynamic_switch(onk_rt *rt, onk_ss_rt *ss)
 {
     compute_need(rt, ss);
-    FOR_REVERSE_ORDER(rt, ts, ss) {
+    /* only tasks that are ON can be switched off: the ON list, reversed */
+    if (ss->on_dirty) rebuild_on(ss);
+    int object = ss->def->steps[ss->step].object >= 0;
+    for (uint32_t i = ss->n_on; i-- > 0;) {
+        onk_task_rt *ts = ss->on[i];
         uint32_t t = task_index(rt, ts);
-        if (!ss->need[t] || is_sink(ss, t))
+        if (!ss->need[t] || (object && is_sink(ss, t)))
             task_off(rt, ts);
     }
     char why[ONK_ERRMSG_MAX + 64];
@@ -1534,17 +1621,17 @@ static int dynamic_switch(onk_rt *rt, onk_ss_rt *ss)
 /* The current job's post-condition holds at the end of this tick. */
 static int advance(onk_rt *rt, onk_ss_rt *ss)
 {
-    const char *from = cur_job(ss)->name;
+    int32_t from = (int32_t)ss->step;
     ss->step++;
     if (ss->step >= ss->def->n_steps) {
-        print_transition(rt, ss, from, "done");
+        print_transition(rt, ss, from, (int32_t)ss->step);
         FOR_REVERSE_ORDER(rt, ts, ss)
             task_off(rt, ts);
         compute_need(rt, ss);
         ss->done = 1;
         return ONK_RUNNING;
     }
-    print_transition(rt, ss, from, cur_job(ss)->name);
+    print_transition(rt, ss, from, (int32_t)ss->step);
     job_begins(ss, ss->tick + 1);
     if (rt->cfg.mode == ONK_MODE_DYNAMIC)
         return dynamic_switch(rt, ss);
@@ -2067,9 +2154,9 @@ static void watchdog_trip(onk_rt *rt, const onk_task_rt *ts, int r, uint64_t in_
         if (pthread_mutex_timedlock(&rt->log_lock, &dl) == 0)
             fflush(rt->log); /* kept locked: no row after this one */
     }
-    if (ftrylockfile(rt->out) == 0) {
-        fflush(rt->out);
-        funlockfile(rt->out);
+    if (pthread_mutex_trylock(&rt->out_lock) == 0) { /* no module code runs under it */
+        out_flush_locked(rt);
+        pthread_mutex_unlock(&rt->out_lock);
     }
     snprintf(line, sizeof line,
              "onika: %s: stopped by the watchdog: task %s hangs in %s; no Off or Kill after a hang, log flushed "
@@ -2107,9 +2194,10 @@ static void *wd_main(void *arg)
             if (now - ts->wd_since_ns > limit)
                 watchdog_trip(rt, ts, r, now - ts->wd_since_ns, limit);
         }
-        if (atomic_load_explicit(&rt->out_pending, memory_order_relaxed) && ftrylockfile(rt->out) == 0) {
-            onk_out_sync(rt);
-            funlockfile(rt->out);
+        if (atomic_load_explicit(&rt->out_pending, memory_order_relaxed) &&
+            pthread_mutex_trylock(&rt->out_lock) == 0) {
+            out_flush_locked(rt);
+            pthread_mutex_unlock(&rt->out_lock);
         }
     }
     return NULL;
