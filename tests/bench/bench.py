@@ -168,11 +168,14 @@ def build_harness(build: Path, n_switches: int) -> tuple[Path, dict]:
 
 # --------------------------------------------------------------------------- measuring
 
-def harness(exe: Path, reps: int, n: int, runners: list[str], time_mjstep: bool = False) -> list[list[dict]]:
+def harness(exe: Path, reps: int, n: int, runners: list[str], time_mjstep: bool = False,
+            record_forces: bool = False) -> list[list[dict]]:
     """Run the runners alternately (A, B, A, B, ...) in one process; returns,
-    per runner, its records (one per repetition)."""
+    per runner, its records (one per repetition).  record_forces: every gen:
+    run records the joint forces it applies, for a replay: runner after it."""
     out = exe.parent / "out.jsonl"
-    env = {**os.environ, **({"BENCH_TIME_MJSTEP": "1"} if time_mjstep else {})}
+    env = {**os.environ, **({"BENCH_TIME_MJSTEP": "1"} if time_mjstep else {}),
+           **({"BENCH_RECORD_FORCES": "1"} if record_forces else {})}
     run([str(exe), "run", str(out), str(reps), str(n), *runners], cwd=str(exe.parent), env=env)
     recs: list[list[dict]] = [[] for _ in runners]
     for line in out.read_text().splitlines():
@@ -336,23 +339,30 @@ def fig5(exe, q):
     reps, n = (1, 100) if q else (21, 5000)
     print("\n== 5. Simulated mode (steps per second)", flush=True)
     for robot in ("arm3", "arm6"):
-        ra, rb = harness(exe, reps, n, [f"gen:p_{robot}", f"mjstep:{ARM[robot]}"])
-        check_rc(ra + rb)
-        sa = [r["ticks"] / r["wall_ns"] * 1e9 for r in ra]
-        sb = [r["ticks"] / r["wall_ns"] * 1e9 for r in rb]
-        ratio = statistics.median(sa) / statistics.median(sb)
-        figure(f"5 steps/s of the generated move_to vs bare mj_step ({robot}, {gen.NDOF[robot]} DOF)", ratio, 0.95,
-               ">=")
-        detail(f"generated: {statistics.median(sa):,.0f} steps/s; bare mj_step: {statistics.median(sb):,.0f} steps/s "
-               f"(medians of {reps} runs of {n} steps)")
+        # B replays the joint forces A applied before each mj_step: the same motion, so the same physics
+        # work, with nothing around mj_step.  (A floating arm, as in mjstep:, does less physics than an
+        # arm that moves: see the second comparison.)  Recording costs A one copy of nv doubles per mj_step.
+        ra, rb, rc = harness(exe, reps, n, [f"gen:p_{robot}", f"replay:{ARM[robot]}", f"mjstep:{ARM[robot]}"],
+                             record_forces=True)
+        check_rc(ra + rb + rc)
+        sa, sb, sc = ([r["ticks"] / r["wall_ns"] * 1e9 for r in rs] for rs in (ra, rb, rc))
+        ma, mb, mc = (statistics.median(x) for x in (sa, sb, sc))
+        figure(f"5 steps/s of the generated move_to vs bare mj_step, same forces ({robot}, {gen.NDOF[robot]} DOF)",
+               ma / mb, 0.95, ">=")
+        detail(f"generated: {ma:,.0f} steps/s; bare mj_step replaying its forces: {mb:,.0f} steps/s (medians of "
+               f"{reps} runs of {n} steps)")
+        detail(f"against a bare mj_step loop whose arm floats still (gravity cancelled, less physics): "
+               f"{mc:,.0f} steps/s, ratio {ma / mc:.3f}")
         # Where the difference is: the same runs again with every mj_step call timed.
-        ta, tb = harness(exe, max(1, reps // 2), n, [f"gen:p_{robot}", f"mjstep:{ARM[robot]}"], time_mjstep=True)
+        ta, tb = harness(exe, max(1, reps // 2), n, [f"gen:p_{robot}", f"replay:{ARM[robot]}"], time_mjstep=True,
+                         record_forces=True)
         mja = statistics.median(r["mj_ns"] / r["mj_n"] for r in ta)
         mjb = statistics.median(r["mj_ns"] / r["mj_n"] for r in tb)
         per_a = statistics.median(r["wall_ns"] / r["ticks"] for r in ta)
         per_b = statistics.median(r["wall_ns"] / r["ticks"] for r in tb)
         detail(f"with each mj_step timed (a second, separate run): mj_step itself {us(mja)} in the generated "
-               f"program, {us(mjb)} in the bare loop; the rest of a step {us(per_a - mja)} vs {us(per_b - mjb)}")
+               f"program, {us(mjb)} in the replay; the rest of a step {us(per_a - mja)} vs {us(per_b - mjb)} "
+               f"(the executive, joint_traj, joint_pid and robot_mujoco's own work)")
 
 
 def time_compile(path: Path, build: Path) -> float:

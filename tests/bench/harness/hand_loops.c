@@ -12,6 +12,9 @@
  *   hand_move(plant, copies=0)  "bare": the tasks' ports point straight at
  *                               shared arrays: no table, no copy at all.
  *   bare_mjstep(urdf)           mj_step alone on the same model.
+ *   replay_mjstep(urdf)         mj_step alone on the same model, with the
+ *                               joint forces a generated run applied (the
+ *                               same physics, nothing around it).
  *
  * plant: "cheap" (module bench_plant) or a URDF file (module robot_mujoco).
  * Per-tick time stamps come from the same probe as the generated programs'
@@ -236,6 +239,50 @@ int bare_mjstep(const char *urdf, uint64_t n, uint64_t *wall_ns)
         bench_stamps[k] = now_ns();
         for (int s = 0; s < sub; s++) {
             for (int j = 0; j < m->nv; j++) d->qfrc_applied[j] = d->qfrc_bias[j];
+            mj_step(m, d);
+        }
+    }
+    *wall_ns = now_ns() - t0;
+    bench_n_stamps = n;
+    mj_deleteData(d);
+    mj_deleteModel(m);
+    return 0;
+}
+
+/* mj_step alone on the model, applying before each call the qfrc_applied
+ * that the last generated run applied before its call of the same number
+ * (recorded by harness.c's wrap of mj_step): the same motion, so the same
+ * physics work (contacts, limits, solver iterations) as that run. */
+extern double *bench_forces;
+extern uint64_t bench_n_forces;
+extern int bench_forces_nv;
+
+int replay_mjstep(const char *urdf, uint64_t n, uint64_t *wall_ns)
+{
+    char err[1000];
+    mjModel *m = mj_loadXML(urdf, NULL, err, sizeof err);
+    if (!m) { fprintf(stderr, "replay: %s\n", err); return 1; }
+    if (!bench_forces || bench_forces_nv != m->nv) {
+        fprintf(stderr, "replay: no recorded forces for this model (run gen: first, BENCH_RECORD_FORCES=1)\n");
+        mj_deleteModel(m);
+        return 1;
+    }
+    mjData *d = mj_makeData(m);
+    int sub = (int)lround(DT / m->opt.timestep);
+    uint64_t calls = bench_n_forces / (uint64_t)m->nv, c = 0;
+    size_t row = sizeof(double) * (size_t)m->nv;
+    if (calls < n * (uint64_t)sub) {
+        fprintf(stderr, "replay: %llu recorded steps, %llu needed\n", (unsigned long long)calls,
+                (unsigned long long)(n * (uint64_t)sub));
+        mj_deleteData(d);
+        mj_deleteModel(m);
+        return 1;
+    }
+    uint64_t t0 = now_ns();
+    for (uint64_t k = 0; k < n; k++) {
+        bench_stamps[k] = now_ns();
+        for (int s = 0; s < sub; s++, c++) {
+            memcpy(d->qfrc_applied, bench_forces + c * (uint64_t)m->nv, row);
             mj_step(m, d);
         }
     }

@@ -17,6 +17,11 @@
  *   hand:PLANT     hand-written loop: same module calls and copies (hand_loops.c)
  *   bare:PLANT     hand-written loop: same module calls, no table at all
  *   mjstep:URDF    a bare mj_step loop on the model, N steps
+ *   replay:URDF    a bare mj_step loop on the model that applies, before each
+ *                  mj_step, the joint forces (qfrc_applied) that the last
+ *                  gen: run of this process applied before its same-numbered
+ *                  mj_step: the same physics as that run, with nothing around
+ *                  it (needs BENCH_RECORD_FORCES, see __wrap_mj_step)
  * PLANT is "cheap" (bench_plant) or the path of a URDF (robot_mujoco).
  *
  * Timing: one time stamp per tick, taken when the first task of the tick
@@ -103,10 +108,22 @@ int __wrap_clock_nanosleep(clockid_t clk, int flags, const struct timespec *t, s
  * bare loop's), to tell the physics apart from everything around it. */
 static int time_mj;
 static uint64_t mj_ns, mj_n;
+/* BENCH_RECORD_FORCES set: every mj_step of a gen: run first records
+ * qfrc_applied (for the replay: runner; a copy of nv doubles per call). */
+#define MAX_FORCES (8u << 20) /* doubles */
+static int record_forces, recording;
+double *bench_forces;          /* [bench_n_forces] qfrc_applied, call after call */
+uint64_t bench_n_forces;
+int bench_forces_nv;
 void __real_mj_step(const mjModel *m, mjData *d);
 void __wrap_mj_step(const mjModel *m, mjData *d);
 void __wrap_mj_step(const mjModel *m, mjData *d)
 {
+    if (recording && bench_n_forces + (uint64_t)m->nv <= MAX_FORCES) {
+        memcpy(bench_forces + bench_n_forces, d->qfrc_applied, sizeof(double) * (size_t)m->nv);
+        bench_n_forces += (uint64_t)m->nv;
+        bench_forces_nv = m->nv;
+    }
     if (!time_mj) { __real_mj_step(m, d); return; }
     uint64_t t = now_ns();
     __real_mj_step(m, d);
@@ -128,6 +145,7 @@ static void reset_probes(void)
  * in and out through a table (memcpy), 0: no table at all. */
 int hand_move(const char *plant, int copies, uint64_t n, uint64_t *wall_ns);
 int bare_mjstep(const char *urdf, uint64_t n, uint64_t *wall_ns);
+int replay_mjstep(const char *urdf, uint64_t n, uint64_t *wall_ns);
 
 /* ---- generated programs ------------------------------------------------- */
 
@@ -245,6 +263,8 @@ int main(int argc, char **argv)
     uint64_t *d = calloc(MAX_STAMPS, sizeof *d);
     mju_user_warning = NULL;
     time_mj = getenv("BENCH_TIME_MJSTEP") != NULL;
+    record_forces = getenv("BENCH_RECORD_FORCES") != NULL;
+    if (record_forces) bench_forces = calloc(MAX_FORCES, sizeof *bench_forces);
     for (int rep = 0; rep < reps; rep++) {
         for (int r = 5; r < argc; r++) {
             const char *spec = argv[r], *arg = strchr(spec, ':') + 1;
@@ -255,7 +275,10 @@ int main(int argc, char **argv)
             if (strncmp(spec, "gen:", 4) == 0 || strncmp(spec, "step:", 5) == 0 || strncmp(spec, "rt:", 3) == 0) {
                 int kind = spec[0] == 'g' ? 0 : spec[0] == 's' ? 1 : 2;
                 FILE *out = tmpfile(); /* the transition lines, "[t=..., cycle N] arm: a -> b" */
+                bench_n_forces = 0;
+                recording = record_forces;
                 run_gen(arg, kind, n, &g, out);
+                recording = 0;
                 rewind(out);
                 char line[512];
                 while (fgets(line, sizeof line, out) && n_marks < 4096) {
@@ -274,6 +297,10 @@ int main(int argc, char **argv)
             } else if (strncmp(spec, "mjstep:", 7) == 0) {
                 reset_probes();
                 g.rc = bare_mjstep(arg, n, &g.wall_ns);
+                g.ticks = n;
+            } else if (strncmp(spec, "replay:", 7) == 0) {
+                reset_probes();
+                g.rc = replay_mjstep(arg, n, &g.wall_ns);
                 g.ticks = n;
             } else {
                 fprintf(stderr, "harness: unknown runner %s\n", spec);
