@@ -134,6 +134,26 @@ const onk_program prog_switch = {
     .subsystems = switch_ss, .n_subsystems = 1, .default_mode = ONK_MODE_STATIC,
 };
 
+/* ===================== prog_many_switches ===================== */
+/* prog_switch's two jobs, alternating for ONK_TEST_MANY_STEPS steps (more
+ * transitions than a subsystem's ring holds: filled by many_steps_fill). */
+onk_step many_steps[ONK_TEST_MANY_STEPS];
+static const onk_subsystem many_ss[] = {
+    { .name = "cell", .tick_ns = MS(1), .jobs = switch_jobs, .n_jobs = 2, .steps = many_steps,
+      .n_steps = ONK_TEST_MANY_STEPS },
+};
+const onk_program prog_many_switches = {
+    .abi_version = ONK_ABI_VERSION, .name = "many",
+    .vars = switch_vars, .n_vars = N(switch_vars), .table_size = 32,
+    .tasks = switch_tasks, .n_tasks = N(switch_tasks), .init_order = switch_init_order,
+    .subsystems = many_ss, .n_subsystems = 1, .default_mode = ONK_MODE_DYNAMIC,
+};
+void many_steps_fill(void)
+{
+    for (uint32_t i = 0; i < ONK_TEST_MANY_STEPS; i++)
+        many_steps[i] = (onk_step){ i % 2, -1 };
+}
+
 /* ===================== prog_objects ===================== */
 static const onk_var objects_vars[] = {
     [OV_POS] = { .name = "pos", .type = ONK_F64, .offset = 0, .capacity = 2, .count = 2, .len_var = -1 },

@@ -433,6 +433,30 @@ static void test_dynamic_no_cycle_lost(void)
                      "[t=0.009000 s, cycle 9] cell: job_b -> done\n");
 }
 
+/* More transitions than a subsystem's ring holds (ONK_TRANS_CAP), faster
+ * than the watchdog thread drains it: every line is there, in order. */
+static void test_many_transitions_all_written_in_order(void)
+{
+    many_steps_fill();
+    CHECK_INT(run_main(&prog_many_switches, "--mode dynamic"), ONK_EXIT_DONE);
+    int lines = 0, in_order = 1;
+    long long last = -1;
+    for (const char *p = g_out; (p = strstr(p, "cell: ")) != NULL; p++) {
+        const char *c = p;
+        while (c > g_out && c[-1] != '\n') c--;
+        const char *cy = strstr(c, "cycle ");
+        long long k = cy && cy < p ? atoll(cy + 6) : -2;
+        if (k < last) in_order = 0;
+        last = k;
+        lines++;
+    }
+    CHECK_INT(lines, ONK_TEST_MANY_STEPS + 1);   /* start -> job_a, ..., -> done */
+    CHECK_INT(in_order, 1);
+    CHECK_HAS(g_out, "cell: start -> job_a\n");
+    CHECK_HAS(g_out, "cell: job_b -> done\n");
+    CHECK_LACKS(g_out, "job_a -> job_a");
+}
+
 static void test_static_reconfiguration(void)
 {
     MK(rt, &prog_switch, "--mode static");
@@ -1255,6 +1279,7 @@ static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "watchdog: a hang in Cycle or Init ends the program (exit 6), log whole", test_watchdog_ends_a_hang },
     { "objects checked against symbolic lengths right after start-up", test_objects_checked_against_lengths_at_start_up },
     { "--trace: Off then Kill, in reverse init order", test_trace_shows_off_then_kill },
+    { "more transitions than the ring holds: all written, in order", test_many_transitions_all_written_in_order },
 };
 
 int main(void)
