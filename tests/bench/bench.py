@@ -245,6 +245,11 @@ def fig1(exe, q):
                                "hand-written loop, same calls and copies")
     figure("1a executive vs hand-written loop (move_to, cheap plant)", r, 1.05)
     detail(f"executive's cost per tick: {us(ma - mb)} ({len(['robot', 'traj', 'pid'])} tasks)")
+    rc_, mac, mbc = compare_cycles(exe, reps, nc, "gen:p_cheap", "handchk:cheap", "generated move_to (cheap plant)",
+                                   "hand-written loop, same calls and copies, and the runtime's NaN/Inf check of "
+                                   "every float output before its copy-out")
+    detail(f"against a hand-written loop that also checks its float outputs as the runtime does: ratio {rc_:.3f}; "
+           f"the check costs the hand loop {us(mbc - mb)} per tick (medians of separate runs)")
     r2, ma2, mb2 = compare_cycles(exe, reps, nm, "gen:p_arm3", f"hand:{ARM['arm3']}",
                                   "generated move_to (MuJoCo arm3)", "hand-written loop, same calls and copies")
     detail(f"with MuJoCo arm3 instead: ratio {r2:.3f} (goal <= 1.05 {'PASS' if r2 <= 1.05 else 'MISS'}), "

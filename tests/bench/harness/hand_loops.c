@@ -9,6 +9,10 @@
  *                               Cycle as the runtime's copy lists (memcpy of
  *                               the same bytes), the same post-condition
  *                               check after each tick; no executive.
+ *   hand_move(plant, copies=2)  the same, and every float output checked for
+ *                               NaN / infinity before it is copied out, as
+ *                               the runtime does (a plain loop over the
+ *                               elements: no error path is ever taken).
  *   hand_move(plant, copies=0)  "bare": the tasks' ports point straight at
  *                               shared arrays: no table, no copy at all.
  *   bare_mjstep(urdf)           mj_step alone on the same model.
@@ -108,17 +112,33 @@ static const double GOAL[7] = { 0.6, -0.4, 0.9, 0.3, -0.2, 0.4, 0.1 }; /* gen.py
 
 #define CP(dst, src, n) memcpy((dst), (src), (n))
 
+/* Any NaN or infinity among n doubles (every exponent bit set)? */
+static inline int bad_doubles(const void *p, size_t n)
+{
+    uint64_t bad = 0;
+    for (size_t i = 0; i < n; i++) {
+        uint64_t b;
+        memcpy(&b, (const uint8_t *)p + 8 * i, 8);
+        bad |= (b & 0x7ff0000000000000ull) + 0x0010000000000000ull;
+    }
+    return (int)(bad >> 63);
+}
+#define CHK(check, p, n) ((check) && bad_doubles((p), (n)))
+
 /* The move_to job's tick, written out by hand; PLANT is the plant's
  * module name.  Copies in the order of the runtime's copy lists. */
-#define HAND_TICK(PLANT, copies)                                                                          \
+#define HAND_TICK(PLANT, copies, check)                                                                   \
     {                                                                                                     \
         P.ctx.tick = T.ctx.tick = D.ctx.tick = k;                                                         \
         P.ctx.time_s = T.ctx.time_s = D.ctx.time_s = (double)k * DT;                                      \
         if (copies) CP(P.port[5], G.tau, nb);                                                             \
         if (PLANT##_cycle(&P.ctx) != ONK_OK) return 1;                                                    \
+        if (CHK(check, P.port[3], nd) | CHK(check, P.port[4], nd)) return 1;                              \
         if (copies) { CP(G.q, P.port[3], nb); CP(G.qd, P.port[4], nb); }                                  \
         if (copies) CP(T.port[joint_traj_PORT_q], G.q, nb);                                               \
         if (joint_traj_cycle(&T.ctx) != ONK_OK) return 1;                                                 \
+        if (CHK(check, T.port[joint_traj_PORT_q_ref], nd) | CHK(check, T.port[joint_traj_PORT_qd_ref], nd)) \
+            return 1;                                                                                     \
         if (copies) {                                                                                     \
             CP(G.q_ref, T.port[joint_traj_PORT_q_ref], nb); CP(G.qd_ref, T.port[joint_traj_PORT_qd_ref], nb); \
             CP(&G.traj_done, T.port[joint_traj_PORT_traj_done], 1);                                       \
@@ -126,6 +146,7 @@ static const double GOAL[7] = { 0.6, -0.4, 0.9, 0.3, -0.2, 0.4, 0.1 }; /* gen.py
             CP(D.port[joint_pid_PORT_q_ref], G.q_ref, nb); CP(D.port[joint_pid_PORT_qd_ref], G.qd_ref, nb); \
         }                                                                                                 \
         if (joint_pid_cycle(&D.ctx) != ONK_OK) return 1;                                                  \
+        if (CHK(check, D.port[joint_pid_PORT_tau], nd) | CHK(check, D.port[joint_pid_PORT_q_err], 1)) return 1; \
         if (copies) { CP(G.tau, D.port[joint_pid_PORT_tau], nb); CP(&G.q_err, D.port[joint_pid_PORT_q_err], 8); } \
         if (G.traj_done) break; /* the post-condition: ends the loop */                                   \
     }
@@ -167,7 +188,7 @@ int hand_move(const char *plant, int copies, uint64_t n, uint64_t *wall_ns)
         }
     }
     uint32_t ndof = (uint32_t)G.NDOF;
-    size_t nb = 8u * ndof;
+    size_t nb = 8u * ndof, nd = ndof;
     /* traj */
     {
         uint32_t caps[7] = { 4, V, V, V, V, V, 1 };
@@ -205,14 +226,18 @@ int hand_move(const char *plant, int copies, uint64_t n, uint64_t *wall_ns)
     if (joint_pid_on(&D.ctx) != ONK_OK) return 1;
 
     uint64_t t0 = now_ns();
-    if (cheap && copies) {
-        for (uint64_t k = 0; k < n; k++) HAND_TICK(bench_plant, 1)
+    if (cheap && copies == 2) {
+        for (uint64_t k = 0; k < n; k++) HAND_TICK(bench_plant, 1, 1)
+    } else if (cheap && copies) {
+        for (uint64_t k = 0; k < n; k++) HAND_TICK(bench_plant, 1, 0)
     } else if (cheap) {
-        for (uint64_t k = 0; k < n; k++) HAND_TICK(bench_plant, 0)
+        for (uint64_t k = 0; k < n; k++) HAND_TICK(bench_plant, 0, 0)
+    } else if (copies == 2) {
+        for (uint64_t k = 0; k < n; k++) HAND_TICK(robot_mujoco, 1, 1)
     } else if (copies) {
-        for (uint64_t k = 0; k < n; k++) HAND_TICK(robot_mujoco, 1)
+        for (uint64_t k = 0; k < n; k++) HAND_TICK(robot_mujoco, 1, 0)
     } else {
-        for (uint64_t k = 0; k < n; k++) HAND_TICK(robot_mujoco, 0)
+        for (uint64_t k = 0; k < n; k++) HAND_TICK(robot_mujoco, 0, 0)
     }
     *wall_ns = now_ns() - t0;
 

@@ -15,6 +15,7 @@
  *   rt:PROG        the generated program with --realtime for N ticks
  *   sleep:NS       a bare clock_nanosleep(TIMER_ABSTIME) loop of period NS, N ticks
  *   hand:PLANT     hand-written loop: same module calls and copies (hand_loops.c)
+ *   handchk:PLANT  the same, with the runtime's check of float outputs
  *   bare:PLANT     hand-written loop: same module calls, no table at all
  *   mjstep:URDF    a bare mj_step loop on the model, N steps
  *   replay:URDF    a bare mj_step loop on the model that applies, before each
@@ -142,7 +143,8 @@ static void reset_probes(void)
 /* ---- hand-written loops (hand_loops.c) ------------------------------------ */
 
 /* Run N ticks of the move_to job by hand; copies = 1: the runtime's copies
- * in and out through a table (memcpy), 0: no table at all. */
+ * in and out through a table (memcpy), 2: the same and the check of float
+ * outputs, 0: no table at all. */
 int hand_move(const char *plant, int copies, uint64_t n, uint64_t *wall_ns);
 int bare_mjstep(const char *urdf, uint64_t n, uint64_t *wall_ns);
 int replay_mjstep(const char *urdf, uint64_t n, uint64_t *wall_ns);
@@ -290,9 +292,10 @@ int main(int argc, char **argv)
             } else if (strncmp(spec, "sleep:", 6) == 0) {
                 g.wall_ns = sleep_loop(strtoull(arg, NULL, 10), n);
                 g.ticks = n;
-            } else if (strncmp(spec, "hand:", 5) == 0 || strncmp(spec, "bare:", 5) == 0) {
+            } else if (strncmp(spec, "hand:", 5) == 0 || strncmp(spec, "handchk:", 8) == 0 ||
+                       strncmp(spec, "bare:", 5) == 0) {
                 reset_probes();
-                g.rc = hand_move(arg, spec[0] == 'h', n, &g.wall_ns);
+                g.rc = hand_move(arg, spec[0] == 'b' ? 0 : spec[4] == 'c' ? 2 : 1, n, &g.wall_ns);
                 g.ticks = n;
             } else if (strncmp(spec, "mjstep:", 7) == 0) {
                 reset_probes();
