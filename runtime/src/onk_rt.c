@@ -156,13 +156,15 @@ static int say_prefix(char *line, size_t cap, const onk_ss_rt *ss)
     return say_prefix_at(line, cap, ss, ss->tick);
 }
 
-/* Lines to `out` go to its stdio buffer (one call per line, so lines of
- * different threads never interleave within a line) and are flushed off
- * the cycle path: by the watchdog thread within its poll period, at the
- * end of every onk_rt_step / onk_rt_run, at the end of the instant that
- * wrote them when no watchdog thread runs, before any line to `err` (so
- * that both streams sent to one file keep their order), and at shutdown
- * and on a watchdog trip. */
+/* Job transitions are recorded on the tick path as small records (see
+ * print_transition) and formatted into lines of `out` by whoever flushes:
+ * the watchdog thread within its poll period, the end of every
+ * onk_rt_step / onk_rt_run, the end of the instant that recorded them when
+ * no watchdog thread runs, any line to `err` first (so that both streams
+ * sent to one file keep their order), shutdown and a watchdog trip.  Other
+ * lines to `out` are written at once, after the records before them (one
+ * stdio call per line, under out_lock, so lines of different threads never
+ * interleave within a line). */
 static void write_transitions(onk_rt *rt);
 
 static void out_line(onk_rt *rt, const char *line, size_t len)
