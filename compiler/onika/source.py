@@ -20,7 +20,8 @@ from ruamel.yaml.composer import Composer
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.events import AliasEvent
 from ruamel.yaml.nodes import MappingNode, ScalarNode, SequenceNode
-from ruamel.yaml.resolver import VersionedResolver
+from ruamel.yaml.resolver import VersionedResolver, implicit_resolvers
+from ruamel.yaml.tag import Tag
 
 from .diagnostics import Note, Pos, Reporter
 
@@ -213,13 +214,57 @@ def _compose(text: str):
     return y.compose(text), y.constructor
 
 
+def _implicit_resolvers_12() -> tuple[dict, tuple]:
+    """ruamel's YAML 1.2 implicit resolvers (resolver.implicit_resolvers), as
+    VersionedResolver arranges them: first character -> ((tag, match), ...),
+    in ruamel's order, the resolvers for any first character last. Each tag
+    is one shared Tag, as ruamel's default tags are."""
+    by_first: dict = {}
+    for versions, tag, regexp, first in implicit_resolvers:
+        if (1, 2) in versions:
+            entry = (Tag(suffix=tag), regexp.lazy_self().match)  # the compiled pattern behind ruamel's LazyEval
+            for ch in (first if first is not None else [None]):
+                by_first.setdefault(ch, []).append(entry)
+    anywhere = tuple(by_first.pop(None, ()))
+    return {ch: tuple(lst) + anywhere for ch, lst in by_first.items()}, anywhere
+
+
+_IMPLICIT_12, _IMPLICIT_ANY = _implicit_resolvers_12()
+
+
 class _Yaml12Resolver(VersionedResolver):
     """YAML 1.2 resolution, without working out the document's version again
-    for every scalar (ruamel's default does, and it dominates large loads)."""
+    for every scalar (ruamel's default does, and it dominates large loads).
+
+    resolve() is VersionedResolver.resolve with its rule table built once
+    (ruamel builds it for every loader, that is for every document, and
+    looks it up twice per scalar). This resolver has no path resolvers, so
+    descending and ascending the document needs no bookkeeping."""
+
+    yaml_path_resolvers: dict = {}  # its own, empty: none is ever added
 
     @property
     def processing_version(self):
         return (1, 2)
+
+    def descend_resolver(self, current_node, current_index) -> None:
+        pass
+
+    def ascend_resolver(self) -> None:
+        pass
+
+    def resolve(self, kind, value, implicit):
+        if kind is ScalarNode:
+            if implicit[0]:
+                for tag, match in _IMPLICIT_12.get(value[0] if value else "", _IMPLICIT_ANY):
+                    if match(value):
+                        return tag
+            return self.DEFAULT_SCALAR_TAG
+        if kind is SequenceNode:
+            return self.DEFAULT_SEQUENCE_TAG
+        if kind is MappingNode:
+            return self.DEFAULT_MAPPING_TAG
+        return None
 
 
 try:  # the C extension is optional; without it every document takes the pure parser
