@@ -206,7 +206,7 @@ def _compose(text: str):
     if shallow and not _ALIAS.search(text) and _CLoader is not None:
         loader = _CLoader(text)
         try:
-            return loader.get_single_node(), loader
+            return loader.get_single_node(), _C_SCALARS
         finally:
             loader.dispose()
     y = YAML(typ="safe", pure=True)
@@ -271,16 +271,29 @@ try:  # the C extension is optional; without it every document takes the pure pa
     from ruamel.yaml.cyaml import CParser
     from ruamel.yaml.constructor import SafeConstructor
 
-    class _CLoader(CParser, SafeConstructor, _Yaml12Resolver):
-        """libyaml's parser and composer with the safe constructor and YAML 1.2
-        resolution: the loader that ruamel's front end would build anew for
-        every document, built once."""
+    class _CLoader(CParser, _Yaml12Resolver):
+        """libyaml's parser and composer with YAML 1.2 resolution, one per
+        document. It refers to nothing of its own (ruamel's loaders point
+        at themselves as parser, composer, constructor and resolver), so it
+        is freed as soon as the document is composed, not by the cycle
+        collector."""
 
         def __init__(self, stream: str) -> None:
             CParser.__init__(self, stream)
-            self._parser = self._composer = self
+            _Yaml12Resolver.__init__(self)
+
+    class _ScalarConstructor(SafeConstructor, _Yaml12Resolver):
+        """The safe constructor with YAML 1.2 resolution, for the scalars
+        (numbers, booleans, null) of documents composed by libyaml. It keeps
+        nothing between documents: only its per-tag functions are called
+        (see _convert), never construct_object, which would remember every
+        node."""
+
+        def __init__(self) -> None:
             SafeConstructor.__init__(self, loader=self)
             _Yaml12Resolver.__init__(self, loadumper=self)
+
+    _C_SCALARS = _ScalarConstructor()
 except ImportError:
     _CLoader = None
 
@@ -393,8 +406,8 @@ def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter:
             bad = True
     elif tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool",
                  "tag:yaml.org,2002:null"):
-        try:
-            value = constructor.construct_object(node)
+        try:  # what construct_object does for a scalar, without remembering the node
+            value = constructor.yaml_constructors[tag](constructor, node)
         except (YAMLError, ValueError, OverflowError):
             rep.error("E005", spos, f"cannot read {node.value!r} as a value")
             value, bad = node.value, True
