@@ -71,7 +71,14 @@ def program_c(plan: Plan) -> str:
     """The generated program: the constant tables and main()."""
     env = _environment()
     env.filters["task_name"] = lambda i: plan.tasks[i].name
-    return env.get_template("program.c.j2").render(plan=plan, version=__version__, types=C_TYPE)
+    try:
+        return env.get_template("program.c.j2").render(plan=plan, version=__version__, types=C_TYPE)
+    finally:
+        # The environment and its template refer to each other, so they are
+        # freed by the cycle collector, whenever it next runs; the filter
+        # must not keep the plan (every task, variable and module) alive
+        # with them until then.
+        del env.filters["task_name"]
 
 
 def module_header(m: Module) -> str:

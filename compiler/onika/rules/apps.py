@@ -234,22 +234,24 @@ def subsystem_jobs(sub: Subsystem) -> list[tuple[Job, dict[str, str]]]:
     """Every job a subsystem may run, with the renaming of its variables into
     the application's table: a nested application's renames apply first,
     then those of the subsystems around it."""
-    outer = dict(sub.renames)
-    out = []
-
-    def walk(steps, inner: dict[str, str]):
-        for st in steps:
-            if st.job is not None:
-                out.append((st.job, inner))
-            elif st.app is not None:
-                for s in st.app.subsystems:
-                    composed = {k: inner.get(v, v) for k, v in s.renames}
-                    for k, v in inner.items():
-                        composed.setdefault(k, v)
-                    walk(s.steps, composed)
-
-    walk(sub.steps, outer)
+    out: list = []
+    _walk_jobs(sub.steps, dict(sub.renames), out)
     return out
+
+
+def _walk_jobs(steps, inner: dict[str, str], out: list) -> None:
+    # A function of the module, not a closure: a closure that calls itself
+    # is a reference cycle, which would keep `out` (and every job in it)
+    # alive until the cycle collector runs.
+    for st in steps:
+        if st.job is not None:
+            out.append((st.job, inner))
+        elif st.app is not None:
+            for s in st.app.subsystems:
+                composed = {k: inner.get(v, v) for k, v in s.renames}
+                for k, v in inner.items():
+                    composed.setdefault(k, v)
+                _walk_jobs(s.steps, composed, out)
 
 
 def _renamed_shape(shape, rn: dict[str, str]):
