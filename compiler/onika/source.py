@@ -153,16 +153,9 @@ def _plain_words(msg: str) -> str:
     return msg
 
 
-def _pos(path: str, mark, text_lines: list[str], length: Optional[int] = None) -> Pos:
+def _pos(path: str, mark, text_lines, length: Optional[int] = None) -> Pos:
     line, col = mark.line + 1, mark.column + 1
     return Pos(path, line, col, max(1, length or 1))
-
-
-def _scalar_length(node: ScalarNode) -> int:
-    s, e = node.start_mark, node.end_mark
-    if s.line == e.line:
-        return max(1, e.column - s.column)
-    return 1
 
 
 def read_text(path: str, data: bytes, rep: Reporter) -> Optional[str]:
@@ -300,7 +293,7 @@ except ImportError:
 
 def parse(path: str, text: str, rep: Reporter) -> SourceFile:
     """Parse YAML text into a Node tree, reporting problems (E001, E005, E006, E007)."""
-    lines = text.splitlines()
+    lines = None  # positions come from ruamel's marks
     try:
         graph, constructor = _compose(text)
     except MarkedYAMLError as e:
@@ -336,46 +329,125 @@ def parse(path: str, text: str, rep: Reporter) -> SourceFile:
     return SourceFile(path, text, root)
 
 
-def _tag(node) -> str:
-    """A node's tag as text. A resolved tag without URI escapes is its suffix
-    as is; ruamel would URI-decode it again on every access."""
-    t = node.ctag
-    if t is not None and t.handle is None and "%" not in t.suffix:
-        return t.suffix
-    return str(node.tag)
+_MAP = "tag:yaml.org,2002:map"
+_SEQ = "tag:yaml.org,2002:seq"
+_STR = "tag:yaml.org,2002:str"
+_MERGE = "tag:yaml.org,2002:merge"
+_TIMESTAMP = "tag:yaml.org,2002:timestamp"
+_VALUE_TAGS = frozenset(("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool",
+                         "tag:yaml.org,2002:null"))
 
 
 def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter: list) -> Node:
-    if isinstance(node, _AliasRef):
-        size = _expanded_size(node.target, counter[1])
-        if counter[0] + size > MAX_NODES:
-            raise _TooBig(_pos(path, node.start_mark, lines),
-                          f"this alias takes the document past {MAX_NODES} values once aliases are expanded",
-                          "remove aliases that repeat large parts of the document")
-        node = node.target
-    counter[0] += 1
-    pos = _pos(path, node.start_mark, lines)
-    if counter[0] > MAX_NODES:
-        raise _TooBig(pos, f"document has more than {MAX_NODES} values", "split the document")
-    if depth > MAX_DEPTH:
-        raise _TooBig(pos, f"document is nested too deeply (the limit is {MAX_DEPTH} levels)",
-                      "flatten the document; Onika documents need only a few levels")
-    tag = _tag(node)
-    if isinstance(node, MappingNode):
-        if tag != "tag:yaml.org,2002:map":
+    """The Node tree of a composed graph (lines is unused: positions come
+    from the marks). counter is [values so far, memo of _expanded_size]."""
+    return _Converter(path, constructor, rep, counter).node(node, depth)
+
+
+class _Converter:
+    """ruamel's node graph -> Node tree, one document. The checks and the
+    order of the diagnostics are those of the rules in the module doc.
+
+    A node's tag is read as text from its Tag: a resolved tag without URI
+    escapes is its suffix as is (ruamel would URI-decode it again on every
+    access). A scalar's caret spans its text when it is on one line."""
+
+    __slots__ = ("path", "constructor", "rep", "counter")
+
+    def __init__(self, path: str, constructor, rep: Reporter, counter: list):
+        self.path, self.constructor, self.rep, self.counter = path, constructor, rep, counter
+
+    def node(self, node, depth: int) -> Node:
+        path, counter = self.path, self.counter
+        if type(node) is _AliasRef:
+            size = _expanded_size(node.target, counter[1])
+            if counter[0] + size > MAX_NODES:
+                raise _TooBig(_pos(path, node.start_mark, None),
+                              f"this alias takes the document past {MAX_NODES} values once aliases are expanded",
+                              "remove aliases that repeat large parts of the document")
+            node = node.target
+        counter[0] += 1
+        mark = node.start_mark
+        line, col = mark.line + 1, mark.column + 1
+        if counter[0] > MAX_NODES:
+            raise _TooBig(Pos(path, line, col), f"document has more than {MAX_NODES} values", "split the document")
+        if depth > MAX_DEPTH:
+            raise _TooBig(Pos(path, line, col), f"document is nested too deeply (the limit is {MAX_DEPTH} levels)",
+                          "flatten the document; Onika documents need only a few levels")
+        t = node.ctag
+        tag = t.suffix if t is not None and t.handle is None and "%" not in t.suffix else str(node.tag)
+        if isinstance(node, MappingNode):
+            return self.mapping(node, tag, Pos(path, line, col), depth)
+        if isinstance(node, SequenceNode):
+            pos = Pos(path, line, col)
+            if tag != _SEQ:
+                self.rep.error("E005", pos, f"unsupported YAML tag '{tag}'",
+                               help="remove the tag; Onika documents use plain YAML")
+            bad = tag != _SEQ
+            items = []
+            for v in node.value:
+                item = self.node(v, depth + 1)
+                bad = bad or item.bad
+                items.append(item)
+            return Node(tuple(items), pos, bad=bad)
+        # scalar
+        end = node.end_mark
+        spos = Pos(path, line, col, max(1, end.column - mark.column) if mark.line == end.line else 1)
+        value: Scalar
+        bad = False
+        if tag == _STR:
+            value = node.value
+            if not value.isascii():
+                bad_char = next((c for c in value if "\ud800" <= c <= "\udfff"), None)
+                if bad_char is not None:
+                    self.rep.error("E005", spos, f"string holds a lone UTF-16 surrogate (\\u{ord(bad_char):04x}), "
+                                   "which is not a character",
+                                   help="write the character itself, or one \\U escape with eight hex digits")
+                    bad = True
+        elif tag in _VALUE_TAGS:
+            constructor = self.constructor
+            try:  # what construct_object does for a scalar, without remembering the node
+                value = constructor.yaml_constructors[tag](constructor, node)
+            except (YAMLError, ValueError, OverflowError):
+                self.rep.error("E005", spos, f"cannot read {node.value!r} as a value")
+                value, bad = node.value, True
+            if isinstance(value, float) and not math.isfinite(value):
+                self.rep.error("E005", spos, f"non-finite number {node.value!r} is not allowed",
+                               help="state variables, modifiers and objects hold finite numbers; write a finite bound")
+                bad = True
+        elif tag == _TIMESTAMP:
+            value = node.value  # a date-looking string stays text
+        else:
+            self.rep.error("E005", spos, f"unsupported YAML tag '{tag}'",
+                           help="remove the tag; Onika documents use plain YAML")
+            value, bad = node.value, True
+        return Node(value, spos, bad=bad)
+
+    def mapping(self, node, tag: str, pos: Pos, depth: int) -> Node:
+        path, rep = self.path, self.rep
+        if tag != _MAP:
             rep.error("E005", pos, f"unsupported YAML tag '{tag}'", help="remove the tag; Onika documents use plain YAML")
+        bad = tag != _MAP
         out: dict[str, Node] = {}
         keys: dict[str, Pos] = {}
         for knode, vnode in node.value:
-            kpos = _pos(path, knode.start_mark, lines,
-                        _scalar_length(knode) if isinstance(knode, ScalarNode) else 1)
-            if _tag(knode) == "tag:yaml.org,2002:merge":
+            km = knode.start_mark
+            scalar = isinstance(knode, ScalarNode)
+            if scalar:
+                ke = knode.end_mark
+                kpos = Pos(path, km.line + 1, km.column + 1,
+                           max(1, ke.column - km.column) if km.line == ke.line else 1)
+            else:
+                kpos = Pos(path, km.line + 1, km.column + 1)
+            t = knode.ctag
+            ktag = t.suffix if t is not None and t.handle is None and "%" not in t.suffix else str(knode.tag)
+            if ktag == _MERGE:
                 rep.error("E005", kpos, "YAML merge keys ('<<') are not supported",
                           help="write the keys out; Onika documents are small")
                 continue
-            if not isinstance(knode, ScalarNode) or _tag(knode) != "tag:yaml.org,2002:str":
-                shown = knode.value if isinstance(knode, ScalarNode) else "a collection"
-                rep.error("E005", kpos, f"mapping key {shown!r} is not a string" if isinstance(knode, ScalarNode)
+            if not scalar or ktag != _STR:
+                shown = knode.value if scalar else "a collection"
+                rep.error("E005", kpos, f"mapping key {shown!r} is not a string" if scalar
                           else "mapping key is a collection, not a string",
                           help="quote the key, or use a name made of letters, digits and '_'")
                 continue
@@ -385,42 +457,11 @@ def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter:
                           notes=[Note(keys[key], f"'{key}' first appears here")],
                           help="remove one of the two; YAML would silently keep only the last")
                 continue
-            out[key] = _convert(vnode, path, lines, constructor, rep, depth + 1, counter)
+            child = self.node(vnode, depth + 1)
+            bad = bad or child.bad
+            out[key] = child
             keys[key] = kpos
-        return Node(out, pos, keys, bad=tag != "tag:yaml.org,2002:map" or any(v.bad for v in out.values()))
-    if isinstance(node, SequenceNode):
-        if tag != "tag:yaml.org,2002:seq":
-            rep.error("E005", pos, f"unsupported YAML tag '{tag}'", help="remove the tag; Onika documents use plain YAML")
-        items = tuple(_convert(v, path, lines, constructor, rep, depth + 1, counter) for v in node.value)
-        return Node(items, pos, bad=tag != "tag:yaml.org,2002:seq" or any(v.bad for v in items))
-    # scalar
-    spos = _pos(path, node.start_mark, lines, _scalar_length(node))
-    value: Scalar
-    bad = False
-    if tag in ("tag:yaml.org,2002:str",):
-        value = node.value
-        bad_char = next((c for c in value if "\ud800" <= c <= "\udfff"), None)
-        if bad_char is not None:
-            rep.error("E005", spos, f"string holds a lone UTF-16 surrogate (\\u{ord(bad_char):04x}), which is not "
-                      "a character", help="write the character itself, or one \\U escape with eight hex digits")
-            bad = True
-    elif tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool",
-                 "tag:yaml.org,2002:null"):
-        try:  # what construct_object does for a scalar, without remembering the node
-            value = constructor.yaml_constructors[tag](constructor, node)
-        except (YAMLError, ValueError, OverflowError):
-            rep.error("E005", spos, f"cannot read {node.value!r} as a value")
-            value, bad = node.value, True
-        if isinstance(value, float) and not math.isfinite(value):
-            rep.error("E005", spos, f"non-finite number {node.value!r} is not allowed",
-                      help="state variables, modifiers and objects hold finite numbers; write a finite bound")
-            bad = True
-    elif tag == "tag:yaml.org,2002:timestamp":
-        value = node.value  # a date-looking string stays text
-    else:
-        rep.error("E005", spos, f"unsupported YAML tag '{tag}'", help="remove the tag; Onika documents use plain YAML")
-        value, bad = node.value, True
-    return Node(value, spos, bad=bad)
+        return Node(out, pos, keys, bad=bad)
 
 
 def load_file(path: str, shown: str, rep: Reporter) -> SourceFile:
