@@ -45,6 +45,7 @@ class Workspace:
         self._modules: dict[Path, Optional[Module]] = {}
         self._jobs: dict[Path, Optional[Job]] = {}
         self._apps: dict[Path, Optional[Application]] = {}
+        self._real: dict[Path, Path] = {}
         self.project_file = find_project_file(inputs[0] if inputs else self.cwd)
         project_dirs = self._project_dirs()
         self.search_dirs: tuple[SearchDir, ...] = build_search_path(inputs, project_dirs, env.get("ONIKA_PATH"))
@@ -58,6 +59,15 @@ class Workspace:
         except ValueError:
             return str(path)
         return rel if not rel.startswith("..") else str(path)
+
+    def real_path(self, path: Path) -> Path:
+        """path.resolve(), worked out once per path in a workspace: a
+        document is looked up by path several times (module, load), and
+        the files found on the search path are real paths already."""
+        real = self._real.get(path)
+        if real is None:
+            real = self._real[path] = path.resolve()
+        return real
 
     def line(self, shown: str, n: int) -> Optional[str]:
         src = self._shown.get(shown)
@@ -73,7 +83,7 @@ class Workspace:
         return [self.project_file.parent / n.value for n in root.get("search").value]
 
     def load(self, path: Path, expected: Optional[str] = None) -> Loaded:
-        path = path.resolve()
+        path = self.real_path(path)
         if path in self._loaded:
             return self._loaded[path]
         shown = self.shown(path)
@@ -112,6 +122,9 @@ class Workspace:
     def index(self) -> dict:
         if self._index is None:
             self._index = scan(self.search_dirs)
+            for files in self._index.values():
+                for f in files:
+                    self._real.setdefault(f, f)
         return self._index
 
     def _where_looked(self) -> str:
@@ -162,7 +175,7 @@ class Workspace:
     # --- checked documents -------------------------------------------------
 
     def module_at(self, path: Path) -> Optional[Module]:
-        path = path.resolve()
+        path = self.real_path(path)
         if path in self._modules:
             return self._modules[path]
         self._modules[path] = None
@@ -202,7 +215,7 @@ class Workspace:
         return self.module_at(path) if path else None
 
     def job_at(self, path: Path) -> Optional[Job]:
-        path = path.resolve()
+        path = self.real_path(path)
         if path in self._jobs:
             return self._jobs[path]
         self._jobs[path] = None
@@ -219,7 +232,7 @@ class Workspace:
         return self.job_at(path) if path else None
 
     def app_at(self, path: Path, chain: tuple = ()) -> Optional[Application]:
-        path = path.resolve()
+        path = self.real_path(path)
         if path in self._apps:
             return self._apps[path]
         loaded = self.load(path)

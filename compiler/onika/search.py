@@ -95,7 +95,11 @@ def scan(dirs: tuple[SearchDir, ...]) -> dict[tuple[str, str], list[Path]]:
                     return found
                 kind, name = k
                 key = ("types", "*") if kind == "types" else (kind, name)
-                p = (Path(top) / f).resolve()
+                # top is a real path (a resolved search folder, and os.walk does not
+                # enter linked folders), so only a linked file needs resolving
+                p = Path(top) / f
+                if os.path.islink(p):
+                    p = p.resolve()
                 lst = found.setdefault(key, [])
                 if p not in lst:
                     lst.append(p)
