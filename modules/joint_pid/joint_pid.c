@@ -8,6 +8,8 @@
  * is not saturated.  q_err = max_j |e_j|.  On resets I.
  * Each gain may have one value (used for every joint) or NDOF values:
  * joint j uses element min(j, len - 1).  dt is the task period ctx->dt_s.
+ * The gains are read once, in On: a task's modifiers change only while it
+ * is not ON (onika.h), so Cycle works from a per-joint copy.
  *
  * Port and modifier indices come from the generated joint_pid.ports.h.
  */
@@ -19,6 +21,7 @@
 typedef struct {
     uint32_t ndof;
     double *integral;   /* [ndof] integral of the position error (rad*s) */
+    double *kp, *kd, *ki, *tau_max; /* [ndof] each, per joint, set in On  */
 } pid_state;
 
 /* Element j of modifier slot i, the last element standing for the rest. */
@@ -37,16 +40,25 @@ int joint_pid_init(onk_ctx *ctx)
     if (!s) return onk_fail(ctx, "out of memory");
     ctx->state = s;
     s->ndof = n;
-    s->integral = calloc(n, sizeof *s->integral);
+    s->integral = calloc(5u * (n ? n : 1), sizeof *s->integral);
     if (!s->integral) return onk_fail(ctx, "out of memory");
+    s->kp = s->integral + n;
+    s->kd = s->kp + n;
+    s->ki = s->kd + n;
+    s->tau_max = s->ki + n;
     return ONK_OK;
 }
 
 int joint_pid_on(onk_ctx *ctx)
 {
     pid_state *s = ctx->state;
-    for (uint32_t j = 0; j < s->ndof; j++)
+    for (uint32_t j = 0; j < s->ndof; j++) {
         s->integral[j] = 0.0;
+        s->kp[j] = gain(ctx, joint_pid_MOD_kp, j);
+        s->kd[j] = gain(ctx, joint_pid_MOD_kd, j);
+        s->ki[j] = gain(ctx, joint_pid_MOD_ki, j);
+        s->tau_max[j] = gain(ctx, joint_pid_MOD_tau_max, j);
+    }
     return ONK_OK;
 }
 
@@ -58,19 +70,18 @@ int joint_pid_cycle(onk_ctx *ctx)
     const double *q_ref = ONK_PORT(ctx, joint_pid_PORT_q_ref, double);
     const double *qd_ref = ONK_PORT(ctx, joint_pid_PORT_qd_ref, double);
     double *tau = ONK_PORT(ctx, joint_pid_PORT_tau, double);
-    double err_max = 0.0;
+    double err_max = 0.0, dt = ctx->dt_s;
 
     for (uint32_t j = 0; j < s->ndof; j++) {
         double e = q_ref[j] - q[j];
-        double u = gain(ctx, joint_pid_MOD_kp, j) * e + gain(ctx, joint_pid_MOD_kd, j) * (qd_ref[j] - qd[j]) +
-                   gain(ctx, joint_pid_MOD_ki, j) * s->integral[j];
-        double lim = gain(ctx, joint_pid_MOD_tau_max, j);
+        double u = s->kp[j] * e + s->kd[j] * (qd_ref[j] - qd[j]) + s->ki[j] * s->integral[j];
+        double lim = s->tau_max[j];
         if (u > lim)
             u = lim;
         else if (u < -lim)
             u = -lim;
         else
-            s->integral[j] += e * ctx->dt_s; /* not saturated: integrate */
+            s->integral[j] += e * dt; /* not saturated: integrate */
         tau[j] = u;
         if (fabs(e) > err_max || isnan(e)) err_max = fabs(e); /* a NaN error shows as NaN */
     }

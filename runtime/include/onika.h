@@ -463,7 +463,10 @@ typedef enum {
  * symbolic length (len_var >= 0, e.g. kp[NDOF]) `count` is the capacity and
  * the length is read from that variable when the task is created (like
  * ports).  A value list given by --set or an object has either 1 element
- * (copied to every element) or exactly the slot's length. */
+ * (copied to every element) or exactly the slot's length.
+ * A task's modifier values change only while it is not ON: --set before
+ * start-up, an object between the Off and the On of the task that needs it.
+ * A module may therefore read them once in On. */
 typedef struct {
     const char *name;     /* e.g. "kp" (used by --set TASK.kp=...)            */
     onk_mod_kind kind;

@@ -61,6 +61,16 @@ static void test_pd_and_saturation(void)
     CHECK(joint_pid_on(&f->c) == ONK_OK);
     CHECK(joint_pid_cycle(&f->c) == ONK_OK);
     NEAR(tau[0], 8, 1e-12);
+    /* gains are read in On (modifiers change only while a task is not ON):
+     * a new kp takes effect at the next On */
+    f->mval[joint_pid_MOD_kp][0] = 50;
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    NEAR(tau[0], 8.05, 1e-12);                 /* still kp 100 (+ the integral) */
+    CHECK(joint_pid_on(&f->c) == ONK_OK);
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    NEAR(tau[0], 3, 1e-12);                    /* 50*0.1 + 2*(0-1) */
+    f->mval[joint_pid_MOD_kp][0] = 100;
+    CHECK(joint_pid_on(&f->c) == ONK_OK);
     /* a NaN error shows as NaN in q_err */
     q[1] = NAN;
     CHECK(joint_pid_cycle(&f->c) == ONK_OK);
