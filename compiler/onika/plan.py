@@ -324,8 +324,11 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
             if job.name not in job_index:
                 idx = []
                 rn = renames[si][job.name]
+                by_name: dict[str, Task] = {}  # job.task(name), without a search per task
+                for jt in job.tasks:
+                    by_name.setdefault(jt.name, jt)
                 for tname in job.init_order:
-                    t = _with_settings(job.task(tname), settings, rn)
+                    t = _with_settings(by_name.get(tname), settings, rn)
                     key = (si, t.name, _config_key(t))
                     if key not in by_key:
                         name = _task_name(t.name, si, sub.name, job.name, taken_names)
@@ -337,7 +340,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                 task_of = {job.init_order[i]: idx[i] for i in range(len(idx))}
                 sinks = []
                 for tname, mname in job.object_slots:
-                    t = job.task(tname)
+                    t = by_name.get(tname)
                     mi = next(i for i, mv in enumerate(t.modifiers) if mv.modifier.name == mname)
                     sinks.append((task_of[tname], mi))
                 c = job.until
