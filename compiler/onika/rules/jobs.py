@@ -352,10 +352,17 @@ def base_tick(freqs: list[tuple[str, float, Pos]]) -> Fraction:
     """The common base tick: the least common multiple of the rates (as
     exact decimals). Every task then runs every (tick / its rate) ticks."""
     tick = Fraction(0)
+    exact: dict[str, Fraction] = {}  # most tasks share a few rates: read each once
     for _, f, _ in freqs:
-        q = Fraction(repr(float(f)))
-        tick = q if tick == 0 else Fraction(_lcm(tick.numerator * q.denominator, q.numerator * tick.denominator),
-                                            tick.denominator * q.denominator)
+        text = repr(float(f))
+        q = exact.get(text)
+        if q is None:
+            q = exact[text] = Fraction(text)
+        if tick == 0:
+            tick = q
+        elif q != tick or tick < 0:  # the multiple of a positive rate and itself is the rate
+            tick = Fraction(_lcm(tick.numerator * q.denominator, q.numerator * tick.denominator),
+                            tick.denominator * q.denominator)
     return tick
 
 
