@@ -39,7 +39,9 @@ def c_str(s: str) -> str:
 def c_comment(s) -> str:
     """Text safe inside /* */: printable ASCII only, no comment terminator,
     no trigraph."""
-    text = "".join(c if 0x20 <= ord(c) < 0x7F else "?" for c in str(s))
+    text = str(s)
+    if not (text.isascii() and text.isprintable()):  # printable ASCII is exactly 0x20-0x7e
+        text = "".join(c if 0x20 <= ord(c) < 0x7F else "?" for c in text)
     while "*/" in text or "/*" in text or "??" in text:
         text = text.replace("*/", "* /").replace("/*", "/ *").replace("??", "? ?")
     return text
