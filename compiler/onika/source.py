@@ -54,18 +54,20 @@ class Node:
         return isinstance(self.value, tuple)
 
     def get(self, key: str) -> Optional["Node"]:
-        return self.value.get(key) if self.is_map else None
+        value = self.value  # is_map, without a second call: the readers ask for keys all the time
+        return value.get(key) if isinstance(value, dict) else None
 
     def key_pos(self, key: str) -> Pos:
         return self.keys.get(key, self.pos) if self.is_map else self.pos
 
     def plain(self) -> Any:
         """The value as plain Python data (for JSON Schema validation)."""
-        if self.is_map:
-            return {k: v.plain() for k, v in self.value.items()}
-        if self.is_seq:
-            return [v.plain() for v in self.value]
-        return self.value
+        value = self.value
+        if isinstance(value, dict):
+            return {k: v.plain() for k, v in value.items()}
+        if isinstance(value, tuple):
+            return [v.plain() for v in value]
+        return value
 
     def at(self, path) -> "Node":
         """The node at a JSON-Schema-style path (keys and indices)."""
@@ -194,7 +196,7 @@ def _compose(text: str):
     is provably shallow and has no alias, for speed; otherwise the
     pure-Python composer, which stops deep nesting with a RecursionError
     instead of crashing and tells where each alias is written."""
-    longest = max((len(l) for l in text.splitlines()), default=0)
+    longest = max(map(len, text.splitlines()), default=0)
     shallow = text.count("[") + text.count("{") + longest < C_SAFE_DEPTH
     if shallow and not _ALIAS.search(text) and _CLoader is not None:
         loader = _CLoader(text)
@@ -344,6 +346,9 @@ def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter:
     return _Converter(path, constructor, rep, counter).node(node, depth)
 
 
+_tuple_new = tuple.__new__  # _tuple_new(Pos, (...)) is Pos(...) without the named tuple's Python-level __new__
+
+
 class _Converter:
     """ruamel's node graph -> Node tree, one document. The checks and the
     order of the diagnostics are those of the rules in the module doc.
@@ -377,9 +382,9 @@ class _Converter:
         t = node.ctag
         tag = t.suffix if t is not None and t.handle is None and "%" not in t.suffix else str(node.tag)
         if isinstance(node, MappingNode):
-            return self.mapping(node, tag, Pos(path, line, col), depth)
+            return self.mapping(node, tag, _tuple_new(Pos, (path, line, col, 1)), depth)
         if isinstance(node, SequenceNode):
-            pos = Pos(path, line, col)
+            pos = _tuple_new(Pos, (path, line, col, 1))
             if tag != _SEQ:
                 self.rep.error("E005", pos, f"unsupported YAML tag '{tag}'",
                                help="remove the tag; Onika documents use plain YAML")
@@ -392,7 +397,7 @@ class _Converter:
             return Node(tuple(items), pos, bad=bad)
         # scalar
         end = node.end_mark
-        spos = Pos(path, line, col, max(1, end.column - mark.column) if mark.line == end.line else 1)
+        spos = _tuple_new(Pos, (path, line, col, max(1, end.column - mark.column) if mark.line == end.line else 1))
         value: Scalar
         bad = False
         if tag == _STR:
@@ -435,10 +440,10 @@ class _Converter:
             scalar = isinstance(knode, ScalarNode)
             if scalar:
                 ke = knode.end_mark
-                kpos = Pos(path, km.line + 1, km.column + 1,
-                           max(1, ke.column - km.column) if km.line == ke.line else 1)
+                kpos = _tuple_new(Pos, (path, km.line + 1, km.column + 1,
+                                        max(1, ke.column - km.column) if km.line == ke.line else 1))
             else:
-                kpos = Pos(path, km.line + 1, km.column + 1)
+                kpos = _tuple_new(Pos, (path, km.line + 1, km.column + 1, 1))
             t = knode.ctag
             ktag = t.suffix if t is not None and t.handle is None and "%" not in t.suffix else str(knode.tag)
             if ktag == _MERGE:
