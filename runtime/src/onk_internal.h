@@ -85,6 +85,20 @@ typedef struct {
     uint64_t cycle_max_ns;          /* real time: longest Cycle               */
 } onk_task_rt;
 
+/* One ON task of a subsystem as its cycle pass needs it: everything the
+ * pass reads, gathered when the set of ON tasks changes (rebuild_on), so
+ * that the pass walks one array instead of following the task's tables. */
+typedef struct {
+    onk_task_rt *ts;
+    onk_fn cycle;                   /* its Cycle routine; NULL: call() it
+                                       (none, or the real-time clock times it) */
+    const onk_copy *in, *in_end;    /* its cycle copy-in list                 */
+    const onk_copy *out, *out_end;  /* its cycle copy-out list                */
+    const onk_fchk *f64, *f32, *f_end; /* its copy-out list's float slots    */
+    uint32_t divisor;               /* 1: every tick; 0: aperiodic; else N    */
+    int critical;
+} onk_run;
+
 /* Routines, as recorded for the watchdog (3 bits). */
 enum { ONK_R_NONE = 0, ONK_R_INIT, ONK_R_ON, ONK_R_CYCLE, ONK_R_OFF, ONK_R_KILL, ONK_R_ERROR, ONK_R_CLEAR };
 
@@ -131,6 +145,7 @@ typedef struct onk_ss_rt {
     uint32_t n_order;
     onk_task_rt **on;               /* [n_on] those ON, in init order; rebuilt
                                        when on_dirty                          */
+    onk_run *run;                   /* [n_on] the same, for the cycle pass    */
     uint32_t n_on;
     int on_dirty;                   /* a task's state changed since          */
     onk_task_rt **ev;               /* [n_ev] its ONK_EV_VAR_CHANGE tasks     */

@@ -606,8 +606,9 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
             }
         ss->order = calloc(n_own ? n_own : 1, sizeof *ss->order);
         ss->on = calloc(n_own ? n_own : 1, sizeof *ss->on);
+        ss->run = calloc(n_own ? n_own : 1, sizeof *ss->run);
         ss->ev = calloc(n_ev ? n_ev : 1, sizeof *ss->ev);
-        if (!ss->need || !ss->job_timeout_ns || !ss->hist || !ss->order || !ss->on || !ss->ev)
+        if (!ss->need || !ss->job_timeout_ns || !ss->hist || !ss->order || !ss->on || !ss->run || !ss->ev)
             goto oom;
         for (uint32_t i = 0; i < prog->n_tasks; i++) {
             onk_task_rt *ts = &rt->tasks[prog->init_order[i]];
@@ -675,6 +676,7 @@ void onk_rt_free(onk_rt *rt)
             free(rt->ss[s].job_timeout_ns);
             free(rt->ss[s].order);
             free(rt->ss[s].on);
+            free(rt->ss[s].run);
             free(rt->ss[s].ev);
             free(rt->ss[s].hist);
             if (rt->ss[s].go_ok)
@@ -1229,19 +1231,6 @@ static void task_kill(onk_rt *rt, onk_task_rt *ts)
     ts->report = 0;
 }
 
-/* call(rt, ts, ONK_R_CYCLE) on the tick path: the same, without the
- * routine lookup and --trace test (Cycle is never traced). */
-static inline int call_cycle(onk_rt *rt, onk_task_rt *ts)
-{
-    onk_fn f = ts->def->module->cycle;
-    if (!f || rt->cfg.realtime) return call(rt, ts, ONK_R_CYCLE);
-    ts->ctx.errmsg[0] = 0;
-    atomic_store_explicit(&ts->wd, (++ts->wd_entries << 3) | (uint64_t)ONK_R_CYCLE, memory_order_relaxed);
-    int rc = f(&ts->ctx) == ONK_OK ? ONK_OK : ONK_ERR;
-    atomic_store_explicit(&ts->wd, 0, memory_order_relaxed);
-    return rc;
-}
-
 /* After a Cycle that failed (rc) or left a non-finite output: Error, and
  * the checked copy-out if it recovered (Error may have put safe outputs;
  * non-finite ones never reach the table). */
@@ -1251,18 +1240,68 @@ static __attribute__((noinline)) void task_cycle_trouble(onk_rt *rt, onk_task_rt
         ts->cycled_in_job = 1;
 }
 
-/* Copy-in, Cycle, copy-out of task ts at its subsystem's tick `tick`
- * (time_s seconds).  The common case (Cycle returns ONK_OK with finite
- * outputs) stays on this short path. */
-static inline void task_cycle(onk_rt *rt, onk_task_rt *ts, uint64_t tick, double time_s, int shared)
+/* Does a float slot in [f64, f32) (doubles) or [f32, end) (floats) hold a
+ * NaN or an infinity?  As any_nonfinite. */
+static inline int run_nonfinite(const onk_fchk *f, const onk_fchk *f32, const onk_fchk *end)
 {
+    const uint64_t E = 0x7ff0000000000000ull, L = 0x0010000000000000ull;
+    uint64_t bad = 0;
+    for (; f < f32; f++) {
+        const uint8_t *p = f->p, *pe = p + 8u * (f->n & ~1u);
+        for (; p < pe; p += 16) {
+            uint64_t b[2];
+            memcpy(b, p, 16);
+            bad |= ((b[0] & E) + L) | ((b[1] & E) + L);
+        }
+        if (f->n & 1u) {
+            uint64_t b;
+            memcpy(&b, p, 8);
+            bad |= (b & E) + L;
+        }
+    }
+    uint32_t bad32 = 0;
+    for (; f < end; f++) {
+        const uint8_t *p = f->p, *pe = p + 4u * f->n;
+        do {
+            uint32_t b;
+            memcpy(&b, p, 4);
+            bad32 |= (b & 0x7f800000u) + 0x00800000u;
+        } while ((p += 4) < pe);
+    }
+    return ((bad >> 63) | (bad32 >> 31)) != 0;
+}
+
+/* Copy-in, Cycle, copy-out of the ON task of run entry r at its
+ * subsystem's tick `tick` (time_s seconds).  The common case (Cycle
+ * returns ONK_OK with finite outputs) stays on this short path. */
+static inline void task_cycle(onk_rt *rt, const onk_run *r, uint64_t tick, double time_s, int shared)
+{
+    onk_task_rt *ts = r->ts;
     ts->ctx.tick = tick;
     ts->ctx.time_s = time_s;
-    copy_in(rt, ts, ONK_L_CYC_IN, shared);
+    if (r->in != r->in_end) {
+        if (shared) pthread_mutex_lock(&rt->lock);
+        for (const onk_copy *c = r->in; c < r->in_end; c++)
+            memcpy(c->l, c->g, c->bytes);
+        if (shared) pthread_mutex_unlock(&rt->lock);
+    }
     ts->cycles++;
-    int rc = call_cycle(rt, ts);
-    if (rc == ONK_OK && !any_nonfinite(ts, ONK_L_CYC_OUT)) {
-        copy_out(rt, ts, ONK_L_CYC_OUT, shared);
+    int rc;
+    if (r->cycle) {
+        ts->ctx.errmsg[0] = 0;
+        atomic_store_explicit(&ts->wd, (++ts->wd_entries << 3) | (uint64_t)ONK_R_CYCLE, memory_order_relaxed);
+        rc = r->cycle(&ts->ctx) == ONK_OK ? ONK_OK : ONK_ERR;
+        atomic_store_explicit(&ts->wd, 0, memory_order_relaxed);
+    } else {
+        rc = call(rt, ts, ONK_R_CYCLE);
+    }
+    if (rc == ONK_OK && !run_nonfinite(r->f64, r->f32, r->f_end)) {
+        if (r->out != r->out_end) {
+            if (shared) pthread_mutex_lock(&rt->lock);
+            for (const onk_copy *c = r->out; c < r->out_end; c++)
+                memcpy(c->g, c->l, c->bytes);
+            if (shared) pthread_mutex_unlock(&rt->lock);
+        }
         ts->cycled_in_job = 1;
     } else {
         task_cycle_trouble(rt, ts, rc);
@@ -1642,11 +1681,13 @@ static int advance(onk_rt *rt, onk_ss_rt *ss)
     return ONK_RUNNING;
 }
 
-static int postcond_now(onk_rt *rt, const onk_postcond *pc)
+static inline int postcond_now(onk_rt *rt, const onk_postcond *pc)
 {
     if (pc->var < 0) return 0;
     if (pc->writer >= 0 && !rt->tasks[pc->writer].cycled_in_job) return 0; /* not this job's value yet */
     const onk_var *v = &rt->prog->vars[pc->var];
+    if (v->type == ONK_BOOL && pc->op == ONK_OP_TRUE && !rt->table_shared) /* "until: flag", one thread */
+        return rt->global[v->offset + pc->elem] != 0;
     onk_table_lock(rt);
     double x = onk_elem_as_double(v->type, rt->global + v->offset, pc->elem);
     onk_table_unlock(rt);
@@ -1657,8 +1698,24 @@ static int postcond_now(onk_rt *rt, const onk_postcond *pc)
 static void rebuild_on(onk_ss_rt *ss)
 {
     uint32_t n = 0;
-    for (uint32_t i = 0; i < ss->n_order; i++)
-        if (ss->order[i]->state == ONK_TS_ON) ss->on[n++] = ss->order[i];
+    int timed = ss->rt->cfg.realtime;
+    for (uint32_t i = 0; i < ss->n_order; i++) {
+        onk_task_rt *ts = ss->order[i];
+        if (ts->state != ONK_TS_ON) continue;
+        ss->on[n] = ts;
+        onk_run *r = &ss->run[n++];
+        r->ts = ts;
+        r->cycle = timed ? NULL : ts->def->module->cycle;
+        r->in = ts->copies + ts->list_start[ONK_L_CYC_IN];
+        r->in_end = r->in + ts->list_len[ONK_L_CYC_IN];
+        r->out = ts->copies + ts->list_start[ONK_L_CYC_OUT];
+        r->out_end = r->out + ts->list_len[ONK_L_CYC_OUT];
+        r->f64 = ts->fchk + ts->fchk_start[ONK_L_CYC_OUT];
+        r->f32 = r->f64 + ts->fchk_n64[ONK_L_CYC_OUT];
+        r->f_end = r->f32 + ts->fchk_n32[ONK_L_CYC_OUT];
+        r->divisor = ts->def->divisor;
+        r->critical = ts->def->critical;
+    }
     ss->n_on = n;
     ss->on_dirty = 0;
 }
@@ -1707,15 +1764,16 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
     uint64_t tick = ss->tick;
     double time_s = ss_time_s(ss);
     int shared = rt->table_shared;
-    for (uint32_t i = 0; i < ss->n_on; i++) {
-        onk_task_rt *ts = ss->on[i];
-        if (ts->state != ONK_TS_ON) continue;
-        if (only_critical && !ts->def->critical) continue;
-        uint32_t div = ts->def->divisor;
-        int due = div == 1 ? 1 : div ? (tick % div) == 0 : ts->pending;
-        if (!due) continue;
-        ts->pending = 0;
-        task_cycle(rt, ts, tick, time_s, shared);
+    for (const onk_run *r = ss->run, *end = r + ss->n_on; r < end; r++) {
+        onk_task_rt *ts = r->ts;
+        if (ts->state != ONK_TS_ON) continue; /* left ON earlier in this pass */
+        if (only_critical && !r->critical) continue;
+        uint32_t div = r->divisor;
+        if (div != 1) {
+            if (div ? (tick % div) != 0 : !ts->pending) continue;
+            ts->pending = 0;
+        }
+        task_cycle(rt, r, tick, time_s, shared);
     }
 
     /* Aperiodic wake-ups on variable change (after all copy-outs). */
