@@ -38,8 +38,23 @@ typedef struct {
     uint32_t n;       /* elements                                            */
 } onk_fchk;
 
-/* Mutable data of one task. */
+/* A task as the cycle pass needs it: everything the pass reads, gathered
+ * when the task is created (set_copy_bytes), so that the pass follows no
+ * task tables. */
+struct onk_task_rt;
 typedef struct {
+    struct onk_task_rt *ts;
+    onk_fn cycle;                   /* its Cycle routine; NULL: call() it
+                                       (none, or the real-time clock times it) */
+    const onk_copy *in, *in_end;    /* its cycle copy-in list                 */
+    const onk_copy *out, *out_end;  /* its cycle copy-out list                */
+    const onk_fchk *f64, *f32, *f_end; /* its copy-out list's float slots    */
+    uint32_t divisor;               /* 1: every tick; 0: aperiodic; else N    */
+    int critical;
+} onk_run;
+
+/* Mutable data of one task. */
+typedef struct onk_task_rt {
     const onk_task *def;            /* table row                              */
     onk_task_state state;           /* while running                          */
     onk_ctx ctx;                    /* passed to every routine                */
@@ -64,6 +79,7 @@ typedef struct {
     uint32_t fchk_start[ONK_L_N];   /* first entry of each list in `fchk`     */
     uint32_t fchk_n64[ONK_L_N];     /* its double entries (first)             */
     uint32_t fchk_n32[ONK_L_N];     /* its float entries (after them)         */
+    onk_run run;                    /* for the cycle pass (set at creation)   */
     uint8_t *snapshot;              /* ONK_EV_VAR_CHANGE: capacity bytes of
                                        event_var as of the last check         */
     uint32_t snapshot_bytes;        /* bytes of snapshot                      */
@@ -84,20 +100,6 @@ typedef struct {
                                        task's period                          */
     uint64_t cycle_max_ns;          /* real time: longest Cycle               */
 } onk_task_rt;
-
-/* One ON task of a subsystem as its cycle pass needs it: everything the
- * pass reads, gathered when the set of ON tasks changes (rebuild_on), so
- * that the pass walks one array instead of following the task's tables. */
-typedef struct {
-    onk_task_rt *ts;
-    onk_fn cycle;                   /* its Cycle routine; NULL: call() it
-                                       (none, or the real-time clock times it) */
-    const onk_copy *in, *in_end;    /* its cycle copy-in list                 */
-    const onk_copy *out, *out_end;  /* its cycle copy-out list                */
-    const onk_fchk *f64, *f32, *f_end; /* its copy-out list's float slots    */
-    uint32_t divisor;               /* 1: every tick; 0: aperiodic; else N    */
-    int critical;
-} onk_run;
 
 /* Routines, as recorded for the watchdog (3 bits). */
 enum { ONK_R_NONE = 0, ONK_R_INIT, ONK_R_ON, ONK_R_CYCLE, ONK_R_OFF, ONK_R_KILL, ONK_R_ERROR, ONK_R_CLEAR };
@@ -134,6 +136,11 @@ typedef struct onk_ss_rt {
     int done;                       /* every step completed                   */
     uint8_t *need;                  /* [n_tasks] 1 if the current job needs
                                        the task (recomputed at boundaries)    */
+    int32_t need_job;               /* the job whose tasks `need` marks; -1:
+                                       none, -2: any set (cleared in full)   */
+    onk_task_rt **job_tasks;        /* every job's tasks in init order, job
+                                       after job (start-up)                   */
+    uint32_t *job_first;            /* [def->n_jobs] job j's first in it      */
     uint64_t timeout_ns;            /* the current job's timeout_s in ns (0:
                                        none), set when the job starts         */
     uint64_t *job_timeout_ns;       /* [def->n_jobs] each job's, start-up     */
@@ -145,7 +152,7 @@ typedef struct onk_ss_rt {
     uint32_t n_order;
     onk_task_rt **on;               /* [n_on] those ON, in init order; rebuilt
                                        when on_dirty                          */
-    onk_run *run;                   /* [n_on] the same, for the cycle pass    */
+    const onk_run **run;            /* [n_on] their `run`, for the cycle pass  */
     uint32_t n_on;
     int on_dirty;                   /* a task's state changed since          */
     onk_task_rt **ev;               /* [n_ev] its ONK_EV_VAR_CHANGE tasks     */

@@ -220,6 +220,8 @@ static void ss_say(FILE *f, const onk_ss_rt *ss, const char *fmt, ...)
     }
 }
 
+static uint32_t task_index(const onk_rt *rt, const onk_task_rt *ts) { return (uint32_t)(ts - rt->tasks); }
+
 static const onk_job *cur_job(const onk_ss_rt *ss)
 {
     return &ss->def->jobs[ss->def->steps[ss->step].job];
@@ -617,6 +619,22 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
             if (ts->snapshot) ss->ev[ss->n_ev++] = ts;
         }
         ss->on_dirty = 1;
+        /* each job's tasks in init order (the order of its On calls) */
+        uint32_t n_jt = 0;
+        for (uint32_t j = 0; j < ss->def->n_jobs; j++) n_jt += ss->def->jobs[j].n_tasks;
+        ss->job_tasks = calloc(n_jt ? n_jt : 1, sizeof *ss->job_tasks);
+        ss->job_first = calloc(ss->def->n_jobs ? ss->def->n_jobs : 1, sizeof *ss->job_first);
+        if (!ss->job_tasks || !ss->job_first) goto oom;
+        n_jt = 0;
+        for (uint32_t j = 0; j < ss->def->n_jobs; j++) {
+            const onk_job *jb = &ss->def->jobs[j];
+            ss->job_first[j] = n_jt;
+            for (uint32_t k = 0; k < jb->n_tasks; k++) ss->need[jb->tasks[k]] = 1;
+            for (uint32_t i = 0; i < ss->n_order; i++)
+                if (ss->need[task_index(rt, ss->order[i])]) ss->job_tasks[n_jt++] = ss->order[i];
+            for (uint32_t k = 0; k < jb->n_tasks; k++) ss->need[jb->tasks[k]] = 0;
+        }
+        ss->need_job = -1;
         if (pthread_cond_init(&ss->go, NULL) != 0) {
             fprintf(err, "onika: cannot create the runtime's locks\n");
             onk_rt_free(rt);
@@ -674,6 +692,8 @@ void onk_rt_free(onk_rt *rt)
         for (uint32_t s = 0; s < rt->prog->n_subsystems; s++) {
             free(rt->ss[s].need);
             free(rt->ss[s].job_timeout_ns);
+            free(rt->ss[s].job_tasks);
+            free(rt->ss[s].job_first);
             free(rt->ss[s].order);
             free(rt->ss[s].on);
             free(rt->ss[s].run);
@@ -994,6 +1014,19 @@ static void set_copy_bytes(onk_rt *rt, onk_task_rt *ts)
             else ts->fchk_n32[l] = n - first;
         }
     }
+    /* the cycle pass's view of the task */
+    onk_run *r = &ts->run;
+    r->ts = ts;
+    r->cycle = rt->cfg.realtime ? NULL : ts->def->module->cycle;
+    r->in = ts->copies + ts->list_start[ONK_L_CYC_IN];
+    r->in_end = r->in + ts->list_len[ONK_L_CYC_IN];
+    r->out = ts->copies + ts->list_start[ONK_L_CYC_OUT];
+    r->out_end = r->out + ts->list_len[ONK_L_CYC_OUT];
+    r->f64 = ts->fchk + ts->fchk_start[ONK_L_CYC_OUT];
+    r->f32 = r->f64 + ts->fchk_n64[ONK_L_CYC_OUT];
+    r->f_end = r->f32 + ts->fchk_n32[ONK_L_CYC_OUT];
+    r->divisor = ts->def->divisor;
+    r->critical = ts->def->critical;
 }
 
 /* Quick test: does a float slot of copy list l hold a NaN or an infinity
@@ -1326,13 +1359,23 @@ static int task_clear(onk_rt *rt, onk_task_rt *ts)
 /* jobs and reconfiguration                                            */
 /* ------------------------------------------------------------------ */
 
+/* need[] for the current step's job (none when done): only the marks of
+ * the job it last held are cleared, unless anything else was set. */
 static void compute_need(onk_rt *rt, onk_ss_rt *ss)
 {
-    memset(ss->need, 0, rt->prog->n_tasks ? rt->prog->n_tasks : 1);
+    if (ss->need_job == -2) {
+        memset(ss->need, 0, rt->prog->n_tasks ? rt->prog->n_tasks : 1);
+    } else if (ss->need_job >= 0) {
+        const onk_job *o = &ss->def->jobs[ss->need_job];
+        for (uint32_t i = 0; i < o->n_tasks; i++)
+            ss->need[o->tasks[i]] = 0;
+    }
+    ss->need_job = -1;
     if (ss->step >= ss->def->n_steps) return;
     const onk_job *j = cur_job(ss);
     for (uint32_t i = 0; i < j->n_tasks; i++)
         ss->need[j->tasks[i]] = 1;
+    ss->need_job = (int32_t)ss->def->steps[ss->step].job;
 }
 
 /* Is task t a sink of the current step's object? */
@@ -1383,14 +1426,15 @@ static int deliver_object(onk_rt *rt, onk_ss_rt *ss, char *why, size_t why_size)
     for (uint32_t i_ = (ss_)->n_order; i_-- > 0;)                                        \
         for (onk_task_rt *ts = (ss_)->order[i_]; ts; ts = NULL)
 
-static uint32_t task_index(const onk_rt *rt, const onk_task_rt *ts) { return (uint32_t)(ts - rt->tasks); }
 
 /* Turn On the needed tasks of the current step (init order) and wake the
  * aperiodic ones (job start event). */
 static void start_job_tasks(onk_rt *rt, onk_ss_rt *ss)
 {
-    FOR_INIT_ORDER(rt, ts, ss) {
-        if (!ss->need[task_index(rt, ts)]) continue;
+    if (ss->step >= ss->def->n_steps) return;
+    uint32_t j = ss->def->steps[ss->step].job;
+    for (onk_task_rt **tp = ss->job_tasks + ss->job_first[j], **end = tp + ss->def->jobs[j].n_tasks; tp < end; tp++) {
+        onk_task_rt *ts = *tp;
         ts->cycled_in_job = 0;
         task_on(rt, ts);
         if (ts->state == ONK_TS_ON && ts->def->divisor == 0)
@@ -1569,10 +1613,12 @@ int onk_rt_start(onk_rt *rt)
         onk_ss_rt *ss = &rt->ss[s];
         ss->step = 0;
         compute_need(rt, ss);
-        if (dynamic)
+        if (dynamic) {
             for (uint32_t j = 0; j < ss->def->n_jobs; j++)
                 for (uint32_t i = 0; i < ss->def->jobs[j].n_tasks; i++)
                     ss->need[ss->def->jobs[j].tasks[i]] = 1;
+            ss->need_job = -2;
+        }
         char why[ONK_ERRMSG_MAX + 64];
         if (!dynamic && deliver_object(rt, ss, why, sizeof why)) /* static: Init sees the object */
             return startup_failed(rt, ss, why);
@@ -1698,23 +1744,11 @@ static inline int postcond_now(onk_rt *rt, const onk_postcond *pc)
 static void rebuild_on(onk_ss_rt *ss)
 {
     uint32_t n = 0;
-    int timed = ss->rt->cfg.realtime;
     for (uint32_t i = 0; i < ss->n_order; i++) {
         onk_task_rt *ts = ss->order[i];
         if (ts->state != ONK_TS_ON) continue;
         ss->on[n] = ts;
-        onk_run *r = &ss->run[n++];
-        r->ts = ts;
-        r->cycle = timed ? NULL : ts->def->module->cycle;
-        r->in = ts->copies + ts->list_start[ONK_L_CYC_IN];
-        r->in_end = r->in + ts->list_len[ONK_L_CYC_IN];
-        r->out = ts->copies + ts->list_start[ONK_L_CYC_OUT];
-        r->out_end = r->out + ts->list_len[ONK_L_CYC_OUT];
-        r->f64 = ts->fchk + ts->fchk_start[ONK_L_CYC_OUT];
-        r->f32 = r->f64 + ts->fchk_n64[ONK_L_CYC_OUT];
-        r->f_end = r->f32 + ts->fchk_n32[ONK_L_CYC_OUT];
-        r->divisor = ts->def->divisor;
-        r->critical = ts->def->critical;
+        ss->run[n++] = &ts->run;
     }
     ss->n_on = n;
     ss->on_dirty = 0;
@@ -1764,7 +1798,8 @@ static int ss_tick(onk_rt *rt, onk_ss_rt *ss)
     uint64_t tick = ss->tick;
     double time_s = ss_time_s(ss);
     int shared = rt->table_shared;
-    for (const onk_run *r = ss->run, *end = r + ss->n_on; r < end; r++) {
+    for (const onk_run *const *rp = ss->run, *const *end = rp + ss->n_on; rp < end; rp++) {
+        const onk_run *r = *rp;
         onk_task_rt *ts = r->ts;
         if (ts->state != ONK_TS_ON) continue; /* left ON earlier in this pass */
         if (only_critical && !r->critical) continue;
