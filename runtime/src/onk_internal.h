@@ -141,6 +141,7 @@ typedef struct onk_ss_rt {
     onk_task_rt **job_tasks;        /* every job's tasks in init order, job
                                        after job (start-up)                   */
     uint32_t *job_first;            /* [def->n_jobs] job j's first in it      */
+    const onk_run **job_run;        /* the same tasks' `run`                  */
     uint64_t timeout_ns;            /* the current job's timeout_s in ns (0:
                                        none), set when the job starts         */
     uint64_t *job_timeout_ns;       /* [def->n_jobs] each job's, start-up     */
@@ -150,9 +151,14 @@ typedef struct onk_ss_rt {
     /* the subsystem's tasks, for the tick path (owned like the fields above) */
     onk_task_rt **order;            /* [n_order] its tasks in init order      */
     uint32_t n_order;
-    onk_task_rt **on;               /* [n_on] those ON, in init order; rebuilt
-                                       when on_dirty                          */
-    const onk_run **run;            /* [n_on] their `run`, for the cycle pass  */
+    onk_task_rt **on;               /* [n_on] those ON, in init order: on_buf
+                                       (rebuilt when on_dirty), or a job's
+                                       part of job_tasks when all its tasks
+                                       are ON                                 */
+    const onk_run **run;            /* [n_on] their `run`, for the cycle pass:
+                                       run_buf or a part of job_run           */
+    onk_task_rt **on_buf;           /* [its tasks]                            */
+    const onk_run **run_buf;        /* [its tasks]                            */
     uint32_t n_on;
     int on_dirty;                   /* a task's state changed since          */
     onk_task_rt **ev;               /* [n_ev] its ONK_EV_VAR_CHANGE tasks     */

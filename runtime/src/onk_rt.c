@@ -607,8 +607,8 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
                 n_ev += rt->tasks[t].snapshot != NULL;
             }
         ss->order = calloc(n_own ? n_own : 1, sizeof *ss->order);
-        ss->on = calloc(n_own ? n_own : 1, sizeof *ss->on);
-        ss->run = calloc(n_own ? n_own : 1, sizeof *ss->run);
+        ss->on = ss->on_buf = calloc(n_own ? n_own : 1, sizeof *ss->on);
+        ss->run = ss->run_buf = calloc(n_own ? n_own : 1, sizeof *ss->run);
         ss->ev = calloc(n_ev ? n_ev : 1, sizeof *ss->ev);
         if (!ss->need || !ss->job_timeout_ns || !ss->hist || !ss->order || !ss->on || !ss->run || !ss->ev)
             goto oom;
@@ -623,17 +623,22 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
         uint32_t n_jt = 0;
         for (uint32_t j = 0; j < ss->def->n_jobs; j++) n_jt += ss->def->jobs[j].n_tasks;
         ss->job_tasks = calloc(n_jt ? n_jt : 1, sizeof *ss->job_tasks);
-        ss->job_first = calloc(ss->def->n_jobs ? ss->def->n_jobs : 1, sizeof *ss->job_first);
-        if (!ss->job_tasks || !ss->job_first) goto oom;
+        ss->job_first = calloc(ss->def->n_jobs + 1, sizeof *ss->job_first);
+        ss->job_run = calloc(n_jt ? n_jt : 1, sizeof *ss->job_run);
+        if (!ss->job_tasks || !ss->job_first || !ss->job_run) goto oom;
         n_jt = 0;
         for (uint32_t j = 0; j < ss->def->n_jobs; j++) {
             const onk_job *jb = &ss->def->jobs[j];
             ss->job_first[j] = n_jt;
             for (uint32_t k = 0; k < jb->n_tasks; k++) ss->need[jb->tasks[k]] = 1;
             for (uint32_t i = 0; i < ss->n_order; i++)
-                if (ss->need[task_index(rt, ss->order[i])]) ss->job_tasks[n_jt++] = ss->order[i];
+                if (ss->need[task_index(rt, ss->order[i])]) {
+                    ss->job_run[n_jt] = &ss->order[i]->run;
+                    ss->job_tasks[n_jt++] = ss->order[i];
+                }
             for (uint32_t k = 0; k < jb->n_tasks; k++) ss->need[jb->tasks[k]] = 0;
         }
+        ss->job_first[ss->def->n_jobs] = n_jt;
         ss->need_job = -1;
         if (pthread_cond_init(&ss->go, NULL) != 0) {
             fprintf(err, "onika: cannot create the runtime's locks\n");
@@ -695,8 +700,9 @@ void onk_rt_free(onk_rt *rt)
             free(rt->ss[s].job_tasks);
             free(rt->ss[s].job_first);
             free(rt->ss[s].order);
-            free(rt->ss[s].on);
-            free(rt->ss[s].run);
+            free(rt->ss[s].on_buf);
+            free(rt->ss[s].run_buf);
+            free(rt->ss[s].job_run);
             free(rt->ss[s].ev);
             free(rt->ss[s].hist);
             if (rt->ss[s].go_ok)
@@ -1429,16 +1435,28 @@ static int deliver_object(onk_rt *rt, onk_ss_rt *ss, char *why, size_t why_size)
 
 /* Turn On the needed tasks of the current step (init order) and wake the
  * aperiodic ones (job start event). */
+/* Turn on the current job's tasks in init order (those ON stay ON).  The
+ * tasks no longer needed are OFF or killed by now, so when every task of
+ * the job is ON they are the subsystem's ON list: the job's prepared
+ * lists become the cycle pass's view, without a rebuild. */
 static void start_job_tasks(onk_rt *rt, onk_ss_rt *ss)
 {
     if (ss->step >= ss->def->n_steps) return;
-    uint32_t j = ss->def->steps[ss->step].job;
-    for (onk_task_rt **tp = ss->job_tasks + ss->job_first[j], **end = tp + ss->def->jobs[j].n_tasks; tp < end; tp++) {
+    uint32_t j = ss->def->steps[ss->step].job, first = ss->job_first[j], n = ss->job_first[j + 1] - first, on = 0;
+    for (onk_task_rt **tp = ss->job_tasks + first, **end = tp + n; tp < end; tp++) {
         onk_task_rt *ts = *tp;
         ts->cycled_in_job = 0;
         task_on(rt, ts);
-        if (ts->state == ONK_TS_ON && ts->def->divisor == 0)
-            ts->pending = 1;
+        if (ts->state == ONK_TS_ON) {
+            on++;
+            if (ts->def->divisor == 0) ts->pending = 1;
+        }
+    }
+    if (on == n) {
+        ss->on = ss->job_tasks + first;
+        ss->run = ss->job_run + first;
+        ss->n_on = n;
+        ss->on_dirty = 0;
     }
 }
 
@@ -1747,9 +1765,11 @@ static void rebuild_on(onk_ss_rt *ss)
     for (uint32_t i = 0; i < ss->n_order; i++) {
         onk_task_rt *ts = ss->order[i];
         if (ts->state != ONK_TS_ON) continue;
-        ss->on[n] = ts;
-        ss->run[n++] = &ts->run;
+        ss->on_buf[n] = ts;
+        ss->run_buf[n++] = &ts->run;
     }
+    ss->on = ss->on_buf;
+    ss->run = ss->run_buf;
     ss->n_on = n;
     ss->on_dirty = 0;
 }
