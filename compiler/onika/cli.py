@@ -193,8 +193,9 @@ def cmd_run(args) -> int:
 
 def tune_gc() -> None:
     """A run is short and builds many objects without cycles (a node per YAML
-    value): collect cycles less often. On a 1000-task job this saves about a
-    third of the CPU time (tests/bench, figure 6)."""
+    value): collect cycles less often. On a 1000-task job this saves about
+    15% of the CPU time (tests/bench, figure 6; a third while the per-document
+    loaders and the plan were still freed by the cycle collector)."""
     gc.set_threshold(100_000, 50, 100)
 
 
