@@ -198,7 +198,7 @@ def _compose(text: str):
     instead of crashing and tells where each alias is written."""
     longest = max(map(len, text.splitlines()), default=0)
     shallow = text.count("[") + text.count("{") + longest < C_SAFE_DEPTH
-    if shallow and not _ALIAS.search(text) and _CLoader is not None:
+    if shallow and not ("*" in text and _ALIAS.search(text)) and _CLoader is not None:  # no '*': no alias
         loader = _CLoader(text)
         try:
             return loader.get_single_node(), _C_SCALARS
