@@ -938,11 +938,8 @@ static uint64_t period_ns(const onk_rt *rt, const onk_task_rt *ts)
  * number of this entry and the routine (the watchdog thread times how long
  * it stays the same with its own clock: no clock call here); with --trace every call but Cycle is printed; in
  * real time a Cycle longer than the task's period is an overrun. */
-static int call(onk_rt *rt, onk_task_rt *ts, int r)
+static int call_fn(onk_rt *rt, onk_task_rt *ts, int r, onk_fn f)
 {
-    const onk_module *m = ts->def->module;
-    onk_fn f = r == ONK_R_INIT ? m->init : r == ONK_R_ON ? m->on : r == ONK_R_CYCLE ? m->cycle :
-               r == ONK_R_OFF ? m->off : r == ONK_R_KILL ? m->kill : r == ONK_R_ERROR ? m->error : m->clear;
     if (rt->cfg.trace && r != ONK_R_CYCLE)
         fprintf(rt->err, "onika: trace: task %s: %s\n", ts->def->name, routine_name[r]);
     if (!f) return r == ONK_R_ERROR ? ONK_ERR : ONK_OK;
@@ -962,6 +959,14 @@ static int call(onk_rt *rt, onk_task_rt *ts, int r)
                    "printed at the end)\n", ts->def->name, (double)d / 1e6, (double)per / 1e6);
     }
     return rc;
+}
+
+static int call(onk_rt *rt, onk_task_rt *ts, int r)
+{
+    const onk_module *m = ts->def->module;
+    onk_fn f = r == ONK_R_INIT ? m->init : r == ONK_R_ON ? m->on : r == ONK_R_CYCLE ? m->cycle :
+               r == ONK_R_OFF ? m->off : r == ONK_R_KILL ? m->kill : r == ONK_R_ERROR ? m->error : m->clear;
+    return call_fn(rt, ts, r, f);
 }
 
 static const char *msg_of(const onk_ctx *c) { return c->errmsg[0] ? c->errmsg : "(no message)"; }
@@ -1035,20 +1040,18 @@ static void set_copy_bytes(onk_rt *rt, onk_task_rt *ts)
     r->critical = ts->def->critical;
 }
 
-/* Quick test: does a float slot of copy list l hold a NaN or an infinity
- * (every exponent bit set)?  No branch per element; nonfinite() then
- * names the first one. */
-static inline int any_nonfinite(const onk_task_rt *ts, int l)
+
+/* Does a float slot in [f, f32) (doubles) or [f32, end) (floats) hold a
+ * NaN or an infinity (every exponent bit set)?  No branch per element:
+ * (bits & EXP) + the exponent's lowest bit carries into the sign bit
+ * exactly when every exponent bit is set; every slot has n >= 1. */
+static inline int run_nonfinite(const onk_fchk *f, const onk_fchk *f32, const onk_fchk *end)
 {
-    const onk_fchk *f = ts->fchk + ts->fchk_start[l];
-    const onk_fchk *e64 = f + ts->fchk_n64[l], *e32 = e64 + ts->fchk_n32[l];
-    /* (bits & EXP) + the exponent's lowest bit carries into the sign bit
-     * exactly when every exponent bit is set; every slot has n >= 1 */
     const uint64_t E = 0x7ff0000000000000ull, L = 0x0010000000000000ull;
     uint64_t bad = 0;
-    for (; f < e64; f++) { /* two elements at a time, then the odd one */
-        const uint8_t *p = f->p, *end = p + 8u * (f->n & ~1u);
-        for (; p < end; p += 16) {
+    for (; f < f32; f++) {
+        const uint8_t *p = f->p, *pe = p + 8u * (f->n & ~1u);
+        for (; p < pe; p += 16) {
             uint64_t b[2];
             memcpy(b, p, 16);
             bad |= ((b[0] & E) + L) | ((b[1] & E) + L);
@@ -1060,15 +1063,23 @@ static inline int any_nonfinite(const onk_task_rt *ts, int l)
         }
     }
     uint32_t bad32 = 0;
-    for (; f < e32; f++) {
-        const uint8_t *p = f->p, *end = p + 4u * f->n;
+    for (; f < end; f++) {
+        const uint8_t *p = f->p, *pe = p + 4u * f->n;
         do {
             uint32_t b;
             memcpy(&b, p, 4);
             bad32 |= (b & 0x7f800000u) + 0x00800000u;
-        } while ((p += 4) < end);
+        } while ((p += 4) < pe);
     }
     return ((bad >> 63) | (bad32 >> 31)) != 0;
+}
+
+/* Quick test: does a float slot of copy list l hold a NaN or an infinity?
+ * (run_nonfinite; nonfinite() then names the first one) */
+static inline int any_nonfinite(const onk_task_rt *ts, int l)
+{
+    const onk_fchk *f = ts->fchk + ts->fchk_start[l];
+    return run_nonfinite(f, f + ts->fchk_n64[l], f + ts->fchk_n64[l] + ts->fchk_n32[l]);
 }
 
 /* Is a float or double element of copy list l of task ts (in its local
@@ -1229,9 +1240,9 @@ static void task_on(onk_rt *rt, onk_task_rt *ts)
 {
     if (ts->state != ONK_TS_CREATED && ts->state != ONK_TS_OFF) return;
     set_time(rt, ts);
-    xfer(rt, ts, ONK_L_CYC_IN);
+    copy_in(rt, ts, ONK_L_CYC_IN, rt->table_shared);
     set_state(rt, ts, ONK_TS_ON);
-    if (call(rt, ts, ONK_R_ON) != ONK_OK)
+    if (call_fn(rt, ts, ONK_R_ON, ts->def->module->on) != ONK_OK)
         task_error(rt, ts, "on");
     if (ts->state == ONK_TS_ON && ts->snapshot) {
         const onk_var *v = &rt->prog->vars[ts->def->event_var];
@@ -1246,9 +1257,14 @@ static void task_off(onk_rt *rt, onk_task_rt *ts)
     if (ts->state != ONK_TS_ON) return;
     set_time(rt, ts);
     ts->pending = 0;
-    if (call(rt, ts, ONK_R_OFF) == ONK_OK) {
-        if (checked_out(rt, ts, "off")) /* else: suspended (ERROR) */
+    if (call_fn(rt, ts, ONK_R_OFF, ts->def->module->off) == ONK_OK) {
+        const onk_run *r = &ts->run;
+        if (!run_nonfinite(r->f64, r->f32, r->f_end)) {
+            copy_out(rt, ts, ONK_L_CYC_OUT, rt->table_shared);
             set_state(rt, ts, ONK_TS_OFF);
+        } else if (checked_out(rt, ts, "off")) { /* else: suspended (ERROR) */
+            set_state(rt, ts, ONK_TS_OFF);
+        }
     } else if (task_error(rt, ts, "off")) {
         set_state(rt, ts, ONK_TS_OFF);
     }
@@ -1277,37 +1293,6 @@ static __attribute__((noinline)) void task_cycle_trouble(onk_rt *rt, onk_task_rt
 {
     if ((rc == ONK_OK || task_error(rt, ts, "cycle")) && checked_out(rt, ts, "cycle"))
         ts->cycled_in_job = 1;
-}
-
-/* Does a float slot in [f64, f32) (doubles) or [f32, end) (floats) hold a
- * NaN or an infinity?  As any_nonfinite. */
-static inline int run_nonfinite(const onk_fchk *f, const onk_fchk *f32, const onk_fchk *end)
-{
-    const uint64_t E = 0x7ff0000000000000ull, L = 0x0010000000000000ull;
-    uint64_t bad = 0;
-    for (; f < f32; f++) {
-        const uint8_t *p = f->p, *pe = p + 8u * (f->n & ~1u);
-        for (; p < pe; p += 16) {
-            uint64_t b[2];
-            memcpy(b, p, 16);
-            bad |= ((b[0] & E) + L) | ((b[1] & E) + L);
-        }
-        if (f->n & 1u) {
-            uint64_t b;
-            memcpy(&b, p, 8);
-            bad |= (b & E) + L;
-        }
-    }
-    uint32_t bad32 = 0;
-    for (; f < end; f++) {
-        const uint8_t *p = f->p, *pe = p + 4u * f->n;
-        do {
-            uint32_t b;
-            memcpy(&b, p, 4);
-            bad32 |= (b & 0x7f800000u) + 0x00800000u;
-        } while ((p += 4) < pe);
-    }
-    return ((bad >> 63) | (bad32 >> 31)) != 0;
 }
 
 /* Copy-in, Cycle, copy-out of the ON task of run entry r at its
