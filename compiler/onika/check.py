@@ -195,6 +195,8 @@ class Workspace:
 
     def _with_object_types(self, m: Module) -> Optional[Module]:
         """Object-filled modifiers take their element type and shape from the object type."""
+        if not any(mod.object_type for mod in m.modifiers):
+            return m  # nothing to fill in: the module as it is (replace would make an equal copy)
         mods = []
         for mod in m.modifiers:
             if mod.object_type:

@@ -178,7 +178,8 @@ def _with_settings(t: Task, settings: dict, rn: dict[str, str]) -> Task:
     mods = tuple(settings.get((t.name, mv.modifier.name), mv) for mv in t.modifiers)
     mods = tuple(dataclasses.replace(mv, modifier=dataclasses.replace(mv.modifier, shape=_rs(mv.modifier.shape, rn)))
                  if mv.modifier.shape.kind == "symbolic" else mv for mv in mods)
-    ports = tuple((dataclasses.replace(p, shape=_rs(p.shape, rn)), rn.get(v, v)) for p, v in t.ports)
+    ports = tuple((dataclasses.replace(p, shape=_rs(p.shape, rn)) if p.shape.kind == "symbolic" else p, rn.get(v, v))
+                  for p, v in t.ports)  # only a symbolic shape changes (_rs)
     return dataclasses.replace(t, modifiers=mods, ports=ports)
 
 
