@@ -28,6 +28,7 @@ from .diagnostics import Note, Pos, Reporter
 MAX_BYTES = 4 * 1024 * 1024  # a document larger than this is refused (E007)
 MAX_DEPTH = 64               # nesting deeper than this is refused (E007)
 MAX_NODES = 200_000          # nodes after alias expansion (E007)
+_FIRST_READ = 1 << 16        # load_file reads this much first (every document so far fits)
 
 Scalar = Union[str, int, float, bool, None]
 
@@ -473,7 +474,12 @@ def load_file(path: str, shown: str, rep: Reporter) -> SourceFile:
     """Read and parse one file; shown is the path used in diagnostics."""
     try:
         with open(path, "rb") as f:
-            data = f.read(MAX_BYTES + 1)
+            # read(MAX_BYTES + 1) in two steps: asking for 4 MB at once allocates
+            # them, for documents of a few hundred bytes. A buffered read returns
+            # less than it was asked for only at the end of the file.
+            data = f.read(_FIRST_READ)
+            if len(data) == _FIRST_READ:
+                data += f.read(MAX_BYTES + 1 - _FIRST_READ)
     except OSError as e:
         rep.error("E007", Pos(shown, 1, 1), f"cannot read file: {e.strerror or e}")
         return SourceFile(shown, "", None)
