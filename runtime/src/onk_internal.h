@@ -101,6 +101,20 @@ typedef struct onk_task_rt {
     uint64_t cycle_max_ns;          /* real time: longest Cycle               */
 } onk_task_rt;
 
+/* What a dynamic switch from job `from` to job `to` touches (with an
+ * object: its sinks are turned off and on again), worked out once at
+ * start-up for every pair of consecutive jobs of a subsystem's steps.
+ * Ranges of onk_ss_rt.plan_tasks. */
+typedef struct {
+    uint32_t from, to;
+    int object;
+    uint32_t off, n_off;            /* ON tasks to turn off, reverse init order */
+    uint32_t on, n_on;              /* tasks to turn on, init order           */
+    uint32_t clr, n_clr;            /* needed by `from` only                  */
+    uint32_t set, n_set;            /* needed by `to` only                    */
+    uint32_t ap, n_ap;              /* aperiodic tasks of `to`: woken         */
+} onk_plan;
+
 /* Routines, as recorded for the watchdog (3 bits). */
 enum { ONK_R_NONE = 0, ONK_R_INIT, ONK_R_ON, ONK_R_CYCLE, ONK_R_OFF, ONK_R_KILL, ONK_R_ERROR, ONK_R_CLEAR };
 
@@ -142,6 +156,11 @@ typedef struct onk_ss_rt {
                                        after job (start-up)                   */
     uint32_t *job_first;            /* [def->n_jobs] job j's first in it      */
     const onk_run **job_run;        /* the same tasks' `run`                  */
+    onk_plan *plans;                /* [n_plans] dynamic switches (start-up)  */
+    uint32_t n_plans;
+    int32_t *step_plan;             /* [def->n_steps] plan of the switch into
+                                       step k (k >= 1), or -1                 */
+    onk_task_rt **plan_tasks;       /* the plans' task lists                  */
     uint64_t timeout_ns;            /* the current job's timeout_s in ns (0:
                                        none), set when the job starts         */
     uint64_t *job_timeout_ns;       /* [def->n_jobs] each job's, start-up     */

@@ -521,6 +521,106 @@ static int task_alloc(onk_rt *rt, uint32_t t, uint32_t mod_base)
     return 0;
 }
 
+/* A task list of plan_tasks being built: append ts. */
+static int plan_push(onk_ss_rt *ss, uint32_t *n, uint32_t *cap, onk_task_rt *ts)
+{
+    if (*n == *cap) {
+        uint32_t c = *cap ? 2 * *cap : 64;
+        onk_task_rt **p = realloc(ss->plan_tasks, c * sizeof *p);
+        if (!p) return -1;
+        ss->plan_tasks = p;
+        *cap = c;
+    }
+    ss->plan_tasks[(*n)++] = ts;
+    return 0;
+}
+
+/* Dynamic mode: the plan of every switch between consecutive steps of
+ * subsystem ss (one per distinct pair of jobs and object or not, found
+ * through a hash of the pairs).  need[] is scratch here (left all zero).
+ * Returns 0, or -1 when out of memory. */
+static int build_plans(onk_rt *rt, onk_ss_rt *ss)
+{
+    const onk_subsystem *d = ss->def;
+    uint32_t n_steps = d->n_steps, n_tasks = rt->prog->n_tasks;
+    ss->step_plan = malloc((n_steps ? n_steps : 1) * sizeof *ss->step_plan);
+    uint32_t hcap = 16;
+    while (hcap < 2 * n_steps) hcap *= 2;
+    int32_t *hash = malloc(hcap * sizeof *hash);
+    uint8_t *mark = calloc(n_tasks ? n_tasks : 1, 1); /* 1: in from, 2: in to, 4: sink of to */
+    ss->plans = malloc((n_steps ? n_steps : 1) * sizeof *ss->plans);
+    if (!ss->step_plan || !hash || !mark || !ss->plans) {
+        free(hash);
+        free(mark);
+        return -1;
+    }
+    for (uint32_t i = 0; i < hcap; i++) hash[i] = -1;
+    uint32_t n = 0, cap = 0;
+    int rc = 0;
+    if (n_steps) ss->step_plan[0] = -1;
+    for (uint32_t k = 1; k < n_steps && !rc; k++) {
+        uint32_t from = d->steps[k - 1].job, to = d->steps[k].job;
+        int object = d->steps[k].object >= 0;
+        uint64_t key = ((uint64_t)from << 32) | ((uint64_t)to << 1) | (uint64_t)object;
+        uint32_t h = (uint32_t)((key * 0x9e3779b97f4a7c15ull) >> 32) & (hcap - 1);
+        while (hash[h] >= 0) {
+            const onk_plan *q = &ss->plans[hash[h]];
+            if (q->from == from && q->to == to && q->object == object) break;
+            h = (h + 1) & (hcap - 1);
+        }
+        if (hash[h] >= 0) {
+            ss->step_plan[k] = hash[h];
+            continue;
+        }
+        onk_plan *pl = &ss->plans[ss->n_plans];
+        memset(pl, 0, sizeof *pl);
+        pl->from = from;
+        pl->to = to;
+        pl->object = object;
+        onk_task_rt **fb = ss->job_tasks + ss->job_first[from], **fe = ss->job_tasks + ss->job_first[from + 1];
+        onk_task_rt **tb = ss->job_tasks + ss->job_first[to], **te = ss->job_tasks + ss->job_first[to + 1];
+        for (onk_task_rt **t = fb; t < fe; t++) mark[task_index(rt, *t)] |= 1;
+        for (onk_task_rt **t = tb; t < te; t++) mark[task_index(rt, *t)] |= 2;
+        if (object)
+            for (uint32_t i = 0; i < d->jobs[to].n_sinks; i++) mark[d->jobs[to].sinks[i].task] |= 4;
+#define PUSH(ts) do { if (plan_push(ss, &n, &cap, (ts))) rc = -1; } while (0)
+        pl->off = n;
+        for (onk_task_rt **t = fe; t-- > fb;) {
+            uint8_t m = mark[task_index(rt, *t)];
+            if (!(m & 2) || (m & 4)) PUSH(*t);
+        }
+        pl->n_off = n - pl->off;
+        pl->on = n;
+        for (onk_task_rt **t = tb; t < te; t++) {
+            uint8_t m = mark[task_index(rt, *t)];
+            if (!(m & 1) || (m & 4)) PUSH(*t);
+        }
+        pl->n_on = n - pl->on;
+        pl->clr = n;
+        for (onk_task_rt **t = fb; t < fe; t++)
+            if (!(mark[task_index(rt, *t)] & 2)) PUSH(*t);
+        pl->n_clr = n - pl->clr;
+        pl->set = n;
+        for (onk_task_rt **t = tb; t < te; t++)
+            if (!(mark[task_index(rt, *t)] & 1)) PUSH(*t);
+        pl->n_set = n - pl->set;
+        pl->ap = n;
+        for (onk_task_rt **t = tb; t < te; t++)
+            if ((*t)->def->divisor == 0) PUSH(*t);
+        pl->n_ap = n - pl->ap;
+#undef PUSH
+        for (onk_task_rt **t = fb; t < fe; t++) mark[task_index(rt, *t)] = 0;
+        for (onk_task_rt **t = tb; t < te; t++) mark[task_index(rt, *t)] = 0;
+        if (object)
+            for (uint32_t i = 0; i < d->jobs[to].n_sinks; i++) mark[d->jobs[to].sinks[i].task] = 0;
+        hash[h] = (int32_t)ss->n_plans;
+        ss->step_plan[k] = (int32_t)ss->n_plans++;
+    }
+    free(hash);
+    free(mark);
+    return rc;
+}
+
 onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FILE *err, int *code)
 {
     *code = ONK_EXIT_STARTUP;
@@ -640,6 +740,7 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
         }
         ss->job_first[ss->def->n_jobs] = n_jt;
         ss->need_job = -1;
+        if (rt->cfg.mode == ONK_MODE_DYNAMIC && build_plans(rt, ss)) goto oom;
         if (pthread_cond_init(&ss->go, NULL) != 0) {
             fprintf(err, "onika: cannot create the runtime's locks\n");
             onk_rt_free(rt);
@@ -703,6 +804,9 @@ void onk_rt_free(onk_rt *rt)
             free(rt->ss[s].on_buf);
             free(rt->ss[s].run_buf);
             free(rt->ss[s].job_run);
+            free(rt->ss[s].plans);
+            free(rt->ss[s].step_plan);
+            free(rt->ss[s].plan_tasks);
             free(rt->ss[s].ev);
             free(rt->ss[s].hist);
             if (rt->ss[s].go_ok)
@@ -938,27 +1042,42 @@ static uint64_t period_ns(const onk_rt *rt, const onk_task_rt *ts)
  * number of this entry and the routine (the watchdog thread times how long
  * it stays the same with its own clock: no clock call here); with --trace every call but Cycle is printed; in
  * real time a Cycle longer than the task's period is an overrun. */
-static int call_fn(onk_rt *rt, onk_task_rt *ts, int r, onk_fn f)
+/* Routine f (routine r) of task ts, between the watchdog's marks. */
+static inline int call_marked(onk_task_rt *ts, int r, onk_fn f)
 {
-    if (rt->cfg.trace && r != ONK_R_CYCLE)
-        fprintf(rt->err, "onika: trace: task %s: %s\n", ts->def->name, routine_name[r]);
-    if (!f) return r == ONK_R_ERROR ? ONK_ERR : ONK_OK;
     ts->ctx.errmsg[0] = 0;
-    int timed = r == ONK_R_CYCLE && rt->cfg.realtime;
-    uint64_t t0 = timed ? mono_ns() : 0;
     /* the watchdog samples this: the same entry seen for too long is a hang */
     atomic_store_explicit(&ts->wd, (++ts->wd_entries << 3) | (uint64_t)r, memory_order_relaxed);
     int rc = f(&ts->ctx) == ONK_OK ? ONK_OK : ONK_ERR;
     atomic_store_explicit(&ts->wd, 0, memory_order_relaxed);
-    if (timed) {
-        uint64_t d = mono_ns() - t0, per = period_ns(rt, ts);
-        if (d > ts->cycle_max_ns) ts->cycle_max_ns = d;
-        if (d > per && ts->overruns++ == 0)
-            ss_say(rt->err, &rt->ss[ts->def->subsystem],
-                   "task %s: overrun: its Cycle took %.3f ms, longer than its period %.3f ms (the count is "
-                   "printed at the end)\n", ts->def->name, (double)d / 1e6, (double)per / 1e6);
-    }
     return rc;
+}
+
+/* A Cycle in real time: timed, and an overrun reported. */
+static __attribute__((noinline)) int call_timed(onk_rt *rt, onk_task_rt *ts, onk_fn f)
+{
+    uint64_t t0 = mono_ns();
+    int rc = call_marked(ts, ONK_R_CYCLE, f);
+    uint64_t d = mono_ns() - t0, per = period_ns(rt, ts);
+    if (d > ts->cycle_max_ns) ts->cycle_max_ns = d;
+    if (d > per && ts->overruns++ == 0)
+        ss_say(rt->err, &rt->ss[ts->def->subsystem],
+               "task %s: overrun: its Cycle took %.3f ms, longer than its period %.3f ms (the count is "
+               "printed at the end)\n", ts->def->name, (double)d / 1e6, (double)per / 1e6);
+    return rc;
+}
+
+static __attribute__((noinline)) void trace_call(onk_rt *rt, const onk_task_rt *ts, int r)
+{
+    fprintf(rt->err, "onika: trace: task %s: %s\n", ts->def->name, routine_name[r]);
+}
+
+static inline int call_fn(onk_rt *rt, onk_task_rt *ts, int r, onk_fn f)
+{
+    if (rt->cfg.trace && r != ONK_R_CYCLE) trace_call(rt, ts, r);
+    if (!f) return r == ONK_R_ERROR ? ONK_ERR : ONK_OK;
+    if (r == ONK_R_CYCLE && rt->cfg.realtime) return call_timed(rt, ts, f);
+    return call_marked(ts, r, f);
 }
 
 static int call(onk_rt *rt, onk_task_rt *ts, int r)
@@ -1312,10 +1431,7 @@ static inline void task_cycle(onk_rt *rt, const onk_run *r, uint64_t tick, doubl
     ts->cycles++;
     int rc;
     if (r->cycle) {
-        ts->ctx.errmsg[0] = 0;
-        atomic_store_explicit(&ts->wd, (++ts->wd_entries << 3) | (uint64_t)ONK_R_CYCLE, memory_order_relaxed);
-        rc = r->cycle(&ts->ctx) == ONK_OK ? ONK_OK : ONK_ERR;
-        atomic_store_explicit(&ts->wd, 0, memory_order_relaxed);
+        rc = call_marked(ts, ONK_R_CYCLE, r->cycle);
     } else {
         rc = call(rt, ts, ONK_R_CYCLE);
     }
@@ -1689,8 +1805,56 @@ static int static_reconfigure(onk_rt *rt, onk_ss_rt *ss)
  * deliver the object, On the needed tasks; they cycle at tick n+1. */
 static void rebuild_on(onk_ss_rt *ss);
 
+/* A dynamic switch by its plan, when the ON tasks are exactly those of the
+ * plan's `from` job (its prepared view is the ON list): the same calls, in
+ * the same order, as the general switch below, on the tasks that change
+ * only.  Only the new job's post-condition writer has its cycled_in_job
+ * reset for the tasks that stay ON (postcond_now reads no other). */
+static int planned_switch(onk_rt *rt, onk_ss_rt *ss, const onk_plan *pl)
+{
+    onk_task_rt *const *pt = ss->plan_tasks;
+    for (uint32_t i = 0; i < pl->n_off; i++)
+        task_off(rt, pt[pl->off + i]);
+    for (uint32_t i = 0; i < pl->n_clr; i++)
+        ss->need[task_index(rt, pt[pl->clr + i])] = 0;
+    for (uint32_t i = 0; i < pl->n_set; i++)
+        ss->need[task_index(rt, pt[pl->set + i])] = 1;
+    ss->need_job = (int32_t)pl->to;
+    if (pl->object) {
+        char why[ONK_ERRMSG_MAX + 64];
+        if (deliver_object(rt, ss, why, sizeof why))
+            return job_failed(rt, ss, why);
+    }
+    const onk_job *j = &ss->def->jobs[pl->to];
+    if (j->post.writer >= 0) rt->tasks[j->post.writer].cycled_in_job = 0;
+    uint32_t on = 0;
+    for (uint32_t i = 0; i < pl->n_on; i++) {
+        onk_task_rt *ts = pt[pl->on + i];
+        ts->cycled_in_job = 0;
+        task_on(rt, ts);
+        on += ts->state == ONK_TS_ON;
+    }
+    for (uint32_t i = 0; i < pl->n_ap; i++)
+        if (pt[pl->ap + i]->state == ONK_TS_ON) pt[pl->ap + i]->pending = 1;
+    if (on == pl->n_on) { /* every task of `to` is ON: its prepared view */
+        uint32_t first = ss->job_first[pl->to];
+        ss->on = ss->job_tasks + first;
+        ss->run = ss->job_run + first;
+        ss->n_on = ss->job_first[pl->to + 1] - first;
+        ss->on_dirty = 0;
+    }
+    return ONK_RUNNING;
+}
+
 static int dynamic_switch(onk_rt *rt, onk_ss_rt *ss)
 {
+    int32_t pi = ss->step_plan ? ss->step_plan[ss->step] : -1;
+    if (pi >= 0 && !ss->on_dirty) {
+        const onk_plan *pl = &ss->plans[pi];
+        uint32_t first = ss->job_first[pl->from];
+        if (ss->on == ss->job_tasks + first && ss->n_on == ss->job_first[pl->from + 1] - first)
+            return planned_switch(rt, ss, pl);
+    }
     compute_need(rt, ss);
     /* only tasks that are ON can be switched off: the ON list, reversed */
     if (ss->on_dirty) rebuild_on(ss);

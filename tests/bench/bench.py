@@ -75,7 +75,8 @@ def load_app(path: Path, build: Path):
     ws = Workspace([path], env=onika_env(build))
     app = ws.check_file(path.resolve())
     if app is None or ws.rep.error_count:
-        raise SystemExit(f"bench: {path} does not check:\n" + "\n".join(str(d) for d in ws.rep.diagnostics))
+        raise SystemExit(f"bench: {path} does not check:\n" +
+                         "\n".join(f"{d.pos}: {d.severity} {d.code}: {d.message}" for d in ws.rep.items))
     return ws, app
 
 

@@ -15,8 +15,9 @@ BENCH = Path(__file__).resolve().parent
 def test_bench_quick(tmp_path_factory):
     if subprocess.run(["pkg-config", "--exists", "urdfdom"]).returncode != 0:
         pytest.skip("urdfdom (liburdfdom-dev) is not installed")
-    r = subprocess.run([sys.executable, str(BENCH / "bench.py"), "--quick"], capture_output=True, text=True,
-                       timeout=300)
+    # its own build folder: a `make bench` running meanwhile rewrites build/docs
+    r = subprocess.run([sys.executable, str(BENCH / "bench.py"), "--quick", "--build", str(BENCH / "build-quick")],
+                       capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
     figures = re.findall(r"^FIGURE (\S+) .*: measured ratio [0-9.]+ \((goal (<=|>=) [0-9.]+\) (PASS|MISS)|no goal\))$",
                          r.stdout, re.M)
