@@ -130,7 +130,7 @@ typedef struct {
     int32_t to;                     /* step index, or n_steps: "done"         */
 } onk_trans;
 
-#define ONK_TRANS_CAP 256u          /* records per subsystem before the
+#define ONK_TRANS_CAP 4096u         /* records per subsystem before the
                                        producer formats them itself          */
 
 /* Mutable data of one subsystem.  Everything but the fields marked "sync"

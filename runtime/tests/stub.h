@@ -73,8 +73,8 @@ void probes_reset(void);
 extern const onk_program prog_basic;     /* consts, copy semantics, divisor, events */
 extern const onk_program prog_timeout;   /* job that never completes, timeout 0.05 s */
 extern const onk_program prog_switch;    /* two jobs: static vs dynamic             */
-#define ONK_TEST_MANY_STEPS 1000
-extern const onk_program prog_many_switches; /* prog_switch's jobs alternating, 1000 steps */
+#define ONK_TEST_MANY_STEPS 10000
+extern const onk_program prog_many_switches; /* prog_switch's jobs alternating, 10000 steps */
 void many_steps_fill(void);                /* before using prog_many_switches        */
 extern const onk_program prog_objects;   /* job with an object, used twice          */
 extern const onk_program prog_initfail;  /* a task whose init fails                 */

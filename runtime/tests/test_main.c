@@ -75,7 +75,7 @@ static void check_has_(const char *hay, const char *needle, int want, const char
 /* running programs                                                    */
 /* ------------------------------------------------------------------ */
 
-static char g_out[65536], g_err[65536];
+static char g_out[1 << 20], g_err[65536];
 
 static void slurp(FILE *f, char *buf, size_t cap)
 {
