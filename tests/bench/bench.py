@@ -351,12 +351,16 @@ def fig5(exe, q):
         ra, rb, rc = harness(exe, reps, n, [f"gen:p_{robot}", f"replay:{ARM[robot]}", f"mjstep:{ARM[robot]}"],
                              record_forces=True)
         check_rc(ra + rb + rc)
-        sa, sb, sc = ([r["ticks"] / r["wall_ns"] * 1e9 for r in rs] for rs in (ra, rb, rc))
-        ma, mb, mc = (statistics.median(x) for x in (sa, sb, sc))
+        # steps per second = 1 / the median step (tick) time, as the other figures take medians of ticks;
+        # the runs' wall-clock steps/s are printed too (a run of 10 ms is one sample there: noisier)
+        ma, mb, mc = (1e9 / statistics.median(samples(rs)) for rs in (ra, rb, rc))
+        wa, wb = (statistics.median(r["ticks"] / r["wall_ns"] * 1e9 for r in rs) for rs in (ra, rb))
         figure(f"5 steps/s of the generated move_to vs bare mj_step, same forces ({robot}, {gen.NDOF[robot]} DOF)",
                ma / mb, 0.95, ">=")
-        detail(f"generated: {ma:,.0f} steps/s; bare mj_step replaying its forces: {mb:,.0f} steps/s (medians of "
-               f"{reps} runs of {n} steps)")
+        detail(f"generated: {ma:,.0f} steps/s; bare mj_step replaying its forces: {mb:,.0f} steps/s (from the "
+               f"median step of {reps} runs of {n} steps)")
+        detail(f"whole runs (median of {reps} runs' steps / wall time): {wa:,.0f} vs {wb:,.0f} steps/s, "
+               f"ratio {wa / wb:.3f}")
         detail(f"against a bare mj_step loop whose arm floats still (gravity cancelled, less physics): "
                f"{mc:,.0f} steps/s, ratio {ma / mc:.3f}")
         # Where the difference is: the same runs again with every mj_step call timed.
