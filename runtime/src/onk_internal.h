@@ -55,8 +55,18 @@ typedef struct {
 
 /* Mutable data of one task. */
 typedef struct onk_task_rt {
+    /* what a Cycle touches comes first, in as few cache lines as it can */
     const onk_task *def;            /* table row                              */
     onk_task_state state;           /* while running                          */
+    int cycled_in_job;              /* has cycled since its job started       */
+    int pending;                    /* aperiodic: woken, cycles next tick     */
+    uint64_t cycles;                /* Cycle calls so far                     */
+    _Atomic uint64_t wd;            /* watchdog: (entry number << 3) | ONK_R_*
+                                       while one of the task's routines runs,
+                                       else 0 (relaxed stores, no clock)     */
+    uint64_t wd_entries;            /* routine entries so far (the task's
+                                       running thread only)                  */
+    onk_run run;                    /* for the cycle pass (set at creation)   */
     onk_ctx ctx;                    /* passed to every routine                */
     uint8_t *local;                 /* local state variable table (bytes:
                                        local_size), start-up                  */
@@ -79,20 +89,11 @@ typedef struct onk_task_rt {
     uint32_t fchk_start[ONK_L_N];   /* first entry of each list in `fchk`     */
     uint32_t fchk_n64[ONK_L_N];     /* its double entries (first)             */
     uint32_t fchk_n32[ONK_L_N];     /* its float entries (after them)         */
-    onk_run run;                    /* for the cycle pass (set at creation)   */
     uint8_t *snapshot;              /* ONK_EV_VAR_CHANGE: capacity bytes of
                                        event_var as of the last check         */
     uint32_t snapshot_bytes;        /* bytes of snapshot                      */
-    uint64_t cycles;                /* Cycle calls so far                     */
-    int cycled_in_job;              /* has cycled since its job started       */
-    int pending;                    /* aperiodic: woken, cycles next tick     */
     int report;                     /* entered ERROR; job control not told yet */
     int init_failed;                /* the last creation failed in Init        */
-    _Atomic uint64_t wd;            /* watchdog: (entry number << 3) | ONK_R_*
-                                       while one of the task's routines runs,
-                                       else 0 (relaxed stores, no clock)     */
-    uint64_t wd_entries;            /* routine entries so far (the task's
-                                       running thread only)                  */
     uint64_t wd_seen;               /* watchdog thread only: last `wd` seen  */
     uint64_t wd_since_ns;           /* watchdog thread only: when it first saw
                                        wd_seen (its own clock)                */
