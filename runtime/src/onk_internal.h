@@ -58,7 +58,10 @@ typedef struct onk_task_rt {
     /* what a Cycle touches comes first, in as few cache lines as it can */
     const onk_task *def;            /* table row                              */
     onk_task_state state;           /* while running                          */
-    int cycled_in_job;              /* has cycled since its job started       */
+    int cycled_in_job;              /* has cycled since its job started (read
+                                       only for the job's post-condition
+                                       writer; a planned switch resets it for
+                                       that writer and the tasks turned on) */
     int pending;                    /* aperiodic: woken, cycles next tick     */
     uint64_t cycles;                /* Cycle calls so far                     */
     _Atomic uint64_t wd;            /* watchdog: (entry number << 3) | ONK_R_*
