@@ -930,27 +930,31 @@ int onk_apply_set(onk_rt *rt, const char *spec)
 /* state variable transfers                                            */
 /* ------------------------------------------------------------------ */
 
-/* Copy list l of task ts in (global -> local) or out, as one complete set
- * under the table lock; `shared` is rt->table_shared (read once by the
- * caller: it does not change after start-up). */
-static inline void copy_in(onk_rt *rt, const onk_task_rt *ts, int l, int shared)
+/* The copy entries [c, end) in (global -> local, in = 1) or out, as one
+ * complete set under the table lock; `shared` is rt->table_shared (read
+ * once by the caller: it does not change after start-up). */
+static inline void copy_range(onk_rt *rt, const onk_copy *c, const onk_copy *end, int in, int shared)
 {
-    const onk_copy *c = ts->copies + ts->list_start[l], *end = c + ts->list_len[l];
     if (c == end) return;
     if (shared) pthread_mutex_lock(&rt->lock);
-    for (; c < end; c++)
-        memcpy(c->l, c->g, c->bytes);
+    if (in)
+        for (; c < end; c++) memcpy(c->l, c->g, c->bytes);
+    else
+        for (; c < end; c++) memcpy(c->g, c->l, c->bytes);
     if (shared) pthread_mutex_unlock(&rt->lock);
+}
+
+/* Copy list l of task ts in or out (copy_range). */
+static inline void copy_in(onk_rt *rt, const onk_task_rt *ts, int l, int shared)
+{
+    const onk_copy *c = ts->copies + ts->list_start[l];
+    copy_range(rt, c, c + ts->list_len[l], 1, shared);
 }
 
 static inline void copy_out(onk_rt *rt, const onk_task_rt *ts, int l, int shared)
 {
-    const onk_copy *c = ts->copies + ts->list_start[l], *end = c + ts->list_len[l];
-    if (c == end) return;
-    if (shared) pthread_mutex_lock(&rt->lock);
-    for (; c < end; c++)
-        memcpy(c->g, c->l, c->bytes);
-    if (shared) pthread_mutex_unlock(&rt->lock);
+    const onk_copy *c = ts->copies + ts->list_start[l];
+    copy_range(rt, c, c + ts->list_len[l], 0, shared);
 }
 
 static void xfer(onk_rt *rt, onk_task_rt *ts, int l)
@@ -1422,12 +1426,7 @@ static inline void task_cycle(onk_rt *rt, const onk_run *r, uint64_t tick, doubl
     onk_task_rt *ts = r->ts;
     ts->ctx.tick = tick;
     ts->ctx.time_s = time_s;
-    if (r->in != r->in_end) {
-        if (shared) pthread_mutex_lock(&rt->lock);
-        for (const onk_copy *c = r->in; c < r->in_end; c++)
-            memcpy(c->l, c->g, c->bytes);
-        if (shared) pthread_mutex_unlock(&rt->lock);
-    }
+    copy_range(rt, r->in, r->in_end, 1, shared);
     ts->cycles++;
     int rc;
     if (r->cycle) {
@@ -1436,12 +1435,7 @@ static inline void task_cycle(onk_rt *rt, const onk_run *r, uint64_t tick, doubl
         rc = call(rt, ts, ONK_R_CYCLE);
     }
     if (rc == ONK_OK && !run_nonfinite(r->f64, r->f32, r->f_end)) {
-        if (r->out != r->out_end) {
-            if (shared) pthread_mutex_lock(&rt->lock);
-            for (const onk_copy *c = r->out; c < r->out_end; c++)
-                memcpy(c->g, c->l, c->bytes);
-            if (shared) pthread_mutex_unlock(&rt->lock);
-        }
+        copy_range(rt, r->out, r->out_end, 0, shared);
         ts->cycled_in_job = 1;
     } else {
         task_cycle_trouble(rt, ts, rc);
