@@ -169,20 +169,47 @@ def build_harness(build: Path, n_switches: int) -> tuple[Path, dict]:
 
 # --------------------------------------------------------------------------- measuring
 
+PROCS = 3  # the repetitions of a comparison are split over this many harness processes
+
+
 def harness(exe: Path, reps: int, n: int, runners: list[str], time_mjstep: bool = False,
             record_forces: bool = False) -> list[list[dict]]:
-    """Run the runners alternately (A, B, A, B, ...) in one process; returns,
-    per runner, its records (one per repetition).  record_forces: every gen:
-    run records the joint forces it applies, for a replay: runner after it."""
+    """Run the runners alternately (A, B, A, B, ...); returns, per runner,
+    its records (one per repetition, each tagged with its process in
+    "proc").  The repetitions are split over up to PROCS processes, one
+    after the other: this machine's speed can change from one process to
+    the next while staying steady within one (seen here: the same binary at
+    1a 1.15 in one process, 1.44 in the next), and one process would stand
+    for one of those states only.  record_forces: every
+    gen: run records the joint forces it applies, for a replay: runner
+    after it (in the same process)."""
     out = exe.parent / "out.jsonl"
     env = {**os.environ, **({"BENCH_TIME_MJSTEP": "1"} if time_mjstep else {}),
            **({"BENCH_RECORD_FORCES": "1"} if record_forces else {})}
-    run([str(exe), "run", str(out), str(reps), str(n), *runners], cwd=str(exe.parent), env=env)
+    procs = min(PROCS, reps)
     recs: list[list[dict]] = [[] for _ in runners]
-    for line in out.read_text().splitlines():
-        r = json.loads(line)
-        recs[r["runner"]].append(r)
+    for k in range(procs):
+        share = reps // procs + (k < reps % procs)
+        run([str(exe), "run", str(out), str(share), str(n), *runners], cwd=str(exe.parent), env=env)
+        for line in out.read_text().splitlines():
+            r = json.loads(line)
+            r["proc"] = k
+            recs[r["runner"]].append(r)
     return recs
+
+
+def per_process(ra: list[dict], rb: list[dict], per_a: int = 1, per_b: int = 1) -> str:
+    """The ratio of medians A / B in each process, for the detail lines:
+    their spread shows how much the machine's state moved the figure."""
+    procs = sorted({r["proc"] for r in ra})
+    if len(procs) < 2:
+        return ""
+    rs = []
+    for k in procs:
+        sa = samples([r for r in ra if r["proc"] == k])
+        sb = samples([r for r in rb if r["proc"] == k])
+        rs.append(statistics.median(sa) / per_a / (statistics.median(sb) / per_b))
+    return f"per process ({len(procs)} processes, one after the other): " + ", ".join(f"{r:.3f}" for r in rs)
 
 
 SKIP = 5   # first ticks of every repetition left out (warm-up)
@@ -236,11 +263,14 @@ def compare_cycles(exe, reps, n, a: str, b: str, label_a: str, label_b: str, per
     for lab, s, m, per, spec in ((label_a, sa, ma, per_a, a), (label_b, sb, mb, per_b, b)):
         detail(f"{lab} [{spec}]: median {us(m)}{' per task' if per > 1 else ' per tick'}, "
                f"p90 {us(pct(s, 90) / per)}, {len(s)} ticks in {reps} runs")
+    spread = per_process(ra, rb, per_a, per_b)
+    if spread:
+        detail(spread)
     return ma / mb, ma, mb
 
 
 def fig1(exe, q):
-    reps, nc, nm = (1, 200, 100) if q else (21, 20000, 4000)
+    reps, nc, nm = (PROCS, 200, 100) if q else (21, 20000, 4000)  # quick: one run per process
     print("\n== 1. Executive overhead", flush=True)
     r, ma, mb = compare_cycles(exe, reps, nc, "gen:p_cheap", "hand:cheap", "generated move_to (cheap plant)",
                                "hand-written loop, same calls and copies")
@@ -279,6 +309,9 @@ def fig2(exe, q, tasks):
     detail(f"move_to (cheap plant) + 32 created, off tasks: median {us(statistics.median(sa))}; "
            f"without them: {us(statistics.median(sb))} ({len(sa)}, {len(sb)} ticks)")
     figure("2a 32 idle tasks vs none (move_to, cheap plant)", r, 1.02)
+    spread = per_process(ra, rb)
+    if spread:
+        detail(spread)
     detail(f"cost of the 32 idle tasks per tick: {us(statistics.median(sa) - statistics.median(sb))}")
     r2, ma, mb = compare_cycles(exe, reps, nm, "gen:p_arm3_idle32", "gen:p_arm3", "MuJoCo arm3 + 32 idle tasks",
                                 "MuJoCo arm3 alone")

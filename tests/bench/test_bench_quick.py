@@ -25,5 +25,6 @@ def test_bench_quick(tmp_path_factory):
     for want in ("1a", "1b", "2a", "2b", "3", "4", "5", "6a", "6b", "6c"):
         assert want in numbers, f"figure {want} missing:\n{r.stdout}"
     assert "no cycle lost" in r.stdout
+    assert re.search(r"^    per process \(3 processes, one after the other\): [0-9.]+, [0-9.]+, [0-9.]+$", r.stdout, re.M)
     assert "ros2_control" in r.stdout
     assert "== Summary" in r.stdout
