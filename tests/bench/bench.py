@@ -392,6 +392,9 @@ def fig5(exe, q):
                ma / mb, 0.95, ">=")
         detail(f"generated: {ma:,.0f} steps/s; bare mj_step replaying its forces: {mb:,.0f} steps/s (from the "
                f"median step of {reps} runs of {n} steps)")
+        spread = per_process(rb, ra)  # steps/s A / B = median step B / A
+        if spread:
+            detail(spread)
         detail(f"whole runs (median of {reps} runs' steps / wall time): {wa:,.0f} vs {wb:,.0f} steps/s, "
                f"ratio {wa / wb:.3f}")
         detail(f"against a bare mj_step loop whose arm floats still (gravity cancelled, less physics): "
