@@ -180,9 +180,9 @@ def harness(exe: Path, reps: int, n: int, runners: list[str], time_mjstep: bool 
     after the other: this machine's speed can change from one process to
     the next while staying steady within one (seen here: the same binary at
     1a 1.15 in one process, 1.44 in the next), and one process would stand
-    for one of those states only.  record_forces: every
-    gen: run records the joint forces it applies, for a replay: runner
-    after it (in the same process)."""
+    for one of those states only.  record_forces: every gen: run records
+    the joint forces it applies, for a replay: runner after it (in the
+    same process)."""
     out = exe.parent / "out.jsonl"
     env = {**os.environ, **({"BENCH_TIME_MJSTEP": "1"} if time_mjstep else {}),
            **({"BENCH_RECORD_FORCES": "1"} if record_forces else {})}
@@ -198,18 +198,19 @@ def harness(exe: Path, reps: int, n: int, runners: list[str], time_mjstep: bool 
     return recs
 
 
-def per_process(ra: list[dict], rb: list[dict], per_a: int = 1, per_b: int = 1) -> str:
-    """The ratio of medians A / B in each process, for the detail lines:
-    their spread shows how much the machine's state moved the figure."""
+def detail_per_process(ra: list[dict], rb: list[dict], per_a: int = 1, per_b: int = 1) -> None:
+    """A detail line with the ratio of medians A / B in each process (none
+    for a single process): their spread shows how much the machine's state
+    moved the figure."""
     procs = sorted({r["proc"] for r in ra})
     if len(procs) < 2:
-        return ""
+        return
     rs = []
     for k in procs:
         sa = samples([r for r in ra if r["proc"] == k])
         sb = samples([r for r in rb if r["proc"] == k])
         rs.append(statistics.median(sa) / per_a / (statistics.median(sb) / per_b))
-    return f"per process ({len(procs)} processes, one after the other): " + ", ".join(f"{r:.3f}" for r in rs)
+    detail(f"per process ({len(procs)} processes, one after the other): " + ", ".join(f"{r:.3f}" for r in rs))
 
 
 SKIP = 5   # first ticks of every repetition left out (warm-up)
@@ -263,9 +264,7 @@ def compare_cycles(exe, reps, n, a: str, b: str, label_a: str, label_b: str, per
     for lab, s, m, per, spec in ((label_a, sa, ma, per_a, a), (label_b, sb, mb, per_b, b)):
         detail(f"{lab} [{spec}]: median {us(m)}{' per task' if per > 1 else ' per tick'}, "
                f"p90 {us(pct(s, 90) / per)}, {len(s)} ticks in {reps} runs")
-    spread = per_process(ra, rb, per_a, per_b)
-    if spread:
-        detail(spread)
+    detail_per_process(ra, rb, per_a, per_b)
     return ma / mb, ma, mb
 
 
@@ -309,9 +308,7 @@ def fig2(exe, q, tasks):
     detail(f"move_to (cheap plant) + 32 created, off tasks: median {us(statistics.median(sa))}; "
            f"without them: {us(statistics.median(sb))} ({len(sa)}, {len(sb)} ticks)")
     figure("2a 32 idle tasks vs none (move_to, cheap plant)", r, 1.02)
-    spread = per_process(ra, rb)
-    if spread:
-        detail(spread)
+    detail_per_process(ra, rb)
     detail(f"cost of the 32 idle tasks per tick: {us(statistics.median(sa) - statistics.median(sb))}")
     r2, ma, mb = compare_cycles(exe, reps, nm, "gen:p_arm3_idle32", "gen:p_arm3", "MuJoCo arm3 + 32 idle tasks",
                                 "MuJoCo arm3 alone")
@@ -392,9 +389,7 @@ def fig5(exe, q):
                ma / mb, 0.95, ">=")
         detail(f"generated: {ma:,.0f} steps/s; bare mj_step replaying its forces: {mb:,.0f} steps/s (from the "
                f"median step of {reps} runs of {n} steps)")
-        spread = per_process(rb, ra)  # steps/s A / B = median step B / A
-        if spread:
-            detail(spread)
+        detail_per_process(rb, ra)  # steps/s A / B = median step B / A
         detail(f"whole runs (median of {reps} runs' steps / wall time): {wa:,.0f} vs {wb:,.0f} steps/s, "
                f"ratio {wa / wb:.3f}")
         detail(f"against a bare mj_step loop whose arm floats still (gravity cancelled, less physics): "
