@@ -19,8 +19,8 @@
  * Generated code must guard the contract:
  *
  *     #include "onika.h"
- *     #if ONK_ABI_VERSION != 1
- *     #error "this program was generated for Onika runtime ABI 1"
+ *     #if ONK_ABI_VERSION != 2
+ *     #error "this program needs Onika runtime ABI 2: rebuild it with the onika that matches this onika.h"
  *     #endif
  *     ...tables...
  *     const onk_program onk_generated_program = { .abi_version = ONK_ABI_VERSION, ... };
@@ -363,7 +363,9 @@ extern "C" {
 /* Version of this contract.  Bump on any change to the tables or the module
  * interface.  Generated code checks it with #error and also stores it in
  * onk_program.abi_version, which onk_main checks at run time. */
-#define ONK_ABI_VERSION 1
+#define ONK_ABI_VERSION 2   /* 2: 2 KiB task messages; units on variables and
+                                  modifiers; the program's source documents;
+                                  onk_ctx.rt (module services)               */
 
 /* ===================================================================== */
 /* EXIT CODES (returned by onk_main)                                      */
@@ -394,7 +396,8 @@ extern "C" {
 #define ONK_RUNNING (-1)
 
 /* Fixed sizes (no allocation while running). */
-#define ONK_ERRMSG_MAX 160     /* bytes of a task's error message, incl. NUL    */
+#define ONK_ERRMSG_MAX 2048    /* bytes of a task's error message, incl. NUL:
+                                  room for two paths of 512 bytes and text   */
 #define ONK_HIST_BINS 10000    /* real-time lateness histogram: 1 us bins       */
 
 /* ===================================================================== */
@@ -426,6 +429,8 @@ typedef struct {
                              is created                                      */
     const void *init;     /* NULL (zeros) or `capacity` elements of `type`:
                              initial contents of the global table            */
+    const char *unit;     /* unit of the values, for people ("rad", "N*m"):
+                             NULL or "" when none (run log metadata)         */
 } onk_var;
 
 /* Port direction, as declared by the module (seed 4.3.2). */
@@ -480,6 +485,7 @@ typedef struct {
                              length when the task is created                 */
     const char *str_dflt; /* ONK_MOD_STRING: default (NULL: "")               */
     double min, max;      /* inclusive range for every element (numeric)      */
+    const char *unit;     /* unit, for people; NULL or "" when none           */
 } onk_modifier;
 
 /* Module routine: returns ONK_OK or ONK_ERR (after onk_fail()).
@@ -609,6 +615,13 @@ typedef struct {
 
 typedef enum { ONK_MODE_STATIC = 0, ONK_MODE_DYNAMIC = 1 } onk_mode;
 
+/* A document the program was generated from (run log metadata). */
+typedef struct {
+    const char *path;     /* as the compiler names it, relative to the
+                             application's folder where it can be           */
+    const char *sha256;   /* hex digest of the file's bytes                  */
+} onk_source;
+
 /* The whole generated program. */
 typedef struct {
     uint32_t abi_version;              /* = ONK_ABI_VERSION                  */
@@ -626,6 +639,9 @@ typedef struct {
     const onk_object *objects;         /* [n_objects]                        */
     uint32_t n_objects;
     onk_mode default_mode;             /* mode when --mode is not given      */
+    const onk_source *sources;         /* [n_sources] documents it was built
+                                          from (NULL: none recorded)         */
+    uint32_t n_sources;
 } onk_program;
 
 /* ===================================================================== */
@@ -658,6 +674,9 @@ typedef struct onk_ctx {
     double time_s;                  /* tick * tick_ns, seconds               */
     double dt_s;                    /* period: tick_ns * divisor, seconds
                                        (tick_ns for aperiodic tasks)         */
+    struct onk_rt *rt;              /* the runtime running the task (opaque),
+                                       for the module services below; NULL
+                                       in a context made by hand (tests)     */
     char errmsg[ONK_ERRMSG_MAX];    /* set by onk_fail; read by job control  */
 } onk_ctx;
 
@@ -688,6 +707,36 @@ static inline int onk_reconfiguring(const onk_ctx *ctx)
  * return ONK_ERR, so a routine can `return onk_fail(ctx, "...", ...);`. */
 int onk_fail(onk_ctx *ctx, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
+
+/* ===================================================================== */
+/* MODULE SERVICES: what a routine may ask of the runtime                 */
+/* ===================================================================== */
+
+/* Names for the elements of every vector whose length is the integer
+ * out-const on port `port` (NDOF): names[i] is element i, for example a
+ * robot's joint names, so that a run log's columns read q[shoulder_pan]
+ * instead of q[0].  Call it in Init; the runtime copies the names (at most
+ * ONK_NAME_MAX - 1 bytes each; longer ones, empty ones and repeated ones
+ * keep the index).  Returns ONK_OK, or ONK_ERR when port is not an
+ * out-const port of the task.  In a context made by hand (ctx->rt NULL) it
+ * does nothing and returns ONK_OK. */
+#define ONK_NAME_MAX 64
+int onk_name_elements(onk_ctx *ctx, uint32_t port, const char *const *names, uint32_t n);
+
+/* A run log written by a module (the `logger` module): the same CSV and
+ * metadata file as the program's --log (see RUN LOG), whose columns are the
+ * task's input ports (in-var and in-both; the constants among its inputs go
+ * to the metadata).  Open it in Init (NULL on failure, with the reason set
+ * as by onk_fail), add a row in each Cycle from the values just copied in
+ * (no I/O, no allocation: the row goes to a ring that the runtime's log
+ * thread writes out; in real time a full ring drops the row, counted in the
+ * metadata), close it in Kill (every row written, the metadata completed;
+ * ONK_ERR with a message if writing failed).  The time and cycle columns
+ * are the task's ctx->time_s and ctx->tick. */
+typedef struct onk_runlog onk_runlog;
+onk_runlog *onk_log_open_inputs(onk_ctx *ctx, const char *path);
+int onk_log_inputs(onk_ctx *ctx, onk_runlog *log);
+int onk_log_close_inputs(onk_ctx *ctx, onk_runlog *log);
 
 /* ===================================================================== */
 /* ENTRY POINTS (called by generated code)                                */
