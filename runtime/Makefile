@@ -12,7 +12,7 @@ ALL_CFLAGS = -std=c11 -Wall -Wextra -Werror $(OPT) $(CFLAGS) -Iinclude
 LDLIBS  += -lpthread -lm
 
 BUILD   ?= build
-SRCS    := src/onk_rt.c src/onk_main.c
+SRCS    := $(wildcard src/*.c)
 OBJS    := $(SRCS:src/%.c=$(BUILD)/obj/%.o)
 LIB     := $(BUILD)/libonika_rt.a
 TSRCS   := tests/test_main.c tests/stub_modules.c tests/stub_program.c
@@ -25,7 +25,7 @@ PSRCS   := $(PMODS)/stamp_writer/stamp_writer.c $(PMODS)/stamp_checker/stamp_che
 POBJS   := $(BUILD)/tobj/stamp_writer.o $(BUILD)/tobj/stamp_checker.o $(BUILD)/tobj/fault.o
 TOBJS   += $(POBJS)
 TBIN    := $(BUILD)/onk_tests
-HDRS    := include/onika.h src/onk_internal.h
+HDRS    := include/onika.h $(wildcard src/*.h)
 THDRS   := $(HDRS) tests/stub.h
 
 .PHONY: all test asan-test tsan-test demo clean

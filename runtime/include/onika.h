@@ -772,6 +772,8 @@ typedef struct {
                                   for every routine, < 0 off (--watchdog 0) */
     int trace;                 /* --trace: print every Init/On/Off/Kill/
                                   Error/Clear call on err                  */
+    uint32_t log_every;        /* --log-every N: a row every Nth instant
+                                  (0 or 1: every one)                       */
 } onk_config;
 
 /* Fill *cfg from argv (argv[0] is skipped).  Returns 0 or ONK_EXIT_USAGE
@@ -786,6 +788,62 @@ typedef struct onk_rt onk_rt;  /* the runtime's mutable data (opaque)       */
  * ONK_EXIT_STARTUP or ONK_EXIT_USAGE (message on err). */
 onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg,
                    FILE *out, FILE *err, int *code);
+
+/* What the executive reports as it runs, to the layer above it (the
+ * front end's run log; see RUN LOG).  A row is the state of the table at
+ * the end of an instant (simulated clock) or of one subsystem's tick (real
+ * time), after the post-conditions were judged: a subsystem whose job ended
+ * in it shows the values before the switch (so the flag that ended the job
+ * shows 1).  Every callback may be NULL. */
+typedef struct {
+    uint64_t t_ns;             /* time of the instant (or tick)              */
+    uint64_t cycle;            /* instants before this one (simulated); ticks
+                                  of any subsystem before this one (real time) */
+    const uint8_t *table;      /* table_size bytes, valid during the call    */
+    const int32_t *step;       /* [n_subsystems] the step each one ran (its
+                                  current one if it did not tick; n_steps:
+                                  done)                                      */
+} onk_row;
+
+typedef enum { ONK_NOTE_TRANSITION = 0, ONK_NOTE_MESSAGE = 1 } onk_note_kind;
+typedef struct {
+    onk_note_kind kind;
+    uint32_t subsystem;
+    uint64_t tick;             /* the subsystem's tick (its "cycle" in lines) */
+    uint64_t t_ns;             /* tick * tick_ns                             */
+    int32_t from, to;          /* transition: steps (-1: start; n_steps: done) */
+    const char *text;          /* message: what was printed after the
+                                  "[t=..., cycle N] arm: " prefix, without
+                                  the newline; valid during the call       */
+} onk_note;
+
+typedef struct {
+    void *user;
+    /* rows, on the control thread: must not wait (real time), allocate or
+     * do I/O.  Called every `every`th instant (0, 1: each; real time:
+     * each tick), and at every instant in which a job ended. */
+    void (*row)(void *user, const onk_row *row);
+    uint32_t every;
+    /* notes, from any thread, in time order for each subsystem */
+    void (*note)(void *user, const onk_note *note);
+    /* the program ends at once (watchdog): write out what is held */
+    void (*flush)(void *user);
+} onk_observer;
+
+/* Connect an observer (copied), between onk_rt_new and onk_rt_start. */
+void onk_rt_observe(onk_rt *rt, const onk_observer *obs);
+
+/* The name given to element e of variable var (onk_name_elements), or
+ * NULL: then it is known by its index. */
+const char *onk_rt_elem_name(const onk_rt *rt, uint32_t var, uint32_t e);
+
+/* Is variable var a constant: written by out-const ports only (or never)?
+ * Constants are written once to a run log's metadata, never as columns. */
+int onk_rt_var_constant(const onk_rt *rt, uint32_t var);
+
+/* The program, configuration and error stream of a runtime. */
+const onk_program *onk_rt_program(const onk_rt *rt);
+const onk_config *onk_rt_config(const onk_rt *rt);
 
 /* Start the watchdog, create (in init order, across subsystems) the tasks,
  * check objects and symbolic lengths (START-UP CHECKS), turn on the first
@@ -829,6 +887,7 @@ int32_t onk_rt_step_index(const onk_rt *rt, uint32_t subsystem); /* current
                                          step; n_steps when done            */
 uint64_t onk_rt_cycles(const onk_rt *rt, uint32_t task);  /* Cycle calls     */
 int onk_rt_reconfiguring(const onk_rt *rt);
+uint64_t onk_rt_now_ns(const onk_rt *rt);  /* the time of the last instant  */
 int onk_postcond_holds(const onk_postcond *pc, double v);  /* pure helper  */
 const char *onk_task_state_name(onk_task_state s);
 

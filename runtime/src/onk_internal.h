@@ -1,5 +1,8 @@
 /*
- * onk_internal.h - the runtime's mutable data (private to src/).
+ * onk_internal.h - the runtime's mutable data (private to src/): the
+ * records of tasks, subsystems and the runtime itself.  The functions
+ * that work on them are declared in each file's own header (onk_task.h,
+ * onk_job.h, ...; see runtime/README.md for the table of files).
  *
  * Everything here is allocated by onk_rt_new (start-up) and freed by
  * onk_rt_free; the tick path only reads and writes it.
@@ -103,6 +106,7 @@ typedef struct onk_task_rt {
     uint64_t overruns;              /* real time: Cycles longer than the
                                        task's period                          */
     uint64_t cycle_max_ns;          /* real time: longest Cycle               */
+    int32_t *log_steps;             /* [n_subsystems] a row of its run log   */
 } onk_task_rt;
 
 /* What a dynamic switch from job `from` to job `to` touches (with an
@@ -126,6 +130,9 @@ enum { ONK_R_NONE = 0, ONK_R_INIT, ONK_R_ON, ONK_R_CYCLE, ONK_R_OFF, ONK_R_KILL,
  * arrived during the real-time sleep). */
 #define ONK_STOPPED (-2)
 
+#define ONK_MAX_MODLOGS 16          /* run logs opened by tasks at once       */
+#define ONK_LINE_MAX (ONK_ERRMSG_MAX + 512) /* one line of output             */
+
 /* One job transition of a subsystem, recorded on its tick path and
  * formatted into a line of `out` by whoever flushes (onk_out_sync). */
 typedef struct {
@@ -136,6 +143,11 @@ typedef struct {
 
 #define ONK_TRANS_CAP 4096u         /* records per subsystem before the
                                        producer formats them itself          */
+
+/* A byte range of the global table. */
+typedef struct {
+    uint32_t offset, bytes;
+} onk_span;
 
 /* Mutable data of one subsystem.  Everything but the fields marked "sync"
  * is touched only by the subsystem's own thread while threads run (and by
@@ -170,6 +182,20 @@ typedef struct onk_ss_rt {
     uint64_t *job_timeout_ns;       /* [def->n_jobs] each job's, start-up     */
     double time_s;                  /* tick * tick_ns in seconds, for `tick`  */
     uint64_t time_tick;             /* the tick time_s is for                 */
+    _Atomic int32_t shown_step;     /* the step the last tick ran (n_steps:
+                                       done before it), for run log rows;
+                                       relaxed, read by any thread           */
+
+    /* the run log's row of a tick that ended a job: the values at the end
+     * of that tick, before the switch (Off may write its outputs) */
+    const onk_span *own;            /* [n_own] the bytes its tasks write      */
+    uint32_t n_own;
+    uint8_t *pre;                   /* table_size bytes: `own` before the
+                                       switch (NULL: no row sink)            */
+    int pre_valid;                  /* `pre` holds this tick's values        */
+    uint8_t *row_buf;               /* real time: table_size bytes, this
+                                       subsystem's row snapshot               */
+    int32_t *row_steps;             /* [n_subsystems] the steps of its rows   */
 
     /* the subsystem's tasks, for the tick path (owned like the fields above) */
     onk_task_rt **order;            /* [n_order] its tasks in init order      */
@@ -234,7 +260,6 @@ struct onk_rt {
                                        not flushed yet                        */
     int lock_ok;                    /* lock initialized                       */
     pthread_mutex_t life_lock;      /* serializes Init and Kill routines      */
-    pthread_mutex_t log_lock;       /* serializes CSV rows                    */
     pthread_mutex_t sync;           /* protects the "sync" fields             */
     pthread_cond_t main_cv;         /* sync: an instant sequence ended        */
     sem_t doorbell;                 /* free run: a thread ended (posted)      */
@@ -248,7 +273,9 @@ struct onk_rt {
     atomic_int reconfiguring;       /* subsystems in a multi-tick
                                        reconfiguration (flag = nonzero)      */
 
-    uint64_t steps;                 /* log rows written (the "cycle" column)   */
+    _Atomic uint64_t steps;         /* instants run (simulated), ticks of any
+                                       subsystem (real time): the run log's
+                                       "cycle" column                        */
     uint64_t now_ns;                /* time of the current step, ns           */
 
     /* threads (lockstep instants and free run), all "sync" */
@@ -261,13 +288,28 @@ struct onk_rt {
     atomic_int stop;                /* free run: ONK_RUNNING, or the exit code
                                        that stops every thread                */
 
-    /* CSV log */
-    FILE *log;                      /* NULL: no log                           */
-    char *log_iobuf;                /* stdio buffer for `log`                 */
-    uint32_t *log_vars;             /* [n_log_vars] variable indices          */
-    uint32_t *log_counts;           /* [n_log_vars] columns per variable      */
-    uint32_t n_log_vars;
-    uint8_t *log_snap;              /* table_size bytes, copy taken under lock */
+    /* what the executive reports to the layer above (onk_rt_set_sink):
+     * rows at the end of instants, notes (transitions, messages) */
+    onk_observer sink;
+    uint8_t *row_buf;               /* table_size bytes: a row with some
+                                       subsystems' pre-switch values         */
+    uint64_t next_row;              /* simulated: the next instant to log     */
+    int force_row;                  /* a job ended in this instant: log it    */
+    struct onk_runlog *modlogs[ONK_MAX_MODLOGS]; /* run logs opened by tasks:
+                                       they get the notes too                 */
+    atomic_int n_modlogs;
+    char (**elem_names)[ONK_NAME_MAX]; /* [n_vars] per length variable (NDOF):
+                                       names of the elements of the vectors
+                                       of that length, or NULL               */
+
+    /* deterministic data crossing subsystems (simulated clock, several
+     * subsystems): a task reads what another subsystem writes from `prev`,
+     * the table as it was at the end of the previous instant */
+    uint8_t *prev;                  /* table_size bytes, or NULL (= global)   */
+    int32_t *var_wss;               /* [n_vars] the subsystem whose tasks
+                                       write the variable, or -1            */
+    onk_span *cross;                /* [n_cross] variables read across        */
+    uint32_t n_cross;
 
     /* real-time clock (per-subsystem statistics in onk_ss_rt) */
     struct timespec t0;             /* CLOCK_MONOTONIC at the first step, set
@@ -287,6 +329,22 @@ struct onk_rt {
  * lock-free atomic (async-signal-safe, C11 7.14.1.1), read by every thread. */
 extern atomic_int onk_signal_received;
 
+/* Where subsystem s reads variable v: the global table, or, for a variable
+ * another subsystem writes under the simulated clock, the table as it was
+ * at the end of the previous instant (onika.h, THREADS, "Data crossing
+ * subsystems"). */
+static inline const uint8_t *onk_read_base(const onk_rt *rt, uint32_t s, uint32_t v)
+{
+    return rt->prev && rt->var_wss[v] >= 0 && (uint32_t)rt->var_wss[v] != s ? rt->prev : rt->global;
+}
+
+/* First stop request wins (free run, watchdog). */
+static inline void onk_request_stop(onk_rt *rt, int code)
+{
+    int expected = ONK_RUNNING;
+    atomic_compare_exchange_strong(&rt->stop, &expected, code);
+}
+
 /* The table lock, taken only when several subsystem threads may touch the
  * table (rt->table_shared). */
 static inline void onk_table_lock(onk_rt *rt)
@@ -297,24 +355,5 @@ static inline void onk_table_unlock(onk_rt *rt)
 {
     if (rt->table_shared) pthread_mutex_unlock(&rt->lock);
 }
-
-/* onk_rt.c */
-void onk_out_sync(onk_rt *rt);           /* flush `out` if lines are pending */
-uint32_t onk_type_size(onk_type t);
-double onk_elem_as_double(onk_type t, const void *p, uint32_t i);
-int onk_validate(const onk_program *prog, FILE *err);
-int onk_apply_set(onk_rt *rt, const char *spec);
-void onk_watchdog_start(onk_rt *rt);
-void onk_watchdog_stop(onk_rt *rt);
-
-/* onk_main.c */
-int onk_log_open(onk_rt *rt);            /* 0 or ONK_EXIT_USAGE/STARTUP */
-void onk_log_header(onk_rt *rt);
-void onk_log_row(onk_rt *rt, uint64_t t_ns);
-void onk_log_close(onk_rt *rt);
-void onk_rt_stats(onk_rt *rt);
-void onk_rt_set_t0(onk_rt *rt);
-int onk_ss_wait(onk_rt *rt, onk_ss_rt *ss, uint64_t t_ns);     /* -1: stop/signal */
-void onk_ss_after_tick(onk_rt *rt, onk_ss_rt *ss, uint64_t next_ns);
 
 #endif

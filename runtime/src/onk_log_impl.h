@@ -1,0 +1,95 @@
+/*
+ * onk_log_impl.h - the run log's record, shared by its two files
+ * (onk_log.c: rings, rows, the log's thread; onk_logmeta.c: the metadata
+ * file).  Private to them.
+ */
+#ifndef ONK_LOG_IMPL_H
+#define ONK_LOG_IMPL_H
+
+#include "onk_log.h"
+
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+
+typedef struct {
+    uint8_t *slots;            /* cap slots of `size` bytes: seq, then data  */
+    uint32_t size, cap;        /* cap a power of two                          */
+    _Atomic uint64_t head;     /* next slot to fill (producers)              */
+    uint64_t tail;             /* next slot to read (the log's thread)       */
+} ring;
+
+
+
+#define ROW_RING_BYTES (4u << 20)   /* rows held before a producer waits/drops */
+#define TRANS_CAP 4096u
+#define MSG_CAP 64u
+#define MSG_TEXT 2560u
+#define OUTBUF (256u * 1024u)
+
+typedef struct { uint32_t src, dst, bytes; } span;
+
+typedef struct {
+    uint32_t subsystem;
+    int32_t from, to;
+    uint64_t tick, t_ns;
+} trans_rec;
+
+typedef struct {
+    uint32_t subsystem;
+    uint64_t tick, t_ns;
+    char text[MSG_TEXT];
+} msg_rec;
+
+struct onk_runlog {
+    onk_logspec spec;            /* copied; cols, consts, mods owned         */
+    char *csv_path, *json_path, *tmp_path;
+    int fd;
+    uint32_t n_ss, head_bytes, row_bytes;
+    uint32_t *col_pos;           /* [n_cols] each column's bytes in a row    */
+    span *spans;                 /* gather list: base -> row data            */
+    uint32_t n_spans;
+    ring rows, trans, msgs;
+    _Atomic uint64_t dropped, first_dropped; /* rows dropped (real time)     */
+    _Atomic uint64_t lost_notes;
+    /* the log's thread only */
+    trans_rec *tl;  size_t n_tl, cap_tl;   /* every transition so far       */
+    msg_rec *ml;    size_t n_ml, cap_ml;   /* every message so far          */
+    uint64_t rows_written, last_cycle;
+    int dirty;                   /* notes since the metadata was written     */
+    int write_failed, write_errno;
+    uint64_t failed_at;          /* the first row that could not be written  */
+    char *out;                   /* OUTBUF bytes of formatted rows           */
+    size_t n_out;
+    pthread_t thread;
+    int thread_ok;
+    atomic_int quit, flush_req, flush_done;
+    pthread_mutex_t write_lock;  /* the thread's writes vs a watchdog flush  */
+    int ended;                   /* close: the end is known                  */
+    int exit_code;
+    char reason[128];
+    double end_s;
+};
+
+
+/* The column's name in the CSV header: q[shoulder_pan], q[0] or n. */
+static inline void onk_logcol_name(const onk_logcol *c, char *buf, size_t n)
+{
+    if (c->elem < 0) snprintf(buf, n, "%s", c->var);
+    else if (c->elem_name) snprintf(buf, n, "%s[%s]", c->var, c->elem_name);
+    else snprintf(buf, n, "%s[%d]", c->var, c->elem);
+}
+
+static inline const char *onk_log_step_name(const onk_program *p, uint32_t s, int32_t k)
+{
+    const onk_subsystem *d = &p->subsystems[s];
+    if (k < 0) return "start";
+    if ((uint32_t)k >= d->n_steps) return "done";
+    return d->jobs[d->steps[k].job].name;
+}
+
+/* The metadata file, written aside and renamed over the old one (final:
+ * the log is closed). */
+void onk_logmeta_write(onk_runlog *l, int final);
+
+#endif

@@ -1,0 +1,235 @@
+/*
+ * onk_logmeta.c - the run log's metadata file (onika.h, RUN LOG: NAME.csv.json):
+ * the columns, the constants and modifiers, the application and its
+ * sources, the clock, the transitions and messages, and how the run ended.
+ * Written whole, aside, then renamed, so that it parses at any moment.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "onk_log_impl.h"
+#include "onk_util.h"
+
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+#include <unistd.h>
+
+/* ---- the metadata file ------------------------------------------------------ */
+
+static void jstr(FILE *f, const char *s)
+{
+    if (!s) { fputs("null", f); return; }
+    fputc('"', f);
+    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
+        if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
+        else if (*c == '\n') fputs("\\n", f);
+        else if (*c == '\t') fputs("\\t", f);
+        else if (*c < 0x20 || *c == 0x7f) fprintf(f, "\\u%04x", *c);
+        else fputc(*c, f);
+    }
+    fputc('"', f);
+}
+
+static void jnum(FILE *f, double x)
+{
+    if (isfinite(x)) fprintf(f, "%.17g", x);
+    else fputs("null", f);
+}
+
+static void jvalue(FILE *f, onk_type t, const void *p, uint32_t i)
+{
+    if (t == ONK_I64) {
+        int64_t x;
+        memcpy(&x, (const uint8_t *)p + 8u * i, 8);
+        fprintf(f, "%lld", (long long)x);
+    } else if (t == ONK_BOOL) {
+        fputs(onk_elem_as_double(t, p, i) != 0 ? "true" : "false", f);
+    } else {
+        jnum(f, onk_elem_as_double(t, p, i));
+    }
+}
+
+static void write_columns(onk_runlog *l, FILE *f)
+{
+    fputs("  \"columns\": [\n    {\"name\": \"time\", \"unit\": \"s\"},\n    {\"name\": \"cycle\", \"unit\": null}", f);
+    for (uint32_t s = 0; s < l->n_ss; s++) {
+        fprintf(f, ",\n    {\"name\": \"job[%s]\", \"subsystem\": ", l->spec.prog->subsystems[s].name);
+        jstr(f, l->spec.prog->subsystems[s].name);
+        fputs(", \"unit\": null}", f);
+    }
+    char name[256];
+    for (uint32_t i = 0; i < l->spec.n_cols; i++) {
+        const onk_logcol *c = &l->spec.cols[i];
+        onk_logcol_name(c, name, sizeof name);
+        fputs(",\n    {\"name\": ", f);
+        jstr(f, name);
+        fputs(", \"variable\": ", f);
+        jstr(f, c->var);
+        fputs(", \"element\": ", f);
+        if (c->elem < 0) fputs("null", f);
+        else fprintf(f, "%d", c->elem);
+        fputs(", \"element_name\": ", f);
+        jstr(f, c->elem_name);
+        fprintf(f, ", \"type\": \"%s\", \"unit\": ", onk_type_name(c->type));
+        jstr(f, c->unit && c->unit[0] ? c->unit : NULL);
+        fputc('}', f);
+    }
+    fputs("\n  ],\n", f);
+}
+
+static void write_constants(onk_runlog *l, FILE *f)
+{
+    fputs("  \"constants\": [", f);
+    for (uint32_t i = 0; i < l->spec.n_consts; i++) {
+        const onk_logconst *c = &l->spec.consts[i];
+        fputs(i ? ",\n    {\"variable\": " : "\n    {\"variable\": ", f);
+        jstr(f, c->var);
+        fprintf(f, ", \"type\": \"%s\", \"unit\": ", onk_type_name(c->type));
+        jstr(f, c->unit && c->unit[0] ? c->unit : NULL);
+        fputs(", \"value\": ", f);
+        if (c->vector) fputc('[', f);
+        for (uint32_t e = 0; e < c->count; e++) {
+            if (e) fputs(", ", f);
+            jvalue(f, c->type, c->values, e);
+        }
+        if (c->vector) fputc(']', f);
+        if (c->elem_names) {
+            fputs(", \"element_names\": [", f);
+            for (uint32_t e = 0; e < c->count; e++) {
+                if (e) fputs(", ", f);
+                jstr(f, c->elem_names[e]);
+            }
+            fputc(']', f);
+        }
+        fputc('}', f);
+    }
+    fputs(l->spec.n_consts ? "\n  ],\n" : "],\n", f);
+    fputs("  \"modifiers\": [", f);
+    for (uint32_t i = 0; i < l->spec.n_mods; i++) {
+        const onk_logmod *m = &l->spec.mods[i];
+        fputs(i ? ",\n    {\"task\": " : "\n    {\"task\": ", f);
+        jstr(f, m->task);
+        fputs(", \"modifier\": ", f);
+        jstr(f, m->name);
+        fputs(", \"unit\": ", f);
+        jstr(f, m->unit && m->unit[0] ? m->unit : NULL);
+        fputs(", \"value\": ", f);
+        if (m->text) {
+            jstr(f, m->text);
+        } else if (m->count == 1) {
+            jnum(f, m->values[0]);
+        } else {
+            fputc('[', f);
+            for (uint32_t e = 0; e < m->count; e++) {
+                if (e) fputs(", ", f);
+                jnum(f, m->values[e]);
+            }
+            fputc(']', f);
+        }
+        fputc('}', f);
+    }
+    fputs(l->spec.n_mods ? "\n  ],\n" : "],\n", f);
+}
+
+static void write_notes(onk_runlog *l, FILE *f)
+{
+    const onk_program *p = l->spec.prog;
+    fputs("  \"transitions\": [", f);
+    for (size_t i = 0; i < l->n_tl; i++) {
+        const trans_rec *t = &l->tl[i];
+        fputs(i ? ",\n    {\"subsystem\": " : "\n    {\"subsystem\": ", f);
+        jstr(f, p->subsystems[t->subsystem].name);
+        fprintf(f, ", \"time\": %.6f, \"cycle\": %llu, \"from\": ", onk_ns_to_s(t->t_ns), (unsigned long long)t->tick);
+        jstr(f, onk_log_step_name(p, t->subsystem, t->from));
+        fputs(", \"to\": ", f);
+        jstr(f, onk_log_step_name(p, t->subsystem, t->to));
+        fputc('}', f);
+    }
+    fputs(l->n_tl ? "\n  ],\n" : "],\n", f);
+    fputs("  \"messages\": [", f);
+    for (size_t i = 0; i < l->n_ml; i++) {
+        const msg_rec *m = &l->ml[i];
+        fputs(i ? ",\n    {\"subsystem\": " : "\n    {\"subsystem\": ", f);
+        jstr(f, p->subsystems[m->subsystem].name);
+        fprintf(f, ", \"time\": %.6f, \"cycle\": %llu, \"text\": ", onk_ns_to_s(m->t_ns), (unsigned long long)m->tick);
+        jstr(f, m->text);
+        fputc('}', f);
+    }
+    fputs(l->n_ml ? "\n  ],\n" : "],\n", f);
+    fputs("  \"operator_actions\": [],\n", f);
+}
+
+/* The whole metadata file, written aside and renamed over the old one. */
+void onk_logmeta_write(onk_runlog *l, int final)
+{
+    const onk_program *p = l->spec.prog;
+    FILE *f = fopen(l->tmp_path, "w");
+    if (!f) {
+        if (!l->write_failed) { l->write_failed = 1; l->write_errno = errno; l->failed_at = l->rows_written; }
+        return;
+    }
+    fputs("{\n  \"format\": \"onika run log 1\",\n  \"csv\": ", f);
+    const char *base = strrchr(l->csv_path, '/');
+    jstr(f, base ? base + 1 : l->csv_path);
+    fputs(",\n  \"written_by\": ", f);
+    jstr(f, l->spec.writer);
+    fputs(",\n  \"application\": ", f);
+    jstr(f, p->name);
+    fputs(",\n  \"sources\": [", f);
+    for (uint32_t i = 0; i < p->n_sources; i++) {
+        fputs(i ? ",\n    {\"path\": " : "\n    {\"path\": ", f);
+        jstr(f, p->sources[i].path);
+        fputs(", \"sha256\": ", f);
+        jstr(f, p->sources[i].sha256);
+        fputc('}', f);
+    }
+    fputs(p->n_sources ? "\n  ],\n" : "],\n", f);
+    fputs("  \"mode\": ", f);
+    jstr(f, l->spec.mode);
+    fputs(",\n  \"clock\": ", f);
+    jstr(f, l->spec.clock);
+    fputs(",\n  \"subsystems\": [", f);
+    for (uint32_t s = 0; s < l->n_ss; s++) {
+        const onk_subsystem *d = &p->subsystems[s];
+        fputs(s ? ",\n    {\"name\": " : "\n    {\"name\": ", f);
+        jstr(f, d->name);
+        fprintf(f, ", \"base_tick_s\": %.9g, \"base_tick_ns\": %llu, \"service\": %s, \"steps\": [", onk_ns_to_s(d->tick_ns),
+                (unsigned long long)d->tick_ns, d->service ? "true" : "false");
+        for (uint32_t k = 0; k < d->n_steps; k++) {
+            if (k) fputs(", ", f);
+            jstr(f, d->jobs[d->steps[k].job].name);
+        }
+        fputs("]}", f);
+    }
+    fprintf(f, "\n  ],\n  \"log_every\": %u,\n", l->spec.every ? l->spec.every : 1);
+    write_columns(l, f);
+    write_constants(l, f);
+    write_notes(l, f);
+    fprintf(f, "  \"rows\": %llu,\n  \"dropped_rows\": %llu,\n", (unsigned long long)l->rows_written,
+            (unsigned long long)atomic_load(&l->dropped));
+    if (atomic_load(&l->dropped))
+        fprintf(f, "  \"first_dropped_cycle\": %llu,\n", (unsigned long long)atomic_load(&l->first_dropped));
+    fprintf(f, "  \"lost_notes\": %llu,\n", (unsigned long long)atomic_load(&l->lost_notes));
+    if (l->write_failed) {
+        fputs("  \"write_error\": ", f);
+        jstr(f, strerror(l->write_errno));
+        fprintf(f, ",\n  \"incomplete_from_row\": %llu,\n", (unsigned long long)l->failed_at);
+    }
+    if (l->ended) {
+        fputs("  \"end\": {\"exit\": ", f);
+        if (l->exit_code >= 0) fprintf(f, "%d", l->exit_code);
+        else fputs("null", f);
+        fputs(", \"reason\": ", f);
+        jstr(f, l->reason);
+        fputs(", \"time\": ", f);
+        jnum(f, l->end_s);
+        fputs("},\n", f);
+    }
+    fprintf(f, "  \"complete\": %s\n}\n", final && !l->write_failed && !atomic_load(&l->dropped) ? "true" : "false");
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad || rename(l->tmp_path, l->json_path) != 0) {
+        if (!l->write_failed) { l->write_failed = 1; l->write_errno = errno ? errno : EIO; l->failed_at = l->rows_written; }
+        unlink(l->tmp_path);
+    }
+    l->dirty = 0;
+}
+

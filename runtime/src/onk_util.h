@@ -1,0 +1,22 @@
+/*
+ * onk_util.h - small helpers every part of the runtime uses: element
+ * sizes and values, times, digits (onk_util.c).
+ */
+#ifndef ONK_UTIL_H
+#define ONK_UTIL_H
+
+#include "onika.h"
+
+#include <stddef.h>
+
+uint32_t onk_type_size(onk_type t);                       /* 0: not a type */
+double onk_elem_as_double(onk_type t, const void *p, uint32_t i);
+const char *onk_type_name(onk_type t);                    /* "double", ... */
+uint64_t onk_mono_ns(void);                               /* CLOCK_MONOTONIC */
+size_t onk_put_u64(char *p, uint64_t v);                  /* digits; count */
+/* "%.6f" of ns / 1e9 (integer arithmetic where it can); returns length */
+size_t onk_put_time(char *p, size_t cap, uint64_t ns);
+
+static inline double onk_ns_to_s(uint64_t ns) { return (double)ns / 1e9; }
+
+#endif
