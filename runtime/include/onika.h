@@ -819,6 +819,10 @@ typedef struct {
 
 typedef struct {
     void *user;
+    /* start-up is done (every task of start-up created, the lengths known)
+     * and nothing has run yet: the moment to lay out a log.  Nonzero ends
+     * the start-up (ONK_EXIT_STARTUP) after a message of the observer's. */
+    int (*started)(void *user, onk_rt *rt);
     /* rows, on the control thread: must not wait (real time), allocate or
      * do I/O.  Called every `every`th instant (0, 1: each; real time:
      * each tick), and at every instant in which a job ended. */

@@ -86,8 +86,10 @@ static int task_alloc(onk_rt *rt, uint32_t t, uint32_t mod_base)
         for (uint32_t i = 0; i < np; i++) {
             if (!sel[l](tk->ports[i].dir)) continue;
             uint32_t v = tk->ports[i].var;
-            /* an input another subsystem writes: from `prev` (simulated clock) */
-            uint8_t *base = (l == ONK_L_INIT_IN || l == ONK_L_CYC_IN) && rt->prev && rt->var_wss[v] >= 0 &&
+            /* a var input another subsystem writes: from `prev` (simulated
+             * clock).  Consts are read at creation, under life_lock, as their
+             * producer wrote them under it. */
+            uint8_t *base = l == ONK_L_CYC_IN && rt->prev && rt->var_wss[v] >= 0 &&
                                     (uint32_t)rt->var_wss[v] != tk->subsystem ? rt->prev : rt->global;
             ts->copies[n].g = base + p->vars[v].offset;
             ts->copies[n].l = ts->local + lofs[i];

@@ -220,8 +220,7 @@ void onk_logmeta_write(onk_runlog *l, int final)
         else fputs("null", f);
         fputs(", \"reason\": ", f);
         jstr(f, l->reason);
-        fputs(", \"time\": ", f);
-        jnum(f, l->end_s);
+        fprintf(f, ", \"time\": %.6f", isfinite(l->end_s) ? l->end_s : 0.0);
         fputs("},\n", f);
     }
     fprintf(f, "  \"complete\": %s\n}\n", final && !l->write_failed && !atomic_load(&l->dropped) ? "true" : "false");

@@ -106,14 +106,37 @@ int onk_main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE 
     return rc;
 }
 
-/* The program's --log: its sink connects the executive's rows and notes to
- * the run log. */
-static void sink_row(void *user, const onk_row *row)
+/* The program's --log: an observer that lays the run log out when start-up
+ * is done, and gives it the executive's rows and notes. */
+typedef struct {
+    const onk_config *cfg;
+    FILE *err;
+    onk_runlog *log;
+} front_log;
+
+static int log_started(void *user, onk_rt *rt)
 {
-    onk_runlog_row(user, row->t_ns, row->cycle, row->step, row->table);
+    front_log *fl = user;
+    char why[ONK_ERRMSG_MAX];
+    fl->log = onk_record_open(rt, fl->cfg->log_path, fl->cfg->log_vars, why, sizeof why);
+    if (!fl->log) fprintf(fl->err, "onika: %s\n", why);
+    return fl->log ? 0 : -1;
 }
-static void sink_note(void *user, const onk_note *note) { onk_runlog_note(user, note); }
-static void sink_flush(void *user) { onk_runlog_flush(user); }
+static void log_row(void *user, const onk_row *row)
+{
+    front_log *fl = user;
+    onk_runlog_row(fl->log, row->t_ns, row->cycle, row->step, row->table);
+}
+static void log_note(void *user, const onk_note *note)
+{
+    front_log *fl = user;
+    if (fl->log) onk_runlog_note(fl->log, note);
+}
+static void log_flush(void *user)
+{
+    front_log *fl = user;
+    if (fl->log) onk_runlog_flush(fl->log);
+}
 
 /* Before start-up: the names of --log-vars (a usage error) and a log file
  * that can be written (a start-up error). */
@@ -162,20 +185,13 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
         return code;
     }
 
-    onk_runlog *log = NULL;
-    rc = onk_rt_start(rt);
-    if (rc == ONK_RUNNING && cfg.log_path) {
-        char why[ONK_ERRMSG_MAX];
-        log = onk_record_open(rt, cfg.log_path, cfg.log_vars, why, sizeof why);
-        if (!log) {
-            fprintf(err, "onika: %s\n", why);
-            rc = ONK_EXIT_STARTUP;
-        } else {
-            onk_observer sink = { .user = log, .row = sink_row, .every = cfg.log_every, .note = sink_note,
-                              .flush = sink_flush };
-            onk_rt_observe(rt, &sink);
-        }
+    front_log fl = { &cfg, err, NULL };
+    if (cfg.log_path) {
+        onk_observer o = { .user = &fl, .started = log_started, .row = log_row, .every = cfg.log_every,
+                           .note = log_note, .flush = log_flush };
+        onk_rt_observe(rt, &o);
     }
+    rc = onk_rt_start(rt);
     if (rc == ONK_RUNNING)
         rc = onk_rt_run(rt);
     onk_rt_shutdown(rt);
@@ -192,10 +208,9 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
     double end_s = (double)onk_rt_now_ns(rt) / 1e9;
     fprintf(rc == ONK_EXIT_DONE ? out : err, "onika: %s: %s at t=%.6f s (exit %d)\n",
             prog->name ? prog->name : "application", exit_reason(rc), end_s, rc);
-    if (log) {
-        onk_rt_observe(rt, &(onk_observer){ 0 });
+    if (fl.log) {
         char why[ONK_ERRMSG_MAX];
-        if (onk_runlog_close(log, rc, exit_reason(rc), end_s, why, sizeof why))
+        if (onk_runlog_close(fl.log, rc, exit_reason(rc), end_s, why, sizeof why))
             fprintf(err, "onika: warning: %s\n", why);
     }
     fflush(out);

@@ -143,29 +143,36 @@ static onk_runlog *open_with(onk_rt *rt, const char *path, const char *writer, l
 onk_runlog *onk_record_open(onk_rt *rt, const char *path, const char *vars, char *why, size_t n)
 {
     const onk_program *p = rt->prog;
-    uint8_t *chosen = calloc(p->n_vars ? p->n_vars : 1, 1);
-    if (!chosen) { snprintf(why, n, "out of memory"); return NULL; }
-    for (const char *s = vars; s && *s;) {
-        size_t len = strcspn(s, ",");
-        int v = onk_find_var(p, s, len);
-        if (v >= 0) chosen[v] = 1;
-        s += len;
-        if (*s == ',') s++;
-    }
+    /* the columns in the order of --log-vars (each once), else the table's */
+    uint32_t *order = calloc(p->n_vars ? p->n_vars : 1, sizeof *order), n_order = 0;
+    uint8_t *seen = calloc(p->n_vars ? p->n_vars : 1, 1);
     uint32_t n_cols = 0;
     for (uint32_t v = 0; v < p->n_vars; v++) n_cols += rt->var_count[v];
     lists L;
-    if (lists_alloc(&L, n_cols, p->n_vars)) {
-        free(chosen);
+    if (!order || !seen || lists_alloc(&L, n_cols, p->n_vars)) {
+        free(order);
+        free(seen);
         snprintf(why, n, "out of memory");
         return NULL;
     }
-    for (uint32_t v = 0; v < p->n_vars; v++) {
-        int constant = onk_rt_var_constant(rt, v);
-        if (!constant && vars && !chosen[v]) continue;
-        add_var(rt, &L, v, rt->var_count[v], p->vars[v].offset, rt->global + p->vars[v].offset, constant);
+    for (const char *s = vars; s && *s;) {
+        size_t len = strcspn(s, ",");
+        int v = onk_find_var(p, s, len);
+        if (v >= 0 && !seen[v] && !onk_rt_var_constant(rt, (uint32_t)v)) order[n_order++] = (uint32_t)v, seen[v] = 1;
+        s += len;
+        if (*s == ',') s++;
     }
-    free(chosen);
+    for (uint32_t v = 0; !vars && v < p->n_vars; v++)
+        if (!onk_rt_var_constant(rt, v)) order[n_order++] = v;
+    for (uint32_t i = 0; i < n_order; i++) {
+        uint32_t v = order[i];
+        add_var(rt, &L, v, rt->var_count[v], p->vars[v].offset, NULL, 0);
+    }
+    for (uint32_t v = 0; v < p->n_vars; v++) /* every constant, once, in the metadata */
+        if (onk_rt_var_constant(rt, v))
+            add_var(rt, &L, v, rt->var_count[v], p->vars[v].offset, rt->global + p->vars[v].offset, 1);
+    free(order);
+    free(seen);
     return open_with(rt, path, "--log", &L, why, n);
 }
 

@@ -108,6 +108,8 @@ int onk_rt_start(onk_rt *rt)
     if (lrc) return lrc;
     if (rt->prev) /* what the subsystems read of each other at the first instant */
         memcpy(rt->prev, rt->global, p->table_size);
+    if (rt->sink.started && rt->sink.started(rt->sink.user, rt) != 0)
+        return ONK_EXIT_STARTUP;
     for (uint32_t s = 0; s < p->n_subsystems; s++) {
         onk_ss_rt *ss = &rt->ss[s];
         onk_compute_need(rt, ss);

@@ -6,6 +6,8 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "stub.h"
+#include "onk_log.h"
+#include "onk_record.h"
 #include "onk_internal.h" /* onk_signal_received: cleared between tests */
 
 #include <math.h>
@@ -133,8 +135,34 @@ static onk_rt *mk(const onk_program *p, const char *args)
     CHECK(rt != NULL);                                                \
     if (!rt) { slurp(g_serr, g_err, sizeof g_err); fprintf(stderr, "%s", g_err); return; }
 
+/* A run log of a step-API runtime, as onk_main connects one (after
+ * onk_rt_start); mk_done closes it. */
+static onk_runlog *g_log;
+static const char *g_log_path;
+static int log_started(void *u, onk_rt *rt)
+{
+    char why[256];
+    (void)u;
+    g_log = onk_record_open(rt, g_log_path, NULL, why, sizeof why);
+    return g_log ? 0 : -1;
+}
+static void log_row(void *u, const onk_row *r) { (void)u; onk_runlog_row(g_log, r->t_ns, r->cycle, r->step, r->table); }
+static void log_note(void *u, const onk_note *n) { (void)u; if (g_log) onk_runlog_note(g_log, n); }
+static void attach_log(onk_rt *rt, const char *path) /* before onk_rt_start */
+{
+    g_log_path = path;
+    onk_observer o = { .started = log_started, .row = log_row, .note = log_note };
+    onk_rt_observe(rt, &o);
+}
+
 static void mk_done(onk_rt *rt)
 {
+    onk_rt_shutdown(rt);
+    if (g_log) {
+        char why[256];
+        CHECK_INT(onk_runlog_close(g_log, 0, "done", 0, why, sizeof why), 0);
+        g_log = NULL;
+    }
     onk_rt_free(rt);
     g_rt = NULL;
     slurp(g_sout, g_out, sizeof g_out);
@@ -387,17 +415,29 @@ static void test_log_csv(void)
     CHECK_INT(run_main(&prog_basic, "--log test_log.csv --log-vars n,q,seen_after"), ONK_EXIT_DONE);
     const char *csv = read_file("test_log.csv");
     CHECK_INT(count_lines(csv), 11);   /* header + one row per base tick */
-    CHECK_STR(line_of(csv, 0), "time,cycle,n,q[0],q[1],q[2],seen_after");
-    CHECK_STR(line_of(csv, 1), "0.000000,0,1,2.5,5,7.5,1");
-    CHECK_STR(line_of(csv, 5), "0.040000,4,5,2.5,5,7.5,5");
-    CHECK_STR(line_of(csv, 10), "0.090000,9,10,2.5,5,7.5,10");
+    CHECK_STR(line_of(csv, 0), "time,cycle,job[arm],n,q[0],q[1],q[2],seen_after"); /* --log-vars' order */
+    CHECK_STR(line_of(csv, 1), "0.000000,0,run,1,2.5,5,7.5,1");
+    CHECK_STR(line_of(csv, 5), "0.040000,4,run,5,2.5,5,7.5,5");
+    CHECK_STR(line_of(csv, 10), "0.090000,9,run,10,2.5,5,7.5,10");
+    const char *meta = read_file("test_log.csv.json");  /* the constants, once, and the transitions */
+    CHECK_HAS(meta, "{\"variable\": \"NDOF\", \"type\": \"uint32\", \"unit\": null, \"value\": 3}");
+    CHECK_HAS(meta, "{\"subsystem\": \"arm\", \"time\": 0.090000, \"cycle\": 9, \"from\": \"run\", \"to\": \"done\"}");
+    CHECK_HAS(meta, "\"rows\": 10,");
+    CHECK_HAS(meta, "\"complete\": true");
+
+    remove("test_log_every.csv");   /* every 4th tick, and the tick that ended the job */
+    CHECK_INT(run_main(&prog_basic, "--log test_log_every.csv --log-vars n --log-every 4"), ONK_EXIT_DONE);
+    csv = read_file("test_log_every.csv");
+    CHECK_INT(count_lines(csv), 5);
+    CHECK_STR(line_of(csv, 2), "0.040000,4,run,5");
+    CHECK_STR(line_of(csv, 4), "0.090000,9,run,10");
 
     remove("test_log_all.csv");
     CHECK_INT(run_main(&prog_basic, "--log=test_log_all.csv --set prod.ndof=2"), ONK_EXIT_DONE);
     csv = read_file("test_log_all.csv");
-    CHECK_STR(line_of(csv, 0), "time,cycle,NDOF,gain,q[0],q[1],n,seen_after,seen_before,slow_n");
-    CHECK_STR(line_of(csv, 1), "0.000000,0,2,2.5,2.5,5,1,1,0,1");
-    CHECK_STR(line_of(csv, 4), "0.030000,3,2,2.5,2.5,5,4,4,3,2");
+    CHECK_STR(line_of(csv, 0), "time,cycle,job[arm],q[0],q[1],n,seen_after,seen_before,slow_n"); /* no constant */
+    CHECK_STR(line_of(csv, 1), "0.000000,0,run,2.5,5,1,1,0,1");
+    CHECK_STR(line_of(csv, 4), "0.030000,3,run,2.5,5,4,4,3,2");
 }
 
 /* ------------------------------------------------------------------ */
@@ -726,7 +766,8 @@ static void test_both_ports(void)
 static void test_two_subsystems(void)
 {
     remove("test_two.csv");
-    MK(rt, &prog_two, "--log test_two.csv");
+    MK(rt, &prog_two, "");
+    attach_log(rt, "test_two.csv");
     CHECK_INT(onk_rt_start(rt), ONK_RUNNING);
     CHECK_INT(run_steps(rt, 5), ONK_RUNNING);        /* t = 0, 10, 20, 25, 30 ms */
     CHECK_INT(onk_rt_ticks(rt, 0), 4);
@@ -743,9 +784,9 @@ static void test_two_subsystems(void)
     CHECK_HAS(g_out, "[t=0.050000 s, cycle 2] grip: close -> done\n");
     const char *csv = read_file("test_two.csv");
     CHECK_INT(count_lines(csv), 8);                  /* header + 7 executive steps */
-    CHECK_STR(line_of(csv, 0), "time,cycle,n,m");
-    CHECK_STR(line_of(csv, 4), "0.025000,3,3,2");
-    CHECK_STR(line_of(csv, 7), "0.050000,6,5,3");
+    CHECK_STR(line_of(csv, 0), "time,cycle,job[arm],job[grip],n,m");
+    CHECK_STR(line_of(csv, 4), "0.025000,3,reach,close,3,2");
+    CHECK_STR(line_of(csv, 7), "0.050000,6,done,close,5,3"); /* the job that ran in the tick */
 }
 
 static void test_signals_orderly_shutdown(void)
@@ -837,8 +878,8 @@ static void test_lockstep_two_subsystems(void)
         /* one row per instant: 0..110 ms every 10 ms, and 25, 75, 125, 150, 175 */
         const char *csv = read_file("test_lockstep.csv");
         CHECK_INT(count_lines(csv), 18);
-        CHECK_STR(line_of(csv, 4), "0.025000,3,3,2");
-        CHECK_STR(line_of(csv, 17), "0.175000,16,12,8");
+        CHECK_STR(line_of(csv, 4), "0.025000,3,reach,close,3,2");
+        CHECK_STR(line_of(csv, 17), "0.175000,16,done,open,12,8");
         if (t_failed) break;
     }
 }
@@ -1187,8 +1228,9 @@ static void test_watchdog_ends_a_hang(void)
                    "log flushed (exit 6)\n");
     const char *csv = read_file("wd.csv");
     CHECK_INT(count_lines(csv), 4);                          /* header + ticks 0, 1, 2: whole rows */
-    CHECK_STR(line_of(csv, 0), "time,cycle,NDOF,x_in[0],x_in[1],x_in[2],x_out[0],x_out[1],x_out[2],guard_n");
-    CHECK_STR(line_of(csv, 3), "0.020000,2,3,1,2,3,1,2,3,3");
+    CHECK_STR(line_of(csv, 0), "time,cycle,job[arm],x_out[0],x_out[1],x_out[2],guard_n");
+    CHECK_STR(line_of(csv, 3), "0.020000,2,work,1,2,3,3");
+    CHECK_HAS(read_file("wd.csv.json"), "\"complete\": false");
     CHECK(csv[strlen(csv) - 1] == '\n');
 
     /* a hang in Init, at start-up */
