@@ -60,7 +60,7 @@ def check_file_name(kind: str, name_node: Node, path: str, rep: Reporter) -> Non
 def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
     ports = tuple(Port(var=p.get("var").value, type=p.get("type").value, shape=shape_of(p.get("shape")),
                        mode=p.get("mode").value, summary=_text(p.get("summary")), pos=p.get("var").pos,
-                       capacity=p.get("capacity").value if p.get("capacity") else None)
+                       capacity=p.get("capacity").value if p.get("capacity") else None, unit=_text(p.get("unit")))
                   for p in root.get("ports").value)
     mods = []
     for m in (root.get("modifiers").value if root.get("modifiers") else ()):

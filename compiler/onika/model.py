@@ -69,6 +69,7 @@ class Port:
     summary: str
     pos: Pos
     capacity: Optional[int] = None  # symbolic shapes: most elements (None: the default)
+    unit: str = ""            # for people ("rad", "N*m"); "" when none
 
 
 @dataclass(frozen=True)
