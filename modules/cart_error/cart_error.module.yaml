@@ -7,11 +7,11 @@ summary: >-
 timing: periodic
 frequency: 500
 ports:
-  - {var: x_goal, type: double, shape: 3, mode: in-var}
-  - {var: x_ref, type: double, shape: 3, mode: in-var}
-  - {var: x_ee, type: double, shape: 3, mode: in-var}
-  - {var: x_err, type: double, mode: out-var, summary: "|x_goal - x_ee| (m)."}
-  - {var: x_track_err, type: double, mode: out-var, summary: "|x_ref - x_ee| (m)."}
+  - {var: x_goal, type: double, shape: 3, mode: in-var, unit: m}
+  - {var: x_ref, type: double, shape: 3, mode: in-var, unit: m}
+  - {var: x_ee, type: double, shape: 3, mode: in-var, unit: m}
+  - {var: x_err, type: double, mode: out-var, unit: m, summary: "|x_goal - x_ee| (m)."}
+  - {var: x_track_err, type: double, mode: out-var, unit: m, summary: "|x_ref - x_ee| (m)."}
 build:
   sources: [cart_error.c]
   libraries: [m]

@@ -8,9 +8,9 @@ summary: >-
 timing: periodic
 frequency: 500
 ports:
-  - {var: x_goal, type: double, shape: 3, mode: in-var}
-  - {var: x_err, type: double, mode: in-var, summary: Distance to the goal (m).}
-  - {var: x_track_err, type: double, mode: in-var, summary: Distance to the reference (m).}
+  - {var: x_goal, type: double, shape: 3, mode: in-var, unit: m}
+  - {var: x_err, type: double, mode: in-var, unit: m, summary: Distance to the goal (m).}
+  - {var: x_track_err, type: double, mode: in-var, unit: m, summary: Distance to the reference (m).}
   - {var: cart_done, type: bool, mode: in-var, summary: The move's time has elapsed.}
   - {var: settled, type: bool, mode: out-var, summary: "Done, and within tol of the goal for window seconds."}
 modifiers:

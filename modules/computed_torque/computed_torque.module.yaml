@@ -11,13 +11,13 @@ ports:
   - {var: NDOF, type: int32, mode: in-const}
   - {var: NKIN, type: int32, mode: in-const}
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: in-const, summary: The robot's parameters (modules/common/onika_kin.h).}
-  - {var: q, type: double, shape: NDOF, mode: in-var}
-  - {var: qd, type: double, shape: NDOF, mode: in-var}
-  - {var: q_ref, type: double, shape: NDOF, mode: in-var}
-  - {var: qd_ref, type: double, shape: NDOF, mode: in-var}
-  - {var: qdd_ref, type: double, shape: NDOF, mode: in-var, summary: "Reference acceleration (rad/s^2): the feed-forward."}
-  - {var: tau, type: double, shape: NDOF, mode: out-var, summary: Commanded joint torques (N*m).}
-  - {var: q_err, type: double, mode: out-var, summary: Largest absolute joint error (rad).}
+  - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad}
+  - {var: qd, type: double, shape: NDOF, mode: in-var, unit: rad/s}
+  - {var: q_ref, type: double, shape: NDOF, mode: in-var, unit: rad}
+  - {var: qd_ref, type: double, shape: NDOF, mode: in-var, unit: rad/s}
+  - {var: qdd_ref, type: double, shape: NDOF, mode: in-var, unit: rad/s^2, summary: "Reference acceleration (rad/s^2): the feed-forward."}
+  - {var: tau, type: double, shape: NDOF, mode: out-var, unit: N*m, summary: Commanded joint torques (N*m).}
+  - {var: q_err, type: double, mode: out-var, unit: rad, summary: Largest absolute joint error (rad).}
 modifiers:
   - {name: kp, type: double, default: 400, min: 0, max: 1000000, unit: 1/s^2, summary: Position gain of the linearized error dynamics (natural frequency squared).}
   - {name: kd, type: double, default: 40, min: 0, max: 10000, unit: 1/s, summary: Velocity gain (2 zeta omega).}

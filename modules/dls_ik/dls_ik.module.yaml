@@ -10,14 +10,14 @@ ports:
   - {var: NDOF, type: int32, mode: in-const}
   - {var: NKIN, type: int32, mode: in-const}
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: in-const, summary: The robot's parameters (modules/common/onika_kin.h).}
-  - {var: q_min, type: double, shape: NDOF, mode: in-const}
-  - {var: q_max, type: double, shape: NDOF, mode: in-const}
-  - {var: q, type: double, shape: NDOF, mode: in-var, summary: Measured position; the joint references start from it.}
-  - {var: x_ref, type: double, shape: 3, mode: in-var}
-  - {var: xd_ref, type: double, shape: 3, mode: in-var}
-  - {var: q_ref, type: double, shape: NDOF, mode: out-var, summary: Joint reference (rad).}
-  - {var: qd_ref, type: double, shape: NDOF, mode: out-var, summary: Joint reference velocity (rad/s).}
-  - {var: qdd_ref, type: double, shape: NDOF, mode: out-var, summary: "Joint reference acceleration (rad/s^2): the difference of successive qd_ref."}
+  - {var: q_min, type: double, shape: NDOF, mode: in-const, unit: rad}
+  - {var: q_max, type: double, shape: NDOF, mode: in-const, unit: rad}
+  - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad, summary: Measured position; the joint references start from it.}
+  - {var: x_ref, type: double, shape: 3, mode: in-var, unit: m}
+  - {var: xd_ref, type: double, shape: 3, mode: in-var, unit: m/s}
+  - {var: q_ref, type: double, shape: NDOF, mode: out-var, unit: rad, summary: Joint reference (rad).}
+  - {var: qd_ref, type: double, shape: NDOF, mode: out-var, unit: rad/s, summary: Joint reference velocity (rad/s).}
+  - {var: qdd_ref, type: double, shape: NDOF, mode: out-var, unit: rad/s^2, summary: "Joint reference acceleration (rad/s^2): the difference of successive qd_ref."}
 modifiers:
   - {name: damping, type: double, default: 0.02, min: 0, max: 10, unit: m, summary: "DLS damping: bounds the joint speeds near singularities."}
   - {name: gain, type: double, default: 20, min: 0, max: 1000, unit: 1/s, summary: Feedback of the Cartesian error of the joint reference (closed-loop IK).}

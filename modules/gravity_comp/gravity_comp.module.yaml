@@ -10,8 +10,8 @@ ports:
   - {var: NDOF, type: int32, mode: in-const}
   - {var: NKIN, type: int32, mode: in-const}
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: in-const, summary: The robot's parameters (modules/common/onika_kin.h).}
-  - {var: q, type: double, shape: NDOF, mode: in-var}
-  - {var: tau_g, type: double, shape: NDOF, mode: out-var, summary: Gravity torques g(q) (N*m).}
+  - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad}
+  - {var: tau_g, type: double, shape: NDOF, mode: out-var, unit: N*m, summary: Gravity torques g(q) (N*m).}
 build:
   sources: [gravity_comp.cpp]
   pkg-config: [simbody]

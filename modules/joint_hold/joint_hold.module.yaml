@@ -6,8 +6,8 @@ timing: periodic
 frequency: 500
 ports:
   - {var: NDOF, type: int32, mode: in-const}
-  - {var: q, type: double, shape: NDOF, mode: in-var}
-  - {var: q_ref, type: double, shape: NDOF, mode: out-var}
-  - {var: qd_ref, type: double, shape: NDOF, mode: out-var}
+  - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad}
+  - {var: q_ref, type: double, shape: NDOF, mode: out-var, unit: rad}
+  - {var: qd_ref, type: double, shape: NDOF, mode: out-var, unit: rad/s}
 build:
   sources: [joint_hold.c]

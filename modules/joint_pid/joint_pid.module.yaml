@@ -6,12 +6,12 @@ timing: periodic
 frequency: 500
 ports:
   - {var: NDOF, type: int32, mode: in-const}
-  - {var: q, type: double, shape: NDOF, mode: in-var}
-  - {var: qd, type: double, shape: NDOF, mode: in-var}
-  - {var: q_ref, type: double, shape: NDOF, mode: in-var}
-  - {var: qd_ref, type: double, shape: NDOF, mode: in-var}
-  - {var: tau, type: double, shape: NDOF, mode: out-var, summary: Commanded joint torques (N*m).}
-  - {var: q_err, type: double, mode: out-var, summary: Largest absolute joint error (rad).}
+  - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad}
+  - {var: qd, type: double, shape: NDOF, mode: in-var, unit: rad/s}
+  - {var: q_ref, type: double, shape: NDOF, mode: in-var, unit: rad}
+  - {var: qd_ref, type: double, shape: NDOF, mode: in-var, unit: rad/s}
+  - {var: tau, type: double, shape: NDOF, mode: out-var, unit: N*m, summary: Commanded joint torques (N*m).}
+  - {var: q_err, type: double, mode: out-var, unit: rad, summary: Largest absolute joint error (rad).}
 modifiers:
   - {name: kp, type: double, shape: NDOF, default: 100, min: 0, max: 100000, unit: N*m/rad}
   - {name: kd, type: double, shape: NDOF, default: 10, min: 0, max: 10000, unit: N*m*s/rad}

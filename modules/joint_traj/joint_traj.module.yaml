@@ -8,11 +8,11 @@ timing: periodic
 frequency: 500
 ports:
   - {var: NDOF, type: int32, mode: in-const}
-  - {var: q_min, type: double, shape: NDOF, mode: in-const, summary: The goal is clamped to these limits.}
-  - {var: q_max, type: double, shape: NDOF, mode: in-const}
-  - {var: q, type: double, shape: NDOF, mode: in-var, summary: Measured position; the move starts from it.}
-  - {var: q_ref, type: double, shape: NDOF, mode: out-var, summary: Reference position (rad).}
-  - {var: qd_ref, type: double, shape: NDOF, mode: out-var, summary: Reference velocity (rad/s).}
+  - {var: q_min, type: double, shape: NDOF, mode: in-const, unit: rad, summary: The goal is clamped to these limits.}
+  - {var: q_max, type: double, shape: NDOF, mode: in-const, unit: rad}
+  - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad, summary: Measured position; the move starts from it.}
+  - {var: q_ref, type: double, shape: NDOF, mode: out-var, unit: rad, summary: Reference position (rad).}
+  - {var: qd_ref, type: double, shape: NDOF, mode: out-var, unit: rad/s, summary: Reference velocity (rad/s).}
   - {var: traj_done, type: bool, mode: out-var, summary: True once the move's time has elapsed.}
 modifiers:
   - {name: goal, object: joint_position, summary: Where to move.}

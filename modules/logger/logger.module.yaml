@@ -6,9 +6,9 @@ timing: periodic
 frequency: 100
 ports:
   - {var: NDOF, type: int32, mode: in-const}
-  - {var: q, type: double, shape: NDOF, mode: in-var}
-  - {var: q_ref, type: double, shape: NDOF, mode: in-var}
-  - {var: tau, type: double, shape: NDOF, mode: in-var}
+  - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad}
+  - {var: q_ref, type: double, shape: NDOF, mode: in-var, unit: rad}
+  - {var: tau, type: double, shape: NDOF, mode: in-var, unit: N*m}
 modifiers:
   - {name: file, type: string, default: arm_log.csv, summary: The CSV file to write.}
 resources:

@@ -10,11 +10,11 @@ frequency: 500
 critical: true   # holds the arm still (locally stable) while a reconfiguration takes more than a cycle
 ports:
   - {var: NDOF, type: int32, mode: out-const, summary: Number of actuated joints.}
-  - {var: q_min, type: double, shape: NDOF, mode: out-const, summary: Lower joint limits (rad).}
-  - {var: q_max, type: double, shape: NDOF, mode: out-const, summary: Upper joint limits (rad).}
-  - {var: q, type: double, shape: NDOF, mode: out-both, summary: Measured joint positions (rad); the model's initial pose at Init.}
-  - {var: qd, type: double, shape: NDOF, mode: out-var, summary: Measured joint velocities (rad/s).}
-  - {var: tau, type: double, shape: NDOF, mode: in-var, summary: Joint torques to apply (N*m).}
+  - {var: q_min, type: double, shape: NDOF, mode: out-const, unit: rad, summary: Lower joint limits (rad).}
+  - {var: q_max, type: double, shape: NDOF, mode: out-const, unit: rad, summary: Upper joint limits (rad).}
+  - {var: q, type: double, shape: NDOF, mode: out-both, unit: rad, summary: Measured joint positions (rad); the model's initial pose at Init.}
+  - {var: qd, type: double, shape: NDOF, mode: out-var, unit: rad/s, summary: Measured joint velocities (rad/s).}
+  - {var: tau, type: double, shape: NDOF, mode: in-var, unit: N*m, summary: Joint torques to apply (N*m).}
   - {var: NKIN, type: int32, mode: out-const, summary: Length of kin.}
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: out-const, summary: "The robot's kinematic and dynamic parameters, from its URDF (layout: modules/common/onika_kin.h); no joints for an MJCF model."}
 modifiers:

@@ -8,8 +8,8 @@ timing: periodic
 frequency: 500
 ports:
   - {var: NDOF, type: int32, mode: in-const}
-  - {var: tau_a, type: double, shape: NDOF, mode: in-var}
-  - {var: tau_b, type: double, shape: NDOF, mode: in-var}
-  - {var: tau, type: double, shape: NDOF, mode: out-var, summary: The sum (N*m).}
+  - {var: tau_a, type: double, shape: NDOF, mode: in-var, unit: N*m}
+  - {var: tau_b, type: double, shape: NDOF, mode: in-var, unit: N*m}
+  - {var: tau, type: double, shape: NDOF, mode: out-var, unit: N*m, summary: The sum (N*m).}
 build:
   sources: [torque_sum.c]

@@ -10,11 +10,11 @@ frequency: 500
 critical: true
 ports:
   - {var: NDOF, type: int32, mode: out-const}
-  - {var: q_min, type: double, shape: NDOF, mode: out-const}
-  - {var: q_max, type: double, shape: NDOF, mode: out-const}
-  - {var: q, type: double, shape: NDOF, mode: out-both}
-  - {var: qd, type: double, shape: NDOF, mode: out-var}
-  - {var: tau, type: double, shape: NDOF, mode: in-var}
+  - {var: q_min, type: double, shape: NDOF, mode: out-const, unit: rad}
+  - {var: q_max, type: double, shape: NDOF, mode: out-const, unit: rad}
+  - {var: q, type: double, shape: NDOF, mode: out-both, unit: rad}
+  - {var: qd, type: double, shape: NDOF, mode: out-var, unit: rad/s}
+  - {var: tau, type: double, shape: NDOF, mode: in-var, unit: N*m}
 modifiers:
   - {name: ndof, type: int32, default: 3, min: 1, max: 32, summary: Number of joints.}
 build:
