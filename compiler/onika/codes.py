@@ -288,6 +288,17 @@ other subsystem of this application writes it. The application is a valid
 document and can be used as an icon where another subsystem provides the
 variable, but it cannot be built (E092)."""))
 
+_CODES.append(Code("W003", "units disagree", """
+The ports on one state variable give different units in their module
+descriptors ('unit:' on a port), for example a writer in rad and a reader
+in deg: the table holds one value, so one of the modules reads it in a unit
+it does not expect. It is a warning, since units are written for people and
+Onika converts nothing; the program's run log records the variable in its
+writer's unit. Connect ports of the same unit (a task between them can
+convert), or rename one of them to another variable. If the two are one
+unit spelled two ways (N*m and Nm), spell it alike. A port without a unit
+(a flag, a count, a generic module) agrees with any unit."""))
+
 _CODES += [
     Code("E080", "incomplete application", """
 An application with gaps (objects missing after actions that need them) is a

@@ -1,5 +1,5 @@
 """Rules for jobs (seed 3.4, 4.3.2, 4.3.3): tasks, modifiers, connections,
-completeness, types, const ordering, objects, post-condition and rates.
+completeness, types, units, const ordering, objects, post-condition and rates.
 
 check_job() runs them in order and returns the checked Job, or None when
 any rule reported an error.
@@ -184,10 +184,13 @@ def connected(var: str, readers: list[Endpoint], written: list[str], rep: Report
               notes=others, help="add a task whose module writes it, or rename the port to a variable that is written")
 
 
-def agree(var: str, ends: list[Endpoint], rep: Reporter) -> None:
-    """E034/E035: all ports on one state variable agree in element type and shape."""
+def agree(var: str, ends: list[Endpoint], rep: Reporter) -> bool:
+    """E034/E035: all ports on one state variable agree in element type and
+    shape. True when they do."""
     ref = ends[0]
+    ok = True
     for e in ends[1:]:
+        ok = ok and (e.port.type, e.port.shape) == (ref.port.type, ref.port.shape)  # else reported below
         if e.port.type != ref.port.type:
             rep.error("E034", e.pos, f"state variable '{var}' is {e.port.type} for {_describe(e)} "
                       f"but {ref.port.type} for {_describe(ref)}",
@@ -198,6 +201,24 @@ def agree(var: str, ends: list[Endpoint], rep: Reporter) -> None:
                       f"but {ref.port.shape} for {_describe(ref)}",
                       notes=[Note(ref.pos, f"{_describe(ref)} has shape {ref.port.shape}")],
                       help="connect ports of the same shape, or rename one to another variable")
+    return ok
+
+
+def units_agree(var: str, ends: list[Endpoint], rep: Reporter) -> None:
+    """W003: the ports on one state variable that give a unit give the same
+    one (the writer's, when it gives one). Ports without a unit agree with
+    any. A warning: units are for people, and nothing is converted."""
+    with_unit = [e for e in ends if e.port.unit]
+    if not with_unit:
+        return
+    ref = with_unit[0]
+    for e in with_unit[1:]:
+        if e.port.unit != ref.port.unit:
+            rep.warning("W003", e.pos, f"state variable '{var}' is in {e.port.unit} for {_describe(e)} "
+                        f"but in {ref.port.unit} for {_describe(ref)}",
+                        notes=[Note(ref.pos, f"{_describe(ref)} has it in {ref.port.unit}")],
+                        help="connect ports of the same unit (a task between them can convert), or rename one "
+                             "to another variable; if both are one unit spelled two ways, spell it alike")
 
 
 def external_variables(job: JobDecl, ends_by_var: dict[str, list[Endpoint]], rep: Reporter) -> None:
@@ -425,7 +446,8 @@ def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job
             initial_values(var, writers[0], readers, rep)
         elif readers and var not in external:
             connected(var, readers, written, rep)
-        agree(var, writers + readers, rep)
+        if agree(var, writers + readers, rep):
+            units_agree(var, writers + readers, rep)
     external_variables(job, ends_by_var, rep)
     symbolic_lengths(ends_by_var, writer_of, rep, frozenset(external))
     order, deps = init_order(job, ends_by_var, writer_of, rep)
