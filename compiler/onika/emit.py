@@ -16,6 +16,11 @@ from . import __version__
 from .model import Module
 from .plan import C_TYPE, Plan
 
+# The version of the runtime's contract (ONK_ABI_VERSION in
+# runtime/include/onika.h) that the generated C is written for; the program
+# refuses to compile against any other.
+ABI_VERSION = 2
+
 
 def c_str(s: str) -> str:
     """A C string literal meaning exactly s (as UTF-8 bytes). Octal escapes
@@ -74,7 +79,7 @@ def program_c(plan: Plan) -> str:
     env = _environment()
     env.filters["task_name"] = lambda i: plan.tasks[i].name
     try:
-        return env.get_template("program.c.j2").render(plan=plan, version=__version__, types=C_TYPE)
+        return env.get_template("program.c.j2").render(plan=plan, version=__version__, types=C_TYPE, abi=ABI_VERSION)
     finally:
         # The environment and its template refer to each other, so they are
         # freed by the cycle collector, whenever it next runs; the filter

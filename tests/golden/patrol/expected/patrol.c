@@ -7,8 +7,8 @@
  */
 #include "onika.h"
 
-#if ONK_ABI_VERSION != 1
-#error "this program was generated for Onika runtime ABI 1; rebuild it with the matching onika"
+#if ONK_ABI_VERSION != 2
+#error "this program needs Onika runtime ABI 2: rebuild it with the onika that matches this onika.h"
 #endif
 
 #define N(a) ((uint32_t)(sizeof(a) / sizeof((a)[0])))
