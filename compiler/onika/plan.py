@@ -11,7 +11,9 @@ Every decision about the generated program is made here, and emission
   TASK@SUBSYSTEM for a same-named task of another subsystem.
 - The state variable table is the union of every job's variables; all jobs
   must agree on each one's element type and shape (E081). A symbolic length
-  (such as NDOF) reserves MAX_LENGTH elements.
+  (such as NDOF) reserves MAX_LENGTH elements. Each variable's unit is its
+  writer's port's, else that of the first port that gives one (W003 warns
+  when they differ); each modifier's is its descriptor's.
 - One init order for all tasks: the union of every job's const
   dependencies, ties broken by first appearance (E082 if the union has a
   cycle).
@@ -32,7 +34,7 @@ from fractions import Fraction
 from typing import Optional
 
 from .diagnostics import Note, Pos, Reporter
-from .model import (Application, Job, Module, ModifierValue, ObjectValue, Shape, Step, Subsystem, Task)
+from .model import (OUTPUTS, Application, Job, Module, ModifierValue, ObjectValue, Shape, Step, Subsystem, Task)
 from .rules.apps import external_writers, subsystem_jobs
 from .rules.jobs import base_tick
 
@@ -61,6 +63,7 @@ class PVar:
     count: int           # fixed element count (capacity when symbolic)
     len_var: int         # index of the length variable, or -1
     shape: Shape
+    unit: Optional[str] = None  # its writer's port's unit, else the first port's that has one
 
 
 @dataclass(frozen=True)
@@ -74,6 +77,7 @@ class PModifier:
     min: float
     max: float
     origin: str          # "job", "default" or "object"
+    unit: Optional[str] = None  # the descriptor's (an object type's for an object modifier)
 
 
 @dataclass(frozen=True)
@@ -219,7 +223,7 @@ def _modifier(mv: ModifierValue, var_index: dict[str, int], out_dir: str) -> PMo
         if m.type == "path" and mv.path:
             text = os.path.relpath(mv.path, out_dir)
         return PModifier(m.name, "ONK_MOD_PATH" if m.type == "path" else "ONK_MOD_STRING", 1, -1, (), text,
-                         0.0, 0.0, mv.origin)
+                         0.0, 0.0, mv.origin, m.unit or None)
     kind = {"bool": "ONK_MOD_BOOL", "int32": "ONK_MOD_INT", "int64": "ONK_MOD_INT",
             "uint32": "ONK_MOD_INT"}.get(m.type, "ONK_MOD_REAL")
     if mv.value is None:  # an object fills it before the task is turned on
@@ -233,7 +237,7 @@ def _modifier(mv: ModifierValue, var_index: dict[str, int], out_dir: str) -> PMo
         lo, hi = max(lo, 0.0), min(hi, 4294967295.0)
     elif m.type == "int32":
         lo, hi = max(lo, -2147483648.0), min(hi, 2147483647.0)
-    return PModifier(m.name, kind, count, len_var, default, None, float(lo), float(hi), mv.origin)
+    return PModifier(m.name, kind, count, len_var, default, None, float(lo), float(hi), mv.origin, m.unit or None)
 
 
 def make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Optional[Plan]:
@@ -278,6 +282,8 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     # --- state variables: the union of every job's table ------------------
     seen_var: dict[str, tuple] = {}
     capacity: dict[str, int] = {}  # symbolic lengths: the largest capacity any port declares
+    writer_unit: dict[str, str] = {}  # units: the first writer's that gives one ...
+    port_unit: dict[str, str] = {}    # ... else the first port's that gives one
     for si, seq in enumerate(sequences):
         for job, _, _, _, _ in seq:
             rn = renames[si][job.name]
@@ -285,6 +291,10 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                 for p, var in t.ports:
                     var = rn.get(var, var)
                     capacity[var] = max(capacity.get(var, MAX_LENGTH), p.capacity or MAX_LENGTH)
+                    if p.unit:
+                        port_unit.setdefault(var, p.unit)
+                        if p.mode in OUTPUTS:
+                            writer_unit.setdefault(var, p.unit)
             for v0 in job.variables:
                 v = dataclasses.replace(v0, name=rn.get(v0.name, v0.name), shape=_rs(v0.shape, rn))
                 if v.name not in seen_var:
@@ -307,7 +317,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
         offset = (offset + size - 1) // size * size
         cap = capacity.get(n, MAX_LENGTH) if v.shape.kind == "symbolic" else v.shape.length
         pvars.append(PVar(n, v.type, offset, cap, cap, var_index[v.shape.symbol] if v.shape.kind == "symbolic" else -1,
-                          v.shape))
+                          v.shape, writer_unit.get(n) or port_unit.get(n)))
         offset += cap * size
     table_size = (offset + 7) // 8 * 8 or 8
 

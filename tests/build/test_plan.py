@@ -55,3 +55,23 @@ def test_tasks_are_shared_across_jobs_and_init_order_is_global():
     assert q.capacity == 32 and plan.vars[q.len_var].name == "NDOF"
     offsets = [(v.offset, v.offset + v.capacity * {"double": 8, "int32": 4, "bool": 1}[v.type]) for v in plan.vars]
     assert all(a[1] <= b[0] for a, b in zip(offsets, offsets[1:])) and offsets[-1][1] <= plan.table_size
+
+
+def test_units_of_variables_and_modifiers():
+    plan = _plan(ROOT / "examples" / "apps" / "tour.app.yaml")
+    units = {v.name: v.unit for v in plan.vars}
+    assert units["q"] == "rad" and units["qd"] == "rad/s" and units["tau"] == "N*m"
+    assert units["NDOF"] is None and units["traj_done"] is None and units["kin"] is None
+    traj = next(t for t in plan.tasks if t.name == "traj")
+    assert _mod(traj, "duration").unit == "s"
+    assert _mod(traj, "goal").unit == "rad"  # an object modifier: its object type's unit
+    log = next(t for t in plan.tasks if t.name == "log")
+    assert _mod(log, "file").unit is None
+
+
+def test_a_variable_whose_writer_gives_no_unit_takes_a_readers():
+    # world_mujoco's joints may be hinges (rad) or slides (m), so its ports give no unit;
+    # the arms' controllers read them in rad
+    plan = _plan(ROOT / "examples" / "apps" / "two_arms.app.yaml")
+    units = {v.name: v.unit for v in plan.vars}
+    assert units["q_left"] == "rad" and units["qd_right"] == "rad/s" and units["tau_left"] == "N*m"

@@ -32,31 +32,31 @@ static const onk_module mod_timer = ONK_MODULE_TABLE(timer);
 
 static const onk_var vars[] = {
     /* 0: NDOF int32 scalar */
-    { .name = "NDOF", .type = ONK_I32, .offset = 0, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "NDOF", .type = ONK_I32, .offset = 0, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = NULL },
     /* 1: NKIN int32 scalar */
-    { .name = "NKIN", .type = ONK_I32, .offset = 4, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "NKIN", .type = ONK_I32, .offset = 4, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = NULL },
     /* 2: kin double [NKIN] */
-    { .name = "kin", .type = ONK_F64, .offset = 8, .capacity = 1024, .count = 1024, .len_var = 1, .init = NULL },
+    { .name = "kin", .type = ONK_F64, .offset = 8, .capacity = 1024, .count = 1024, .len_var = 1, .init = NULL, .unit = NULL },
     /* 3: q double [NDOF] */
-    { .name = "q", .type = ONK_F64, .offset = 8200, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "q", .type = ONK_F64, .offset = 8200, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad" },
     /* 4: q_err double scalar */
-    { .name = "q_err", .type = ONK_F64, .offset = 8456, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "q_err", .type = ONK_F64, .offset = 8456, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = "rad" },
     /* 5: q_max double [NDOF] */
-    { .name = "q_max", .type = ONK_F64, .offset = 8464, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "q_max", .type = ONK_F64, .offset = 8464, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad" },
     /* 6: q_min double [NDOF] */
-    { .name = "q_min", .type = ONK_F64, .offset = 8720, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "q_min", .type = ONK_F64, .offset = 8720, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad" },
     /* 7: q_ref double [NDOF] */
-    { .name = "q_ref", .type = ONK_F64, .offset = 8976, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "q_ref", .type = ONK_F64, .offset = 8976, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad" },
     /* 8: qd double [NDOF] */
-    { .name = "qd", .type = ONK_F64, .offset = 9232, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "qd", .type = ONK_F64, .offset = 9232, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad/s" },
     /* 9: qd_ref double [NDOF] */
-    { .name = "qd_ref", .type = ONK_F64, .offset = 9488, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "qd_ref", .type = ONK_F64, .offset = 9488, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad/s" },
     /* 10: tau double [NDOF] */
-    { .name = "tau", .type = ONK_F64, .offset = 9744, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "tau", .type = ONK_F64, .offset = 9744, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "N*m" },
     /* 11: timer_done bool scalar */
-    { .name = "timer_done", .type = ONK_BOOL, .offset = 10000, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "timer_done", .type = ONK_BOOL, .offset = 10000, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = NULL },
     /* 12: traj_done bool scalar */
-    { .name = "traj_done", .type = ONK_BOOL, .offset = 10001, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "traj_done", .type = ONK_BOOL, .offset = 10001, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = NULL },
 };
 
 /* ---- tasks -------------------------------------------------------------- */
@@ -75,9 +75,9 @@ static const onk_port task0_ports[] = {
 static const double task0_mod1[] = { 200.0 };
 static const double task0_mod2[] = { 20.0 };
 static const onk_modifier task0_mods[] = {
-    { .name = "model", .kind = ONK_MOD_PATH, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "../../../examples/robots/arm3.urdf", .min = 0.0, .max = 0.0 }, /* job */
-    { .name = "hold_kp", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0 }, /* default */
-    { .name = "hold_kd", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0 }, /* default */
+    { .name = "model", .kind = ONK_MOD_PATH, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "../../../examples/robots/arm3.urdf", .min = 0.0, .max = 0.0, .unit = NULL }, /* job */
+    { .name = "hold_kp", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad" }, /* default */
+    { .name = "hold_kd", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad" }, /* default */
 };
 
 /* task 1: traj (joint_traj), every 1 base ticks (500 Hz); in move_to */
@@ -92,8 +92,8 @@ static const onk_port task1_ports[] = {
 };
 static const double task1_mod1[] = { 1.5 };
 static const onk_modifier task1_mods[] = {
-    { .name = "goal", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = NULL, .n_dflt = 0, .str_dflt = NULL, .min = -6.2832, .max = 6.2832 }, /* object */
-    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task1_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.01, .max = 600.0 }, /* job */
+    { .name = "goal", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = NULL, .n_dflt = 0, .str_dflt = NULL, .min = -6.2832, .max = 6.2832, .unit = "rad" }, /* object */
+    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task1_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.01, .max = 600.0, .unit = "s" }, /* job */
 };
 
 /* task 2: pid (joint_pid), every 1 base ticks (500 Hz); in move_to, hold, home */
@@ -111,10 +111,10 @@ static const double task2_mod1[] = { 4.0 };
 static const double task2_mod2[] = { 2000.0 };
 static const double task2_mod3[] = { 50.0 };
 static const onk_modifier task2_mods[] = {
-    { .name = "kp", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod0, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0 }, /* job */
-    { .name = "kd", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0 }, /* job */
-    { .name = "ki", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0 }, /* job */
-    { .name = "tau_max", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod3, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0 }, /* default */
+    { .name = "kp", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod0, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad" }, /* job */
+    { .name = "kd", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad" }, /* job */
+    { .name = "ki", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/(rad*s)" }, /* job */
+    { .name = "tau_max", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod3, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m" }, /* default */
 };
 
 /* task 3: hold (joint_hold), every 1 base ticks (500 Hz); in hold */
@@ -130,7 +130,7 @@ static const onk_port task4_ports[] = {
     { 11, ONK_OUT_VAR }, /* timer_done */
 };
 static const onk_modifier task4_mods[] = {
-    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = NULL, .min = 0.0, .max = 86400.0 }, /* object */
+    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = NULL, .min = 0.0, .max = 86400.0, .unit = "s" }, /* object */
 };
 
 /* task 5: traj@home (joint_traj), every 1 base ticks (500 Hz); in home */
@@ -146,8 +146,8 @@ static const onk_port task5_ports[] = {
 static const double task5_mod0[] = { 0.0 };
 static const double task5_mod1[] = { 2.0 };
 static const onk_modifier task5_mods[] = {
-    { .name = "goal", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task5_mod0, .n_dflt = 1, .str_dflt = NULL, .min = -6.2832, .max = 6.2832 }, /* job */
-    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task5_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.01, .max = 600.0 }, /* job */
+    { .name = "goal", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task5_mod0, .n_dflt = 1, .str_dflt = NULL, .min = -6.2832, .max = 6.2832, .unit = "rad" }, /* job */
+    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task5_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.01, .max = 600.0, .unit = "s" }, /* job */
 };
 
 /* task 6: log (logger), every 10 base ticks (50 Hz); in home */
@@ -158,7 +158,7 @@ static const onk_port task6_ports[] = {
     { 10, ONK_IN_VAR }, /* tau */
 };
 static const onk_modifier task6_mods[] = {
-    { .name = "file", .kind = ONK_MOD_STRING, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "home_log.csv", .min = 0.0, .max = 0.0 }, /* job */
+    { .name = "file", .kind = ONK_MOD_STRING, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "home_log.csv", .min = 0.0, .max = 0.0, .unit = NULL }, /* job */
 };
 
 static const onk_task tasks[] = {
