@@ -110,7 +110,7 @@ class Workspace:
         if kind == "module":
             return documents.read_module(src.root, src.path, str(path.parent), self.rep)
         if kind == "types":
-            return documents.read_types(src.root)
+            return documents.read_types(src.root, str(path))
         if kind == "job":
             return documents.read_job(src.root, src.path, str(path.parent), src.line, self.rep)
         if kind == "application":
@@ -203,7 +203,8 @@ class Workspace:
                 t = self.object_type(mod.object_type, mod.object_pos or mod.pos)
                 if t is None:
                     return None
-                mod = dataclasses.replace(mod, type=t.element, shape=t.shape, min=t.min, max=t.max, unit=t.unit)
+                mod = dataclasses.replace(mod, type=t.element, shape=t.shape, min=t.min, max=t.max, unit=t.unit,
+                                          object_file=t.file)
             mods.append(mod)
         return dataclasses.replace(m, modifiers=tuple(mods))
 

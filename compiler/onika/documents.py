@@ -89,10 +89,10 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
                   path=path, dir=folder, pos=root.get("name").pos)
 
 
-def read_types(root: Node) -> tuple[ObjectType, ...]:
+def read_types(root: Node, file: str = "") -> tuple[ObjectType, ...]:
     return tuple(ObjectType(name=t.get("name").value, summary=_text(t.get("summary")), element=t.get("element").value,
                             shape=shape_of(t.get("shape")), unit=_text(t.get("unit")),
-                            min=_num(t.get("min")), max=_num(t.get("max")), pos=t.get("name").pos)
+                            min=_num(t.get("min")), max=_num(t.get("max")), pos=t.get("name").pos, file=file)
                  for t in root.get("types").value)
 
 

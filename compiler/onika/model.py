@@ -85,6 +85,7 @@ class Modifier:
     summary: str
     pos: Pos                  # the name
     object_pos: Optional[Pos] = None  # the object type's name
+    object_file: str = ""     # object modifiers: the types file of the object type (absolute)
 
 
 @dataclass(frozen=True)
@@ -123,6 +124,7 @@ class ObjectType:
     min: Optional[float]
     max: Optional[float]
     pos: Pos
+    file: str = ""            # the types file that defines it (absolute)
 
 
 # --- jobs and applications as written ----------------------------------------

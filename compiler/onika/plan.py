@@ -21,11 +21,16 @@ Every decision about the generated program is made here, and emission
   all its tasks; its period is rounded to whole nanoseconds.
 - Nested applications are expanded in place: their steps, with each gap
   filled by the object that follows the application icon.
+- The program records the documents it was built from (the applications,
+  jobs, module descriptors, the types files it uses and the files its path
+  modifiers name), each once, sorted by its path relative to the
+  application's folder, with the SHA-256 of its bytes, read here.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import heapq
 import os
 import sys
@@ -133,6 +138,12 @@ class PSubsystem:
 
 
 @dataclass(frozen=True)
+class PSource:
+    path: str            # relative to the application's folder, '/'-separated
+    sha256: str          # hex digest of the file's bytes
+
+
+@dataclass(frozen=True)
 class Plan:
     name: str
     source: str                      # the application file, as given
@@ -143,6 +154,7 @@ class Plan:
     subsystems: tuple[PSubsystem, ...]
     objects: tuple[PObject, ...]
     modules: tuple[Module, ...]      # every module used, sorted by name
+    sources: tuple[PSource, ...] = ()  # the documents it was built from, sorted by path
 
 
 class PlanError(Exception):
@@ -439,6 +451,57 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     subsystems = tuple(PSubsystem(n, tick, round(Fraction(10**9) / tick), tuple(jobs), tuple(steps), service)
                        for n, tick, jobs, steps, service in psubs)
     modules = {x["task"].module.name: x["task"].module for x in tasks}
+    used_modules = tuple(modules[n] for n in sorted(modules))
     return Plan(name=app.name, source=source, vars=tuple(pvars), table_size=table_size, tasks=tuple(ptasks),
                 init_order=tuple(order), subsystems=subsystems, objects=tuple(objects),
-                modules=tuple(modules[n] for n in sorted(modules)))
+                modules=used_modules,
+                sources=_sources(app, sequences, [x["task"] for x in tasks], used_modules, rep))
+
+
+def _document(decl) -> str:
+    """The file of an application or job declaration (absolute): its folder
+    and the name it is found by."""
+    return os.path.join(decl.dir, os.path.basename(decl.path))
+
+
+def _sources(app: Application, sequences: list, tasks: list[Task], modules: tuple[Module, ...],
+             rep: Reporter) -> tuple[PSource, ...]:
+    """Every file the program is built from, once each, by its path relative
+    to the application's folder (so that the C is the same in any clone),
+    with the SHA-256 of its bytes."""
+    files = [_document(app.decl)]
+    pending = [app]
+    while pending:  # nested applications, however deep
+        for sub in pending.pop().subsystems:
+            for st in sub.steps:
+                if st.app is not None:
+                    files.append(_document(st.app.decl))
+                    pending.append(st.app)
+    for seq in sequences:
+        for job, obj, _, _, _ in seq:
+            files.append(_document(job.decl))
+            if obj is not None and obj.type.file:
+                files.append(obj.type.file)
+    files += [os.path.join(m.dir, os.path.basename(m.path)) for m in modules]
+    for t in tasks:  # with the subsystems' settings applied: the files this program uses
+        for mv in t.modifiers:
+            if mv.modifier.object_file:
+                files.append(mv.modifier.object_file)
+            if mv.modifier.type == "path" and mv.path:
+                files.append(mv.path)
+    out: dict[str, PSource] = {}
+    for f in dict.fromkeys(os.path.normpath(f) for f in files):
+        try:
+            rel = os.path.relpath(f, app.decl.dir)
+        except ValueError:  # another drive: no relative path
+            rel = f
+        rel = rel.replace(os.sep, "/")
+        try:
+            with open(f, "rb") as fh:
+                digest = hashlib.sha256(fh.read()).hexdigest()
+        except OSError as e:
+            rep.error("E019", None, f"cannot read '{f}' to record it in the program: {e.strerror}",
+                      help="the file was there when it was checked; build again")
+            raise PlanError
+        out[rel] = PSource(rel, digest)
+    return tuple(out[k] for k in sorted(out))

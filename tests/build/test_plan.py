@@ -75,3 +75,41 @@ def test_a_variable_whose_writer_gives_no_unit_takes_a_readers():
     plan = _plan(ROOT / "examples" / "apps" / "two_arms.app.yaml")
     units = {v.name: v.unit for v in plan.vars}
     assert units["q_left"] == "rad" and units["qd_right"] == "rad/s" and units["tau_left"] == "N*m"
+
+
+def test_sources_are_every_document_once_relative_to_the_application():
+    import hashlib
+    plan = _plan(ROOT / "examples" / "apps" / "tour.app.yaml")
+    assert [s.path for s in plan.sources] == [
+        "../../modules/core.types.yaml",
+        "../../modules/joint_hold/joint_hold.module.yaml", "../../modules/joint_pid/joint_pid.module.yaml",
+        "../../modules/joint_traj/joint_traj.module.yaml", "../../modules/logger/logger.module.yaml",
+        "../../modules/robot_mujoco/robot_mujoco.module.yaml", "../../modules/timer/timer.module.yaml",
+        "../jobs/hold.job.yaml", "../jobs/home.job.yaml", "../jobs/move_to.job.yaml",
+        "../robots/arm3.urdf", "tour.app.yaml"]
+    apps = ROOT / "examples" / "apps"
+    for s in plan.sources:
+        assert s.sha256 == hashlib.sha256((apps / s.path).read_bytes()).hexdigest()
+    # nested applications are sources too
+    patrol = [s.path for s in _plan(apps / "patrol.app.yaml").sources]
+    assert "patrol.app.yaml" in patrol and "visit.app.yaml" in patrol
+    # a model that a subsystem setting replaces is not part of the program
+    reach = [s.path for s in _plan(apps / "reach_arm6.app.yaml").sources]
+    assert "../robots/arm6.urdf" in reach and "../robots/arm3.urdf" not in reach
+
+
+def test_generated_c_is_the_same_in_another_clone(tmp_path, monkeypatch):
+    import shutil
+    import onika.search
+    from onika.emit import program_c
+    for d in ("examples", "modules"):
+        shutil.copytree(ROOT / d, tmp_path / d, ignore=shutil.ignore_patterns("build"))
+    (tmp_path / "onika.yaml").write_text((ROOT / "onika.yaml").read_text())
+    texts = []
+    for root in (ROOT, tmp_path):
+        monkeypatch.setattr(onika.search, "ONIKA_HOME", root)  # the clone's own module library
+        app_file = root / "examples" / "apps" / "tour.app.yaml"
+        ws = Workspace([app_file], env={}, cwd=root)
+        plan = make_plan(ws.app_at(app_file), ws.shown(app_file), str(root / "build" / "tour"), ws.rep)
+        texts.append(program_c(plan))
+    assert texts[0] == texts[1] and "static const onk_source sources[]" in texts[0]

@@ -250,6 +250,24 @@ static const onk_subsystem subsystems[] = {
         .steps = ss0_steps, .n_steps = N(ss0_steps), .service = 0 },
 };
 
+/* ---- the documents it was built from (paths relative to the application's folder) ---- */
+
+static const onk_source sources[] = {
+    { .path = "../../modules/core.types.yaml", .sha256 = "105fe2cdba605d48aa21db5d9394492c0b4d4e37cb641ef97dd0946a54a1472b" },
+    { .path = "../../modules/joint_hold/joint_hold.module.yaml", .sha256 = "ecf495637a53bea0bb40f415f6ba446818e46024ee50d861741f38b0c6cb4418" },
+    { .path = "../../modules/joint_pid/joint_pid.module.yaml", .sha256 = "fa9549a1e44824e23ea7ce8ac5306cca691fd4b33cd3501368fdc6b3489e826a" },
+    { .path = "../../modules/joint_traj/joint_traj.module.yaml", .sha256 = "5af6d4ef43c58732a0ddf5dd65a6c2a4aba4818628257411eb55b0ee29086b24" },
+    { .path = "../../modules/logger/logger.module.yaml", .sha256 = "c17ba3e6e77e167bdc1e28d46d969e44bc3defb6dc04ddac4c736e39203d2792" },
+    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "a93204d01e7c06c49c85572ddde0931da49220024effd3733463ad6e725a0a6a" },
+    { .path = "../../modules/timer/timer.module.yaml", .sha256 = "cbdcdd6db4f4e324283e02fb519c40e8c3be9a2bf637ebd2bec5634a0a645150" },
+    { .path = "../jobs/hold.job.yaml", .sha256 = "c7a5067b000215912b4968b6c332ae7c6606c731784b816e6f96365e03953201" },
+    { .path = "../jobs/home.job.yaml", .sha256 = "e44b8617eee67566d9bb5eeafe40eea2b42f4fea863bb9b6860f90573ddfb044" },
+    { .path = "../jobs/move_to.job.yaml", .sha256 = "63a91fa3a31adc07e50b9601f667f75db34c0291e14751c0d996bd3597614eaf" },
+    { .path = "../robots/arm3.urdf", .sha256 = "94c1a82353ed6b3d2761b9485211d77efcf6727e6c45a76c38a18277c765911a" },
+    { .path = "patrol.app.yaml", .sha256 = "71a1cfb78ce35efab4d0400fd4aac3b40a4050dbdb8671079dede145295fc095" },
+    { .path = "visit.app.yaml", .sha256 = "205fb82f0584a5e2dd732713084c44c37b3521017e8f2f52d5a063f2917cde90" },
+};
+
 const onk_program onk_generated_program = {
     .abi_version = ONK_ABI_VERSION,
     .name = "patrol",
@@ -258,6 +276,7 @@ const onk_program onk_generated_program = {
     .subsystems = subsystems, .n_subsystems = N(subsystems),
     .objects = objects, .n_objects = N(objects),
     .default_mode = ONK_MODE_DYNAMIC,
+    .sources = sources, .n_sources = N(sources),
 };
 
 int main(int argc, char **argv)
