@@ -60,7 +60,7 @@ def check_file_name(kind: str, name_node: Node, path: str, rep: Reporter) -> Non
 def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
     ports = tuple(Port(var=p.get("var").value, type=p.get("type").value, shape=shape_of(p.get("shape")),
                        mode=p.get("mode").value, summary=_text(p.get("summary")), pos=p.get("var").pos,
-                       capacity=p.get("capacity").value if p.get("capacity") else None)
+                       capacity=p.get("capacity").value if p.get("capacity") else None, unit=_text(p.get("unit")))
                   for p in root.get("ports").value)
     mods = []
     for m in (root.get("modifiers").value if root.get("modifiers") else ()):
@@ -89,10 +89,10 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
                   path=path, dir=folder, pos=root.get("name").pos)
 
 
-def read_types(root: Node) -> tuple[ObjectType, ...]:
+def read_types(root: Node, file: str = "") -> tuple[ObjectType, ...]:
     return tuple(ObjectType(name=t.get("name").value, summary=_text(t.get("summary")), element=t.get("element").value,
                             shape=shape_of(t.get("shape")), unit=_text(t.get("unit")),
-                            min=_num(t.get("min")), max=_num(t.get("max")), pos=t.get("name").pos)
+                            min=_num(t.get("min")), max=_num(t.get("max")), pos=t.get("name").pos, file=file)
                  for t in root.get("types").value)
 
 

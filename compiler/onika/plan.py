@@ -11,7 +11,9 @@ Every decision about the generated program is made here, and emission
   TASK@SUBSYSTEM for a same-named task of another subsystem.
 - The state variable table is the union of every job's variables; all jobs
   must agree on each one's element type and shape (E081). A symbolic length
-  (such as NDOF) reserves MAX_LENGTH elements.
+  (such as NDOF) reserves MAX_LENGTH elements. Each variable's unit is its
+  writer's port's, else that of the first port that gives one (W003 warns
+  when they differ); each modifier's is its descriptor's.
 - One init order for all tasks: the union of every job's const
   dependencies, ties broken by first appearance (E082 if the union has a
   cycle).
@@ -19,11 +21,16 @@ Every decision about the generated program is made here, and emission
   all its tasks; its period is rounded to whole nanoseconds.
 - Nested applications are expanded in place: their steps, with each gap
   filled by the object that follows the application icon.
+- The program records the documents it was built from (the applications,
+  jobs, module descriptors, the types files it uses and the files its path
+  modifiers name), each once, sorted by its path relative to the
+  application's folder, with the SHA-256 of its bytes, read here.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import heapq
 import os
 import sys
@@ -32,7 +39,7 @@ from fractions import Fraction
 from typing import Optional
 
 from .diagnostics import Note, Pos, Reporter
-from .model import (Application, Job, Module, ModifierValue, ObjectValue, Shape, Step, Subsystem, Task)
+from .model import (OUTPUTS, Application, Job, Module, ModifierValue, ObjectValue, Shape, Step, Subsystem, Task)
 from .rules.apps import external_writers, subsystem_jobs
 from .rules.jobs import base_tick
 
@@ -61,6 +68,7 @@ class PVar:
     count: int           # fixed element count (capacity when symbolic)
     len_var: int         # index of the length variable, or -1
     shape: Shape
+    unit: Optional[str] = None  # its writer's port's unit, else the first port's that has one
 
 
 @dataclass(frozen=True)
@@ -74,6 +82,7 @@ class PModifier:
     min: float
     max: float
     origin: str          # "job", "default" or "object"
+    unit: Optional[str] = None  # the descriptor's (an object type's for an object modifier)
 
 
 @dataclass(frozen=True)
@@ -129,6 +138,12 @@ class PSubsystem:
 
 
 @dataclass(frozen=True)
+class PSource:
+    path: str            # relative to the application's folder, '/'-separated
+    sha256: str          # hex digest of the file's bytes
+
+
+@dataclass(frozen=True)
 class Plan:
     name: str
     source: str                      # the application file, as given
@@ -139,6 +154,7 @@ class Plan:
     subsystems: tuple[PSubsystem, ...]
     objects: tuple[PObject, ...]
     modules: tuple[Module, ...]      # every module used, sorted by name
+    sources: tuple[PSource, ...] = ()  # the documents it was built from, sorted by path
 
 
 class PlanError(Exception):
@@ -219,7 +235,7 @@ def _modifier(mv: ModifierValue, var_index: dict[str, int], out_dir: str) -> PMo
         if m.type == "path" and mv.path:
             text = os.path.relpath(mv.path, out_dir)
         return PModifier(m.name, "ONK_MOD_PATH" if m.type == "path" else "ONK_MOD_STRING", 1, -1, (), text,
-                         0.0, 0.0, mv.origin)
+                         0.0, 0.0, mv.origin, m.unit or None)
     kind = {"bool": "ONK_MOD_BOOL", "int32": "ONK_MOD_INT", "int64": "ONK_MOD_INT",
             "uint32": "ONK_MOD_INT"}.get(m.type, "ONK_MOD_REAL")
     if mv.value is None:  # an object fills it before the task is turned on
@@ -233,7 +249,7 @@ def _modifier(mv: ModifierValue, var_index: dict[str, int], out_dir: str) -> PMo
         lo, hi = max(lo, 0.0), min(hi, 4294967295.0)
     elif m.type == "int32":
         lo, hi = max(lo, -2147483648.0), min(hi, 2147483647.0)
-    return PModifier(m.name, kind, count, len_var, default, None, float(lo), float(hi), mv.origin)
+    return PModifier(m.name, kind, count, len_var, default, None, float(lo), float(hi), mv.origin, m.unit or None)
 
 
 def make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Optional[Plan]:
@@ -278,6 +294,8 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     # --- state variables: the union of every job's table ------------------
     seen_var: dict[str, tuple] = {}
     capacity: dict[str, int] = {}  # symbolic lengths: the largest capacity any port declares
+    writer_unit: dict[str, str] = {}  # units: the first writer's that gives one ...
+    port_unit: dict[str, str] = {}    # ... else the first port's that gives one
     for si, seq in enumerate(sequences):
         for job, _, _, _, _ in seq:
             rn = renames[si][job.name]
@@ -285,6 +303,10 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                 for p, var in t.ports:
                     var = rn.get(var, var)
                     capacity[var] = max(capacity.get(var, MAX_LENGTH), p.capacity or MAX_LENGTH)
+                    if p.unit:
+                        port_unit.setdefault(var, p.unit)
+                        if p.mode in OUTPUTS:
+                            writer_unit.setdefault(var, p.unit)
             for v0 in job.variables:
                 v = dataclasses.replace(v0, name=rn.get(v0.name, v0.name), shape=_rs(v0.shape, rn))
                 if v.name not in seen_var:
@@ -307,7 +329,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
         offset = (offset + size - 1) // size * size
         cap = capacity.get(n, MAX_LENGTH) if v.shape.kind == "symbolic" else v.shape.length
         pvars.append(PVar(n, v.type, offset, cap, cap, var_index[v.shape.symbol] if v.shape.kind == "symbolic" else -1,
-                          v.shape))
+                          v.shape, writer_unit.get(n) or port_unit.get(n)))
         offset += cap * size
     table_size = (offset + 7) // 8 * 8 or 8
 
@@ -429,6 +451,57 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     subsystems = tuple(PSubsystem(n, tick, round(Fraction(10**9) / tick), tuple(jobs), tuple(steps), service)
                        for n, tick, jobs, steps, service in psubs)
     modules = {x["task"].module.name: x["task"].module for x in tasks}
+    used_modules = tuple(modules[n] for n in sorted(modules))
     return Plan(name=app.name, source=source, vars=tuple(pvars), table_size=table_size, tasks=tuple(ptasks),
                 init_order=tuple(order), subsystems=subsystems, objects=tuple(objects),
-                modules=tuple(modules[n] for n in sorted(modules)))
+                modules=used_modules,
+                sources=_sources(app, sequences, [x["task"] for x in tasks], used_modules, rep))
+
+
+def _document(decl) -> str:
+    """The file of an application or job declaration (absolute): its folder
+    and the name it is found by."""
+    return os.path.join(decl.dir, os.path.basename(decl.path))
+
+
+def _sources(app: Application, sequences: list, tasks: list[Task], modules: tuple[Module, ...],
+             rep: Reporter) -> tuple[PSource, ...]:
+    """Every file the program is built from, once each, by its path relative
+    to the application's folder (so that the C is the same in any clone),
+    with the SHA-256 of its bytes."""
+    files = [_document(app.decl)]
+    pending = [app]
+    while pending:  # nested applications, however deep
+        for sub in pending.pop().subsystems:
+            for st in sub.steps:
+                if st.app is not None:
+                    files.append(_document(st.app.decl))
+                    pending.append(st.app)
+    for seq in sequences:
+        for job, obj, _, _, _ in seq:
+            files.append(_document(job.decl))
+            if obj is not None and obj.type.file:
+                files.append(obj.type.file)
+    files += [os.path.join(m.dir, os.path.basename(m.path)) for m in modules]
+    for t in tasks:  # with the subsystems' settings applied: the files this program uses
+        for mv in t.modifiers:
+            if mv.modifier.object_file:
+                files.append(mv.modifier.object_file)
+            if mv.modifier.type == "path" and mv.path:
+                files.append(mv.path)
+    out: dict[str, PSource] = {}
+    for f in dict.fromkeys(os.path.normpath(f) for f in files):
+        try:
+            rel = os.path.relpath(f, app.decl.dir)
+        except ValueError:  # another drive: no relative path
+            rel = f
+        rel = rel.replace(os.sep, "/")
+        try:
+            with open(f, "rb") as fh:
+                digest = hashlib.sha256(fh.read()).hexdigest()
+        except OSError as e:
+            rep.error("E019", None, f"cannot read '{f}' to record it in the program: {e.strerror}",
+                      help="the file was there when it was checked; build again")
+            raise PlanError
+        out[rel] = PSource(rel, digest)
+    return tuple(out[k] for k in sorted(out))

@@ -7,8 +7,8 @@
  */
 #include "onika.h"
 
-#if ONK_ABI_VERSION != 1
-#error "this program was generated for Onika runtime ABI 1; rebuild it with the matching onika"
+#if ONK_ABI_VERSION != 2
+#error "this program needs Onika runtime ABI 2: rebuild it with the onika that matches this onika.h"
 #endif
 
 #define N(a) ((uint32_t)(sizeof(a) / sizeof((a)[0])))
@@ -32,31 +32,31 @@ static const onk_module mod_timer = ONK_MODULE_TABLE(timer);
 
 static const onk_var vars[] = {
     /* 0: NDOF int32 scalar */
-    { .name = "NDOF", .type = ONK_I32, .offset = 0, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "NDOF", .type = ONK_I32, .offset = 0, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = NULL },
     /* 1: NKIN int32 scalar */
-    { .name = "NKIN", .type = ONK_I32, .offset = 4, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "NKIN", .type = ONK_I32, .offset = 4, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = NULL },
     /* 2: kin double [NKIN] */
-    { .name = "kin", .type = ONK_F64, .offset = 8, .capacity = 1024, .count = 1024, .len_var = 1, .init = NULL },
+    { .name = "kin", .type = ONK_F64, .offset = 8, .capacity = 1024, .count = 1024, .len_var = 1, .init = NULL, .unit = NULL },
     /* 3: q double [NDOF] */
-    { .name = "q", .type = ONK_F64, .offset = 8200, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "q", .type = ONK_F64, .offset = 8200, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad" },
     /* 4: q_err double scalar */
-    { .name = "q_err", .type = ONK_F64, .offset = 8456, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "q_err", .type = ONK_F64, .offset = 8456, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = "rad" },
     /* 5: q_max double [NDOF] */
-    { .name = "q_max", .type = ONK_F64, .offset = 8464, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "q_max", .type = ONK_F64, .offset = 8464, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad" },
     /* 6: q_min double [NDOF] */
-    { .name = "q_min", .type = ONK_F64, .offset = 8720, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "q_min", .type = ONK_F64, .offset = 8720, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad" },
     /* 7: q_ref double [NDOF] */
-    { .name = "q_ref", .type = ONK_F64, .offset = 8976, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "q_ref", .type = ONK_F64, .offset = 8976, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad" },
     /* 8: qd double [NDOF] */
-    { .name = "qd", .type = ONK_F64, .offset = 9232, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "qd", .type = ONK_F64, .offset = 9232, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad/s" },
     /* 9: qd_ref double [NDOF] */
-    { .name = "qd_ref", .type = ONK_F64, .offset = 9488, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "qd_ref", .type = ONK_F64, .offset = 9488, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "rad/s" },
     /* 10: tau double [NDOF] */
-    { .name = "tau", .type = ONK_F64, .offset = 9744, .capacity = 32, .count = 32, .len_var = 0, .init = NULL },
+    { .name = "tau", .type = ONK_F64, .offset = 9744, .capacity = 32, .count = 32, .len_var = 0, .init = NULL, .unit = "N*m" },
     /* 11: timer_done bool scalar */
-    { .name = "timer_done", .type = ONK_BOOL, .offset = 10000, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "timer_done", .type = ONK_BOOL, .offset = 10000, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = NULL },
     /* 12: traj_done bool scalar */
-    { .name = "traj_done", .type = ONK_BOOL, .offset = 10001, .capacity = 1, .count = 1, .len_var = -1, .init = NULL },
+    { .name = "traj_done", .type = ONK_BOOL, .offset = 10001, .capacity = 1, .count = 1, .len_var = -1, .init = NULL, .unit = NULL },
 };
 
 /* ---- tasks -------------------------------------------------------------- */
@@ -75,9 +75,9 @@ static const onk_port task0_ports[] = {
 static const double task0_mod1[] = { 200.0 };
 static const double task0_mod2[] = { 20.0 };
 static const onk_modifier task0_mods[] = {
-    { .name = "model", .kind = ONK_MOD_PATH, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "../../../examples/robots/arm3.urdf", .min = 0.0, .max = 0.0 }, /* job */
-    { .name = "hold_kp", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0 }, /* default */
-    { .name = "hold_kd", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0 }, /* default */
+    { .name = "model", .kind = ONK_MOD_PATH, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "../../../examples/robots/arm3.urdf", .min = 0.0, .max = 0.0, .unit = NULL }, /* job */
+    { .name = "hold_kp", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad" }, /* default */
+    { .name = "hold_kd", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad" }, /* default */
 };
 
 /* task 1: traj (joint_traj), every 1 base ticks (500 Hz); in move_to */
@@ -92,8 +92,8 @@ static const onk_port task1_ports[] = {
 };
 static const double task1_mod1[] = { 1.5 };
 static const onk_modifier task1_mods[] = {
-    { .name = "goal", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = NULL, .n_dflt = 0, .str_dflt = NULL, .min = -6.2832, .max = 6.2832 }, /* object */
-    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task1_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.01, .max = 600.0 }, /* job */
+    { .name = "goal", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = NULL, .n_dflt = 0, .str_dflt = NULL, .min = -6.2832, .max = 6.2832, .unit = "rad" }, /* object */
+    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task1_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.01, .max = 600.0, .unit = "s" }, /* job */
 };
 
 /* task 2: pid (joint_pid), every 1 base ticks (500 Hz); in move_to, hold, home */
@@ -111,10 +111,10 @@ static const double task2_mod1[] = { 4.0 };
 static const double task2_mod2[] = { 2000.0 };
 static const double task2_mod3[] = { 50.0 };
 static const onk_modifier task2_mods[] = {
-    { .name = "kp", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod0, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0 }, /* job */
-    { .name = "kd", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0 }, /* job */
-    { .name = "ki", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0 }, /* job */
-    { .name = "tau_max", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod3, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0 }, /* default */
+    { .name = "kp", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod0, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad" }, /* job */
+    { .name = "kd", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad" }, /* job */
+    { .name = "ki", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/(rad*s)" }, /* job */
+    { .name = "tau_max", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod3, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m" }, /* default */
 };
 
 /* task 3: hold (joint_hold), every 1 base ticks (500 Hz); in hold */
@@ -130,7 +130,7 @@ static const onk_port task4_ports[] = {
     { 11, ONK_OUT_VAR }, /* timer_done */
 };
 static const onk_modifier task4_mods[] = {
-    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = NULL, .min = 0.0, .max = 86400.0 }, /* object */
+    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = NULL, .min = 0.0, .max = 86400.0, .unit = "s" }, /* object */
 };
 
 /* task 5: traj@home (joint_traj), every 1 base ticks (500 Hz); in home */
@@ -146,8 +146,8 @@ static const onk_port task5_ports[] = {
 static const double task5_mod0[] = { 0.0 };
 static const double task5_mod1[] = { 2.0 };
 static const onk_modifier task5_mods[] = {
-    { .name = "goal", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task5_mod0, .n_dflt = 1, .str_dflt = NULL, .min = -6.2832, .max = 6.2832 }, /* job */
-    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task5_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.01, .max = 600.0 }, /* job */
+    { .name = "goal", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task5_mod0, .n_dflt = 1, .str_dflt = NULL, .min = -6.2832, .max = 6.2832, .unit = "rad" }, /* job */
+    { .name = "duration", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task5_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.01, .max = 600.0, .unit = "s" }, /* job */
 };
 
 /* task 6: log (logger), every 10 base ticks (50 Hz); in home */
@@ -158,7 +158,7 @@ static const onk_port task6_ports[] = {
     { 10, ONK_IN_VAR }, /* tau */
 };
 static const onk_modifier task6_mods[] = {
-    { .name = "file", .kind = ONK_MOD_STRING, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "home_log.csv", .min = 0.0, .max = 0.0 }, /* job */
+    { .name = "file", .kind = ONK_MOD_STRING, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "home_log.csv", .min = 0.0, .max = 0.0, .unit = NULL }, /* job */
 };
 
 static const onk_task tasks[] = {
@@ -250,6 +250,24 @@ static const onk_subsystem subsystems[] = {
         .steps = ss0_steps, .n_steps = N(ss0_steps), .service = 0 },
 };
 
+/* ---- the documents it was built from (paths relative to the application's folder) ---- */
+
+static const onk_source sources[] = {
+    { .path = "../../modules/core.types.yaml", .sha256 = "105fe2cdba605d48aa21db5d9394492c0b4d4e37cb641ef97dd0946a54a1472b" },
+    { .path = "../../modules/joint_hold/joint_hold.module.yaml", .sha256 = "ecf495637a53bea0bb40f415f6ba446818e46024ee50d861741f38b0c6cb4418" },
+    { .path = "../../modules/joint_pid/joint_pid.module.yaml", .sha256 = "fa9549a1e44824e23ea7ce8ac5306cca691fd4b33cd3501368fdc6b3489e826a" },
+    { .path = "../../modules/joint_traj/joint_traj.module.yaml", .sha256 = "5af6d4ef43c58732a0ddf5dd65a6c2a4aba4818628257411eb55b0ee29086b24" },
+    { .path = "../../modules/logger/logger.module.yaml", .sha256 = "c17ba3e6e77e167bdc1e28d46d969e44bc3defb6dc04ddac4c736e39203d2792" },
+    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "a93204d01e7c06c49c85572ddde0931da49220024effd3733463ad6e725a0a6a" },
+    { .path = "../../modules/timer/timer.module.yaml", .sha256 = "cbdcdd6db4f4e324283e02fb519c40e8c3be9a2bf637ebd2bec5634a0a645150" },
+    { .path = "../jobs/hold.job.yaml", .sha256 = "c7a5067b000215912b4968b6c332ae7c6606c731784b816e6f96365e03953201" },
+    { .path = "../jobs/home.job.yaml", .sha256 = "e44b8617eee67566d9bb5eeafe40eea2b42f4fea863bb9b6860f90573ddfb044" },
+    { .path = "../jobs/move_to.job.yaml", .sha256 = "63a91fa3a31adc07e50b9601f667f75db34c0291e14751c0d996bd3597614eaf" },
+    { .path = "../robots/arm3.urdf", .sha256 = "94c1a82353ed6b3d2761b9485211d77efcf6727e6c45a76c38a18277c765911a" },
+    { .path = "patrol.app.yaml", .sha256 = "71a1cfb78ce35efab4d0400fd4aac3b40a4050dbdb8671079dede145295fc095" },
+    { .path = "visit.app.yaml", .sha256 = "205fb82f0584a5e2dd732713084c44c37b3521017e8f2f52d5a063f2917cde90" },
+};
+
 const onk_program onk_generated_program = {
     .abi_version = ONK_ABI_VERSION,
     .name = "patrol",
@@ -258,6 +276,7 @@ const onk_program onk_generated_program = {
     .subsystems = subsystems, .n_subsystems = N(subsystems),
     .objects = objects, .n_objects = N(objects),
     .default_mode = ONK_MODE_DYNAMIC,
+    .sources = sources, .n_sources = N(sources),
 };
 
 int main(int argc, char **argv)
