@@ -4,7 +4,8 @@
  * Init   loads the MJCF or URDF file named by the string modifier `model`
  *        (MuJoCo 2.2's mj_loadXML reads both), finds the driven joints,
  *        writes NDOF, the joint limits q_min/q_max, the kinematic table
- *        NKIN/kin and the initial pose q (the model's qpos0).  The task
+ *        NKIN/kin and the initial pose q (the model's qpos0), and names the
+ *        elements of the NDOF vectors after the joints (run log columns).  The task
  *        period must be an integer multiple of the model's timestep: each
  *        Cycle advances the simulation by exactly one task period.
  * Cycle  applies the joint torques tau, steps the simulation, writes q, qd.
@@ -333,6 +334,13 @@ int robot_mujoco_init(onk_ctx *ctx)
     }
     if (write_kin(ctx, s, file, q_min, q_max) != ONK_OK)
         return ONK_ERR;
+    /* the joints' names, for the run log's columns: q[shoulder_pan] */
+    const char **names = calloc(s->ndof, sizeof *names);
+    if (!names) return onk_fail(ctx, "out of memory");
+    for (uint32_t j = 0; j < s->ndof; j++) names[j] = mj_id2name(s->m, mjOBJ_JOINT, s->jnt[j]);
+    int named = onk_name_elements(ctx, robot_mujoco_PORT_NDOF, names, s->ndof);
+    free(names);
+    if (named != ONK_OK) return ONK_ERR;
     write_state(s, ONK_PORT(ctx, robot_mujoco_PORT_q, double), ONK_PORT(ctx, robot_mujoco_PORT_qd, double));
     return ONK_OK;
 }

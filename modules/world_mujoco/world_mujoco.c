@@ -221,7 +221,17 @@ static int map_arm(onk_ctx *ctx, world_state *w, int i, const char *file)
         q_min[k] = m->jnt_limited[j] ? m->jnt_range[2 * j] : -WORLD_MUJOCO_UNLIMITED;
         q_max[k] = m->jnt_limited[j] ? m->jnt_range[2 * j + 1] : WORLD_MUJOCO_UNLIMITED;
     }
-    return ONK_OK;
+    /* the joints' names without the arm's prefix, for the run log's
+     * columns: q_left[shoulder] */
+    const char **names = calloc(n, sizeof *names);
+    if (!names) return onk_fail(ctx, "out of memory");
+    for (k = 0; k < n; k++) {
+        const char *jn = mj_id2name(m, mjOBJ_JOINT, a->jnt[k]);
+        names[k] = jn && jn[strlen(prefix)] ? jn + strlen(prefix) : jn;
+    }
+    int named = onk_name_elements(ctx, (uint32_t)ARM_PORTS[i].p_ndof, names, n);
+    free(names);
+    return named;
 }
 
 int world_mujoco_init(onk_ctx *ctx)

@@ -1,15 +1,9 @@
-/* Unit test of modules/logger: CSV header and rows, file errors. */
+/* Unit test of modules/logger: its Init checks with a context made by hand,
+ * then the module in a small program run by the real runtime (the run log
+ * is the runtime's): the CSV's header and rows, the metadata file, and a
+ * file that cannot be written. */
 #include "fake_ctx.h"
 #include "logger.ports.h"
-
-static fake *make(const char *file)
-{
-    fake *f = fake_new(logger_N_PORTS, logger_N_MODS, 2, 0.01);
-    f->plen[logger_PORT_NDOF] = 1;
-    I32(f, logger_PORT_NDOF)[0] = 2;
-    f->mstr[logger_MOD_file] = file;
-    return f;
-}
 
 static size_t slurp(const char *path, char *buf, size_t cap)
 {
@@ -21,77 +15,114 @@ static size_t slurp(const char *path, char *buf, size_t cap)
     return n;
 }
 
+/* ---- a source module: NDOF = 2 at Init; per Cycle c (0, 1, ...):
+ * q = (c, -c), q_ref = (0.5, 1e20), tau = (c / 3, 0); done after 3 cycles */
+enum { S_NDOF, S_Q, S_QREF, S_TAU, S_DONE };
+static int src_init(onk_ctx *c) { ONK_PORT(c, S_NDOF, int32_t)[0] = 2; return ONK_OK; }
+static int src_cycle(onk_ctx *c)
+{
+    double k = (double)c->tick;
+    ONK_PORT(c, S_Q, double)[0] = k;
+    ONK_PORT(c, S_Q, double)[1] = -k;
+    ONK_PORT(c, S_QREF, double)[0] = 0.5;
+    ONK_PORT(c, S_QREF, double)[1] = 1e20;
+    ONK_PORT(c, S_TAU, double)[0] = k / 3;
+    ONK_PORT(c, S_TAU, double)[1] = 0;
+    ONK_PORT(c, S_DONE, uint8_t)[0] = c->tick >= 2;
+    return ONK_OK;
+}
+static const onk_module mod_src = { "src", src_init, NULL, src_cycle, NULL, NULL, NULL, NULL };
+ONK_MODULE_DECLARE(logger);
+static const onk_module mod_logger = ONK_MODULE_TABLE(logger);
+
+enum { V_NDOF, V_Q, V_QREF, V_TAU, V_DONE };
+static const onk_var vars[] = {
+    { .name = "NDOF", .type = ONK_I32, .offset = 0, .capacity = 1, .count = 1, .len_var = -1, .unit = NULL },
+    { .name = "q", .type = ONK_F64, .offset = 8, .capacity = 4, .count = 0, .len_var = V_NDOF, .unit = "rad" },
+    { .name = "q_ref", .type = ONK_F64, .offset = 40, .capacity = 4, .count = 0, .len_var = V_NDOF, .unit = "rad" },
+    { .name = "tau", .type = ONK_F64, .offset = 72, .capacity = 4, .count = 0, .len_var = V_NDOF, .unit = "N*m" },
+    { .name = "done", .type = ONK_BOOL, .offset = 104, .capacity = 1, .count = 1, .len_var = -1, .unit = NULL },
+};
+static const onk_port src_ports[] = { { V_NDOF, ONK_OUT_CONST }, { V_Q, ONK_OUT_VAR }, { V_QREF, ONK_OUT_VAR },
+                                      { V_TAU, ONK_OUT_VAR }, { V_DONE, ONK_OUT_VAR } };
+static const onk_port log_ports[] = { { V_NDOF, ONK_IN_CONST }, { V_Q, ONK_IN_VAR }, { V_QREF, ONK_IN_VAR },
+                                      { V_TAU, ONK_IN_VAR } };
+static onk_modifier log_mods[] = { { .name = "file", .kind = ONK_MOD_STRING, .count = 1, .len_var = -1,
+                                     .str_dflt = "unit_log.csv" } };
+static const onk_task tasks[] = {
+    { .name = "src", .module = &mod_src, .ports = src_ports, .n_ports = 5, .divisor = 1, .event_var = -1 },
+    { .name = "log", .module = &mod_logger, .ports = log_ports, .n_ports = 4, .modifiers = log_mods,
+      .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+};
+static const uint32_t init_order[] = { 0, 1 }, job_tasks[] = { 0, 1 };
+static const onk_job jobs[] = { { .name = "record", .tasks = job_tasks, .n_tasks = 2,
+                                  .post = { .var = V_DONE, .writer = 0, .op = ONK_OP_TRUE } } };
+static const onk_step steps[] = { { .job = 0, .object = -1 } };
+static const onk_subsystem subsystems[] = { { .name = "arm", .tick_ns = 10000000u, .jobs = jobs, .n_jobs = 1,
+                                              .steps = steps, .n_steps = 1 } };
+static const onk_program prog = { .abi_version = ONK_ABI_VERSION, .name = "logtest", .vars = vars, .n_vars = 5,
+                                  .table_size = 112, .tasks = tasks, .n_tasks = 2, .init_order = init_order,
+                                  .subsystems = subsystems, .n_subsystems = 1, .default_mode = ONK_MODE_DYNAMIC };
+
+static int run(const char *file, char *err, size_t cap)
+{
+    log_mods[0].str_dflt = file;
+    char *argv[] = { (char *)"logtest", NULL };
+    FILE *out = tmpfile(), *e = tmpfile();
+    int rc = onk_main_io(&prog, 1, argv, out, e);
+    rewind(e);
+    size_t n = fread(err, 1, cap - 1, e);
+    err[n] = 0;
+    fclose(out);
+    fclose(e);
+    return rc;
+}
+
 int main(void)
 {
-    char text[1024];
-
-    /* Init failures, each with a message; Kill is safe after them. */
-    fake *f = make("/nonexistent/dir/log.csv");
-    CHECK(logger_init(&f->c) == ONK_ERR);
-    CHECK_STR(f->c.errmsg, "cannot open log file '/nonexistent/dir/log.csv'");
-    CHECK_STR(f->c.errmsg, "No such file");
-    CHECK(logger_kill(&f->c) == ONK_OK);
-    CHECK(f->c.state == NULL);
-    free(f);
-    f = make("");
+    /* Init's own checks, in a context made by hand (no runtime). */
+    fake *f = fake_new(logger_N_PORTS, logger_N_MODS, 2, 0.01);
+    f->plen[logger_PORT_NDOF] = 1;
+    I32(f, logger_PORT_NDOF)[0] = 2;
+    f->mstr[logger_MOD_file] = "";
     CHECK(logger_init(&f->c) == ONK_ERR);
     CHECK_STR(f->c.errmsg, "modifier 'file' is empty");
-    CHECK(logger_kill(&f->c) == ONK_OK);
-    free(f);
-    f = make(NULL); /* unset string modifier reads as "" */
+    f->mstr[logger_MOD_file] = NULL; /* an unset string modifier reads as "" */
     CHECK(logger_init(&f->c) == ONK_ERR);
-    CHECK_STR(f->c.errmsg, "empty");
-    free(f);
-    f = make("x.csv");
     I32(f, logger_PORT_NDOF)[0] = 5;
+    f->mstr[logger_MOD_file] = "x.csv";
     CHECK(logger_init(&f->c) == ONK_ERR);
     CHECK_STR(f->c.errmsg, "NDOF=5");
+    I32(f, logger_PORT_NDOF)[0] = 2;
+    CHECK(logger_init(&f->c) == ONK_ERR); /* the run log is the runtime's */
+    CHECK_STR(f->c.errmsg, "needs the runtime");
     CHECK(logger_kill(&f->c) == ONK_OK);
     free(f);
 
-    /* Header at Init, one row per Cycle (%.9g), flushed by Off. */
-    f = make("unit_log.csv");
+    /* In a program: one row per Cycle, the constant in the metadata. */
+    char text[8192], err[4096];
     FILE *old = fopen("unit_log.csv", "w"); /* Init truncates */
-    CHECK(old != NULL);
     if (old) { fputs("stale content\n", old); fclose(old); }
-    CHECK(logger_init(&f->c) == ONK_OK);
-    CHECK(logger_on(&f->c) == ONK_OK);
-    double *q = P(f, logger_PORT_q), *qr = P(f, logger_PORT_q_ref), *tau = P(f, logger_PORT_tau);
-    q[0] = 0.1; tau[1] = -2.5; f->c.time_s = 0.02;
-    CHECK(logger_cycle(&f->c) == ONK_OK);
-    q[0] = 0.123456789012; q[1] = -1e-12; qr[0] = 3; qr[1] = 1e20; tau[0] = NAN; tau[1] = 0; f->c.time_s = 0.03;
-    CHECK(logger_cycle(&f->c) == ONK_OK);
-    CHECK(logger_off(&f->c) == ONK_OK);
+    CHECK(run("unit_log.csv", err, sizeof err) == ONK_EXIT_DONE);
     slurp("unit_log.csv", text, sizeof text);
-    CHECK(strcmp(text, "t,q[0],q[1],q_ref[0],q_ref[1],tau[0],tau[1]\n"
-                       "0.02,0.1,0,0,0,0,-2.5\n"
-                       "0.03,0.123456789,-1e-12,3,1e+20,nan,0\n") == 0);
-    if (strncmp(text, "t,", 2) != 0 || strstr(text, "stale")) printf("  unit_log.csv:\n%s", text);
-    /* Clear after a (simulated) error: flushes again. */
-    CHECK(logger_clear(&f->c) == ONK_OK);
-    CHECK(logger_error(&f->c) == ONK_ERR);
-    f->c.time_s = 0.04;
-    CHECK(logger_cycle(&f->c) == ONK_OK);
-    CHECK(logger_kill(&f->c) == ONK_OK); /* closes: the last row is written */
-    CHECK(f->c.state == NULL);
-    slurp("unit_log.csv", text, sizeof text);
-    CHECK_STR(text, "\n0.04,0.123456789,-1e-12,3,1e+20,nan,0\n");
-    free(f);
+    CHECK(strcmp(text, "time,cycle,job[arm],q[0],q[1],q_ref[0],q_ref[1],tau[0],tau[1]\n"
+                       "0.000000,0,record,0,-0,0.5,1e+20,0,0\n"  /* src cycles first (init order) */
+                       "0.010000,1,record,1,-1,0.5,1e+20,0.333333333333333,0\n"
+                       "0.020000,2,record,2,-2,0.5,1e+20,0.666666666666667,0\n") == 0);
+    if (strncmp(text, "time,", 5) != 0) printf("  unit_log.csv:\n%s", text);
+    slurp("unit_log.csv.json", text, sizeof text);
+    CHECK_STR(text, "\"written_by\": \"task log\"");
+    CHECK_STR(text, "{\"variable\": \"NDOF\", \"type\": \"int32\", \"unit\": null, \"value\": 2}");
+    CHECK_STR(text, "{\"name\": \"tau[1]\", \"variable\": \"tau\", \"element\": 1, \"element_name\": null, "
+                    "\"type\": \"double\", \"unit\": \"N*m\"}");
+    CHECK_STR(text, "\"from\": \"start\", \"to\": \"record\"");
+    CHECK_STR(text, "\"rows\": 3,");
+    CHECK_STR(text, "\"complete\": true");
 
-    /* A full disk: the write error is reported by Off (or Cycle), with the name. */
-    f = make("/dev/full");
-    CHECK(logger_init(&f->c) == ONK_OK); /* the header is still in the buffer */
-    CHECK(logger_cycle(&f->c) == ONK_OK);
-    CHECK(logger_off(&f->c) == ONK_ERR);
-    CHECK_STR(f->c.errmsg, "cannot write log file '/dev/full'");
-    /* (glibc drops the unwritten buffer on a failed flush, so Clear may pass:
-     * the next rows fail again) */
-    logger_clear(&f->c);
-    for (int k = 0; k < 3000; k++) logger_cycle(&f->c); /* > 64 KiB: the buffer overflows */
-    CHECK(logger_off(&f->c) == ONK_ERR);
-    CHECK_STR(f->c.errmsg, "/dev/full");
-    logger_kill(&f->c);
-    CHECK(f->c.state == NULL);
-    free(f);
+    /* A file that cannot be written: Init fails, with its name. */
+    CHECK(run("/dev/full", err, sizeof err) == ONK_EXIT_STARTUP);
+    CHECK_STR(err, "task log: init failed: cannot write log file /dev/full: No space left on device");
+    CHECK(run("/nonexistent/dir/log.csv", err, sizeof err) == ONK_EXIT_STARTUP);
+    CHECK_STR(err, "cannot open log file /nonexistent/dir/log.csv: No such file or directory");
     return fake_report();
 }
