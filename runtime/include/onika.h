@@ -192,13 +192,57 @@
  *            reported, and the run's results are unchanged.  Reported
  *            times (transitions, log, timeouts) are scheduled times; the
  *            final "at t=" is the last tick of a non-service subsystem.
- *   Data crossing subsystems: a subsystem that reads a variable written by
- *   another one sees the value of the writer's latest complete copy-out.
- *   At an instant where both tick (or, in real time, when their ticks
- *   overlap) that may be from before or after the writer's tick at that
- *   instant: at most one tick of latency, and not deterministic.  Within a
- *   subsystem the init-order rule above stays exact.
+ *   Data crossing subsystems (a variable that a task of one subsystem
+ *   writes and a task, post-condition or event of another reads):
+ *     simulated clock: at instant t every subsystem reads what the others
+ *            wrote at instants before t, that is, their values at the end
+ *            of the previous instant (one instant of latency, always).  The
+ *            runtime keeps a second table of those values, copied at the
+ *            barrier that ends each instant; a var input of another
+ *            subsystem is copied in from it.  So a run with several
+ *            subsystems is deterministic: the same log, byte for byte,
+ *            every run.  Consts are read at creation, as written.
+ *     real time: a subsystem sees the writer's latest complete copy-out;
+ *            when their ticks overlap it may be from before or after the
+ *            writer's tick: at most one tick of latency, not deterministic.
+ *   Within a subsystem the init-order rule above stays exact.
  *
+ * RUN LOG (--log, and the logger module through onk_log_open_inputs)
+ *   One format, written by one piece of code (src/onk_log.c) on a thread of
+ *   its own: the control thread copies a row's bytes into a ring and never
+ *   formats, writes or allocates.
+ *   FILE.csv       a header row, then one row per logged instant (real
+ *                  time: per tick of any subsystem, in the order the ticks
+ *                  ended): time (s, %.6f), cycle (the instant's number;
+ *                  real time: the ticks of any subsystem before it), the
+ *                  job each subsystem ran (job[arm]; "done" when done),
+ *                  then a column per element of each logged variable:
+ *                  "q[shoulder_pan]" where its robot interface named the
+ *                  joints (onk_name_elements), else "q[0]", "n" for a
+ *                  scalar; bool and integers as integers, f64 %.15g, f32
+ *                  %.9g.  Constants (variables only out-const ports write)
+ *                  are never columns.  A row shows the values at the end of
+ *                  its instant, after the post-conditions were judged: the
+ *                  tick whose flag ended a job shows the flag, and the job
+ *                  that ran, before the switch to the next one.
+ *   FILE.csv.json  the metadata: each column's variable, element, type and
+ *                  unit; the constants' values, once; every task's
+ *                  modifiers at start-up; the application, its source
+ *                  documents with their SHA-256, the mode, the clock, each
+ *                  subsystem's base tick and steps; every job transition
+ *                  and every message (errors, recoveries, overruns) with
+ *                  its time and cycle; the row count, rows dropped, a write
+ *                  error and the row it began at; how the run ended; and
+ *                  "complete".  Rewritten whole (aside, then renamed) when
+ *                  notes arrive and at the end, so it parses at any moment.
+ *   --log-every N logs every Nth instant, and every instant in which a job
+ *   ended.  Simulated clock: a full ring makes the producer wait (no row is
+ *   lost).  Real time: a full ring drops the row, counted in the metadata
+ *   ("dropped_rows"), and the log is then not complete.  Rows are whole
+ *   after an orderly shutdown, a signal and a watchdog trip (which writes
+ *   out what the ring holds); the CSV gets whole rows only, in single
+ *   write(2) calls of whole rows.
+
  * THREADS
  *   One pthread per subsystem, created by onk_rt_start after every task of
  *   start-up has been created (and the first jobs' tasks turned On) on the
@@ -292,18 +336,14 @@
  *                         done -> exit 5 (the message lists those)
  *   --realtime            real-time clock (default: simulated)
  *   --mode static|dynamic reconfiguration mode (default from the table)
- *   --log FILE.csv        CSV log, one row per executive step (simulated:
- *                         per lockstep instant, = every base tick with one
- *                         subsystem; real time: per tick of any subsystem,
- *                         in the order the ticks ended, with that tick's
- *                         time), each a consistent snapshot of the table:
- *                         time,cycle,<columns>;
- *                         "cycle" is the row count; a column per element
- *                         ("name" for capacity-1 variables, else "name[i]",
- *                         as many as the count resolved at start-up);
- *                         time %.6f s; bool/ints as integers; f64 %.15g;
- *                         f32 %.9g; flushed at exit
- *   --log-vars a,b,c      variables to log (default: all)
+ *   --log FILE.csv        the run log (see RUN LOG): FILE.csv and
+ *                         FILE.csv.json
+ *   --log-vars a,b,c      variables to log (default: every variable that is
+ *                         not a constant), in this order
+ *   --log-every N         a row every Nth instant (and every instant that
+ *                         ended a job); default 1
+ *   Options take their value as "--opt VALUE" or "--opt=VALUE"; an option
+ *   may be shortened to a prefix that names one option (getopt_long).
  *   --set TASK.MOD=V[,V]  override a task modifier before start-up; checked
  *                         against the table (name, element count, min/max,
  *                         integer/bool kind); one value is copied to every

@@ -77,12 +77,16 @@ def read_log(path: Path) -> tuple[list[str], list[list[str]]]:
     header = lines[0].split(",")
     assert header[:2] == ["time", "cycle"]
     rows = [line.split(",") for line in lines[1:]]
+    jobs = [i for i, h in enumerate(header) if h.startswith("job[")]   # the job each subsystem ran: names
+    assert jobs == list(range(2, 2 + len(jobs))) and jobs, header
     for i, row in enumerate(rows):
         assert len(row) == len(header), (i, row)
         assert int(row[1]) == i, (i, row)
-        for v in row:
-            float(v)
-    return header, rows
+        for k, v in enumerate(row):
+            if k not in jobs:
+                float(v)
+    keep = [k for k in range(len(header)) if k not in jobs]
+    return [header[k] for k in keep], [[row[k] for k in keep] for row in rows]
 
 
 # --------------------------------------------------------------------------

@@ -13,13 +13,13 @@ static const onk_module m_hold = ONK_MODULE_TABLE(joint_hold), m_pid = ONK_MODUL
     m_robot = ONK_MODULE_TABLE(robot_mujoco), m_timer = ONK_MODULE_TABLE(timer);
 
 enum { NDOF, NKIN, KIN, Q, Q_ERR, Q_MAX, Q_MIN, Q_REF, QD, QD_REF, TAU, TIMER_DONE, TRAJ_DONE };
-#define V(n, t, o, c, l) { n, t, o, c, c, l, NULL }
+#define V(n, t, o, c, l, u) { n, t, o, c, c, l, NULL, u }
 static const onk_var vars[] = {
-    V("NDOF", ONK_I32, 0, 1, -1), V("NKIN", ONK_I32, 4, 1, -1), V("kin", ONK_F64, 8, 1024, NKIN),
-    V("q", ONK_F64, 8200, 32, NDOF), V("q_err", ONK_F64, 8456, 1, -1), V("q_max", ONK_F64, 8464, 32, NDOF),
-    V("q_min", ONK_F64, 8720, 32, NDOF), V("q_ref", ONK_F64, 8976, 32, NDOF), V("qd", ONK_F64, 9232, 32, NDOF),
-    V("qd_ref", ONK_F64, 9488, 32, NDOF), V("tau", ONK_F64, 9744, 32, NDOF),
-    V("timer_done", ONK_BOOL, 10000, 1, -1), V("traj_done", ONK_BOOL, 10001, 1, -1),
+    V("NDOF", ONK_I32, 0, 1, -1, NULL), V("NKIN", ONK_I32, 4, 1, -1, NULL), V("kin", ONK_F64, 8, 1024, NKIN, NULL),
+    V("q", ONK_F64, 8200, 32, NDOF, "rad"), V("q_err", ONK_F64, 8456, 1, -1, "rad"), V("q_max", ONK_F64, 8464, 32, NDOF, "rad"),
+    V("q_min", ONK_F64, 8720, 32, NDOF, "rad"), V("q_ref", ONK_F64, 8976, 32, NDOF, "rad"), V("qd", ONK_F64, 9232, 32, NDOF, "rad/s"),
+    V("qd_ref", ONK_F64, 9488, 32, NDOF, "rad/s"), V("tau", ONK_F64, 9744, 32, NDOF, "N*m"),
+    V("timer_done", ONK_BOOL, 10000, 1, -1, NULL), V("traj_done", ONK_BOOL, 10001, 1, -1, NULL),
 };
 
 static const onk_port p_robot[] = { { NDOF, ONK_OUT_CONST }, { Q_MIN, ONK_OUT_CONST }, { Q_MAX, ONK_OUT_CONST },
@@ -33,17 +33,17 @@ static const onk_port p_timer[] = { { TIMER_DONE, ONK_OUT_VAR } };
 static const onk_port p_log[] = { { NDOF, ONK_IN_CONST }, { Q, ONK_IN_VAR }, { Q_REF, ONK_IN_VAR }, { TAU, ONK_IN_VAR } };
 
 static const double d200 = 200, d20 = 20, d1_5 = 1.5, d400 = 400, d4 = 4, d2000 = 2000, d50 = 50, d0 = 0, d2 = 2;
-#define R(n, c, l, d, lo, hi) { n, ONK_MOD_REAL, c, l, d, 1, NULL, lo, hi }     /* one default value */
-#define R0(n, c, l, lo, hi) { n, ONK_MOD_REAL, c, l, NULL, 0, NULL, lo, hi }  /* none: zeros or the object */
+#define R(n, c, l, d, lo, hi) { n, ONK_MOD_REAL, c, l, d, 1, NULL, lo, hi, NULL }     /* one default value */
+#define R0(n, c, l, lo, hi) { n, ONK_MOD_REAL, c, l, NULL, 0, NULL, lo, hi, NULL }  /* none: zeros or the object */
 static const onk_modifier m_robot_mods[] = {
-    { "model", ONK_MOD_PATH, 1, -1, NULL, 0, "../../work/main/examples/robots/arm3.urdf", 0, 0 },
+    { "model", ONK_MOD_PATH, 1, -1, NULL, 0, "../../work/main/examples/robots/arm3.urdf", 0, 0, NULL },
     R("hold_kp", 1, -1, &d200, 0, 1e5), R("hold_kd", 1, -1, &d20, 0, 1e4) };
 static const onk_modifier m_traj_mods[] = { R0("goal", 32, NDOF, -6.2832, 6.2832), R("duration", 1, -1, &d1_5, 0.01, 600) };
 static const onk_modifier m_pid_mods[] = { R("kp", 32, NDOF, &d400, 0, 1e5), R("kd", 32, NDOF, &d4, 0, 1e4),
     R("ki", 32, NDOF, &d2000, 0, 1e5), R("tau_max", 32, NDOF, &d50, 0, 1e4) };
 static const onk_modifier m_timer_mods[] = { R0("duration", 1, -1, 0, 86400) };
 static const onk_modifier m_home_mods[] = { R("goal", 32, NDOF, &d0, -6.2832, 6.2832), R("duration", 1, -1, &d2, 0.01, 600) };
-static const onk_modifier m_log_mods[] = { { "file", ONK_MOD_STRING, 1, -1, NULL, 0, "home_log.csv", 0, 0 } };
+static const onk_modifier m_log_mods[] = { { "file", ONK_MOD_STRING, 1, -1, NULL, 0, "home_log.csv", 0, 0, NULL } };
 
 #define T(n, m, p, mods, div, crit) { n, &m, 0, p, N(p), mods, N(mods), div, ONK_EV_JOB_START, -1, crit }
 static const onk_task tasks[] = {
@@ -71,6 +71,7 @@ static const onk_object objects[] = { { "goal 1", o0, 3 }, { "pause", o1, 1 }, {
 static const onk_subsystem subsystems[] = { { "arm", 2000000u, jobs, N(jobs), steps, N(steps), 0 } };
 
 const onk_program onk_generated_program = { ONK_ABI_VERSION, "tour", vars, N(vars), 10008, tasks, N(tasks), init_order,
-                                            subsystems, N(subsystems), objects, N(objects), ONK_MODE_DYNAMIC };
+                                            subsystems, N(subsystems), objects, N(objects), ONK_MODE_DYNAMIC,
+                                            NULL, 0 };
 
 int main(int argc, char **argv) { return onk_main(&onk_generated_program, argc, argv); }
