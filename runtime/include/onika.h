@@ -240,8 +240,10 @@
  *   lost).  Real time: a full ring drops the row, counted in the metadata
  *   ("dropped_rows"), and the log is then not complete.  Rows are whole
  *   after an orderly shutdown, a signal and a watchdog trip (which writes
- *   out what the ring holds); the CSV gets whole rows only, in single
- *   write(2) calls of whole rows.
+ *   out what the ring holds): the CSV is written in write(2) calls of
+ *   whole rows.  After SIGKILL, which no program can answer, the last row
+ *   may be cut (the kernel may end a write between two pages); the
+ *   metadata file still parses.
 
  * THREADS
  *   One pthread per subsystem, created by onk_rt_start after every task of

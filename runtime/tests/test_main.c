@@ -409,6 +409,81 @@ static void test_usage_errors(void)
     CHECK_HAS(g_err, "cannot open log file /nonexistent-dir/x.csv");
 }
 
+/* The command line through getopt_long: every option in both of its forms
+ * gives the same configuration, and each wrong value its own message. */
+static int parse(const char *args, onk_config *cfg)
+{
+    static char store[1024];
+    static char *argv[64];
+    int argc = split(args, store, sizeof store, argv, 63);
+    FILE *err = tmpfile();
+    int rc = onk_parse_args(&prog_basic, argc, argv, cfg, err);
+    slurp(err, g_err, sizeof g_err);
+    return rc;
+}
+
+static void test_getopt_parsing(void)
+{
+    static const char *const forms[2] = {
+        "--duration 2.5 --realtime --mode static --log a.csv --log-vars n,q --log-every 3 --set cnt.step=2 "
+        "--set prod.gain=1 --stats --report n --watchdog 0.5 --trace",
+        "--duration=2.5 --realtime --mode=static --log=a.csv --log-vars=n,q --log-every=3 --set=cnt.step=2 "
+        "--set=prod.gain=1 --stats --report=n --watchdog=0.5 --trace",
+    };
+    for (int f = 0; f < 2; f++) {
+        onk_config c;
+        CHECK_INT(parse(forms[f], &c), 0);
+        CHECK_DBL(c.duration_s, 2.5);
+        CHECK_INT(c.realtime, 1);
+        CHECK_INT(c.mode, ONK_MODE_STATIC);
+        CHECK_STR(c.log_path, "a.csv");
+        CHECK_STR(c.log_vars, "n,q");
+        CHECK_INT(c.log_every, 3);
+        CHECK_INT(c.n_sets, 2);
+        CHECK_STR(c.sets[0], "cnt.step=2");
+        CHECK_STR(c.sets[1], "prod.gain=1");
+        CHECK_INT(c.stats, 1);
+        CHECK_STR(c.report_vars, "n");
+        CHECK_DBL(c.watchdog_s, 0.5);
+        CHECK_INT(c.trace, 1);
+        CHECK_INT(c.help, 0);
+    }
+    onk_config c;
+    CHECK_INT(parse("--watchdog 0", &c), 0);       /* 0: off */
+    CHECK_DBL(c.watchdog_s, -1);
+    CHECK_INT(parse("-h", &c), 0);
+    CHECK_INT(c.help, 1);
+    CHECK_INT(parse("--dur 3", &c), 0);            /* a prefix that names one option */
+    CHECK_DBL(c.duration_s, 3);
+    CHECK_INT(parse("", &c), 0);                   /* the defaults */
+    CHECK_INT(c.mode, prog_basic.default_mode);
+    CHECK_INT(c.log_every, 0);
+    static const struct { const char *args, *msg; } bad[] = {
+        { "--lo x.csv", "unknown option '--lo'" },                   /* ambiguous: --log, --log-vars, --log-every */
+        { "--realtime=1", "unknown option '--realtime=1'" },
+        { "stray", "unknown option 'stray'" },
+        { "--stats stray", "unknown option 'stray'" },
+        { "--log", "--log needs a file name" },
+        { "--log=", "--log needs a file name" },
+        { "--report", "--report needs a list of variables" },
+        { "--log-vars=", "--log-vars needs a list of variables" },
+        { "--set", "--set needs TASK.MODIFIER=VALUE" },
+        { "--watchdog x", "--watchdog needs a number of seconds (0: off)" },
+        { "--watchdog=-1", "--watchdog needs a number of seconds (0: off)" },
+        { "--duration 0", "--duration needs a positive number of seconds" },
+        { "--duration 1s", "--duration needs a positive number of seconds" },
+        { "--mode=", "--mode must be 'static' or 'dynamic'" },
+        { "--log a.csv --log-every 0", "--log-every needs a whole number of ticks, 1 or more" },
+        { "--log a.csv --log-every 2.5", "--log-every needs a whole number of ticks, 1 or more" },
+        { "--log a.csv --log-every -3", "--log-every needs a whole number of ticks, 1 or more" },
+        { "--log-every 2", "--log-every needs --log FILE.csv" },
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        CHECK_INT(parse(bad[i].args, &c), ONK_EXIT_USAGE);
+        CHECK_HAS(g_err, bad[i].msg);
+    }
+}
+
 static void test_log_csv(void)
 {
     remove("test_log.csv");
@@ -1285,6 +1360,7 @@ static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "--set valid modifier", test_set_valid_modifier },
     { "--set parsing errors", test_set_errors },
     { "usage errors", test_usage_errors },
+    { "getopt: both forms of every option, and each wrong value's message", test_getopt_parsing },
     { "--log CSV content", test_log_csv },
     { "dynamic reconfiguration loses no cycle", test_dynamic_no_cycle_lost },
     { "static reconfiguration with reconfiguring flag", test_static_reconfiguration },

@@ -8,6 +8,7 @@ MOVE_TOL of its goal; the application ends at home within HOME_TOL.
 from __future__ import annotations
 
 import csv
+import json
 import re
 import subprocess
 from pathlib import Path
@@ -51,8 +52,15 @@ def jobs_run(trs) -> list[str]:
 
 
 def log_rows(path: Path) -> dict[int, dict[str, float]]:
+    """The run log's rows by cycle, each value under its variable and element
+    index ("q[0]", whatever its joint is named in the CSV), as the metadata
+    file says; the job columns are left out."""
+    meta = json.loads(Path(f"{path}.json").read_text())
+    key = {c["name"]: c["name"] if c.get("element") is None or "variable" not in c else f"{c['variable']}[{c['element']}]"
+           for c in meta["columns"]}
     with open(path, newline="") as f:
-        return {int(r["cycle"]): {k: float(v) for k, v in r.items()} for r in csv.DictReader(f)}
+        return {int(r["cycle"]): {key[k]: float(v) for k, v in r.items() if not k.startswith("job[")}
+                for r in csv.DictReader(f)}
 
 
 def final_errors(trs, rows) -> list[float]:
