@@ -260,7 +260,7 @@ static const onk_source sources[] = {
     { .path = "../../modules/joint_hold/joint_hold.module.yaml", .sha256 = "ecf495637a53bea0bb40f415f6ba446818e46024ee50d861741f38b0c6cb4418" },
     { .path = "../../modules/joint_pid/joint_pid.module.yaml", .sha256 = "fa9549a1e44824e23ea7ce8ac5306cca691fd4b33cd3501368fdc6b3489e826a" },
     { .path = "../../modules/joint_traj/joint_traj.module.yaml", .sha256 = "5af6d4ef43c58732a0ddf5dd65a6c2a4aba4818628257411eb55b0ee29086b24" },
-    { .path = "../../modules/logger/logger.module.yaml", .sha256 = "c17ba3e6e77e167bdc1e28d46d969e44bc3defb6dc04ddac4c736e39203d2792" },
+    { .path = "../../modules/logger/logger.module.yaml", .sha256 = "d097918bad74fed067637318a43465ca374dc541b999401b79b50b02a5701f39" },
     { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "a93204d01e7c06c49c85572ddde0931da49220024effd3733463ad6e725a0a6a" },
     { .path = "../../modules/timer/timer.module.yaml", .sha256 = "cbdcdd6db4f4e324283e02fb519c40e8c3be9a2bf637ebd2bec5634a0a645150" },
     { .path = "../jobs/hold.job.yaml", .sha256 = "c7a5067b000215912b4968b6c332ae7c6606c731784b816e6f96365e03953201" },
