@@ -33,7 +33,9 @@ static void row_done(onk_ss_rt *ss)
 static void emit_row(onk_rt *rt, uint64_t t_ns)
 {
     const onk_program *p = rt->prog;
-    uint64_t cycle = atomic_fetch_add_explicit(&rt->steps, 1, memory_order_relaxed);
+    /* one thread counts instants (the others are idle): no read-modify-write */
+    uint64_t cycle = atomic_load_explicit(&rt->steps, memory_order_relaxed);
+    atomic_store_explicit(&rt->steps, cycle + 1, memory_order_relaxed);
     if (rt->sink.row) {
         int ended = 0;
         for (uint32_t s = 0; s < p->n_subsystems; s++) ended |= rt->ss[s].pre_valid;
@@ -314,7 +316,8 @@ static int run_direct(onk_rt *rt, uint64_t budget)
     int rc = instant_time(rt);
     while (rc == ONK_RUNNING) {
         rc = onk_ss_tick(rt, ss);
-        emit_row(rt, rt->now_ns);
+        if (rt->sink.row) emit_row(rt, rt->now_ns);
+        else if (ss->done) row_done(ss); /* (no row to count: the tick path stays short) */
         if (!rt->wd_ok) onk_out_sync(rt); /* else the watchdog thread flushes */
         if (rc == ONK_RUNNING && (ss->def->service || ss->done)) rc = ONK_EXIT_DONE; /* main_done */
         if (rc == ONK_RUNNING && atomic_load(&onk_signal_received)) rc = signal_code(rt);

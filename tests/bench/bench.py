@@ -24,6 +24,8 @@ import json
 import os
 import platform
 import shlex
+import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -275,6 +277,7 @@ def fig1(exe, q):
                                "hand-written loop, same calls and copies")
     figure("1a executive vs hand-written loop (move_to, cheap plant)", r, 1.05)
     detail(f"executive's cost per tick: {us(ma - mb)} ({len(['robot', 'traj', 'pid'])} tasks)")
+    fig1_instructions(exe, q)
     rc_, mac, mbc = compare_cycles(exe, reps, nc, "gen:p_cheap", "handchk:cheap", "generated move_to (cheap plant)",
                                    "hand-written loop, same calls and copies, and the runtime's NaN/Inf check of "
                                    "every float output before its copy-out")
@@ -291,6 +294,40 @@ def fig1(exe, q):
                                "generated move_to (MuJoCo arm7, 7 DOF)", "bare loop, same modules, no table")
     figure("1b executive vs bare loop without table (7-DOF, MuJoCo)", r, 1.02)
     detail(f"difference per tick: {us(ma - mb)}")
+
+
+def instructions(exe: Path, runner: str, n: int) -> int:
+    """Instructions that one harness process executes running `runner` for
+    n ticks, counted by callgrind (the same count for the same binary and
+    input, whatever else the machine does)."""
+    r = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", str(exe), "run",
+                        str(exe.parent / "out_cg.jsonl"), "1", str(n), runner],
+                       cwd=str(exe.parent), capture_output=True, text=True)
+    m = re.search(r"Collected : (\d+)", r.stderr)
+    if r.returncode != 0 or not m:
+        raise SystemExit(f"bench: callgrind of {runner} failed:\n{r.stderr[-2000:]}")
+    return int(m.group(1))
+
+
+def fig1_instructions(exe, q):
+    """Figure 1a as a ratio of instructions per tick: the difference between
+    a long and a short run of each runner, over the ticks between them, so
+    that start-up and shutdown cancel.  Time ratios swing by +-0.2 from one
+    process to the next on these machines; this one does not."""
+    if not shutil.which("valgrind"):
+        detail("1a in instructions: valgrind is not installed (make deps installs it)")
+        return
+    n1, n2 = (200, 1200) if q else (2000, 22000)
+    per = {}
+    for runner in ("gen:p_cheap", "hand:cheap", "handchk:cheap"):
+        a, b = instructions(exe, runner, n1), instructions(exe, runner, n2)
+        per[runner] = (b - a) / (n2 - n1)
+        detail(f"{runner}: {per[runner]:.1f} instructions per tick (callgrind, {n2} - {n1} ticks)")
+    figure("1a in instructions: executive vs hand-written loop (move_to, cheap plant)",
+           per["gen:p_cheap"] / per["hand:cheap"], 1.05)
+    detail(f"against the hand loop with the runtime's NaN/Inf check: "
+           f"{per['gen:p_cheap'] / per['handchk:cheap']:.3f}; the executive's own instructions per tick: "
+           f"{per['gen:p_cheap'] - per['hand:cheap']:.1f}")
 
 
 def fig2(exe, q, tasks):
