@@ -11,6 +11,7 @@
 #include "onk_internal.h" /* onk_signal_received: cleared between tests */
 
 #include <math.h>
+#include <stdint.h>
 #include <pthread.h>
 #include <time.h>
 #include <signal.h>
@@ -482,6 +483,98 @@ static void test_getopt_parsing(void)
         CHECK_INT(parse(bad[i].args, &c), ONK_EXIT_USAGE);
         CHECK_HAS(g_err, bad[i].msg);
     }
+}
+
+/* ---- a program of its own for the flag row and a long message ----
+ * flagger: d = (its cycles in the job >= at) each Cycle, d = 0 in Off (as
+ * joint_traj clears its done flag); shout: Init fails with its `say`. */
+static int flagger_on(onk_ctx *c) { c->state = (void *)(uintptr_t)0; return ONK_OK; } /* cycles in the job */
+static int flagger_cycle(onk_ctx *c)
+{
+    uintptr_t n = (uintptr_t)c->state + 1;
+    c->state = (void *)n;
+    ONK_PORT(c, 0, uint8_t)[0] = n >= (uintptr_t)onk_mod(c, 0, 0);
+    return ONK_OK;
+}
+static int flagger_off(onk_ctx *c) { ONK_PORT(c, 0, uint8_t)[0] = 0; return ONK_OK; }
+static int shout_init(onk_ctx *c) { return onk_mod_str(c, 0)[0] ? onk_fail(c, "%s", onk_mod_str(c, 0)) : ONK_OK; }
+static const onk_module mod_flagger = { "flagger", NULL, flagger_on, flagger_cycle, flagger_off, NULL, NULL, NULL };
+static const onk_module mod_shout = { "shout", shout_init, NULL, NULL, NULL, NULL, NULL, NULL };
+static const onk_var fr_vars[] = {
+    { .name = "d1", .type = ONK_BOOL, .offset = 0, .capacity = 1, .count = 1, .len_var = -1 },
+    { .name = "d2", .type = ONK_BOOL, .offset = 1, .capacity = 1, .count = 1, .len_var = -1 },
+};
+static const onk_port fr_p1[] = { { 0, ONK_OUT_VAR } }, fr_p2[] = { { 1, ONK_OUT_VAR } };
+static const double fr_three[] = { 3 }, fr_two[] = { 2 };
+static const onk_modifier fr_m1[] = { { .name = "at", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = fr_three,
+                                        .min = 1, .max = 100 } };
+static const onk_modifier fr_m2[] = { { .name = "at", .kind = ONK_MOD_INT, .count = 1, .len_var = -1, .dflt = fr_two,
+                                        .min = 1, .max = 100 } };
+static onk_modifier fr_say[] = { { .name = "say", .kind = ONK_MOD_STRING, .count = 1, .len_var = -1, .str_dflt = "" } };
+static const onk_task fr_tasks[] = {
+    { .name = "f1", .module = &mod_flagger, .ports = fr_p1, .n_ports = 1, .modifiers = fr_m1, .n_modifiers = 1,
+      .divisor = 1, .event_var = -1 },
+    { .name = "f2", .module = &mod_flagger, .ports = fr_p2, .n_ports = 1, .modifiers = fr_m2, .n_modifiers = 1,
+      .divisor = 1, .event_var = -1 },
+    { .name = "shout", .module = &mod_shout, .modifiers = fr_say, .n_modifiers = 1, .divisor = 1, .event_var = -1 },
+};
+static const uint32_t fr_order[] = { 0, 1, 2 }, fr_ja[] = { 0, 2 }, fr_jb[] = { 1, 2 };
+static const onk_job fr_jobs[] = {
+    { .name = "a", .tasks = fr_ja, .n_tasks = 2, .post = { .var = 0, .writer = 0, .op = ONK_OP_TRUE } },
+    { .name = "b", .tasks = fr_jb, .n_tasks = 2, .post = { .var = 1, .writer = 1, .op = ONK_OP_TRUE } },
+};
+static const onk_step fr_steps[] = { { 0, -1 }, { 1, -1 } };
+static const onk_subsystem fr_ss[] = { { .name = "arm", .tick_ns = 10000000u, .jobs = fr_jobs, .n_jobs = 2,
+                                         .steps = fr_steps, .n_steps = 2 } };
+static const onk_program prog_flagrow = {
+    .abi_version = ONK_ABI_VERSION, .name = "flagrow", .vars = fr_vars, .n_vars = 2, .table_size = 8,
+    .tasks = fr_tasks, .n_tasks = 3, .init_order = fr_order, .subsystems = fr_ss, .n_subsystems = 1,
+    .default_mode = ONK_MODE_DYNAMIC,
+};
+
+/* The row of the tick whose flag ended a job shows the flag (and the job
+ * that ran), although the switch right after it turns the flag off. */
+static void test_log_flag_row(void)
+{
+    for (int mode = 0; mode < 2; mode++) {
+        remove("test_flag.csv");
+        CHECK_INT(run_main(&prog_flagrow, mode ? "--log test_flag.csv --mode static" : "--log test_flag.csv"),
+                  ONK_EXIT_DONE);
+        const char *csv = read_file("test_flag.csv");
+        CHECK_STR(line_of(csv, 0), "time,cycle,job[arm],d1,d2");
+        CHECK_STR(line_of(csv, 3), "0.020000,2,a,1,0");          /* f1's third cycle: a ends here */
+        if (mode == 0) {                                           /* dynamic: b cycles from the next tick */
+            CHECK_STR(line_of(csv, 4), "0.030000,3,b,0,0");
+            CHECK_STR(line_of(csv, 5), "0.040000,4,b,0,1");       /* b ends: its flag, with b */
+            CHECK_INT(count_lines(csv), 6);
+        } else {                                                   /* static: one reconfiguration tick */
+            CHECK_STR(line_of(csv, 4), "0.030000,3,b,0,0");
+            CHECK_STR(line_of(csv, 6), "0.050000,5,b,0,1");
+            CHECK_INT(count_lines(csv), 7);
+        }
+        CHECK_HAS(read_file("test_flag.csv.json"), "\"from\": \"a\", \"to\": \"b\"}");
+    }
+}
+
+/* A message of more than a kilobyte reaches the error stream whole. */
+static void test_long_message_whole(void)
+{
+    static char say[1500];
+    memset(say, 'x', sizeof say - 1);
+    memcpy(say, "model file '/", 13);
+    say[sizeof say - 2] = '\'';
+    say[sizeof say - 1] = 0;
+    fr_say[0].str_dflt = say;
+    CHECK_INT(run_main(&prog_flagrow, ""), ONK_EXIT_STARTUP);
+    fr_say[0].str_dflt = "";
+    char want[1600];
+    snprintf(want, sizeof want, "arm: task shout: init failed: %s (killed, not created)\n", say);
+    CHECK_HAS(g_err, want);
+    onk_ctx c;
+    memset(&c, 0, sizeof c);
+    CHECK_INT(onk_fail(&c, "%s", say), ONK_ERR);
+    CHECK_INT((long)strlen(c.errmsg), (long)strlen(say));
+    CHECK(ONK_ERRMSG_MAX >= 1024);
 }
 
 static void test_log_csv(void)
@@ -1362,6 +1455,8 @@ static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "usage errors", test_usage_errors },
     { "getopt: both forms of every option, and each wrong value's message", test_getopt_parsing },
     { "--log CSV content", test_log_csv },
+    { "--log: the row of the tick that ends a job shows its flag", test_log_flag_row },
+    { "a message of 1.5 KiB passes whole", test_long_message_whole },
     { "dynamic reconfiguration loses no cycle", test_dynamic_no_cycle_lost },
     { "static reconfiguration with reconfiguring flag", test_static_reconfiguration },
     { "post-condition operators", test_postcond_operators },
