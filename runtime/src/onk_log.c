@@ -150,7 +150,7 @@ static void put_header(onk_runlog *l)
         onk_logcol_name(&l->spec.cols[i], name, sizeof name);
         put(l, ",", 1);
         put_field(l, name);
-        if (l->n_out > OUTBUF - 512) out_write(l);
+        if (l->n_out > OUTBUF - 1100) out_write(l); /* a name: < 256 bytes, quoted < 520 */
     }
     put(l, "\n", 1);
 }
@@ -208,40 +208,40 @@ static size_t row_text_max(const onk_runlog *l)
 
 /* ---- the log's thread -------------------------------------------------------- */
 
+/* Append a record of `size` bytes to the growing array *arr (the log's
+ * thread keeps every note for the metadata).  0, or -1 when out of memory. */
+static int keep(void *arr, size_t *n, size_t *cap, const void *rec, size_t size)
+{
+    void **a = arr;
+    if (*n == *cap) {
+        size_t c = *cap ? 2 * *cap : 64;
+        void *grown = realloc(*a, c * size);
+        if (!grown) return -1;
+        *a = grown;
+        *cap = c;
+    }
+    memcpy((uint8_t *)*a + *n * size, rec, size);
+    (*n)++;
+    return 0;
+}
+
 /* Everything in the rings now: rows formatted and written, notes kept. */
 static int drain(onk_runlog *l)
 {
     int any = 0;
     const uint8_t *rec;
-    size_t room = row_text_max(l);
     while ((rec = ring_peek(&l->rows))) {
-        if (l->n_out + room > l->spec.n_cols * 26u + OUTBUF) out_write(l);
+        if (l->n_out > OUTBUF) out_write(l); /* the buffer holds OUTBUF + 2 rows */
         put_row(l, rec);
         ring_pop(&l->rows);
         any = 1;
     }
     if (l->n_out) out_write(l);
-    while ((rec = ring_peek(&l->trans))) {
-        if (l->n_tl == l->cap_tl) {
-            size_t c = l->cap_tl ? 2 * l->cap_tl : 256;
-            trans_rec *n = realloc(l->tl, c * sizeof *n);
-            if (!n) break;
-            l->tl = n;
-            l->cap_tl = c;
-        }
-        memcpy(&l->tl[l->n_tl++], rec, sizeof(trans_rec));
+    while ((rec = ring_peek(&l->trans)) && keep(&l->tl, &l->n_tl, &l->cap_tl, rec, sizeof(trans_rec)) == 0) {
         ring_pop(&l->trans);
         l->dirty = any = 1;
     }
-    while ((rec = ring_peek(&l->msgs))) {
-        if (l->n_ml == l->cap_ml) {
-            size_t c = l->cap_ml ? 2 * l->cap_ml : 16;
-            msg_rec *n = realloc(l->ml, c * sizeof *n);
-            if (!n) break;
-            l->ml = n;
-            l->cap_ml = c;
-        }
-        memcpy(&l->ml[l->n_ml++], rec, sizeof(msg_rec));
+    while ((rec = ring_peek(&l->msgs)) && keep(&l->ml, &l->n_ml, &l->cap_ml, rec, sizeof(msg_rec)) == 0) {
         ring_pop(&l->msgs);
         l->dirty = any = 1;
     }
