@@ -156,11 +156,15 @@ void onk_ss_say(FILE *f, const onk_ss_rt *ss, const char *fmt, ...)
         return;
     }
     if (f == rt->err) {
-        onk_out_sync(rt);
+        /* the lines before it first; notes go out under out_lock (a run log
+         * of a task is closed under it) */
+        pthread_mutex_lock(&rt->out_lock);
+        onk_out_flush_locked(rt);
         line[len - 1] = 0; /* the note's text: no prefix, no newline */
         onk_note note = { .kind = ONK_NOTE_MESSAGE, .subsystem = ss->index, .tick = ss->tick,
                           .t_ns = ss->tick * ss->def->tick_ns, .from = -1, .to = -1, .text = line + n };
         onk_notify(rt, &note);
+        pthread_mutex_unlock(&rt->out_lock);
         line[len - 1] = '\n';
     }
     fputs(line, f);

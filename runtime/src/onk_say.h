@@ -28,7 +28,8 @@ void onk_out_sync(onk_rt *rt);
 /* The same, for a caller that holds rt->out_lock. */
 void onk_out_flush_locked(onk_rt *rt);
 
-/* A note to the sink and to every run log of a task. */
+/* A note to the observer and to every run log of a task; the caller holds
+ * rt->out_lock. */
 void onk_notify(onk_rt *rt, const onk_note *note);
 
 #endif
