@@ -145,7 +145,7 @@ static int static_reconfigure(onk_rt *rt, onk_ss_rt *ss)
             onk_task_off(rt, ts);
         }
     }
-    char why[ONK_ERRMSG_MAX + 64];
+    char why[ONK_LINE_MAX];
     if (onk_deliver_object(rt, ss, why, sizeof why))
         return job_failed(rt, ss, why);
     if (create_needed(rt, ss)) {
@@ -180,7 +180,7 @@ static int planned_switch(onk_rt *rt, onk_ss_rt *ss, const onk_plan *pl)
         ss->need[onk_task_index(rt, pt[pl->set + i])] = 1;
     ss->need_job = (int32_t)pl->to;
     if (pl->object) {
-        char why[ONK_ERRMSG_MAX + 64];
+        char why[ONK_LINE_MAX];
         if (onk_deliver_object(rt, ss, why, sizeof why))
             return job_failed(rt, ss, why);
     }
@@ -224,7 +224,7 @@ static int dynamic_switch(onk_rt *rt, onk_ss_rt *ss)
         if (!ss->need[t] || (object && is_sink(ss, t)))
             onk_task_off(rt, ts);
     }
-    char why[ONK_ERRMSG_MAX + 64];
+    char why[ONK_LINE_MAX];
     if (onk_deliver_object(rt, ss, why, sizeof why))
         return job_failed(rt, ss, why);
     onk_start_job_tasks(rt, ss);
@@ -375,7 +375,7 @@ int onk_ss_tick(onk_rt *rt, onk_ss_rt *ss)
             if (!ts->report) continue;
             ts->report = 0;
             if (job->on_error == ONK_ON_ERROR_FAIL) {
-                char why[ONK_ERRMSG_MAX + 64];
+                char why[ONK_LINE_MAX];
                 snprintf(why, sizeof why, "task %s: %s", ts->def->name, ts->ctx.errmsg);
                 ss->report_any = 1; /* later tasks may still have theirs */
                 rc = job_failed(rt, ss, why);

@@ -47,7 +47,7 @@ static int check_lengths(onk_rt *rt)
                 if (md->len_var < 0 || ob->count == 1) continue;
                 int64_t n = known_len(rt, md->len_var, md->count);
                 if (n < 0 || n == ob->count) continue;
-                char why[ONK_ERRMSG_MAX + 256];
+                char why[ONK_LINE_MAX];
                 snprintf(why, sizeof why, "step %u (job %s): object %s has %u values, but %s.%s has %s=%lld elements",
                          i + 1, job->name, ob->name ? ob->name : "?", ob->count, tk->name, md->name,
                          p->vars[md->len_var].name, (long long)n);
@@ -62,7 +62,7 @@ static int check_lengths(onk_rt *rt)
             if (md->len_var < 0 || ts->mod_given[m] <= 1) continue;
             int64_t n = known_len(rt, md->len_var, md->count);
             if (n < 0 || n == ts->mod_given[m]) continue;
-            char why[ONK_ERRMSG_MAX + 256];
+            char why[ONK_LINE_MAX];
             snprintf(why, sizeof why, "task %s: modifier %s was given %u values, but %s=%lld", ts->def->name,
                      md->name, ts->mod_given[m], p->vars[md->len_var].name, (long long)n);
             return startup_failed(rt, &rt->ss[ts->def->subsystem], why);
@@ -89,7 +89,7 @@ int onk_rt_start(onk_rt *rt)
                     ss->need[ss->def->jobs[j].tasks[i]] = 1;
             ss->need_job = -2;
         }
-        char why[ONK_ERRMSG_MAX + 64];
+        char why[ONK_LINE_MAX];
         if (!dynamic && onk_deliver_object(rt, ss, why, sizeof why)) /* static: Init sees the object */
             return startup_failed(rt, ss, why);
     }
@@ -98,7 +98,7 @@ int onk_rt_start(onk_rt *rt)
         uint32_t t = p->init_order[i];
         onk_ss_rt *ss = &rt->ss[p->tasks[t].subsystem];
         if (ss->need[t] && onk_task_create(rt, t)) {
-            char why[ONK_ERRMSG_MAX + 64];
+            char why[ONK_LINE_MAX];
             snprintf(why, sizeof why, "task %s: %s%s", p->tasks[t].name,
                      rt->tasks[t].init_failed ? "init failed: " : "cannot create: ", rt->tasks[t].ctx.errmsg);
             return startup_failed(rt, ss, why);
@@ -113,7 +113,7 @@ int onk_rt_start(onk_rt *rt)
     for (uint32_t s = 0; s < p->n_subsystems; s++) {
         onk_ss_rt *ss = &rt->ss[s];
         onk_compute_need(rt, ss);
-        char why[ONK_ERRMSG_MAX + 64];
+        char why[ONK_LINE_MAX];
         if (dynamic && onk_deliver_object(rt, ss, why, sizeof why))
             return startup_failed(rt, ss, why);
     }
