@@ -208,3 +208,15 @@ def test_a_program_stopped_at_a_random_moment_leaves_a_whole_log(exes, tmp_path,
             assert m["complete"] and m["end"]["exit"] == 128 + sig, what
         seen += 1
     assert seen >= KILLS // 2
+
+
+def test_a_real_time_run_logs_every_tick_off_the_control_thread(exes, tmp_path):
+    r = run(exes["tour"], "--realtime", "--duration", "0.3", "--log", "rt.csv", cwd=tmp_path)
+    assert r.returncode == 5, r.stderr                              # --duration elapsed: exit 5
+    df = pd.read_csv(tmp_path / "rt.csv")
+    meta = json.loads((tmp_path / "rt.csv.json").read_text())
+    assert meta["clock"] == "real-time" and meta["end"]["exit"] == 5
+    assert meta["rows"] + meta["dropped_rows"] == 150                # every tick of 0.3 s at 500 Hz, or counted
+    if meta["dropped_rows"] == 0:
+        assert list(df["cycle"]) == list(range(150)) and meta["complete"] is True
+    assert list(df["time"]) == sorted(df["time"])

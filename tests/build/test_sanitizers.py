@@ -21,7 +21,8 @@ def test_runs_clean_under_asan_and_ubsan(app, tmp_path):
                   cwd=tmp_path, timeout=600)
     assert r.returncode == 0, r.stderr
     for mode in ("dynamic", "static"):
-        p = subprocess.run([str(out / app), "--mode", mode], cwd=tmp_path, capture_output=True, text=True,
+        p = subprocess.run([str(out / app), "--mode", mode, "--log", "run.csv"], cwd=tmp_path, capture_output=True,
+                           text=True,
                            timeout=300, env={"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0:exitcode=99",
                                              "UBSAN_OPTIONS": "halt_on_error=1:exitcode=98", "PATH": "/usr/bin:/bin"})
         assert p.returncode == 0, p.stderr[-3000:]
@@ -36,7 +37,8 @@ def test_runs_clean_under_valgrind_memcheck(app, duration, seen, tmp_path):
     r = run_onika(["build", ROOT / "examples" / "apps" / f"{app}.app.yaml", "-o", out], cwd=tmp_path, timeout=600)
     assert r.returncode == 0, r.stderr
     p = subprocess.run(["valgrind", "--error-exitcode=97", "--leak-check=full", "--errors-for-leak-kinds=definite",
-                        "-q", str(out / app), "--duration", duration], cwd=tmp_path, capture_output=True, text=True,
+                        "-q", str(out / app), "--duration", duration, "--log", "run.csv"], cwd=tmp_path,
+                       capture_output=True, text=True,
                        timeout=600)
     # the duration ends the run early: exit 5, after a clean shutdown
     assert p.returncode == 5, p.stderr[-3000:]

@@ -82,6 +82,8 @@ def test_parallel_programs_run_clean_under_thread_sanitizer(tmp_path):
     assert r.returncode == 0 and "WARNING: ThreadSanitizer" not in r.stderr, r.stderr[-3000:]
     assert "onika: final torn = 0" in r.stdout
     arms = _build(ROOT / "examples" / "apps" / "two_arms.app.yaml", tmp_path / "a", "--sanitize", "thread")
-    r = subprocess.run([str(arms), "--duration", "1.0"], cwd=tmp_path, capture_output=True, text=True, timeout=600,
-                       env=env)
-    assert r.returncode == 5 and "WARNING: ThreadSanitizer" not in r.stderr, r.stderr[-3000:]
+    # the run log's thread and rings too, in lockstep and in the free run of real time
+    for args in (["--duration", "1.0", "--log", "tsan.csv"], ["--realtime", "--duration", "0.5", "--log", "rt.csv"]):
+        r = subprocess.run([str(arms), *args], cwd=tmp_path, capture_output=True, text=True, timeout=600, env=env)
+        assert r.returncode == 5 and "WARNING: ThreadSanitizer" not in r.stderr, r.stderr[-3000:]
+        assert (tmp_path / args[-1]).read_text().count("\n") > 100
