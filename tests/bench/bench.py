@@ -297,10 +297,12 @@ def fig1(exe, q):
 
 
 def instructions(exe: Path, runner: str, n: int) -> int:
-    """Instructions that one harness process executes running `runner` for
-    n ticks, counted by callgrind (the same count for the same binary and
-    input, whatever else the machine does)."""
-    r = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", str(exe), "run",
+    """Instructions that one harness process executes inside the runner
+    `runner` for n ticks, counted by callgrind (the same count for the same
+    binary and input, whatever else the machine does)."""
+    r = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
+                        # only inside the runners: not the harness's own output of the tick times
+                        "--toggle-collect=onk_rt_run", "--toggle-collect=hand_move", str(exe), "run",
                         str(exe.parent / "out_cg.jsonl"), "1", str(n), runner],
                        cwd=str(exe.parent), capture_output=True, text=True)
     m = re.search(r"Collected : (\d+)", r.stderr)
