@@ -26,8 +26,9 @@ static inline void onk_mj_one_line(char *msg)
 }
 
 /* The model in `file` (the modifier `model`), or NULL after onk_fail(): a
- * missing or unreadable file, then a file MuJoCo cannot load. The message is
- * cut at ONK_ERRMSG_MAX, so the file name comes first. */
+ * missing or unreadable file, then a file MuJoCo cannot load.  A message
+ * holds ONK_ERRMSG_MAX (2 KiB) bytes: room for the file name (up to 512
+ * bytes) and MuJoCo's own message, which names files too. */
 static inline mjModel *onk_mj_load(onk_ctx *ctx, const char *file)
 {
     FILE *probe = fopen(file, "r");
@@ -36,7 +37,7 @@ static inline mjModel *onk_mj_load(onk_ctx *ctx, const char *file)
         return NULL;
     }
     fclose(probe);
-    char err[1000] = "";
+    char err[ONK_ERRMSG_MAX] = ""; /* MuJoCo's message names files and lines too */
     mjModel *m = mj_loadXML(file, NULL, err, (int)sizeof err);
     if (!m) {
         onk_mj_one_line(err);
