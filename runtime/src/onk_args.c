@@ -5,6 +5,7 @@
  */
 #define _GNU_SOURCE /* getopt_long */
 #include "onk_args.h"
+#include "onk_util.h"
 
 #include <getopt.h>
 #include <stdlib.h>
@@ -72,9 +73,7 @@ static const char *needs(int o)
 
 static int number(const char *v, double *d)
 {
-    char *end;
-    *d = strtod(v, &end);
-    return end != v && *end == 0;
+    return onk_strict_number(v, -1, d) == ONK_NUM_OK;
 }
 
 int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *cfg, FILE *err)
@@ -133,7 +132,12 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
         }
         continue;
     bad:
-        fprintf(err, "onika: %s\n", needs(o));
+        if (v && (o == O_DURATION || o == O_WATCHDOG))
+            fprintf(err, "onika: %s, in decimal (for example 2.5 or 1e-3), not '%s'\n", needs(o), v);
+        else if (v && o == O_LOG_EVERY)
+            fprintf(err, "onika: %s (for example 10), not '%s'\n", needs(o), v);
+        else
+            fprintf(err, "onika: %s\n", needs(o));
         return ONK_EXIT_USAGE;
     }
     if (optind < argc) {

@@ -4,6 +4,7 @@
  * start-up, before any task is initialized.
  */
 #include "onk_set.h"
+#include "onk_util.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -68,9 +69,17 @@ int onk_apply_set(onk_rt *rt, const char *spec)
         } else if (md->kind == ONK_MOD_BOOL && strncmp(s, "false", 5) == 0 && (s[5] == ',' || s[5] == 0)) {
             v = 0; end = (char *)s + 5;
         } else {
-            v = strtod(s, &end);
-            if (end == s || (*end != ',' && *end != 0) || !isfinite(v)) {
-                fprintf(err, "onika: --set %s: '%.*s' is not a number\n", spec, (int)strcspn(s, ","), s);
+            int len = (int)strcspn(s, ",");
+            int r = onk_strict_number(s, len, &v);
+            end = (char *)s + len;
+            if (r == ONK_NUM_TINY) {
+                fprintf(err, "onika: --set %s: %.*s is too small to be stored (it would become 0; the smallest is "
+                        "2.2e-308)\n", spec, len, s);
+                return -1;
+            }
+            if (r != ONK_NUM_OK) {
+                fprintf(err, "onika: --set %s: '%.*s' is not a number (write a decimal number, for example 2.5 or "
+                        "-1e-3%s)\n", spec, len, s, md->kind == ONK_MOD_BOOL ? ", or true or false" : "");
                 return -1;
             }
         }

@@ -7,7 +7,11 @@
 #include "onk_util.h"
 #include "onk_internal.h"
 
+#include <errno.h>
+#include <float.h>
+#include <math.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -130,4 +134,31 @@ size_t onk_put_time(char *p, size_t cap, uint64_t ns)
     }
     int n = snprintf(p, cap, "%.6f", onk_ns_to_s(ns));
     return n < 0 ? 0 : (size_t)n < cap ? (size_t)n : cap - 1;
+}
+
+int onk_strict_number(const char *s, long len, double *out)
+{
+    size_t n = len < 0 ? strlen(s) : (size_t)len, i = 0, digits = 0, nonzero = 0;
+    char buf[128];
+    if (n == 0 || n >= sizeof buf) return n ? ONK_NUM_BIG : ONK_NUM_FORM;
+    if (s[i] == '+' || s[i] == '-') i++;
+    for (; i < n && s[i] >= '0' && s[i] <= '9'; i++) digits++, nonzero |= s[i] != '0';
+    if (i < n && s[i] == '.')
+        for (i++; i < n && s[i] >= '0' && s[i] <= '9'; i++) digits++, nonzero |= s[i] != '0';
+    if (!digits) return ONK_NUM_FORM;
+    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+        size_t e = ++i;
+        if (i < n && (s[i] == '+' || s[i] == '-')) i++, e++;
+        while (i < n && s[i] >= '0' && s[i] <= '9') i++;
+        if (i == e) return ONK_NUM_FORM;
+    }
+    if (i != n) return ONK_NUM_FORM;
+    memcpy(buf, s, n);
+    buf[n] = 0;
+    errno = 0;
+    double v = strtod(buf, NULL);
+    if (!isfinite(v) || (errno == ERANGE && fabs(v) > 1)) return ONK_NUM_BIG;
+    if (nonzero && fabs(v) < DBL_MIN) return ONK_NUM_TINY;
+    *out = v;
+    return ONK_NUM_OK;
 }

@@ -17,6 +17,14 @@ size_t onk_put_u64(char *p, uint64_t v);                  /* digits; count */
 /* "%.6f" of ns / 1e9 (integer arithmetic where it can); returns length */
 size_t onk_put_time(char *p, size_t cap, uint64_t ns);
 
+/* A number as a person writes one in decimal: [+-]digits[.digits][e[+-]digits],
+ * the whole of s[0..len) (len < 0: up to the NUL), nothing around it: no
+ * space, no hex, no inf or nan.  0, or ONK_NUM_FORM (not such a number),
+ * ONK_NUM_BIG (beyond a double), ONK_NUM_TINY (not 0, but it would be
+ * stored as 0 or lose digits: below 2.2e-308). */
+enum { ONK_NUM_OK = 0, ONK_NUM_FORM = -1, ONK_NUM_BIG = -2, ONK_NUM_TINY = -3 };
+int onk_strict_number(const char *s, long len, double *out);
+
 static inline double onk_ns_to_s(uint64_t ns) { return (double)ns / 1e9; }
 
 #endif

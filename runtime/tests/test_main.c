@@ -372,6 +372,15 @@ static void test_set_errors(void)
         { "--set cnt.step=1,2", "cnt.step takes 1 value(s)" },
         { "--set prod.gain=", "'' is not a number" },
         { "--set", "--set needs TASK.MODIFIER=VALUE" },
+        /* strictly decimal: no hex, no inf or nan, nothing that underflows to 0 */
+        { "--set prod.gain=0x10", "'0x10' is not a number (write a decimal number, for example 2.5 or -1e-3)" },
+        { "--set prod.gain=inf", "'inf' is not a number" },
+        { "--set prod.gain=nan", "'nan' is not a number" },
+        { "--set prod.gain=1e999", "'1e999' is not a number" },
+        { "--set prod.gain=1e-400", "1e-400 is too small to be stored (it would become 0" },
+        { "--set prod.gain=5e-320", "5e-320 is too small to be stored" },
+        { "--set prod.gain=1e", "'1e' is not a number" },
+        { "--set prod.gain=+-1", "'+-1' is not a number" },
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         probes_reset();
@@ -379,6 +388,16 @@ static void test_set_errors(void)
         CHECK_HAS(g_err, cases[i].msg);
         CHECK_STR(g_trace, "");      /* nothing ran: no task initialized */
     }
+    static const char *const spaced[] = { "--set=prod.gain= 5", "--set=prod.gain=5 ", "--set=prod.gain=\t5" };
+    for (size_t i = 0; i < 3; i++) {
+        char *argv[] = { (char *)"onk_test", (char *)spaced[i], NULL };
+        FILE *out = tmpfile(), *err = tmpfile();
+        CHECK_INT(onk_main_io(&prog_basic, 2, argv, out, err), ONK_EXIT_USAGE);
+        slurp(err, g_err, sizeof g_err);
+        fclose(out);
+        CHECK_HAS(g_err, "is not a number (write a decimal number");
+    }
+    CHECK_INT(run_main(&prog_basic, "--set prod.gain=1. --set prod.gain=2.5e-3 --set prod.gain=+.5"), ONK_EXIT_DONE);
     probes_reset();
     CHECK_INT(run_main(&prog_basic, "--set cons.w=1,2,3,4,5,6,7,8,9"), ONK_EXIT_USAGE);
     CHECK_HAS(g_err, "cons.w takes at most 8 value(s)");
@@ -474,6 +493,12 @@ static void test_getopt_parsing(void)
         { "--duration 0", "--duration needs a positive number of seconds" },
         { "--duration 1s", "--duration needs a positive number of seconds" },
         { "--mode=", "--mode must be 'static' or 'dynamic'" },
+        { "--duration 0x10", "--duration needs a positive number of seconds, in decimal (for example 2.5 or 1e-3), "
+                             "not '0x10'" },
+        { "--duration=inf", "not 'inf'" },
+        { "--duration 1e-400", "not '1e-400'" },
+        { "--watchdog 0x1", "--watchdog needs a number of seconds (0: off), in decimal" },
+        { "--watchdog=nan", "not 'nan'" },
         { "--log a.csv --log-every 0", "--log-every needs a whole number of ticks, 1 or more" },
         { "--log a.csv --log-every 2.5", "--log-every needs a whole number of ticks, 1 or more" },
         { "--log a.csv --log-every -3", "--log-every needs a whole number of ticks, 1 or more" },
