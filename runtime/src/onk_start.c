@@ -117,13 +117,18 @@ int onk_rt_start(onk_rt *rt)
         if (dynamic && onk_deliver_object(rt, ss, why, sizeof why))
             return startup_failed(rt, ss, why);
     }
+    /* Every task of start-up was created before any thread started; the
+     * threads stay idle until onk_rt_step or onk_rt_run.  No subsystem is
+     * said to start before all of them can. */
+    int rc = onk_exec_start_threads(rt);
+    if (rc != ONK_RUNNING) return rc;
     for (uint32_t s = 0; s < p->n_subsystems; s++) {
         onk_ss_rt *ss = &rt->ss[s];
         onk_record_transition(rt, ss, -1, (int32_t)ss->step);
         onk_job_begins(ss, 0);
         onk_start_job_tasks(rt, ss);
     }
-    return onk_exec_start_threads(rt); /* every task above was created before any thread started */
+    return ONK_RUNNING;
 }
 
 

@@ -17,6 +17,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -600,6 +601,76 @@ static void test_long_message_whole(void)
     CHECK_INT(onk_fail(&c, "%s", say), ONK_ERR);
     CHECK_INT((long)strlen(c.errmsg), (long)strlen(say));
     CHECK(ONK_ERRMSG_MAX >= 1024);
+}
+
+/* A program of N subsystems, each one counter until n >= 2 (tables made
+ * here, at run time). */
+#define MANY_SS 40
+static onk_program *many_subsystems(void)
+{
+    static onk_var vars[MANY_SS];
+    static onk_port ports[MANY_SS];
+    static onk_task tasks[MANY_SS];
+    static uint32_t order[MANY_SS], job_tasks[MANY_SS];
+    static onk_job jobs[MANY_SS];
+    static onk_subsystem ss[MANY_SS];
+    static char names[MANY_SS][3][16];
+    static const onk_step step = { 0, -1 };
+    static const double one = 1;
+    static const onk_modifier step_mod = { .name = "step", .kind = ONK_MOD_INT, .count = 1, .len_var = -1,
+                                           .dflt = &one, .n_dflt = 1, .min = -100, .max = 100 };
+    static onk_program prog;
+    for (uint32_t i = 0; i < MANY_SS; i++) {
+        snprintf(names[i][0], 16, "n%u", i);
+        snprintf(names[i][1], 16, "cnt%u", i);
+        snprintf(names[i][2], 16, "arm%u", i);
+        vars[i] = (onk_var){ .name = names[i][0], .type = ONK_I64, .offset = 8 * i, .capacity = 1, .count = 1,
+                             .len_var = -1 };
+        ports[i] = (onk_port){ i, ONK_OUT_VAR };
+        tasks[i] = (onk_task){ .name = names[i][1], .module = &mod_counter, .subsystem = i, .ports = &ports[i],
+                               .n_ports = 1, .modifiers = &step_mod, .n_modifiers = 1, .divisor = 1, .event_var = -1 };
+        order[i] = job_tasks[i] = i;
+        jobs[i] = (onk_job){ .name = "count", .tasks = &job_tasks[i], .n_tasks = 1,
+                             .post = { .var = (int32_t)i, .writer = -1, .op = ONK_OP_GE, .value = 2 } };
+        ss[i] = (onk_subsystem){ .name = names[i][2], .tick_ns = 1000000u, .jobs = &jobs[i], .n_jobs = 1,
+                                 .steps = &step, .n_steps = 1 };
+    }
+    prog = (onk_program){ .abi_version = ONK_ABI_VERSION, .name = "many", .vars = vars, .n_vars = MANY_SS,
+                          .table_size = 8 * MANY_SS, .tasks = tasks, .n_tasks = MANY_SS, .init_order = order,
+                          .subsystems = ss, .n_subsystems = MANY_SS, .default_mode = ONK_MODE_DYNAMIC };
+    return &prog;
+}
+
+/* Start-up errors come first: when a subsystem's thread cannot be
+ * created, no subsystem has been said to start (issue 13, item 6).  The
+ * threads are refused by RLIMIT_NPROC, in a child that runs as another
+ * user (root is not held to it). */
+static void test_no_start_before_every_thread(void)
+{
+    onk_program *p = many_subsystems();
+    CHECK_INT(run_main(p, ""), ONK_EXIT_DONE);                 /* it runs, with its threads */
+    CHECK_HAS(g_out, "arm39: start -> count\n");
+    if (geteuid() != 0) { printf("    (skipped: needs root to run a child as another user)\n"); return; }
+    FILE *out = tmpfile(), *err = tmpfile();
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid == 0) {
+        struct rlimit one = { 1, 1 };
+        if (setgid(65534) != 0 || setuid(65534) != 0 || setrlimit(RLIMIT_NPROC, &one) != 0) _exit(99);
+        char *argv[] = { (char *)"many", NULL };
+        int rc = onk_main_io(p, 1, argv, out, err);
+        fflush(NULL);
+        _exit(rc);
+    }
+    int st = 0;
+    waitpid(pid, &st, 0);
+    slurp(out, g_out, sizeof g_out);
+    slurp(err, g_err, sizeof g_err);
+    CHECK(WIFEXITED(st));
+    CHECK_INT(WEXITSTATUS(st), ONK_EXIT_STARTUP);
+    CHECK_HAS(g_err, "onika: cannot start the thread of subsystem");
+    CHECK_LACKS(g_out, "start ->");
+    CHECK_LACKS(g_err, "start ->");
 }
 
 static void test_log_csv(void)
@@ -1480,6 +1551,7 @@ static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "usage errors", test_usage_errors },
     { "getopt: both forms of every option, and each wrong value's message", test_getopt_parsing },
     { "--log CSV content", test_log_csv },
+    { "start-up errors come first: no start line before every thread runs", test_no_start_before_every_thread },
     { "--log: the row of the tick that ends a job shows its flag", test_log_flag_row },
     { "a message of 1.5 KiB passes whole", test_long_message_whole },
     { "dynamic reconfiguration loses no cycle", test_dynamic_no_cycle_lost },
