@@ -344,6 +344,11 @@
  *                         not a constant), in this order
  *   --log-every N         a row every Nth instant (and every instant that
  *                         ended a job); default 1
+ *   --log-special         the log may be a FIFO, a device or a socket (it is
+ *                         opened without blocking, written by the log's
+ *                         thread, and has no metadata file); without it
+ *                         anything but a regular file or a terminal is
+ *                         refused at start-up (exit 4)
  *   Options take their value as "--opt VALUE" or "--opt=VALUE"; an option
  *   may be shortened to a prefix that names one option (getopt_long).
  *   --set TASK.MOD=V[,V]  override a task modifier before start-up; checked
@@ -816,6 +821,8 @@ typedef struct {
                                   Error/Clear call on err                  */
     uint32_t log_every;        /* --log-every N: a row every Nth instant
                                   (0 or 1: every one)                       */
+    int log_special;           /* --log-special: the log may be a FIFO or a
+                                  device (else a regular file or a terminal) */
 } onk_config;
 
 /* Fill *cfg from argv (argv[0] is skipped).  Returns 0 or ONK_EXIT_USAGE

@@ -23,6 +23,7 @@ void onk_usage(FILE *f, const char *argv0, const onk_program *prog)
             "                         FILE.csv.json with the columns, constants, transitions and errors\n"
             "  --log-vars a,b,c       variables to log (default: all; constants go to FILE.csv.json)\n"
             "  --log-every N          log every Nth tick (default 1), and every tick that ends a job\n"
+            "  --log-special          the log may be a FIFO or a device (else only a regular file or a terminal)\n"
             "  --set TASK.MOD=V[,V]   override a task modifier (repeatable)\n"
             "  --stats                print each task's Cycle count and each subsystem's ticks at the end\n"
             "  --report a,b,c         print the final values of these state variables at the end\n"
@@ -36,8 +37,8 @@ void onk_usage(FILE *f, const char *argv0, const onk_program *prog)
             prog && prog->default_mode == ONK_MODE_DYNAMIC ? "dynamic" : "static");
 }
 
-enum { O_DURATION = 256, O_REALTIME, O_MODE, O_LOG, O_LOG_VARS, O_LOG_EVERY, O_SET, O_STATS, O_REPORT,
-       O_WATCHDOG, O_TRACE, O_HELP };
+enum { O_DURATION = 256, O_REALTIME, O_MODE, O_LOG, O_LOG_VARS, O_LOG_EVERY, O_LOG_SPECIAL, O_SET, O_STATS,
+       O_REPORT, O_WATCHDOG, O_TRACE, O_HELP };
 
 static const struct option options[] = {
     { "duration", required_argument, NULL, O_DURATION },
@@ -46,6 +47,7 @@ static const struct option options[] = {
     { "log", required_argument, NULL, O_LOG },
     { "log-vars", required_argument, NULL, O_LOG_VARS },
     { "log-every", required_argument, NULL, O_LOG_EVERY },
+    { "log-special", no_argument, NULL, O_LOG_SPECIAL },
     { "set", required_argument, NULL, O_SET },
     { "stats", no_argument, NULL, O_STATS },
     { "report", required_argument, NULL, O_REPORT },
@@ -93,6 +95,7 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
         case O_REALTIME: cfg->realtime = 1; break;
         case O_STATS: cfg->stats = 1; break;
         case O_TRACE: cfg->trace = 1; break;
+        case O_LOG_SPECIAL: cfg->log_special = 1; break;
         case O_WATCHDOG:
             if (!number(v, &d) || !(d >= 0) || d > 1e6) goto bad;
             cfg->watchdog_s = d > 0 ? d : -1;
@@ -146,6 +149,10 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
     }
     if (cfg->log_vars && !cfg->log_path) {
         fprintf(err, "onika: --log-vars needs --log FILE.csv\n");
+        return ONK_EXIT_USAGE;
+    }
+    if (cfg->log_special && !cfg->log_path) {
+        fprintf(err, "onika: --log-special needs --log FILE\n");
         return ONK_EXIT_USAGE;
     }
     if (cfg->log_every && !cfg->log_path) {

@@ -33,6 +33,7 @@
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -101,9 +102,15 @@ static uint64_t mono_ms(void) { return onk_mono_ns() / 1000000u; }
 static void out_write(onk_runlog *l)
 {
     size_t done = 0;
+    int waited_ms = 0;
+    const struct timespec ms = { 0, 1000000 };
     while (done < l->n_out && !l->write_failed) {
         ssize_t w = write(l->fd, l->out + done, l->n_out - done);
         if (w < 0 && errno == EINTR) continue;
+        if (w < 0 && errno == EAGAIN && waited_ms++ < 2000) { /* a FIFO's reader is slow: wait for it, a while */
+            nanosleep(&ms, NULL);
+            continue;
+        }
         if (w <= 0) {
             l->write_failed = 1;
             l->write_errno = w < 0 ? errno : ENOSPC;
@@ -371,6 +378,52 @@ static int copy_spec(onk_runlog *l, const onk_logspec *s)
     return 0;
 }
 
+static const char *kind_of(mode_t m)
+{
+    return S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device" : S_ISBLK(m) ? "a block device" :
+           S_ISSOCK(m) ? "a socket" : S_ISDIR(m) ? "a folder" : "not a regular file";
+}
+
+int onk_log_open_file(const char *path, int allow_special, int *regular, char *why, size_t n)
+{
+    struct stat pre;
+    if (!allow_special && stat(path, &pre) == 0 && !S_ISREG(pre.st_mode) && !S_ISCHR(pre.st_mode) &&
+        !S_ISDIR(pre.st_mode)) { /* a FIFO or a socket: not even opened (a terminal is a character device) */
+        snprintf(why, n, "log file %s is %s, not a regular file: give --log-special to write the log to it "
+                 "(without its metadata file)", path, kind_of(pre.st_mode));
+        return -1;
+    }
+    int fd = open(path, O_WRONLY | O_CREAT | O_NONBLOCK | O_CLOEXEC | O_NOCTTY, 0666);
+    if (fd < 0) {
+        int e = errno;
+        struct stat st;
+        int fifo = stat(path, &st) == 0 && S_ISFIFO(st.st_mode);
+        snprintf(why, n, "cannot open log file %s: %s%s", path, strerror(e),
+                 e == ENXIO && fifo ? " (a FIFO that nothing reads)" : "");
+        return -1;
+    }
+    struct stat st;
+    if (fstat(fd, &st) != 0) {
+        snprintf(why, n, "cannot open log file %s: %s", path, strerror(errno));
+        close(fd);
+        return -1;
+    }
+    *regular = S_ISREG(st.st_mode);
+    if (*regular) {
+        if (ftruncate(fd, 0) != 0 || fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0) {
+            snprintf(why, n, "cannot open log file %s: %s", path, strerror(errno));
+            close(fd);
+            return -1;
+        }
+    } else if (!isatty(fd) && !allow_special) {
+        snprintf(why, n, "log file %s is %s, not a regular file: give --log-special to write the log to it "
+                 "(without its metadata file)", path, kind_of(st.st_mode));
+        close(fd);
+        return -1;
+    }
+    return fd;
+}
+
 onk_runlog *onk_runlog_open(const onk_logspec *spec, char *why, size_t n)
 {
     onk_runlog *l = calloc(1, sizeof *l);
@@ -409,12 +462,13 @@ onk_runlog *onk_runlog_open(const onk_logspec *spec, char *why, size_t n)
     if (!l->out || ring_init(&l->rows, l->row_bytes, cap) || ring_init(&l->trans, sizeof(trans_rec), TRANS_CAP) ||
         ring_init(&l->msgs, sizeof(msg_rec), MSG_CAP))
         goto oom;
-    l->fd = open(spec->path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    int regular = 0;
+    l->fd = onk_log_open_file(spec->path, spec->allow_special, &regular, why, n);
     if (l->fd < 0) {
-        snprintf(why, n, "cannot open log file %s: %s", spec->path, strerror(errno));
         free_log(l);
         return NULL;
     }
+    l->no_meta = !regular;
     put_header(l);
     out_write(l);
     onk_logmeta_write(l, 0);

@@ -49,6 +49,9 @@ typedef struct {
     const char *writer;          /* "--log", or "task logger"                */
     const char *mode, *clock;    /* "dynamic" | "static", "simulated" | "real-time" */
     uint32_t every;              /* rows: every Nth instant                  */
+    int allow_special;           /* the CSV may be a FIFO or a device (it is
+                                    then written without a metadata file);
+                                    else only a regular file or a terminal */
     int drop_when_full;          /* real time: a full ring drops the row (and
                                     counts it); else the producer waits     */
     const onk_logcol *cols;
@@ -59,7 +62,13 @@ typedef struct {
     uint32_t n_mods;
 } onk_logspec;
 
-/* Open the CSV file (truncated; refused when it cannot be written), write
+/* The CSV file opened for writing without ever blocking: a regular file is
+ * truncated, a terminal taken as it is, and anything else (a FIFO, a
+ * device, a socket) refused unless allow_special.  The descriptor, or -1
+ * with why[n] ("cannot open log file X: ..."); *regular says which. */
+int onk_log_open_file(const char *path, int allow_special, int *regular, char *why, size_t n);
+
+/* Open the CSV file (onk_log_open_file), write
  * the header and a first metadata file, start the log's thread.  NULL on
  * failure, with the reason in why[n] ("cannot open log file X: ..."). */
 onk_runlog *onk_runlog_open(const onk_logspec *spec, char *why, size_t n);

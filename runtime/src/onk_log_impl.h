@@ -57,6 +57,7 @@ struct onk_runlog {
     msg_rec *ml;    size_t n_ml, cap_ml;   /* every message so far          */
     uint64_t rows_written, last_cycle;
     int dirty;                   /* notes since the metadata was written     */
+    int no_meta;                 /* the CSV is not a regular file: no metadata */
     int write_failed, write_errno;
     uint64_t failed_at;          /* the first row that could not be written  */
     char *out;                   /* OUTBUF bytes of formatted rows           */

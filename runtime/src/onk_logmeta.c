@@ -162,6 +162,7 @@ static void write_notes(onk_runlog *l, FILE *f)
 void onk_logmeta_write(onk_runlog *l, int final)
 {
     const onk_program *p = l->spec.prog;
+    if (l->no_meta) { l->dirty = 0; return; }
     FILE *f = fopen(l->tmp_path, "w");
     if (!f) {
         if (!l->write_failed) { l->write_failed = 1; l->write_errno = errno; l->failed_at = l->rows_written; }

@@ -15,6 +15,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* Async-signal-safe: one store to a lock-free atomic (C11 7.14.1.1, POSIX),
  * no errno change, no stdio, no lock.  A second signal while the program
@@ -153,12 +154,14 @@ static int log_check(const onk_program *prog, const onk_config *cfg, FILE *err)
         s += len;
         if (*s == ',') s++;
     }
-    FILE *f = fopen(cfg->log_path, "w");
-    if (!f) {
-        fprintf(err, "onika: cannot open log file %s: %s\n", cfg->log_path, strerror(errno));
+    if (cfg->log_special) return 0; /* opened once, when start-up is done: a FIFO's reader sees one stream */
+    char why[ONK_ERRMSG_MAX];
+    int regular, fd = onk_log_open_file(cfg->log_path, 0, &regular, why, sizeof why); /* never blocks */
+    if (fd < 0) {
+        fprintf(err, "onika: %s\n", why);
         return ONK_EXIT_STARTUP;
     }
-    fclose(f);
+    close(fd);
     return 0;
 }
 
@@ -179,9 +182,15 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
         onk_rt_free(rt);
         rt = NULL;
     }
+    int sig = atomic_load(&onk_signal_received);
+    if (!rt && sig && code == ONK_EXIT_STARTUP) { /* a signal during start-up ends it as a signal does */
+        code = sig == SIGINT ? ONK_EXIT_SIGINT : sig == SIGTERM ? ONK_EXIT_SIGTERM : 128 + sig;
+        fprintf(err, "onika: stopped by %s during start-up\n", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal");
+    }
     if (!rt) {
         fprintf(err, "onika: %s: %s, nothing started (exit %d)\n", prog && prog->name ? prog->name : "application",
-                code == ONK_EXIT_USAGE ? "usage error" : "start-up error", code);
+                code == ONK_EXIT_USAGE ? "usage error" : code == ONK_EXIT_STARTUP ? "start-up error" : exit_reason(code),
+                code);
         return code;
     }
 

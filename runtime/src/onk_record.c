@@ -126,12 +126,14 @@ static int lists_alloc(lists *L, uint32_t n_cols, uint32_t n_vars)
     return L->cols && L->consts && L->names ? 0 : -1;
 }
 
-static onk_runlog *open_with(onk_rt *rt, const char *path, const char *writer, lists *L, char *why, size_t n)
+static onk_runlog *open_with(onk_rt *rt, const char *path, const char *writer, int special, lists *L, char *why,
+                             size_t n)
 {
     uint32_t n_mods = 0;
     onk_logmod *mods = modifiers(rt, &n_mods);
     onk_logspec spec = { .path = path, .prog = rt->prog, .writer = writer, .mode = mode_name(rt),
                          .clock = clock_name(rt), .every = rt->cfg.log_every, .drop_when_full = rt->cfg.realtime,
+                         .allow_special = special,
                          .cols = L->cols, .n_cols = L->n_cols, .consts = L->consts, .n_consts = L->n_consts,
                          .mods = mods, .n_mods = mods ? n_mods : 0 };
     onk_runlog *log = onk_runlog_open(&spec, why, n);
@@ -173,7 +175,7 @@ onk_runlog *onk_record_open(onk_rt *rt, const char *path, const char *vars, char
             add_var(rt, &L, v, rt->var_count[v], p->vars[v].offset, rt->global + p->vars[v].offset, 1);
     free(order);
     free(seen);
-    return open_with(rt, path, "--log", &L, why, n);
+    return open_with(rt, path, "--log", rt->cfg.log_special, &L, why, n);
 }
 
 /* ---- run logs of tasks (the logger module) ---------------------------------- */
@@ -197,7 +199,7 @@ onk_runlog *onk_log_open_inputs(onk_ctx *ctx, const char *path)
     }
     char writer[ONK_NAME_MAX + 16], why[ONK_ERRMSG_MAX];
     snprintf(writer, sizeof writer, "task %s", tk->name);
-    onk_runlog *log = open_with(rt, path, writer, &L, why, sizeof why);
+    onk_runlog *log = open_with(rt, path, writer, 0, &L, why, sizeof why);
     if (!log) { onk_fail(ctx, "%s", why); return NULL; }
     pthread_mutex_lock(&rt->out_lock); /* notes are sent to run logs under it */
     int k = atomic_load(&rt->n_modlogs), slot = -1;

@@ -1,0 +1,89 @@
+"""What an adversarial probe broke in the generated programs (issue 13),
+kept broken here: each test failed before its fix.  So far: a FIFO as the
+log (it blocked the program for ever), start-up errors after 'start' lines
+(runtime/tests: test_no_start_before_every_thread), and numbers read
+loosely on the command line."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, run_onika
+
+
+@pytest.fixture(scope="module")
+def tour(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("tour")
+    r = run_onika(["build", ROOT / "examples" / "apps" / "tour.app.yaml", "-o", d], timeout=300)
+    assert r.returncode == 0, r.stderr
+    return d / "tour"
+
+
+def run(exe: Path, *args, cwd: Path, timeout: float = 30) -> subprocess.CompletedProcess:
+    return subprocess.run([str(exe), *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+def test_a_fifo_as_the_log_is_refused_at_once(tour, tmp_path):
+    fifo = tmp_path / "log.fifo"
+    os.mkfifo(fifo)
+    t0 = time.monotonic()
+    r = run(tour, "--log", fifo, cwd=tmp_path, timeout=10)           # it used to block here for ever
+    assert time.monotonic() - t0 < 5
+    assert r.returncode == 4, r.stderr
+    assert (f"onika: log file {fifo} is a FIFO, not a regular file: give --log-special to write the log to it "
+            "(without its metadata file)") in r.stderr
+    assert "start ->" not in r.stdout
+
+
+def test_a_fifo_nothing_reads_is_refused_even_when_asked_for(tour, tmp_path):
+    fifo = tmp_path / "log.fifo"
+    os.mkfifo(fifo)
+    r = run(tour, "--log", fifo, "--log-special", cwd=tmp_path, timeout=10)
+    assert r.returncode == 4, r.stderr
+    assert f"cannot open log file {fifo}: No such device or address (a FIFO that nothing reads)" in r.stderr
+
+
+def test_a_fifo_with_a_reader_gets_the_whole_log_when_asked_for(tour, tmp_path):
+    fifo = tmp_path / "log.fifo"
+    os.mkfifo(fifo)
+    got: list[bytes] = []
+    reader = threading.Thread(target=lambda: got.append(open(fifo, "rb").read()))
+    reader.start()
+    time.sleep(0.2)                                                   # the reader opens first
+    r = run(tour, "--log", fifo, "--log-special", "--log-vars", "q", cwd=tmp_path, timeout=60)
+    reader.join(30)
+    assert r.returncode == 0, r.stderr
+    lines = got[0].decode().splitlines()
+    assert lines[0] == "time,cycle,job[arm],q[yaw],q[shoulder],q[elbow]"
+    assert len(lines) == 1 + 3751
+    assert not (tmp_path / "log.fifo.json").exists()                   # no metadata beside a FIFO
+
+
+def test_a_device_is_refused_unless_asked_for(tour, tmp_path):
+    r = run(tour, "--log", "/dev/null", cwd=tmp_path)
+    assert r.returncode == 4 and "log file /dev/null is a character device, not a regular file" in r.stderr
+    r = run(tour, "--log", "/dev/null", "--log-special", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--duration", " 5"], "onika: --duration needs a positive number of seconds, in decimal (for example 2.5 or "
+                           "1e-3), not ' 5'"),
+    (["--duration", "0x10"], "not '0x10'"),
+    (["--watchdog", "1e-999"], "--watchdog needs a number of seconds (0: off), in decimal"),
+    (["--set", "pid.kp=0x10"], "onika: --set pid.kp=0x10: '0x10' is not a number (write a decimal number, for "
+                               "example 2.5 or -1e-3)"),
+    (["--set", "pid.kp= 400"], "' 400' is not a number"),
+    (["--set", "traj.duration=1e-320"], "1e-320 is too small to be stored (it would become 0"),
+])
+def test_numbers_on_the_command_line_are_read_strictly(tour, tmp_path, args, message):
+    r = run(tour, *args, cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    assert message in r.stderr
+    assert "start ->" not in r.stdout
