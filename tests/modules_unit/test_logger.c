@@ -119,9 +119,9 @@ int main(void)
     CHECK_STR(text, "\"rows\": 3,");
     CHECK_STR(text, "\"complete\": true");
 
-    /* A file that cannot be written: Init fails, with its name. */
+    /* A file that is not a regular file, or cannot be opened: Init fails, with its name. */
     CHECK(run("/dev/full", err, sizeof err) == ONK_EXIT_STARTUP);
-    CHECK_STR(err, "task log: init failed: cannot write log file /dev/full: No space left on device");
+    CHECK_STR(err, "task log: init failed: log file /dev/full is a character device, not a regular file");
     CHECK(run("/nonexistent/dir/log.csv", err, sizeof err) == ONK_EXIT_STARTUP);
     CHECK_STR(err, "cannot open log file /nonexistent/dir/log.csv: No such file or directory");
     return fake_report();
