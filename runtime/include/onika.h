@@ -241,7 +241,14 @@
  *   ("dropped_rows"), and the log is then not complete.  Rows are whole
  *   after an orderly shutdown, a signal and a watchdog trip (which writes
  *   out what the ring holds): the CSV is written in write(2) calls of
- *   whole rows.  After SIGKILL, which no program can answer, the last row
+ *   whole rows.  A write that fails (a full disk) is said at once on
+ *   stderr by the program, which then stops in order with exit 7
+ *   (ONK_EXIT_LOG); the file is cut back to its last whole row, and the
+ *   metadata says "complete": false, the error and the row the log is
+ *   incomplete from (two files FILE.csv.json.tmp.0/1 keep the space for
+ *   it, removed at the end).  A logger task's log that fails is an error
+ *   of that task.  The log must be a regular file or a terminal, opened
+ *   without blocking; --log-special allows a FIFO or a device.  After SIGKILL, which no program can answer, the last row
  *   may be cut (the kernel may end a write between two pages); the
  *   metadata file still parses.
 
@@ -432,6 +439,9 @@ extern "C" {
 #define ONK_EXIT_DURATION  5   /* --duration elapsed before completion         */
 #define ONK_EXIT_WATCHDOG  6   /* a routine did not return within its limit
                                   (see WATCHDOG): the program ended at once  */
+#define ONK_EXIT_LOG       7   /* the run log could not be written (a full
+                                  disk): reported when it happened, then the
+                                  orderly shutdown; its rows stay whole      */
 #define ONK_EXIT_SIGINT  130   /* stopped by SIGINT (orderly shutdown)         */
 #define ONK_EXIT_SIGTERM 143   /* stopped by SIGTERM (orderly shutdown)        */
 
@@ -837,6 +847,12 @@ typedef struct onk_rt onk_rt;  /* the runtime's mutable data (opaque)       */
  * ONK_EXIT_STARTUP or ONK_EXIT_USAGE (message on err). */
 onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg,
                    FILE *out, FILE *err, int *code);
+
+/* Ask a running program to stop, from any thread (the run log's, when it
+ * cannot write): the orderly shutdown follows, at the end of the current
+ * instant (real time: of each subsystem's tick), and onk_rt_run or
+ * onk_rt_step returns `code`.  The first request wins. */
+void onk_rt_request_stop(onk_rt *rt, int code);
 
 /* What the executive reports as it runs, to the layer above it (the
  * front end's run log; see RUN LOG).  A row is the state of the table at

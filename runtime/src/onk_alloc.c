@@ -351,6 +351,7 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
     }
     rt->sync_ok = 1;
     atomic_init(&rt->stop, ONK_RUNNING);
+    atomic_init(&rt->ext_stop, 0);
     rt->result = ONK_RUNNING;
     rt->shut = 1; /* nothing to shut down until started */
 

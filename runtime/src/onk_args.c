@@ -32,7 +32,8 @@ void onk_usage(FILE *f, const char *argv0, const onk_program *prog)
             "  --trace                print every Init, On, Off, Kill, Error and Clear call\n"
             "  --help                 this text\n"
             "exit codes: 0 done, 1 task/job error, 2 usage, 3 job timeout, 4 start-up error,\n"
-            "            5 duration elapsed, 6 watchdog (a routine hangs), 130 SIGINT, 143 SIGTERM\n",
+            "            5 duration elapsed, 6 watchdog (a routine hangs), 7 the run log cannot be written,\n"
+            "            130 SIGINT, 143 SIGTERM\n",
             argv0 ? argv0 : "onika", prog && prog->name ? prog->name : "?", ONK_ABI_VERSION,
             prog && prog->default_mode == ONK_MODE_DYNAMIC ? "dynamic" : "static");
 }

@@ -161,6 +161,8 @@ static int ss_run_tick(onk_rt *rt, onk_ss_rt *ss)
 static int instant_time(onk_rt *rt)
 {
     if (atomic_load(&onk_signal_received)) return signal_code(rt);
+    int x = atomic_load_explicit(&rt->ext_stop, memory_order_relaxed);
+    if (x) return x;
     if (main_done(rt)) return ONK_EXIT_DONE;
     uint64_t t = next_time(rt);
     if (t == UINT64_MAX) return ONK_EXIT_DONE;
@@ -208,6 +210,8 @@ static void end_instant(onk_rt *rt)
     if (rc == ONK_RUNNING && stopped) rc = signal_code(rt);
     if (rc == ONK_RUNNING && main_done(rt)) rc = ONK_EXIT_DONE;
     if (rc == ONK_RUNNING && atomic_load(&onk_signal_received)) rc = signal_code(rt);
+    if (rc == ONK_RUNNING && atomic_load_explicit(&rt->ext_stop, memory_order_relaxed))
+        rc = atomic_load(&rt->ext_stop);
     if (rc == ONK_RUNNING && --rt->budget > 0 && (rc = begin_instant(rt)) == ONK_RUNNING)
         return; /* the next instant is under way */
     rt->result = rc;
@@ -321,6 +325,8 @@ static int run_direct(onk_rt *rt, uint64_t budget)
         if (!rt->wd_ok) onk_out_sync(rt); /* else the watchdog thread flushes */
         if (rc == ONK_RUNNING && (ss->def->service || ss->done)) rc = ONK_EXIT_DONE; /* main_done */
         if (rc == ONK_RUNNING && atomic_load(&onk_signal_received)) rc = signal_code(rt);
+        if (rc == ONK_RUNNING && atomic_load_explicit(&rt->ext_stop, memory_order_relaxed))
+            rc = atomic_load(&rt->ext_stop);
         if (rc != ONK_RUNNING || --budget == 0) break;
         /* instant_time, whose other checks were just made */
         uint64_t t = ss->tick * ss->def->tick_ns;
@@ -406,9 +412,19 @@ static int run_free(onk_rt *rt)
             rt->now_ns = (ss->tick - 1) * ss->def->tick_ns;
     }
     int rc = atomic_load(&rt->stop);
-    if (rc == ONK_RUNNING) rc = all_main ? ONK_EXIT_DONE : duration_code(rt);
+    int x = atomic_load(&rt->ext_stop);
+    if (x && (rc == ONK_RUNNING || rc == x)) rc = x;
+    else if (rc == ONK_RUNNING) rc = all_main ? ONK_EXIT_DONE : duration_code(rt);
     else if (rc >= 128) rc = signal_code(rt);
     return rc;
+}
+
+void onk_rt_request_stop(onk_rt *rt, int code)
+{
+    int expected = 0;
+    atomic_compare_exchange_strong(&rt->ext_stop, &expected, code);
+    onk_request_stop(rt, code); /* the free run's threads */
+    if (rt->sync_ok) sem_post(&rt->doorbell);
 }
 
 int onk_rt_run(onk_rt *rt)

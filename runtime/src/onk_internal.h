@@ -287,6 +287,8 @@ struct onk_rt {
     int result;                     /* the sequence's result                  */
     atomic_int stop;                /* free run: ONK_RUNNING, or the exit code
                                        that stops every thread                */
+    atomic_int ext_stop;            /* 0, or the code of onk_rt_request_stop
+                                       (any thread)                           */
 
     /* what the executive reports to the layer above (onk_rt_set_sink):
      * rows at the end of instants, notes (transitions, messages) */

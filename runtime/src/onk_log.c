@@ -37,70 +37,23 @@
 #include <time.h>
 #include <unistd.h>
 
-/* ---- a bounded lock-free ring of fixed-size slots ------------------------ */
-
-#define SLOT_SEQ(r, i) ((_Atomic uint64_t *)((r)->slots + (size_t)((i) & ((r)->cap - 1)) * (r)->size))
-#define SLOT_DATA(r, i) ((r)->slots + (size_t)((i) & ((r)->cap - 1)) * (r)->size + 8)
-
-static int ring_init(ring *r, uint32_t data_bytes, uint32_t cap)
-{
-    r->size = 8 + ((data_bytes + 7u) & ~7u);
-    r->cap = cap;
-    r->slots = calloc(cap, r->size);
-    if (!r->slots) return -1;
-    for (uint32_t i = 0; i < cap; i++) atomic_init(SLOT_SEQ(r, i), i);
-    atomic_init(&r->head, 0);
-    r->tail = 0;
-    return 0;
-}
-
-/* A slot to fill, or NULL when full; *pos is its number. */
-static uint8_t *ring_claim(ring *r, uint64_t *pos)
-{
-    uint64_t p = atomic_load_explicit(&r->head, memory_order_relaxed);
-    for (;;) {
-        uint64_t seq = atomic_load_explicit(SLOT_SEQ(r, p), memory_order_acquire);
-        int64_t d = (int64_t)(seq - p);
-        if (d == 0) {
-            if (atomic_compare_exchange_weak_explicit(&r->head, &p, p + 1, memory_order_relaxed,
-                                                      memory_order_relaxed))
-                break;
-        } else if (d < 0) {
-            return NULL;
-        } else {
-            p = atomic_load_explicit(&r->head, memory_order_relaxed);
-        }
-    }
-    *pos = p;
-    return SLOT_DATA(r, p);
-}
-
-static void ring_publish(ring *r, uint64_t pos)
-{
-    atomic_store_explicit(SLOT_SEQ(r, pos), pos + 1, memory_order_release);
-}
-
-/* The oldest filled slot, or NULL (one consumer). */
-static const uint8_t *ring_peek(ring *r)
-{
-    uint64_t seq = atomic_load_explicit(SLOT_SEQ(r, r->tail), memory_order_acquire);
-    return seq == r->tail + 1 ? SLOT_DATA(r, r->tail) : NULL;
-}
-
-static void ring_pop(ring *r)
-{
-    atomic_store_explicit(SLOT_SEQ(r, r->tail), r->tail + r->cap, memory_order_release);
-    r->tail++;
-}
-
 static char *dupstr(const char *s) { return s ? strdup(s) : NULL; }
 
 static uint64_t mono_ms(void) { return onk_mono_ns() / 1000000u; }
 
 /* ---- CSV ----------------------------------------------------------------- */
 
+/* Write out what is formatted.  A write that fails (a full disk) leaves
+ * whole rows only: the file is cut back to the end of the last whole row,
+ * the row it is incomplete from is kept for the metadata, and the log's
+ * owner is told at once (onk_logspec.failed); later rows are dropped. */
 static void out_write(onk_runlog *l)
 {
+    if (l->write_failed) { /* later rows are dropped */
+        l->n_out = 0;
+        l->rows_in_buf = 0;
+        return;
+    }
     size_t done = 0;
     int waited_ms = 0;
     const struct timespec ms = { 0, 1000000 };
@@ -111,16 +64,37 @@ static void out_write(onk_runlog *l)
             nanosleep(&ms, NULL);
             continue;
         }
-        if (w <= 0) {
-            l->write_failed = 1;
-            l->write_errno = w < 0 ? errno : ENOSPC;
-            l->failed_at = l->rows_written;
-            l->dirty = 1;
-            break;
+        if (w > 0) {
+            done += (size_t)w;
+            continue;
         }
-        done += (size_t)w;
+        int e = w < 0 ? errno : ENOSPC;
+        size_t whole = done;
+        while (whole > 0 && l->out[whole - 1] != '\n') whole--;
+        if (whole < done && l->regular && ftruncate(l->fd, (off_t)(l->file_bytes + whole)) != 0) {
+            /* cannot cut the partial row: it stays, and the metadata says where the log ends */
+        }
+        for (size_t i = 0; i < whole; i++) l->rows_in_file += l->out[i] == '\n';
+        l->file_bytes += whole;
+        l->write_failed = 1;
+        l->write_errno = e;
+        l->failed_at = l->rows_in_file;
+        l->dirty = 1;
+        atomic_store(&l->failed, 1);
+        if (l->spec.failed) {
+            char why[1024];
+            snprintf(why, sizeof why, "cannot write log file %s: %s (it holds rows 0 to %llu, whole)", l->csv_path,
+                     strerror(e), (unsigned long long)(l->rows_in_file ? l->rows_in_file - 1 : 0));
+            l->spec.failed(l->spec.failed_user, why);
+        }
+        l->n_out = 0;
+        l->rows_in_buf = 0;
+        return;
     }
+    l->file_bytes += done;
+    l->rows_in_file += l->rows_in_buf;
     l->n_out = 0;
+    l->rows_in_buf = 0;
 }
 
 static void put(onk_runlog *l, const char *s, size_t n)
@@ -196,6 +170,7 @@ static void put_row(onk_runlog *l, const uint8_t *rec)
     *p++ = '\n';
     l->n_out = (size_t)(p - l->out);
     l->rows_written++;
+    l->rows_in_buf++;
     l->last_cycle = cycle;
 }
 
@@ -237,19 +212,19 @@ static int drain(onk_runlog *l)
 {
     int any = 0;
     const uint8_t *rec;
-    while ((rec = ring_peek(&l->rows))) {
+    while ((rec = onk_ring_peek(&l->rows))) {
         if (l->n_out > OUTBUF) out_write(l); /* the buffer holds OUTBUF + 2 rows */
         put_row(l, rec);
-        ring_pop(&l->rows);
+        onk_ring_pop(&l->rows);
         any = 1;
     }
     if (l->n_out) out_write(l);
-    while ((rec = ring_peek(&l->trans)) && keep(&l->tl, &l->n_tl, &l->cap_tl, rec, sizeof(trans_rec)) == 0) {
-        ring_pop(&l->trans);
+    while ((rec = onk_ring_peek(&l->trans)) && keep(&l->tl, &l->n_tl, &l->cap_tl, rec, sizeof(trans_rec)) == 0) {
+        onk_ring_pop(&l->trans);
         l->dirty = any = 1;
     }
-    while ((rec = ring_peek(&l->msgs)) && keep(&l->ml, &l->n_ml, &l->cap_ml, rec, sizeof(msg_rec)) == 0) {
-        ring_pop(&l->msgs);
+    while ((rec = onk_ring_peek(&l->msgs)) && keep(&l->ml, &l->n_ml, &l->cap_ml, rec, sizeof(msg_rec)) == 0) {
+        onk_ring_pop(&l->msgs);
         l->dirty = any = 1;
     }
     return any;
@@ -459,8 +434,8 @@ onk_runlog *onk_runlog_open(const onk_logspec *spec, char *why, size_t n)
     uint32_t cap = 64;
     while (cap < 65536 && (uint64_t)cap * 2 * (l->row_bytes + 8) <= ROW_RING_BYTES) cap *= 2;
     l->out = malloc(OUTBUF + 2 * row_text_max(l));
-    if (!l->out || ring_init(&l->rows, l->row_bytes, cap) || ring_init(&l->trans, sizeof(trans_rec), TRANS_CAP) ||
-        ring_init(&l->msgs, sizeof(msg_rec), MSG_CAP))
+    if (!l->out || onk_ring_init(&l->rows, l->row_bytes, cap) || onk_ring_init(&l->trans, sizeof(trans_rec), TRANS_CAP) ||
+        onk_ring_init(&l->msgs, sizeof(msg_rec), MSG_CAP))
         goto oom;
     int regular = 0;
     l->fd = onk_log_open_file(spec->path, spec->allow_special, &regular, why, n);
@@ -469,11 +444,14 @@ onk_runlog *onk_runlog_open(const onk_logspec *spec, char *why, size_t n)
         return NULL;
     }
     l->no_meta = !regular;
+    l->regular = regular;
     put_header(l);
     out_write(l);
+    l->rows_in_file = 0; /* the header is not a row */
     onk_logmeta_write(l, 0);
-    if (l->write_failed) {
-        snprintf(why, n, "cannot write log file %s: %s", spec->path, strerror(l->write_errno));
+    if (l->write_failed || l->meta_errno) {
+        snprintf(why, n, "cannot write log file %s: %s", l->write_failed ? spec->path : l->json_path,
+                 strerror(l->write_failed ? l->write_errno : l->meta_errno));
         free_log(l);
         return NULL;
     }
@@ -496,7 +474,7 @@ static uint8_t *claim(onk_runlog *l, ring *r, uint64_t *pos)
 {
     uint8_t *slot;
     const struct timespec nap = { 0, 20000 };
-    while (!(slot = ring_claim(r, pos)) && !l->spec.drop_when_full && l->thread_ok && !atomic_load(&l->quit))
+    while (!(slot = onk_ring_claim(r, pos)) && !l->spec.drop_when_full && l->thread_ok && !atomic_load(&l->quit))
         nanosleep(&nap, NULL);
     return slot;
 }
@@ -515,7 +493,7 @@ void onk_runlog_row(onk_runlog *l, uint64_t t_ns, uint64_t cycle, const int32_t 
     uint8_t *data = rec + l->head_bytes;
     for (uint32_t i = 0; i < l->n_spans; i++)
         memcpy(data + l->spans[i].dst, base + l->spans[i].src, l->spans[i].bytes);
-    ring_publish(&l->rows, pos);
+    onk_ring_publish(&l->rows, pos);
 }
 
 void onk_runlog_note(onk_runlog *l, const onk_note *note)
@@ -525,7 +503,7 @@ void onk_runlog_note(onk_runlog *l, const onk_note *note)
         trans_rec *t = (trans_rec *)claim(l, &l->trans, &pos);
         if (!t) { atomic_fetch_add(&l->lost_notes, 1); return; }
         *t = (trans_rec){ note->subsystem, note->from, note->to, note->tick, note->t_ns };
-        ring_publish(&l->trans, pos);
+        onk_ring_publish(&l->trans, pos);
     } else {
         msg_rec *m = (msg_rec *)claim(l, &l->msgs, &pos);
         if (!m) { atomic_fetch_add(&l->lost_notes, 1); return; }
@@ -533,8 +511,18 @@ void onk_runlog_note(onk_runlog *l, const onk_note *note)
         m->tick = note->tick;
         m->t_ns = note->t_ns;
         snprintf(m->text, sizeof m->text, "%s", note->text ? note->text : "");
-        ring_publish(&l->msgs, pos);
+        onk_ring_publish(&l->msgs, pos);
     }
+}
+
+int onk_runlog_failed(const onk_runlog *l) { return atomic_load(&l->failed); }
+
+int onk_runlog_sync(onk_runlog *l)
+{
+    pthread_mutex_lock(&l->write_lock);
+    drain(l);
+    pthread_mutex_unlock(&l->write_lock);
+    return atomic_load(&l->failed) ? -1 : 0;
 }
 
 void onk_runlog_flush(onk_runlog *l)
@@ -563,6 +551,11 @@ int onk_runlog_close(onk_runlog *l, int exit_code, const char *reason, double en
     snprintf(l->reason, sizeof l->reason, "%s", reason ? reason : "");
     l->end_s = end_s;
     onk_logmeta_write(l, 1);
+    for (int k = 0; k < 2 && !l->no_meta; k++) { /* the metadata's space written ahead, no longer needed */
+        char tmp[4096];
+        snprintf(tmp, sizeof tmp, "%s.%d", l->tmp_path, k);
+        unlink(tmp);
+    }
     int rc = 0;
     if (close(l->fd) != 0 && !l->write_failed) {
         l->write_failed = 1;
@@ -572,6 +565,9 @@ int onk_runlog_close(onk_runlog *l, int exit_code, const char *reason, double en
     if (l->write_failed) {
         snprintf(why, n, "writing the log file %s failed (%s): it is incomplete from row %llu", l->csv_path,
                  strerror(l->write_errno), (unsigned long long)l->failed_at);
+        rc = -1;
+    } else if (l->meta_errno) {
+        snprintf(why, n, "cannot write the metadata file %s: %s", l->json_path, strerror(l->meta_errno));
         rc = -1;
     } else if (atomic_load(&l->dropped)) {
         snprintf(why, n, "the log file %s lacks %llu rows that came faster than they could be written",

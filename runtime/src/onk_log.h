@@ -60,6 +60,11 @@ typedef struct {
     uint32_t n_consts;
     const onk_logmod *mods;
     uint32_t n_mods;
+    /* a write failed (a full disk): called once, on the log's thread, with
+     * what to say; the rows written stay whole.  NULL: only recorded
+     * (onk_runlog_failed, the metadata). */
+    void (*failed)(void *user, const char *why);
+    void *failed_user;
 } onk_logspec;
 
 /* The CSV file opened for writing without ever blocking: a regular file is
@@ -77,6 +82,13 @@ onk_runlog *onk_runlog_open(const onk_logspec *spec, char *why, size_t n);
  * and the step of each subsystem (n_subsystems entries).  No I/O and no
  * allocation; never waits when drop_when_full. */
 void onk_runlog_row(onk_runlog *log, uint64_t t_ns, uint64_t cycle, const int32_t *steps, const uint8_t *base);
+
+/* Every row given so far written out, from the caller's thread (the
+ * program is ending: the rows are in).  0, or -1 when a write failed. */
+int onk_runlog_sync(onk_runlog *log);
+
+/* Has a write of the log failed?  (any thread) */
+int onk_runlog_failed(const onk_runlog *log);
 
 /* A transition or a message, for the metadata (any thread). */
 void onk_runlog_note(onk_runlog *log, const onk_note *note);

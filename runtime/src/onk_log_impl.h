@@ -7,17 +7,13 @@
 #define ONK_LOG_IMPL_H
 
 #include "onk_log.h"
+#include "onk_ring.h"
 
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
 
-typedef struct {
-    uint8_t *slots;            /* cap slots of `size` bytes: seq, then data  */
-    uint32_t size, cap;        /* cap a power of two                          */
-    _Atomic uint64_t head;     /* next slot to fill (producers)              */
-    uint64_t tail;             /* next slot to read (the log's thread)       */
-} ring;
+
 
 
 
@@ -58,6 +54,16 @@ struct onk_runlog {
     uint64_t rows_written, last_cycle;
     int dirty;                   /* notes since the metadata was written     */
     int no_meta;                 /* the CSV is not a regular file: no metadata */
+    int regular;                 /* the CSV is a regular file                 */
+    uint64_t rows_in_buf;        /* rows formatted in `out`, not written yet  */
+    uint64_t rows_in_file;       /* whole rows in the file                    */
+    uint64_t file_bytes;         /* bytes of the file after them (header too) */
+    atomic_int failed;           /* a write failed (read by any thread)       */
+    int meta_errno;              /* the metadata file could not be written    */
+    int meta_slot;               /* which of the two files written ahead next */
+    int meta_after_failure;      /* metadata writes since the CSV failed      */
+    long meta_size;              /* bytes of the largest metadata file so far */
+    int meta_reserved;           /* both files ahead were written once        */
     int write_failed, write_errno;
     uint64_t failed_at;          /* the first row that could not be written  */
     char *out;                   /* OUTBUF bytes of formatted rows           */

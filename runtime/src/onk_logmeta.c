@@ -9,6 +9,7 @@
 #include "onk_util.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <string.h>
 #include <unistd.h>
@@ -159,13 +160,39 @@ static void write_notes(onk_runlog *l, FILE *f)
 }
 
 /* The whole metadata file, written aside and renamed over the old one. */
+/* The next metadata file written ahead: twice the largest one so far (at
+ * least 64 KiB) of zeros, so that the metadata can still be written when
+ * the disk is full.  It may fail: the disk is full already. */
+static void reserve(onk_runlog *l, const char *tmp)
+{
+    long want = 2 * l->meta_size > 65536 ? 2 * l->meta_size : 65536;
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) return;
+    static const char zeros[4096];
+    for (long done = 0; done < want;) {
+        ssize_t w = write(fd, zeros, sizeof zeros);
+        if (w <= 0) break;
+        done += w;
+    }
+    close(fd);
+}
+
 void onk_logmeta_write(onk_runlog *l, int final)
 {
     const onk_program *p = l->spec.prog;
     if (l->no_meta) { l->dirty = 0; return; }
-    FILE *f = fopen(l->tmp_path, "w");
+    /* After the CSV failed (a full disk) only two more writes come, each
+     * into a file written ahead (see reserve): the one that says so, and
+     * the last. */
+    if (l->write_failed && !final && l->meta_after_failure++ > 0) { l->dirty = 0; return; }
+    int slot = l->meta_slot;
+    l->meta_slot ^= 1;
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s.%d", l->tmp_path, slot);
+    FILE *f = fopen(tmp, "r+");        /* its blocks are the file's already: it fits on a full disk */
+    if (!f) f = fopen(tmp, "w");
     if (!f) {
-        if (!l->write_failed) { l->write_failed = 1; l->write_errno = errno; l->failed_at = l->rows_written; }
+        if (!l->meta_errno) l->meta_errno = errno ? errno : EIO;
         return;
     }
     fputs("{\n  \"format\": \"onika run log 1\",\n  \"csv\": ", f);
@@ -205,7 +232,7 @@ void onk_logmeta_write(onk_runlog *l, int final)
     write_columns(l, f);
     write_constants(l, f);
     write_notes(l, f);
-    fprintf(f, "  \"rows\": %llu,\n  \"dropped_rows\": %llu,\n", (unsigned long long)l->rows_written,
+    fprintf(f, "  \"rows\": %llu,\n  \"dropped_rows\": %llu,\n", (unsigned long long)l->rows_in_file,
             (unsigned long long)atomic_load(&l->dropped));
     if (atomic_load(&l->dropped))
         fprintf(f, "  \"first_dropped_cycle\": %llu,\n", (unsigned long long)atomic_load(&l->first_dropped));
@@ -225,11 +252,21 @@ void onk_logmeta_write(onk_runlog *l, int final)
         fputs("},\n", f);
     }
     fprintf(f, "  \"complete\": %s\n}\n", final && !l->write_failed && !atomic_load(&l->dropped) ? "true" : "false");
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad || rename(l->tmp_path, l->json_path) != 0) {
-        if (!l->write_failed) { l->write_failed = 1; l->write_errno = errno ? errno : EIO; l->failed_at = l->rows_written; }
-        unlink(l->tmp_path);
+    fflush(f);
+    long size = ftell(f);
+    int bad = ferror(f) || size < 0 || ftruncate(fileno(f), size) != 0;
+    if (fclose(f) != 0 || bad || rename(tmp, l->json_path) != 0) {
+        if (!l->meta_errno) l->meta_errno = errno ? errno : EIO;
+        unlink(tmp);
+    } else if (size > l->meta_size) {
+        l->meta_size = size;
     }
     l->dirty = 0;
+    if (!final) reserve(l, tmp);
+    if (!l->meta_reserved) { /* the first time: the other file ahead too */
+        l->meta_reserved = 1;
+        snprintf(tmp, sizeof tmp, "%s.%d", l->tmp_path, slot ^ 1);
+        reserve(l, tmp);
+    }
 }
 

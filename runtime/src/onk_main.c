@@ -61,6 +61,7 @@ static const char *exit_reason(int rc)
     case ONK_EXIT_TIMEOUT: return "job timeout";
     case ONK_EXIT_STARTUP: return "start-up error";
     case ONK_EXIT_WATCHDOG: return "watchdog";
+    case ONK_EXIT_LOG: return "the run log could not be written";
     case ONK_EXIT_DURATION: return "duration elapsed before completion";
     case ONK_EXIT_SIGINT: return "interrupted (SIGINT)";
     case ONK_EXIT_SIGTERM: return "terminated (SIGTERM)";
@@ -113,13 +114,26 @@ typedef struct {
     const onk_config *cfg;
     FILE *err;
     onk_runlog *log;
+    onk_rt *rt;
+    atomic_int failed;            /* the log's thread said why, and asked to stop */
 } front_log;
+
+/* On the log's thread, when a write fails: say so at once, and stop the
+ * application in order (the robot is left safe, as for a signal). */
+static void log_failed(void *user, const char *why)
+{
+    front_log *fl = user;
+    atomic_store(&fl->failed, 1);
+    fprintf(fl->err, "onika: %s: stopping the application (exit %d)\n", why, ONK_EXIT_LOG);
+    fflush(fl->err);
+    onk_rt_request_stop(fl->rt, ONK_EXIT_LOG);
+}
 
 static int log_started(void *user, onk_rt *rt)
 {
     front_log *fl = user;
     char why[ONK_ERRMSG_MAX];
-    fl->log = onk_record_open(rt, fl->cfg->log_path, fl->cfg->log_vars, why, sizeof why);
+    fl->log = onk_record_open(rt, fl->cfg->log_path, fl->cfg->log_vars, log_failed, fl, why, sizeof why);
     if (!fl->log) fprintf(fl->err, "onika: %s\n", why);
     return fl->log ? 0 : -1;
 }
@@ -194,7 +208,7 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
         return code;
     }
 
-    front_log fl = { &cfg, err, NULL };
+    front_log fl = { &cfg, err, NULL, rt, 0 };
     if (cfg.log_path) {
         onk_observer o = { .user = &fl, .started = log_started, .row = log_row, .every = cfg.log_every,
                            .note = log_note, .flush = log_flush };
@@ -214,12 +228,15 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
     }
     if (cfg.report_vars)
         report(prog, rt, cfg.report_vars, out);
+    /* the rows are in: a log that could not take them all is this run's end too */
+    if (fl.log && onk_runlog_sync(fl.log) != 0 && (rc == ONK_EXIT_DONE || rc == ONK_EXIT_DURATION))
+        rc = ONK_EXIT_LOG;
     double end_s = (double)onk_rt_now_ns(rt) / 1e9;
     fprintf(rc == ONK_EXIT_DONE ? out : err, "onika: %s: %s at t=%.6f s (exit %d)\n",
             prog->name ? prog->name : "application", exit_reason(rc), end_s, rc);
     if (fl.log) {
         char why[ONK_ERRMSG_MAX];
-        if (onk_runlog_close(fl.log, rc, exit_reason(rc), end_s, why, sizeof why))
+        if (onk_runlog_close(fl.log, rc, exit_reason(rc), end_s, why, sizeof why) && !atomic_load(&fl.failed))
             fprintf(err, "onika: warning: %s\n", why);
     }
     fflush(out);

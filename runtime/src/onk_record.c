@@ -126,14 +126,14 @@ static int lists_alloc(lists *L, uint32_t n_cols, uint32_t n_vars)
     return L->cols && L->consts && L->names ? 0 : -1;
 }
 
-static onk_runlog *open_with(onk_rt *rt, const char *path, const char *writer, int special, lists *L, char *why,
-                             size_t n)
+static onk_runlog *open_with(onk_rt *rt, const char *path, const char *writer, int special,
+                             void (*failed)(void *, const char *), void *failed_user, lists *L, char *why, size_t n)
 {
     uint32_t n_mods = 0;
     onk_logmod *mods = modifiers(rt, &n_mods);
     onk_logspec spec = { .path = path, .prog = rt->prog, .writer = writer, .mode = mode_name(rt),
                          .clock = clock_name(rt), .every = rt->cfg.log_every, .drop_when_full = rt->cfg.realtime,
-                         .allow_special = special,
+                         .allow_special = special, .failed = failed, .failed_user = failed_user,
                          .cols = L->cols, .n_cols = L->n_cols, .consts = L->consts, .n_consts = L->n_consts,
                          .mods = mods, .n_mods = mods ? n_mods : 0 };
     onk_runlog *log = onk_runlog_open(&spec, why, n);
@@ -142,7 +142,8 @@ static onk_runlog *open_with(onk_rt *rt, const char *path, const char *writer, i
     return log;
 }
 
-onk_runlog *onk_record_open(onk_rt *rt, const char *path, const char *vars, char *why, size_t n)
+onk_runlog *onk_record_open(onk_rt *rt, const char *path, const char *vars, void (*failed)(void *, const char *),
+                            void *failed_user, char *why, size_t n)
 {
     const onk_program *p = rt->prog;
     /* the columns in the order of --log-vars (each once), else the table's */
@@ -175,7 +176,7 @@ onk_runlog *onk_record_open(onk_rt *rt, const char *path, const char *vars, char
             add_var(rt, &L, v, rt->var_count[v], p->vars[v].offset, rt->global + p->vars[v].offset, 1);
     free(order);
     free(seen);
-    return open_with(rt, path, "--log", rt->cfg.log_special, &L, why, n);
+    return open_with(rt, path, "--log", rt->cfg.log_special, failed, failed_user, &L, why, n);
 }
 
 /* ---- run logs of tasks (the logger module) ---------------------------------- */
@@ -199,7 +200,7 @@ onk_runlog *onk_log_open_inputs(onk_ctx *ctx, const char *path)
     }
     char writer[ONK_NAME_MAX + 16], why[ONK_ERRMSG_MAX];
     snprintf(writer, sizeof writer, "task %s", tk->name);
-    onk_runlog *log = open_with(rt, path, writer, 0, &L, why, sizeof why);
+    onk_runlog *log = open_with(rt, path, writer, 0, NULL, NULL, &L, why, sizeof why);
     if (!log) { onk_fail(ctx, "%s", why); return NULL; }
     pthread_mutex_lock(&rt->out_lock); /* notes are sent to run logs under it */
     int k = atomic_load(&rt->n_modlogs), slot = -1;
@@ -215,6 +216,8 @@ int onk_log_inputs(onk_ctx *ctx, onk_runlog *log)
 {
     onk_rt *rt = ctx->rt;
     if (!rt || !log) return ONK_OK;
+    if (onk_runlog_failed(log)) /* a full disk: an error of the task (its job's on_error decides) */
+        return onk_fail(ctx, "its run log cannot be written (the metadata file says from which row)");
     onk_task_rt *ts = &rt->tasks[ctx->task - rt->prog->tasks];
     for (uint32_t s = 0; s < rt->prog->n_subsystems; s++)
         ts->log_steps[s] = atomic_load_explicit(&rt->ss[s].shown_step, memory_order_relaxed);

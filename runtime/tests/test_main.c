@@ -145,7 +145,7 @@ static int log_started(void *u, onk_rt *rt)
 {
     char why[256];
     (void)u;
-    g_log = onk_record_open(rt, g_log_path, NULL, why, sizeof why);
+    g_log = onk_record_open(rt, g_log_path, NULL, NULL, NULL, why, sizeof why);
     return g_log ? 0 : -1;
 }
 static void log_row(void *u, const onk_row *r) { (void)u; onk_runlog_row(g_log, r->t_ns, r->cycle, r->step, r->table); }

@@ -87,3 +87,39 @@ def test_numbers_on_the_command_line_are_read_strictly(tour, tmp_path, args, mes
     assert r.returncode == 2, r.stderr
     assert message in r.stderr
     assert "start ->" not in r.stdout
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 512 KiB tmpfs: a full disk in a folder of its own (needs root)."""
+    d = tmp_path / "small"
+    d.mkdir()
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=512k", "tmpfs", str(d)], capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {r.stderr.strip()}")
+    yield d
+    subprocess.run(["umount", str(d)], check=False)
+
+
+def test_a_full_disk_stops_the_program_with_whole_rows(tour, tmp_path, small_disk):
+    import json
+    import pandas as pd
+    log = small_disk / "run.csv"
+    r = run(tour, "--log", log, "--trace", cwd=tmp_path, timeout=60)   # about 1.2 MB of rows
+    assert r.returncode == 7, r.stderr[-3000:]
+    said = [i for i, line in enumerate(r.stderr.splitlines())
+            if line.startswith(f"onika: cannot write log file {log}: No space left on device (it holds rows 0 to ")]
+    assert len(said) == 1, r.stderr[-3000:]                          # once, when it happened
+    lines = r.stderr.splitlines()
+    assert "trace: task robot: Off" in "\n".join(lines[said[0]:])       # then the orderly shutdown
+    assert lines[-1].startswith("onika: tour: the run log could not be written at t=") and lines[-1].endswith("(exit 7)")
+    text = log.read_text()
+    assert text.endswith("\n")                                          # whole rows only
+    df = pd.read_csv(log)
+    assert not df.isna().any().any() and df["cycle"].diff().dropna().eq(1).all()
+    assert 100 < len(df) < 3751
+    meta = json.loads(Path(f"{log}.json").read_text())                  # parses; says it is incomplete, from where
+    assert meta["complete"] is False and meta["write_error"] == "No space left on device"
+    assert meta["incomplete_from_row"] == meta["rows"] == len(df)
+    assert meta["end"]["exit"] == 7
+    assert sorted(p.name for p in small_disk.iterdir()) == ["run.csv", "run.csv.json"]
