@@ -88,6 +88,9 @@ def program_c(plan: Plan) -> str:
         del env.filters["task_name"]
 
 
+ROUTINES = ("init", "on", "cycle", "off", "kill", "error", "clear")   # seed 3.4, in onk_module's order
+
+
 def module_header(m: Module) -> str:
     """NAME.ports.h: the index of each of a module's ports and modifiers, as
     its C source uses them (ctx->port[NAME_PORT_q], onk_mod(ctx, NAME_MOD_kp, j))."""
@@ -104,6 +107,9 @@ def module_header(m: Module) -> str:
         lines.append(f"    {m.name}_MOD_{mod.name} = {i}, /* {mod.type} {c_comment(mod.shape)} */")
     lines.append(f"    {m.name}_N_MODS = {len(m.modifiers)}")
     lines.append("};")
+    lines.append("/* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */")
+    for r in ROUTINES:
+        lines.append(f"#define {m.name}_{r} onkm_{m.name}_{r}")
     lines.append(f"ONK_MODULE_DECLARE({m.name});")
     lines += ["#ifdef __cplusplus", "}", "#endif", "#endif"]
     return "\n".join(lines) + "\n"

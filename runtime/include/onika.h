@@ -565,16 +565,24 @@ typedef struct {
     onk_fn init, on, cycle, off, kill, error, clear;
 } onk_module;
 
-/* Declares the seven routines of module NAME (NAME_init ... NAME_clear). */
+/* The seven routines of module NAME are linked under Onika's own names,
+ * onkm_NAME_init ... onkm_NAME_clear, so that no module name can take a C
+ * library's or MuJoCo's symbol (a module `sem` defining sem_init, `mju`
+ * defining mju_error).  A module's source still writes NAME_init: its
+ * generated NAME.ports.h #defines NAME_init as onkm_NAME_init, and so on.
+ * (A module whose name begins a function it calls, sem_init for a module
+ * `sem`, must #undef that name after including its ports.h.) */
+#define ONK_ROUTINE(NAME, R) onkm_##NAME##_##R
+/* Declares the seven routines of module NAME (onkm_NAME_init ... onkm_NAME_clear). */
 #define ONK_MODULE_DECLARE(NAME)                                              \
-    int NAME##_init(struct onk_ctx *ctx);  int NAME##_on(struct onk_ctx *ctx); \
-    int NAME##_cycle(struct onk_ctx *ctx); int NAME##_off(struct onk_ctx *ctx);\
-    int NAME##_kill(struct onk_ctx *ctx);  int NAME##_error(struct onk_ctx *ctx);\
-    int NAME##_clear(struct onk_ctx *ctx)
+    int onkm_##NAME##_init(struct onk_ctx *ctx);  int onkm_##NAME##_on(struct onk_ctx *ctx); \
+    int onkm_##NAME##_cycle(struct onk_ctx *ctx); int onkm_##NAME##_off(struct onk_ctx *ctx);\
+    int onkm_##NAME##_kill(struct onk_ctx *ctx);  int onkm_##NAME##_error(struct onk_ctx *ctx);\
+    int onkm_##NAME##_clear(struct onk_ctx *ctx)
 /* Initializer for the module table:  const onk_module m = ONK_MODULE_TABLE(pid); */
 #define ONK_MODULE_TABLE(NAME)                                                \
-    { #NAME, NAME##_init, NAME##_on, NAME##_cycle, NAME##_off, NAME##_kill,   \
-      NAME##_error, NAME##_clear }
+    { #NAME, onkm_##NAME##_init, onkm_##NAME##_on, onkm_##NAME##_cycle, onkm_##NAME##_off, \
+      onkm_##NAME##_kill, onkm_##NAME##_error, onkm_##NAME##_clear }
 
 /* Aperiodic wake-up event (used when divisor == 0). */
 typedef enum {

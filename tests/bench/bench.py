@@ -46,7 +46,7 @@ from onika.plan import make_plan  # noqa: E402
 RUNTIME = ROOT / "runtime"
 CC = os.environ.get("CC", "cc")
 CXX = os.environ.get("CXX", "c++")
-WRAPPED = ["robot_mujoco_cycle", "bench_plant_cycle", "bs0_cycle", "clock_nanosleep", "mj_step"]
+WRAPPED = ["onkm_robot_mujoco_cycle", "onkm_bench_plant_cycle", "onkm_bs0_cycle", "clock_nanosleep", "mj_step"]
 ARM = {k: str(v) for k, v in gen.ROBOTS.items()}
 ROS2_SWITCH_MS = (44, 47)   # issue 7: a ros2_control controller switch blocking a 1 kHz loop
 

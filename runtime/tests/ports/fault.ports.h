@@ -22,6 +22,13 @@ enum {
     fault_MOD_recover = 6, /* bool scalar */
     fault_N_MODS = 7
 };
+#define fault_init onkm_fault_init
+#define fault_on onkm_fault_on
+#define fault_cycle onkm_fault_cycle
+#define fault_off onkm_fault_off
+#define fault_kill onkm_fault_kill
+#define fault_error onkm_fault_error
+#define fault_clear onkm_fault_clear
 ONK_MODULE_DECLARE(fault);
 #ifdef __cplusplus
 }

@@ -15,6 +15,13 @@ enum {
 enum {
     stamp_checker_N_MODS = 0
 };
+#define stamp_checker_init onkm_stamp_checker_init
+#define stamp_checker_on onkm_stamp_checker_on
+#define stamp_checker_cycle onkm_stamp_checker_cycle
+#define stamp_checker_off onkm_stamp_checker_off
+#define stamp_checker_kill onkm_stamp_checker_kill
+#define stamp_checker_error onkm_stamp_checker_error
+#define stamp_checker_clear onkm_stamp_checker_clear
 ONK_MODULE_DECLARE(stamp_checker);
 #ifdef __cplusplus
 }

@@ -13,6 +13,13 @@ enum {
 enum {
     stamp_writer_N_MODS = 0
 };
+#define stamp_writer_init onkm_stamp_writer_init
+#define stamp_writer_on onkm_stamp_writer_on
+#define stamp_writer_cycle onkm_stamp_writer_cycle
+#define stamp_writer_off onkm_stamp_writer_off
+#define stamp_writer_kill onkm_stamp_writer_kill
+#define stamp_writer_error onkm_stamp_writer_error
+#define stamp_writer_clear onkm_stamp_writer_clear
 ONK_MODULE_DECLARE(stamp_writer);
 #ifdef __cplusplus
 }

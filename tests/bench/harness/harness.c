@@ -89,9 +89,9 @@ void bench_probe(const onk_ctx *c) { probe(c); }
 
 #define WRAP(f) int __real_##f(onk_ctx *); int __wrap_##f(onk_ctx *c); \
     int __wrap_##f(onk_ctx *c) { probe(c); return __real_##f(c); }
-WRAP(robot_mujoco_cycle)
-WRAP(bench_plant_cycle)
-WRAP(bs0_cycle)
+WRAP(onkm_robot_mujoco_cycle) /* the routines' linked names (onika.h, ONK_ROUTINE) */
+WRAP(onkm_bench_plant_cycle)
+WRAP(onkm_bs0_cycle)
 
 int __real_clock_nanosleep(clockid_t, int, const struct timespec *, struct timespec *);
 int __wrap_clock_nanosleep(clockid_t clk, int flags, const struct timespec *t, struct timespec *rem);

@@ -16,6 +16,14 @@ enum {
     logger_MOD_file = 0, /* string scalar */
     logger_N_MODS = 1
 };
+/* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
+#define logger_init onkm_logger_init
+#define logger_on onkm_logger_on
+#define logger_cycle onkm_logger_cycle
+#define logger_off onkm_logger_off
+#define logger_kill onkm_logger_kill
+#define logger_error onkm_logger_error
+#define logger_clear onkm_logger_clear
 ONK_MODULE_DECLARE(logger);
 #ifdef __cplusplus
 }

@@ -13,6 +13,14 @@ enum {
     timer_MOD_duration = 0, /* double scalar */
     timer_N_MODS = 1
 };
+/* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
+#define timer_init onkm_timer_init
+#define timer_on onkm_timer_on
+#define timer_cycle onkm_timer_cycle
+#define timer_off onkm_timer_off
+#define timer_kill onkm_timer_kill
+#define timer_error onkm_timer_error
+#define timer_clear onkm_timer_clear
 ONK_MODULE_DECLARE(timer);
 #ifdef __cplusplus
 }

@@ -15,6 +15,14 @@ enum {
 enum {
     joint_hold_N_MODS = 0
 };
+/* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
+#define joint_hold_init onkm_joint_hold_init
+#define joint_hold_on onkm_joint_hold_on
+#define joint_hold_cycle onkm_joint_hold_cycle
+#define joint_hold_off onkm_joint_hold_off
+#define joint_hold_kill onkm_joint_hold_kill
+#define joint_hold_error onkm_joint_hold_error
+#define joint_hold_clear onkm_joint_hold_clear
 ONK_MODULE_DECLARE(joint_hold);
 #ifdef __cplusplus
 }

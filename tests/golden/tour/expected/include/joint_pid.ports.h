@@ -22,6 +22,14 @@ enum {
     joint_pid_MOD_tau_max = 3, /* double [NDOF] */
     joint_pid_N_MODS = 4
 };
+/* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
+#define joint_pid_init onkm_joint_pid_init
+#define joint_pid_on onkm_joint_pid_on
+#define joint_pid_cycle onkm_joint_pid_cycle
+#define joint_pid_off onkm_joint_pid_off
+#define joint_pid_kill onkm_joint_pid_kill
+#define joint_pid_error onkm_joint_pid_error
+#define joint_pid_clear onkm_joint_pid_clear
 ONK_MODULE_DECLARE(joint_pid);
 #ifdef __cplusplus
 }

@@ -20,6 +20,14 @@ enum {
     joint_traj_MOD_duration = 1, /* double scalar */
     joint_traj_N_MODS = 2
 };
+/* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
+#define joint_traj_init onkm_joint_traj_init
+#define joint_traj_on onkm_joint_traj_on
+#define joint_traj_cycle onkm_joint_traj_cycle
+#define joint_traj_off onkm_joint_traj_off
+#define joint_traj_kill onkm_joint_traj_kill
+#define joint_traj_error onkm_joint_traj_error
+#define joint_traj_clear onkm_joint_traj_clear
 ONK_MODULE_DECLARE(joint_traj);
 #ifdef __cplusplus
 }

@@ -22,6 +22,14 @@ enum {
     robot_mujoco_MOD_hold_kd = 2, /* double scalar */
     robot_mujoco_N_MODS = 3
 };
+/* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
+#define robot_mujoco_init onkm_robot_mujoco_init
+#define robot_mujoco_on onkm_robot_mujoco_on
+#define robot_mujoco_cycle onkm_robot_mujoco_cycle
+#define robot_mujoco_off onkm_robot_mujoco_off
+#define robot_mujoco_kill onkm_robot_mujoco_kill
+#define robot_mujoco_error onkm_robot_mujoco_error
+#define robot_mujoco_clear onkm_robot_mujoco_clear
 ONK_MODULE_DECLARE(robot_mujoco);
 #ifdef __cplusplus
 }
