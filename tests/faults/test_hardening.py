@@ -123,3 +123,48 @@ def test_a_full_disk_stops_the_program_with_whole_rows(tour, tmp_path, small_dis
     assert meta["incomplete_from_row"] == meta["rows"] == len(df)
     assert meta["end"]["exit"] == 7
     assert sorted(p.name for p in small_disk.iterdir()) == ["run.csv", "run.csv.json"]
+
+
+# Module names taken from the C library's and MuJoCo's exported symbols
+# (issue 13, item 3): `sem` defined sem_init, and the program crashed in
+# start-up with no message; `mju` defined mju_error.
+CLASHING = ["sem", "pthread_mutex", "mtx", "cnd", "inotify", "mju"]
+ROUTINES = ["init", "on", "cycle", "off", "kill", "error", "clear"]
+
+
+def test_module_names_never_take_a_librarys_symbols(tmp_path):
+    mods = tmp_path / "mods"
+    for name in CLASHING:
+        d = mods / name
+        d.mkdir(parents=True)
+        (d / f"{name}.module.yaml").write_text(
+            f"kind: module\nname: {name}\nsummary: A module named like a library's functions.\n"
+            f"timing: periodic\nfrequency: 100\nports:\n  - {{var: x_{name}, type: double, mode: out-var}}\n"
+            f"build:\n  sources: [{name}.c]\n")
+        body = "\n".join(f"int {name}_{r}(onk_ctx *ctx) {{ (void)ctx; return ONK_OK; }}" for r in ROUTINES
+                         if r not in ("init", "cycle"))
+        # Init writes its output's first value, as modules do: called by the C library as sem_init(&s, 0, 0),
+        # it would write through a pointer that is not one
+        body += f"\nint {name}_init(onk_ctx *ctx) {{ ONK_PORT(ctx, {name}_PORT_x_{name}, double)[0] = 0.5; return ONK_OK; }}"
+        (d / f"{name}.c").write_text(
+            f'#include "{name}.ports.h"\n{body}\n'
+            f"int {name}_cycle(onk_ctx *ctx) {{ ONK_PORT(ctx, {name}_PORT_x_{name}, double)[0] += 1; return ONK_OK; }}\n")
+    tasks = "".join(f"  - {{task: t_{n}, module: {n}}}\n" for n in CLASHING)
+    (tmp_path / "clash.job.yaml").write_text(
+        f"kind: job\nname: clash\ntasks:\n  - task: robot\n    module: robot_mujoco\n"
+        f"    set: {{model: {ROOT / 'examples' / 'robots' / 'arm3.urdf'}}}\n  - {{task: hold, module: joint_hold}}\n"
+        f"  - {{task: pid, module: joint_pid}}\n  - {{task: timer, module: timer}}\n"
+        f"{tasks}post:\n  until: timer_done\n  timeout: 10\n")
+    (tmp_path / "clash.app.yaml").write_text(
+        "kind: application\nname: clash\nsubsystems:\n  - name: arm\n    icons:\n"
+        "      - job: clash\n      - {object: duration, value: 0.1}\n")
+    env = {"ONIKA_PATH": str(mods)}
+    r = run_onika(["build", tmp_path / "clash.app.yaml", "-o", tmp_path / "b"], cwd=tmp_path, env_extra=env,
+                  timeout=300)
+    assert r.returncode == 0, r.stderr
+    r = run(tmp_path / "b" / "clash", "--report", ",".join(f"x_{n}" for n in CLASHING), cwd=tmp_path)
+    assert r.returncode == 0, r.stdout + r.stderr                       # it used to crash at start-up
+    for n in CLASHING:
+        assert f"onika: final x_{n} = " in r.stdout
+    syms = subprocess.run(["nm", str(tmp_path / "b" / "clash")], capture_output=True, text=True).stdout.split()
+    assert "onkm_sem_init" in syms and "onkm_mju_error" in syms and "sem_init" not in syms
