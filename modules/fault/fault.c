@@ -19,6 +19,9 @@
  *                recovers (putting x_in back on x_out) only if `recover`
  *   overrun      the Cycle busy-waits `busy` task periods (CLOCK_MONOTONIC)
  *   hang         the Cycle never returns (for the watchdog)
+ *   segv, abort  the Cycle crashes: a write through a null pointer
+ *                (SIGSEGV), or abort() (SIGABRT)
+ *   exit         the Cycle calls exit(0), as a careless library might
  *
  * The fault's cycles: the task's Cycles numbered from 0 since its creation,
  * from `at_cycle` on, `times` of them in a row (times = 0: all of them).
@@ -35,10 +38,13 @@
 #include <time.h>
 
 typedef enum { F_NONE, F_INIT, F_HANG_INIT, F_CYCLE, F_CYCLE_FATAL, F_CLEAR, F_CLEAR_FAIL, F_NAN, F_INF,
-               F_OVERRUN, F_HANG, F_N } fault_kind;
+               F_OVERRUN, F_HANG, F_SEGV, F_ABORT, F_EXIT, F_N } fault_kind;
 
 static const char *const KIND[F_N] = { "none", "init", "hang_init", "cycle", "cycle_fatal", "clear",
-                                       "clear_fail", "nan", "inf", "overrun", "hang" };
+                                       "clear_fail", "nan", "inf", "overrun", "hang", "segv", "abort", "exit" };
+
+/* A null pointer the compiler cannot see through. */
+static volatile double *volatile nowhere = NULL;
 
 typedef struct {
     fault_kind kind;
@@ -81,7 +87,7 @@ int fault_init(onk_ctx *ctx)
         if (strcmp(k, KIND[i]) == 0) kind = (fault_kind)i;
     if (kind == F_N)
         return onk_fail(ctx, "unknown kind '%s' (none, init, hang_init, cycle, cycle_fatal, clear, clear_fail, "
-                        "nan, inf, overrun, hang)", k);
+                        "nan, inf, overrun, hang, segv, abort, exit)", k);
     if (kind == F_INIT)
         return onk_fail(ctx, "fault injected: Init fails (kind init)");
     if (kind == F_HANG_INIT)
@@ -130,6 +136,13 @@ int fault_cycle(onk_ctx *ctx)
     case F_HANG:
         hang_forever();
         return ONK_OK;
+    case F_SEGV:
+        *nowhere = 1.0;
+        return ONK_OK;
+    case F_ABORT:
+        abort();
+    case F_EXIT:
+        exit(0);
     default:
         return ONK_OK;
     }

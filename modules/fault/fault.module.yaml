@@ -12,7 +12,7 @@ ports:
   - {var: x_in, type: double, shape: NDOF, mode: in-var, summary: The values passed through.}
   - {var: x_out, type: double, shape: NDOF, mode: out-var, summary: "x_in, unless a fault says otherwise."}
 modifiers:
-  - {name: kind, type: string, default: none, summary: "none, init, hang_init, cycle, cycle_fatal, clear, clear_fail, nan, inf, overrun or hang (see fault.c)."}
+  - {name: kind, type: string, default: none, summary: "none, init, hang_init, cycle, cycle_fatal, clear, clear_fail, nan, inf, overrun, hang, segv, abort or exit (see fault.c)."}
   - {name: at_cycle, type: int32, default: 0, min: 0, max: 1000000000, summary: "The task's Cycle (0: its first) at which a Cycle fault starts."}
   - {name: times, type: int32, default: 1, min: 0, max: 1000000000, summary: "How many Cycles in a row the fault lasts (0: for ever)."}
   - {name: elem, type: int32, default: 0, min: 0, max: 1023, summary: "nan, inf: the element of x_out written."}

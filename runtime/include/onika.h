@@ -310,6 +310,15 @@
  *   The first error or timeout stops the application the same way; in one
  *   simulated instant, the lowest-index subsystem's code wins.
  *
+ *   Fatal ends (onk_main): SIGSEGV, SIGBUS, SIGFPE, SIGILL and SIGABRT in a
+ *   module print, with async-signal-safe calls only, which task and routine
+ *   was running (the watchdog's marks, below), at which time and cycle; the
+ *   run log's thread writes out the rows it holds, whole; then the signal is
+ *   raised again with its default action (standard status, core dump).
+ *   exit() called by a module while the application runs is said so and
+ *   ends the program with ONK_EXIT_ERROR.  SIGHUP, SIGQUIT, SIGUSR1 and
+ *   SIGUSR2 end in the orderly shutdown, as SIGTERM does (exit 128 + sig).
+ *
  * WATCHDOG
  *   A monitor thread, started by onk_rt_start before the first Init (and
  *   stopped after the last Kill), checks every 10 ms how long each task has

@@ -97,8 +97,7 @@ static int signal_code(onk_rt *rt)
 {
     int sig = atomic_load(&onk_signal_received);
     onk_out_sync(rt);
-    fprintf(rt->err, "onika: stopped by %s at t=%.6f s\n",
-            sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal", onk_ns_to_s(rt->now_ns));
+    fprintf(rt->err, "onika: stopped by %s at t=%.6f s\n", onk_signal_name(sig), onk_ns_to_s(rt->now_ns));
     return sig_exit_code(sig);
 }
 
@@ -252,6 +251,7 @@ static void *ss_thread(void *arg)
 {
     onk_ss_rt *ss = arg;
     onk_rt *rt = ss->rt;
+    onk_tls_ss = ss;
     pthread_mutex_lock(&rt->sync);
     for (;;) {
         while (!ss->due && !ss->free_run && !rt->quit)
@@ -317,6 +317,7 @@ static void stop_threads(onk_rt *rt)
 static int run_direct(onk_rt *rt, uint64_t budget)
 {
     onk_ss_rt *ss = &rt->ss[0];
+    onk_tls_ss = ss; /* its ticks run on this thread */
     int rc = instant_time(rt);
     while (rc == ONK_RUNNING) {
         rc = onk_ss_tick(rt, ss);

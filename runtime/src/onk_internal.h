@@ -331,6 +331,9 @@ struct onk_rt {
  * lock-free atomic (async-signal-safe, C11 7.14.1.1), read by every thread. */
 extern atomic_int onk_signal_received;
 
+/* The subsystem whose thread this is, or NULL (onk_util.c). */
+extern _Thread_local struct onk_ss_rt *onk_tls_ss;
+
 /* Where subsystem s reads variable v: the global table, or, for a variable
  * another subsystem writes under the simulated clock, the table as it was
  * at the end of the previous instant (onika.h, THREADS, "Data crossing

@@ -239,6 +239,13 @@ static void *log_thread(void *arg)
         int quit = atomic_load(&l->quit);
         pthread_mutex_lock(&l->write_lock);
         int any = drain(l);
+        if (atomic_load(&l->crash_req) && !atomic_load(&l->crash_done)) { /* the program is dying */
+            l->ended = 1;
+            l->exit_code = -1;
+            snprintf(l->reason, sizeof l->reason, "%s", l->crash_reason);
+            onk_logmeta_write(l, 0);
+            atomic_store(&l->crash_done, 1);
+        }
         uint64_t now = mono_ms();
         if (l->dirty && now - meta_ms >= 100) { /* the notes reach the metadata within 0.1 s */
             onk_logmeta_write(l, 0);
@@ -516,6 +523,16 @@ void onk_runlog_note(onk_runlog *l, const onk_note *note)
 }
 
 int onk_runlog_failed(const onk_runlog *l) { return atomic_load(&l->failed); }
+
+void onk_runlog_crash_flush(onk_runlog *l, const char *reason)
+{
+    size_t i = 0;
+    for (; reason && reason[i] && i + 1 < sizeof l->crash_reason; i++) l->crash_reason[i] = reason[i];
+    l->crash_reason[i] = 0;
+    atomic_store(&l->crash_req, 1);
+    const struct timespec ms = { 0, 1000000 };
+    for (int k = 0; k < 1000 && !atomic_load(&l->crash_done) && l->thread_ok; k++) nanosleep(&ms, NULL);
+}
 
 int onk_runlog_sync(onk_runlog *l)
 {

@@ -98,6 +98,12 @@ void onk_runlog_note(onk_runlog *log, const onk_note *note);
  * From any thread; the log's thread is left as it is. */
 void onk_runlog_flush(onk_runlog *log);
 
+/* The program is dying (a fatal signal, exit() from a module): the log's
+ * thread writes out the rows it holds, whole, and the metadata, with
+ * `reason` as how the run ended; this waits for it up to a second.
+ * Async-signal-safe (an atomic flag, then nanosleep). */
+void onk_runlog_crash_flush(onk_runlog *log, const char *reason);
+
 /* Every row written, the log's thread joined, the metadata completed with
  * how the program ended (exit code and reason; code < 0: not known), the
  * files closed and the log freed.  0, or -1 with why[n] when writing

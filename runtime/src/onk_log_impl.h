@@ -59,6 +59,8 @@ struct onk_runlog {
     uint64_t rows_in_file;       /* whole rows in the file                    */
     uint64_t file_bytes;         /* bytes of the file after them (header too) */
     atomic_int failed;           /* a write failed (read by any thread)       */
+    atomic_int crash_req, crash_done; /* onk_runlog_crash_flush              */
+    char crash_reason[512];
     int meta_errno;              /* the metadata file could not be written    */
     int meta_slot;               /* which of the two files written ahead next */
     int meta_after_failure;      /* metadata writes since the CSV failed      */
@@ -74,7 +76,7 @@ struct onk_runlog {
     pthread_mutex_t write_lock;  /* the thread's writes vs a watchdog flush  */
     int ended;                   /* close: the end is known                  */
     int exit_code;
-    char reason[128];
+    char reason[512];
     double end_s;
 };
 

@@ -6,6 +6,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "onk_args.h"
+#include "onk_fatal.h"
 #include "onk_internal.h"
 #include "onk_log.h"
 #include "onk_record.h"
@@ -72,27 +73,31 @@ static const char *exit_reason(int rc)
 /* The handler first: a signal from here on (even during start-up) ends in
  * the orderly shutdown.  Both signals are unblocked (a blocked mask can be
  * inherited through exec). */
-static void signals_install(struct sigaction *old_int, struct sigaction *old_term, sigset_t *old_mask)
+/* The signals that end in the orderly shutdown, exit 128 + the signal:
+ * SIGINT, SIGTERM, and SIGHUP (a closed terminal), SIGQUIT, SIGUSR1 and
+ * SIGUSR2 likewise. */
+static const int ORDERLY[] = { SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2 };
+#define N_ORDERLY (sizeof ORDERLY / sizeof ORDERLY[0])
+
+static void signals_install(struct sigaction old[N_ORDERLY], sigset_t *old_mask)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
     atomic_store(&onk_signal_received, 0);
-    sigaction(SIGINT, &sa, old_int);
-    sigaction(SIGTERM, &sa, old_term);
     sigset_t set;
     sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
+    for (size_t i = 0; i < N_ORDERLY; i++) {
+        sigaction(ORDERLY[i], &sa, &old[i]);
+        sigaddset(&set, ORDERLY[i]);
+    }
     pthread_sigmask(SIG_UNBLOCK, &set, old_mask);
 }
 
-static void signals_restore(const struct sigaction *old_int, const struct sigaction *old_term,
-                            const sigset_t *old_mask)
+static void signals_restore(const struct sigaction old[N_ORDERLY], const sigset_t *old_mask)
 {
-    sigaction(SIGINT, old_int, NULL);
-    sigaction(SIGTERM, old_term, NULL);
+    for (size_t i = 0; i < N_ORDERLY; i++) sigaction(ORDERLY[i], &old[i], NULL);
     pthread_sigmask(SIG_SETMASK, old_mask, NULL);
 }
 
@@ -100,11 +105,11 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
 
 int onk_main_io(const onk_program *prog, int argc, char **argv, FILE *out, FILE *err)
 {
-    struct sigaction old_int, old_term;
+    struct sigaction old[N_ORDERLY];
     sigset_t old_mask;
-    signals_install(&old_int, &old_term, &old_mask);
+    signals_install(old, &old_mask);
     int rc = main_io(prog, argc, argv, out, err);
-    signals_restore(&old_int, &old_term, &old_mask);
+    signals_restore(old, &old_mask);
     return rc;
 }
 
@@ -135,6 +140,7 @@ static int log_started(void *user, onk_rt *rt)
     char why[ONK_ERRMSG_MAX];
     fl->log = onk_record_open(rt, fl->cfg->log_path, fl->cfg->log_vars, log_failed, fl, why, sizeof why);
     if (!fl->log) fprintf(fl->err, "onika: %s\n", why);
+    else onk_fatal_watch(rt, fl->log);
     return fl->log ? 0 : -1;
 }
 static void log_row(void *user, const onk_row *row)
@@ -199,7 +205,7 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
     int sig = atomic_load(&onk_signal_received);
     if (!rt && sig && code == ONK_EXIT_STARTUP) { /* a signal during start-up ends it as a signal does */
         code = sig == SIGINT ? ONK_EXIT_SIGINT : sig == SIGTERM ? ONK_EXIT_SIGTERM : 128 + sig;
-        fprintf(err, "onika: stopped by %s during start-up\n", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal");
+        fprintf(err, "onika: stopped by %s during start-up\n", onk_signal_name(sig));
     }
     if (!rt) {
         fprintf(err, "onika: %s: %s, nothing started (exit %d)\n", prog && prog->name ? prog->name : "application",
@@ -208,6 +214,7 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
         return code;
     }
 
+    onk_fatal_watch(rt, NULL);
     front_log fl = { &cfg, err, NULL, rt, 0 };
     if (cfg.log_path) {
         onk_observer o = { .user = &fl, .started = log_started, .row = log_row, .every = cfg.log_every,
@@ -218,6 +225,7 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
     if (rc == ONK_RUNNING)
         rc = onk_rt_run(rt);
     onk_rt_shutdown(rt);
+    onk_fatal_watch(NULL, NULL); /* from here on the program ends as it says */
     if (cfg.stats) {
         for (uint32_t s = 0; s < prog->n_subsystems; s++)
             fprintf(out, "onika: stats: subsystem %s: %llu ticks\n", prog->subsystems[s].name,
@@ -251,8 +259,9 @@ int onk_main(const onk_program *prog, int argc, char **argv)
      * installed to the end, so a signal that arrives after the application
      * completed only sets the flag (exit 0), instead of killing the process
      * with the default action once the old handlers were put back. */
-    struct sigaction old_int, old_term;
+    struct sigaction old[N_ORDERLY];
     sigset_t old_mask;
-    signals_install(&old_int, &old_term, &old_mask);
+    signals_install(old, &old_mask);
+    onk_fatal_install(); /* a crash or exit() in a module: said, and the log written out */
     return main_io(prog, argc, argv, stdout, stderr);
 }

@@ -11,6 +11,7 @@
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -20,6 +21,10 @@
  * atomic int, so the handler, on whichever thread the signal is delivered
  * to, may set it. */
 atomic_int onk_signal_received = 0;
+
+/* The subsystem whose thread this is (NULL: the calling thread of start-up
+ * and shutdown), for the crash handler's "which task was running". */
+_Thread_local onk_ss_rt *onk_tls_ss = NULL;
 
 uint32_t onk_type_size(onk_type t)
 {
@@ -161,4 +166,32 @@ int onk_strict_number(const char *s, long len, double *out)
     if (nonzero && fabs(v) < DBL_MIN) return ONK_NUM_TINY;
     *out = v;
     return ONK_NUM_OK;
+}
+
+const char *onk_signal_name(int sig)
+{
+    switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGQUIT: return "SIGQUIT";
+    case SIGUSR1: return "SIGUSR1";
+    case SIGUSR2: return "SIGUSR2";
+    case SIGSEGV: return "SIGSEGV";
+    case SIGBUS: return "SIGBUS";
+    case SIGFPE: return "SIGFPE";
+    case SIGILL: return "SIGILL";
+    case SIGABRT: return "SIGABRT";
+    }
+    return "a signal";
+}
+
+size_t onk_put_str(char *p, size_t cap, const char *s)
+{
+    size_t n = 0;
+    while (s && s[n] && n + 1 < cap) {
+        p[n] = s[n];
+        n++;
+    }
+    return n;
 }

@@ -25,6 +25,11 @@ size_t onk_put_time(char *p, size_t cap, uint64_t ns);
 enum { ONK_NUM_OK = 0, ONK_NUM_FORM = -1, ONK_NUM_BIG = -2, ONK_NUM_TINY = -3 };
 int onk_strict_number(const char *s, long len, double *out);
 
+/* "SIGINT", "SIGSEGV", ...; "a signal" for others.  Async-signal-safe. */
+const char *onk_signal_name(int sig);
+/* s at p[0..cap), cut; returns its length.  Async-signal-safe. */
+size_t onk_put_str(char *p, size_t cap, const char *s);
+
 static inline double onk_ns_to_s(uint64_t ns) { return (double)ns / 1e9; }
 
 #endif

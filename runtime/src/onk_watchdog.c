@@ -126,3 +126,37 @@ void onk_watchdog_stop(onk_rt *rt)
     pthread_join(rt->wd_thread, NULL);
     rt->wd_ok = 0;
 }
+
+size_t onk_rt_where(const onk_rt *rt, char *buf, size_t cap)
+{
+    const onk_ss_rt *mine = onk_tls_ss;
+    const onk_task_rt *ts = NULL;
+    int r = 0;
+    for (uint32_t t = 0; t < rt->prog->n_tasks && !ts; t++) {
+        const onk_task_rt *c = &rt->tasks[t];
+        if (mine && c->def->subsystem != mine->index) continue;
+        uint64_t w = atomic_load_explicit(&c->wd, memory_order_relaxed);
+        if (w) ts = c, r = (int)(w & 7u);
+    }
+    size_t n = 0;
+    const onk_ss_rt *ss = ts ? &rt->ss[ts->def->subsystem] : mine;
+    if (ts) {
+        n += onk_put_str(buf + n, cap - n, "in task ");
+        n += onk_put_str(buf + n, cap - n, ts->def->name);
+        n += onk_put_str(buf + n, cap - n, " (subsystem ");
+        n += onk_put_str(buf + n, cap - n, ss->def->name);
+        n += onk_put_str(buf + n, cap - n, "), in its ");
+        n += onk_put_str(buf + n, cap - n, onk_routine_name[r]);
+        n += onk_put_str(buf + n, cap - n, " routine");
+    } else {
+        n += onk_put_str(buf + n, cap - n, "outside every task's routine");
+    }
+    if (ss && cap - n > 64) {
+        n += onk_put_str(buf + n, cap - n, ", at t=");
+        n += onk_put_time(buf + n, cap - n, ss->tick * ss->def->tick_ns);
+        n += onk_put_str(buf + n, cap - n, " s, cycle ");
+        n += onk_put_u64(buf + n, ss->tick);
+    }
+    buf[n < cap ? n : cap - 1] = 0;
+    return n;
+}

@@ -168,3 +168,70 @@ def test_module_names_never_take_a_librarys_symbols(tmp_path):
         assert f"onika: final x_{n} = " in r.stdout
     syms = subprocess.run(["nm", str(tmp_path / "b" / "clash")], capture_output=True, text=True).stdout.split()
     assert "onkm_sem_init" in syms and "onkm_mju_error" in syms and "sem_init" not in syms
+
+
+# A crash in a module (issue 13, item 4): the handler says which task and
+# routine, at which time and cycle, writes out the log's rows whole, then
+# re-raises: the standard exit status stays.
+FAULTY = Path(__file__).parent / "apps" / "faulty.app.yaml"
+FAULT_AT = 100                 # the fault task's Cycle of the fault: the tick 751 + 100 of the run
+FAULT_TICK = 751 + FAULT_AT
+
+
+@pytest.fixture(scope="module")
+def faulty(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("faulty")
+    r = run_onika(["build", FAULTY, "-o", d], timeout=300)
+    assert r.returncode == 0, r.stderr
+    return d / "faulty"
+
+
+def check_log_whole_to(log: Path, last_cycle: int, reason: str) -> None:
+    import json
+    import pandas as pd
+    assert log.read_text().endswith("\n")
+    df = pd.read_csv(log)
+    assert list(df["cycle"]) == list(range(last_cycle + 1))           # no row lost, none cut
+    meta = json.loads(Path(f"{log}.json").read_text())
+    assert meta["complete"] is False and reason in meta["end"]["reason"], meta["end"]
+
+
+@pytest.mark.parametrize("kind,sig", [("segv", "SIGSEGV"), ("abort", "SIGABRT")])
+def test_a_crash_in_a_module_is_said_and_the_log_kept(faulty, tmp_path, kind, sig):
+    import signal as sg
+    log = tmp_path / "run.csv"
+    r = run(faulty, "--set", f"fault.kind={kind}", "--set", f"fault.at_cycle={FAULT_AT}", "--log", log,
+            cwd=tmp_path)
+    assert r.returncode == -getattr(sg, sig), r.stderr                # the standard end: killed by the signal
+    t = f"{FAULT_TICK * 0.002:.6f}"
+    assert (f"onika: fatal signal {sig} in task fault (subsystem arm), in its Cycle routine, at t={t} s, "
+            f"cycle {FAULT_TICK}: the program ends at once; the run log is whole up to the last finished tick"
+            ) in r.stderr
+    check_log_whole_to(log, FAULT_TICK - 1, f"fatal signal {sig} in task fault")
+
+
+def test_a_module_that_calls_exit_does_not_look_like_a_completed_application(faulty, tmp_path):
+    log = tmp_path / "run.csv"
+    r = run(faulty, "--set", "fault.kind=exit", "--set", f"fault.at_cycle={FAULT_AT}", "--log", log, cwd=tmp_path)
+    assert r.returncode == 1, r.stderr                                  # exit(0) from the module
+    assert "application complete" not in r.stdout + r.stderr
+    assert (f"onika: exit() was called in task fault (subsystem arm), in its Cycle routine, at "
+            f"t={FAULT_TICK * 0.002:.6f} s, cycle {FAULT_TICK}: the application did not complete (exit 1)") in r.stderr
+    check_log_whole_to(log, FAULT_TICK - 1, "exit() was called in task fault")
+
+
+@pytest.mark.parametrize("sig,code", [("SIGHUP", 129), ("SIGQUIT", 131), ("SIGUSR1", 138), ("SIGUSR2", 140)])
+def test_hangup_quit_and_user_signals_shut_down_in_order(faulty, tmp_path, sig, code):
+    import signal as sg
+    log = tmp_path / "run.csv"
+    p = subprocess.Popen([str(faulty), "--realtime", "--log", str(log), "--trace"], cwd=tmp_path,  # runs 2 s
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(0.3)
+    p.send_signal(getattr(sg, sig))
+    out, err = p.communicate(timeout=30)
+    assert p.returncode == code, err[-2000:]
+    assert f"onika: stopped by {sig} at t=" in err
+    assert "onika: trace: task robot: Off" in err and "onika: trace: task robot: Kill" in err
+    import json
+    meta = json.loads(Path(f"{log}.json").read_text())
+    assert meta["complete"] is True and meta["end"]["exit"] == code
