@@ -65,6 +65,7 @@
 #include <mujoco/mujoco.h>
 
 #include "../common/onika_kin.h"
+#include "../common/onika_mj_check.h"
 #include "../common/onika_mj_load.h"
 
 /* q_min / q_max reported for a joint without limits (rad or m): "no limit"
@@ -87,6 +88,7 @@ typedef struct {
     int *vadr;          /* joint's address in qvel / qfrc_bias              */
     double *scale;      /* joint force per unit of ctrl (gear * gain)       */
     double *effort;     /* |tau| limit of a joint without actuator (0: none) */
+    onika_mj_watch watch; /* MuJoCo's warning counters as last seen          */
     double *q_hold;     /* pose held during a reconfiguration               */
 } robot_state;
 
@@ -268,6 +270,7 @@ int robot_mujoco_init(onk_ctx *ctx)
     if (!s) return onk_fail(ctx, "out of memory");
     ctx->state = s; /* from here on Kill frees whatever was allocated */
 
+    onika_mj_messages(ctx); /* MuJoCo's warnings and errors to stderr, with this task's name */
     s->m = onk_mj_load(ctx, file);
     if (!s->m) return ONK_ERR;
 
@@ -383,9 +386,18 @@ int robot_mujoco_cycle(onk_ctx *ctx)
     /* Normal cycle: tau is held constant over the sub-steps. */
     for (uint32_t j = 0; j < s->ndof; j++)
         set_ctrl(s, j, tau[j]);
+    onika_mj_task = ctx->task ? ctx->task->name : NULL;
     for (int k = 0; k < s->substeps; k++)
         mj_step(s->m, s->d);
     write_state(s, q, qd);
+    /* what MuJoCo does silently: a reset after a bad state, a joint far beyond its limits */
+    if (onika_mj_check_resets(ctx, &s->watch, s->d) != ONK_OK) return ONK_ERR;
+    const double *q_min = ONK_PORT(ctx, robot_mujoco_PORT_q_min, double);
+    const double *q_max = ONK_PORT(ctx, robot_mujoco_PORT_q_max, double);
+    for (uint32_t j = 0; j < s->ndof; j++)
+        if (onika_mj_check_limit(ctx, mj_id2name(s->m, mjOBJ_JOINT, s->jnt[j]), j, q[j], q_min[j], q_max[j],
+                                 ROBOT_MUJOCO_UNLIMITED) != ONK_OK)
+            return ONK_ERR;
     return ONK_OK;
 }
 

@@ -45,6 +45,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "../common/onika_mj_check.h"
 #include "../common/onika_mj_load.h"
 
 /* q_min / q_max reported for a joint without limits (rad or m). */
@@ -85,6 +86,7 @@ typedef struct {
     mjData *d;
     int substeps;
     arm_state arm[N_ARMS];
+    onika_mj_watch watch;   /* MuJoCo's warning counters as last seen */
 } world_state;
 
 static int starts_with(const char *s, const char *prefix)
@@ -239,6 +241,7 @@ int world_mujoco_init(onk_ctx *ctx)
     const char *file = onk_mod_str(ctx, world_mujoco_MOD_model);
     if (!file[0])
         return onk_fail(ctx, "modifier 'model' is empty: give the world's MJCF file");
+    onika_mj_messages(ctx); /* MuJoCo's warnings and errors to stderr, with this task's name */
     world_state *w = calloc(1, sizeof *w);
     if (!w) return onk_fail(ctx, "out of memory");
     ctx->state = w; /* from here on Kill frees whatever was allocated */
@@ -294,12 +297,24 @@ int world_mujoco_cycle(onk_ctx *ctx)
                 apply(w, a, k, tau[k]); /* held constant over the sub-steps */
         }
     }
+    onika_mj_task = ctx->task ? ctx->task->name : NULL;
     for (int s = 0; s < w->substeps; s++) {
         for (int i = 0; i < N_ARMS; i++)
             if (hold[i]) hold_forces(w, &w->arm[i], kp, kd);
         mj_step(w->m, w->d);
     }
     write_state(w, ctx);
+    /* what MuJoCo does silently: a reset after a bad state, a joint far beyond its limits */
+    if (onika_mj_check_resets(ctx, &w->watch, w->d) != ONK_OK) return ONK_ERR;
+    for (int i = 0; i < N_ARMS; i++) {
+        const arm_state *a = &w->arm[i];
+        const double *q = ONK_PORT(ctx, ARM_PORTS[i].p_q, double);
+        const double *lo = ONK_PORT(ctx, ARM_PORTS[i].p_qmin, double), *hi = ONK_PORT(ctx, ARM_PORTS[i].p_qmax, double);
+        for (uint32_t k = 0; k < a->n; k++)
+            if (onika_mj_check_limit(ctx, mj_id2name(w->m, mjOBJ_JOINT, a->jnt[k]), k, q[k], lo[k], hi[k],
+                                     WORLD_MUJOCO_UNLIMITED) != ONK_OK)
+                return ONK_ERR;
+    }
     if (bad_arm >= 0) {
         const char *jn = mj_id2name(w->m, mjOBJ_JOINT, w->arm[bad_arm].jnt[bad_k]);
         return onk_fail(ctx, "tau_%s[%u] (joint %s) is not finite (%g): arm held", ARM_PORTS[bad_arm].name, bad_k,

@@ -235,3 +235,36 @@ def test_hangup_quit_and_user_signals_shut_down_in_order(faulty, tmp_path, sig, 
     import json
     meta = json.loads(Path(f"{log}.json").read_text())
     assert meta["complete"] is True and meta["end"]["exit"] == code
+
+
+# Unstable physics (issue 13, item 1): MuJoCo resets a state that blew up
+# and says so once on stdout, with a MUJOCO_LOG.TXT in the current folder;
+# the tour then went on to "application complete".
+@pytest.mark.parametrize("damping,said", [
+    ("-5", "task robot: cycle error: joint yaw (DOF 0) at "),                          # it drifts beyond its limits
+    ("-1e12", "task robot: cycle error: MuJoCo reset the simulation at t="),           # it blows up at once
+])
+def test_unstable_physics_is_an_error_of_the_robot_interface(tour, tmp_path, damping, said):
+    urdf = tmp_path / "unstable.urdf"
+    urdf.write_text((ROOT / "examples" / "robots" / "arm3.urdf").read_text().replace('damping="0.5"',
+                                                                                      f'damping="{damping}"'))
+    r = run(tour, "--set", f"robot.model={urdf}", cwd=tmp_path)
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert said in r.stderr and "job move_to failed: task robot:" in r.stderr
+    assert "application complete" not in r.stdout
+    assert "WARNING" not in r.stdout and not (tmp_path / "MUJOCO_LOG.TXT").exists()
+    if damping == "-1e12":
+        assert "onika: MuJoCo warning (task robot): Nan, Inf or huge value in QACC at DOF 0" in r.stderr
+
+
+def test_unstable_physics_in_a_shared_world_is_an_error_of_the_world(tmp_path):
+    scene = tmp_path / "two_arms.xml"
+    scene.write_text((ROOT / "examples" / "scenes" / "two_arms.xml").read_text().replace('damping="0.5"',
+                                                                                          'damping="-1e12"'))
+    d = tmp_path / "b"
+    r = run_onika(["build", ROOT / "examples" / "apps" / "two_arms.app.yaml", "-o", d], timeout=300)
+    assert r.returncode == 0, r.stderr
+    r = run(d / "two_arms", "--set", f"world.model={scene}", cwd=tmp_path)
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert "world: task world: cycle error: joint left_yaw (DOF 0) at " in r.stderr   # far beyond [-2.6, 2.6]
+    assert "application complete" not in r.stdout and not (tmp_path / "MUJOCO_LOG.TXT").exists()
