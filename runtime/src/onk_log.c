@@ -240,6 +240,7 @@ static void *log_thread(void *arg)
         pthread_mutex_lock(&l->write_lock);
         int any = drain(l);
         if (atomic_load(&l->crash_req) && !atomic_load(&l->crash_done)) { /* the program is dying */
+            drain(l); /* the rows published before the request, which the drain above may have missed */
             l->ended = 1;
             l->exit_code = -1;
             snprintf(l->reason, sizeof l->reason, "%s", l->crash_reason);
