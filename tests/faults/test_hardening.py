@@ -111,7 +111,9 @@ def test_a_full_disk_stops_the_program_with_whole_rows(tour, tmp_path, small_dis
             if line.startswith(f"onika: cannot write log file {log}: No space left on device (it holds rows 0 to ")]
     assert len(said) == 1, r.stderr[-3000:]                          # once, when it happened
     lines = r.stderr.splitlines()
-    assert "trace: task robot: Off" in "\n".join(lines[said[0]:])       # then the orderly shutdown
+    # the orderly shutdown (the log's thread may find the full disk only as the run ends: the
+    # simulated clock runs ahead of it, by up to a ring of rows)
+    assert "onika: trace: task robot: Off" in lines and "onika: trace: task robot: Kill" in lines
     assert lines[-1].startswith("onika: tour: the run log could not be written at t=") and lines[-1].endswith("(exit 7)")
     text = log.read_text()
     assert text.endswith("\n")                                          # whole rows only
