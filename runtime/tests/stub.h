@@ -114,20 +114,6 @@
 #define where_kill onkm_where_kill
 #define where_error onkm_where_error
 #define where_clear onkm_where_clear
-#define stamp_writer_init onkm_stamp_writer_init
-#define stamp_writer_on onkm_stamp_writer_on
-#define stamp_writer_cycle onkm_stamp_writer_cycle
-#define stamp_writer_off onkm_stamp_writer_off
-#define stamp_writer_kill onkm_stamp_writer_kill
-#define stamp_writer_error onkm_stamp_writer_error
-#define stamp_writer_clear onkm_stamp_writer_clear
-#define stamp_checker_init onkm_stamp_checker_init
-#define stamp_checker_on onkm_stamp_checker_on
-#define stamp_checker_cycle onkm_stamp_checker_cycle
-#define stamp_checker_off onkm_stamp_checker_off
-#define stamp_checker_kill onkm_stamp_checker_kill
-#define stamp_checker_error onkm_stamp_checker_error
-#define stamp_checker_clear onkm_stamp_checker_clear
 ONK_MODULE_DECLARE(counter);    /* out-var n (i64) += mod step each cycle     */
 ONK_MODULE_DECLARE(follower);   /* in-var src (i64) -> out-var seen (i64)     */
 ONK_MODULE_DECLARE(cproducer);  /* out-const ndof (i32), gain (f64) at init   */

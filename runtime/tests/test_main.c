@@ -6,6 +6,8 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "stub.h"
+#include "ports/stamp_checker.ports.h" /* the test-only modules called directly */
+#include "ports/stamp_writer.ports.h"
 #include "onk_log.h"
 #include "onk_record.h"
 #include "onk_internal.h" /* onk_signal_received: cleared between tests */
