@@ -33,6 +33,16 @@ class Loaded:
     decl: Decl         # Module, tuple[ObjectType], JobDecl, AppDecl; None if it could not be read
 
 
+@dataclasses.dataclass
+class _Frame:
+    """An application on the stack of Workspace.app_at: its nested icons
+    (name, position) not yet walked, and the one walked last."""
+    path: Path
+    decl: AppDecl
+    icons: object
+    at: Optional[Pos] = None
+
+
 class Workspace:
     def __init__(self, inputs: list[Path], env: Optional[dict] = None, cwd: Optional[Path] = None):
         env = os.environ if env is None else env
@@ -235,21 +245,69 @@ class Workspace:
         return self.job_at(path) if path else None
 
     def app_at(self, path: Path, chain: tuple = ()) -> Optional[Application]:
+        """The checked application in this file. Each application it uses,
+        however deep, is checked first, once, and reused wherever it is used
+        (the result of a check depends on the document alone). The nesting
+        is walked with a stack of our own, not by recursion, since its depth
+        is the author's (E120 bounds it once it is known). chain: the
+        (application, icon position) pairs this one is used through."""
         path = self.real_path(path)
         if path in self._apps:
             return self._apps[path]
-        loaded = self.load(path)
-        if loaded.kind != "application" or loaded.decl is None:
-            if loaded.kind not in (None, "application"):
-                self._wrong_kind(loaded, "application")
-            self._apps[path] = None
-            return None
-        self._apps[path] = None  # while checking: a re-entry is a nesting cycle, caught by the chain
-        result = app_rules.check_app(loaded.decl, self.job, self.object_type, self.app, chain, self.rep)
-        self._apps[path] = result
-        return result
+        frames: list[_Frame] = []
+        on_stack: dict[str, int] = {}  # application name -> its first frame, for E066
+        outer = {c[0] for c in chain}
 
-    def app(self, name: str, pos: Optional[Pos], chain: tuple) -> Optional[Application]:
+        def enter(p: Path) -> None:
+            loaded = self.load(p)
+            self._apps[p] = None  # also while checking: a re-entry is a nesting cycle (E066, by name)
+            if loaded.kind != "application" or loaded.decl is None:
+                if loaded.kind not in (None, "application"):
+                    self._wrong_kind(loaded, "application")
+                return
+            decl = loaded.decl
+            on_stack.setdefault(decl.name, len(frames))
+            frames.append(_Frame(p, decl, iter([(i.name, i.pos) for s in decl.subsystems for i in s.icons
+                                                if i.kind == "app"])))
+
+        def nested(name: str, pos: Pos) -> Optional[Application]:
+            """check_app's lookup for the application at the top of the stack."""
+            if name in on_stack or name in outer:
+                cycle = chain + tuple((f.decl.name, f.at) for f in frames[:-1]) + ((frames[-1].decl.name, pos),)
+                app_rules.nesting_cycle(name, pos, cycle, self.rep)
+                return None
+            p = self.resolve("application", name, pos)
+            if p is None:
+                return None
+            p = self.real_path(p)
+            if p not in self._apps:  # not reached: the walk below checked every one it could resolve
+                return self.app_at(p, chain + tuple((f.decl.name, f.at) for f in frames))
+            return self._apps[p]
+
+        enter(path)
+        while frames:
+            f = frames[-1]
+            icon = next(f.icons, None)
+            if icon is not None:
+                name, f.at = icon
+                if name in on_stack or name in outer:
+                    continue  # a nesting cycle: check_app reports it
+                p = self._only_file("application", name)  # else check_app reports E010 or E011
+                if p is not None and self.real_path(p) not in self._apps:
+                    enter(self.real_path(p))
+                continue
+            self._apps[f.path] = app_rules.check_app(f.decl, self.job, self.object_type, nested, self.rep)
+            frames.pop()
+            if on_stack.get(f.decl.name) == len(frames):
+                del on_stack[f.decl.name]
+        return self._apps[path]
+
+    def _only_file(self, kind: str, name: str) -> Optional[Path]:
+        """The file that defines this name when there is exactly one, without a word."""
+        files = self.index().get((kind, name), [])
+        return files[0] if len(files) == 1 else None
+
+    def app(self, name: str, pos: Optional[Pos], chain: tuple = ()) -> Optional[Application]:
         if app_rules.nesting_cycle(name, pos, chain, self.rep):
             return None
         path = self.resolve("application", name, pos)

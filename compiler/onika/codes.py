@@ -335,6 +335,28 @@ application gets warning W002 (it may be used inside another application
 whose subsystems write it); it cannot be built.""", "build"),
 ]
 
+# Limits on what the checker reads and expands (issue 13).
+_CODES += [
+    Code("E120", "applications nested too deeply", """
+An application used as an icon is expanded in place, and may itself use
+applications: one chain of nested applications, the outer one included, is
+at most 64 long. The message names the chain (abbreviated when long) and a
+note shows each 'app:' icon on it, from the application where the limit is
+passed down to the innermost. A chain that long is almost always generated
+by mistake; use fewer levels, for example by listing the icons of an inner
+application in the one that uses it. The limit belongs to the application
+alone: it holds wherever the application is used."""),
+    Code("E121", "application expands to too many steps", """
+A nested application is expanded in place each time it is used, so its
+steps are repeated: an application used twice inside one used twice runs
+four times, and twenty such levels would make a program of a million
+steps. An application, its nested applications expanded, has at most
+100000 steps. The message names the chain of the largest nested
+applications, and a note shows each 'app:' icon on it with the steps it
+stands for. Use the nested applications fewer times, or split the work into
+several programs."""),
+]
+
 CODES: dict[str, Code] = {c.code: c for c in _CODES}
 
 

@@ -321,6 +321,12 @@ class Subsystem:
     settings: tuple[tuple[str, ModifierValue], ...] = ()  # (task, value) overriding every job's modifier
     renames: tuple[tuple[str, str], ...] = ()  # (job variable, table variable) for every job
     service: bool = False
+    # Every job it may run, nested applications included, each with its
+    # variables' renaming into the table, once each, in the order they are
+    # first met (rules/apps.py: subsystem_jobs). Worked out once, when the
+    # application is checked, from its nested applications' own lists: an
+    # application used many times is never walked again.
+    jobs: tuple = field(default=(), compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -329,6 +335,8 @@ class Application:
     name: str
     subsystems: tuple[Subsystem, ...]
     gaps: tuple[Gap, ...]
+    size: int = field(default=0, compare=False)   # its steps, nested applications expanded (at most MAX_STEPS)
+    depth: int = field(default=1, compare=False)  # applications in its longest chain of nested ones, itself included
 
     @property
     def complete(self) -> bool:

@@ -161,16 +161,23 @@ class PlanError(Exception):
     """Raised after a diagnostic was reported: the plan cannot be made."""
 
 
-def _flatten(app: Application, sub: Subsystem, filler: Optional[ObjectValue], via: tuple[str, ...],
-             outer: dict, rep: Reporter) -> list[tuple[Job, Optional[ObjectValue], Pos, tuple[str, ...], dict]]:
+def _flatten(app: Application, sub: Subsystem, rep: Reporter) -> list[tuple[Job, Optional[ObjectValue], Pos,
+                                                                        tuple[str, ...], dict]]:
     """The (job, object, icon position, nesting, settings) sequence of a
-    subsystem, with nested applications expanded, their gaps filled by
-    `filler`, and the subsystem settings that apply (an outer application's
-    win over an inner one's)."""
-    settings = {(task, mv.modifier.name): mv for task, mv in sub.settings}
-    settings.update(outer)
+    subsystem, with nested applications expanded, their gaps filled by the
+    object after their icon, and the subsystem settings that apply (an
+    outer application's win over an inner one's). One settings dict per
+    expanded application, shared by its steps. The nesting is walked with
+    a stack of our own: it is as deep as the author made it (at most
+    MAX_NESTING, and at most MAX_STEPS steps, checked with the application)."""
     out = []
-    for st in sub.steps:
+    stack = [(iter(sub.steps), None, (), {(task, mv.modifier.name): mv for task, mv in sub.settings})]
+    while stack:
+        steps, filler, via, settings = stack[-1]
+        st = next(steps, None)
+        if st is None:
+            stack.pop()
+            continue
         obj = st.object
         if st.kind == "job":
             if obj is None and st.job.object_type is not None:
@@ -183,9 +190,16 @@ def _flatten(app: Application, sub: Subsystem, filler: Optional[ObjectValue], vi
                       "using an application with parallel subsystems as an icon is not supported yet",
                       help="use an application with one subsystem here, or put the subsystems side by side")
             raise PlanError
-        out.extend(_flatten(nested, nested.subsystems[0], obj if obj is not None else filler,
-                            via + (nested.name,), settings, rep))
+        inner = {(task, mv.modifier.name): mv for task, mv in nested.subsystems[0].settings}
+        inner.update(settings)
+        stack.append((iter(nested.subsystems[0].steps), obj if obj is not None else filler, via + (nested.name,),
+                      inner))
     return out
+
+
+def _jobs_in(seq: list) -> list[Job]:
+    """The jobs of a flattened sequence, once each, in the order first met."""
+    return list({id(job): job for job, _, _, _, _ in seq}.values())
 
 
 def _with_settings(t: Task, settings: dict, rn: dict[str, str]) -> Task:
@@ -268,13 +282,19 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                   help="add an object after each action that needs one, or use this application as an icon "
                        "in another application, followed by its object")
         raise PlanError
-    sequences = [_flatten(app, s, None, (), {}, rep) for s in app.subsystems]
+    sequences = [_flatten(app, s, rep) for s in app.subsystems]
     renames = [_rename_maps(s) for s in app.subsystems]
     for s, seq in zip(app.subsystems, sequences):
         seen: dict[str, tuple] = {}
+        job_renames: dict[int, list] = {}  # id(job) -> its renamings in the subsystem, once each
+        for j, m in subsystem_jobs(s):
+            job_renames.setdefault(id(j), []).append(tuple(sorted(m.items())))
+        keys: dict[int, tuple] = {}  # id(settings dict) -> its key: one per expanded application, not per step
         for job, _, pos, _, settings in seq:
-            key = (tuple(sorted((k, repr(v)) for k, v in settings.items())),)
-            rn = tuple(sorted(r for j, r in [(j, tuple(sorted(m.items()))) for j, m in subsystem_jobs(s)] if j is job))
+            key = keys.get(id(settings))
+            if key is None:
+                key = keys[id(settings)] = (tuple(sorted((k, repr(v)) for k, v in settings.items())),)
+            rn = tuple(sorted(job_renames.get(id(job), ())))
             if job.name in seen and seen[job.name][0] != (key, rn):
                 rep.error("E085", pos, f"job '{job.name}' is used in subsystem '{s.name}' with different settings "
                           "or renames in different places", notes=[Note(seen[job.name][1], "first used here")],
@@ -297,7 +317,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     writer_unit: dict[str, str] = {}  # units: the first writer's that gives one ...
     port_unit: dict[str, str] = {}    # ... else the first port's that gives one
     for si, seq in enumerate(sequences):
-        for job, _, _, _, _ in seq:
+        for job in _jobs_in(seq):  # a job's variables are the same at each of its steps
             rn = renames[si][job.name]
             for t in job.tasks:
                 for p, var in t.ports:
@@ -395,7 +415,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     edges: dict[int, set[int]] = {i: set() for i in range(len(tasks))}
     where = {(x["sub"], job, x["task"].name): i for i, x in enumerate(tasks) for job in x["jobs"]}
     for si, seq in enumerate(sequences):
-        for job, _, _, _, _ in seq:
+        for job in _jobs_in(seq):
             for before, after, _ in job.init_deps:
                 edges[where[(si, job.name, before)]].add(where[(si, job.name, after)])
     # across subsystems: a const (or a length) read from another subsystem is given first
@@ -471,10 +491,12 @@ def _sources(app: Application, sequences: list, tasks: list[Task], modules: tupl
     with the SHA-256 of its bytes."""
     files = [_document(app.decl)]
     pending = [app]
-    while pending:  # nested applications, however deep
+    walked = {id(app)}
+    while pending:  # nested applications, however deep, each once however often used
         for sub in pending.pop().subsystems:
             for st in sub.steps:
-                if st.app is not None:
+                if st.app is not None and id(st.app) not in walked:
+                    walked.add(id(st.app))
                     files.append(_document(st.app.decl))
                     pending.append(st.app)
     for seq in sequences:

@@ -18,7 +18,10 @@ from .values import range_problem, type_problem
 
 JobLookup = Callable[[str, Pos], Optional[Job]]
 TypeLookup = Callable[[str, Pos], Optional[ObjectType]]
-AppLookup = Callable[[str, Pos, tuple], Optional[Application]]  # (name, pos, chain of (app, pos))
+AppLookup = Callable[[str, Pos], Optional[Application]]  # a nested application, already checked (check.py)
+
+MAX_NESTING = 64     # applications in one chain of nested applications, the outer one included (E120)
+MAX_STEPS = 100_000  # steps of an application once its nested applications are expanded (E121)
 
 
 def unique_subsystems(app: AppDecl, rep: Reporter) -> None:
@@ -74,22 +77,62 @@ def mixed_gaps(icon: IconDecl, sub: Application, rep: Reporter) -> None:
               help="fill the gaps in that application until the remaining ones are all of one type")
 
 
-def _jobs_of(step: Step):
-    if step.job is not None:
-        yield step.job
-    elif step.app is not None:
-        for s in step.app.subsystems:
-            for st in s.steps:
-                yield from _jobs_of(st)
+def _compose(outer: dict[str, str], inner: dict[str, str]) -> dict[str, str]:
+    """The renaming of a nested subsystem's `inner` renames seen from the
+    subsystem around it, whose renames are `outer`: inner's apply first."""
+    out = {k: outer.get(v, v) for k, v in inner.items()}
+    for k, v in outer.items():
+        out.setdefault(k, v)
+    return out
 
 
-def _tasks_of(step: Step):
-    for job in _jobs_of(step):
-        for t in job.tasks:
-            yield job, t
+def _distinct_jobs(steps) -> list[Job]:
+    """Every job these steps may run, nested applications included, once
+    each, in the order they are first met. A nested application's jobs come
+    from its subsystems' lists (made when it was checked), once per
+    application however often it is used: no walk grows with the expansion."""
+    out: list[Job] = []
+    seen: set = set()
+    apps_seen: set = set()
+    for st in steps:
+        if st.job is not None:
+            found = (st.job,)
+        elif st.app is not None and id(st.app) not in apps_seen:
+            apps_seen.add(id(st.app))
+            found = tuple(j for s in st.app.subsystems for j, _ in subsystem_jobs(s))
+        else:
+            continue
+        for j in found:
+            if id(j) not in seen:
+                seen.add(id(j))
+                out.append(j)
+    return out
 
 
-def subsystem_settings(sub, app: AppDecl, steps: list[Step], rep: Reporter) -> tuple:
+def _job_renames(steps, renames) -> tuple[tuple[Job, dict[str, str]], ...]:
+    """subsystem_jobs for a subsystem of these steps and renames: each
+    (job, renaming) once, in the order first met."""
+    base = dict(renames)
+    out: list = []
+    seen: set = set()
+    apps_seen: set = set()
+    for st in steps:
+        if st.job is not None:
+            found = ((st.job, base),)
+        elif st.app is not None and id(st.app) not in apps_seen:
+            apps_seen.add(id(st.app))  # the same renames wherever it is used in this subsystem
+            found = tuple((j, _compose(base, r)) for s in st.app.subsystems for j, r in subsystem_jobs(s))
+        else:
+            continue
+        for j, rn in found:
+            key = (id(j), tuple(sorted(rn.items())))
+            if key not in seen:
+                seen.add(key)
+                out.append((j, rn))
+    return tuple(out)
+
+
+def subsystem_settings(sub, app: AppDecl, jobs: list[Job], rep: Reporter) -> tuple:
     """E067: a subsystem's 'set: {TASK.MODIFIER: VALUE}' names a task of one
     of its jobs and one of that task's modifiers (E014), with a value of the
     modifier's type and range (E016, E017); an object's modifier is filled
@@ -98,9 +141,9 @@ def subsystem_settings(sub, app: AppDecl, steps: list[Step], rep: Reporter) -> t
     out = []
     for s in sub.settings:
         task, mod_name = s.modifier.split(".", 1)
-        found = [(j, t) for st in steps for j, t in _tasks_of(st) if t.name == task]
+        found = [(j, t) for j in jobs for t in j.tasks if t.name == task]
         if not found:
-            names = sorted({t.name for st in steps for _, t in _tasks_of(st)})
+            names = sorted({t.name for j in jobs for t in j.tasks})
             rep.error("E067", s.pos, f"no job of subsystem '{sub.name}' has a task named '{task}'"
                       f"{suggest(task, names)}", help=f"the tasks of its jobs are: {', '.join(names)}")
             continue
@@ -127,25 +170,27 @@ def subsystem_settings(sub, app: AppDecl, steps: list[Step], rep: Reporter) -> t
     return tuple(out)
 
 
-def subsystem_rates(name: str, pos: Pos, steps: list[Step], rep: Reporter) -> Optional[Fraction]:
+def subsystem_rates(name: str, pos: Pos, jobs: list[Job], rep: Reporter) -> Optional[Fraction]:
     """E051 for a subsystem: the rates of every task it may run admit one base tick."""
     freqs = []
     seen = set()
-    for st in steps:
-        for job in _jobs_of(st):
-            for t in job.tasks:
-                if t.frequency is not None and (t.name, t.frequency) not in seen:
-                    seen.add((t.name, t.frequency))
-                    freqs.append((f"{job.name}.{t.name}", t.frequency, t.pos))
+    for job in jobs:
+        for t in job.tasks:
+            if t.frequency is not None and (t.name, t.frequency) not in seen:
+                seen.add((t.name, t.frequency))
+                freqs.append((f"{job.name}.{t.name}", t.frequency, t.pos))
     return rates(f"subsystem '{name}'", pos, freqs, rep)
 
 
-def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup, chain: tuple,
+def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
               rep: Reporter) -> Optional[Application]:
+    """The checked application. `apps` hands back the nested applications,
+    each checked before (check.py walks them first, without recursion);
+    nothing here walks into them but the lists they carry."""
     before = rep.error_count
     unique_subsystems(app, rep)
-    subsystems = []
-    all_gaps: list[Gap] = []
+    failed = False  # an icon names no valid job or application (reported there, maybe earlier)
+    resolved = []
     for sub in app.subsystems:
         steps: list[Step] = []
         gaps: list[Gap] = []
@@ -183,7 +228,7 @@ def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
                     steps.append(Step("job", job, None, None, icon.pos))
                     need = job.object_type
             else:
-                nested = apps(icon.name, icon.pos, chain + ((app.name, icon.pos),))
+                nested = apps(icon.name, icon.pos)
                 if nested is None:
                     unknown_prev = unresolved = True
                 else:
@@ -198,20 +243,87 @@ def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
             prev = icon
         if pending is not None:
             gaps.append(Gap(pending[1], pending[0].pos, pending[0].name))
-        tick = subsystem_rates(sub.name, sub.pos, steps, rep)
-        settings = subsystem_settings(sub, app, steps, rep) if not unresolved else ()
-        renames = subsystem_renames(sub, steps, rep) if not unresolved else ()
+        failed = failed or unresolved
+        resolved.append((sub, steps, gaps, unresolved))
+    size_depth = nesting_limits(app, [st for _, steps, _, _ in resolved for st in steps], rep)
+    if size_depth is None:
+        return None  # past a limit: the lists below would be as large as the expansion
+    subsystems = []
+    all_gaps: list[Gap] = []
+    for sub, steps, gaps, unresolved in resolved:
+        used = _distinct_jobs(steps)
+        tick = subsystem_rates(sub.name, sub.pos, used, rep)
+        settings = subsystem_settings(sub, app, used, rep) if not unresolved else ()
+        renames = subsystem_renames(sub, used, rep) if not unresolved else ()
         subsystems.append(Subsystem(sub.name, tuple(steps), tuple(gaps), tick or Fraction(0), sub.pos, settings,
-                                    renames, sub.service))
+                                    renames, sub.service, jobs=_job_renames(steps, renames)))
         all_gaps.extend(gaps)
-    if rep.error_count > before:
+    if rep.error_count > before or failed:
         return None
     service_subsystems(app, subsystems, rep)
-    result = Application(decl=app, name=app.name, subsystems=tuple(subsystems), gaps=tuple(all_gaps))
+    result = Application(decl=app, name=app.name, subsystems=tuple(subsystems), gaps=tuple(all_gaps),
+                         size=size_depth[0], depth=size_depth[1])
     one_writer_across_subsystems(result, rep)
     if rep.error_count > before:
         return None
     return result
+
+
+def _steps(n: int) -> str:
+    return f"{n} step{'s' if n != 1 else ''}"
+
+
+def _path_text(names: list[str]) -> str:
+    """'a -> b -> c', with the middle of a long chain left out."""
+    if len(names) > 8:
+        names = names[:3] + [f"... ({len(names) - 6} more)"] + names[-3:]
+    return " -> ".join(names)
+
+
+def _heaviest_path(name: str, steps, measure) -> list[tuple[str, Step, int]]:
+    """From an application with these steps down, the nested application
+    with the largest measure (depth or size) at each level, the first of
+    them on a tie: (application, its icon of the next one, how many times
+    it uses that one)."""
+    path = []
+    while True:
+        apps = [st for st in steps if st.app is not None]
+        if not apps:
+            return path
+        best = max(apps, key=lambda st: measure(st.app))  # the first of the largest
+        path.append((name, best, sum(1 for st in apps if st.app is best.app)))
+        name, steps = best.app.name, [st for s in best.app.subsystems for st in s.steps]
+
+
+def nesting_limits(app: AppDecl, steps: list[Step], rep: Reporter) -> Optional[tuple[int, int]]:
+    """E120: a chain of nested applications is at most MAX_NESTING long.
+    E121: an application, nested ones expanded, has at most MAX_STEPS steps.
+    Both are properties of the application alone, wherever it is used, so
+    its checked result can be reused everywhere. Its nested applications
+    are within both (or they would not be here), so only this one can go
+    past them. Returns (size, depth), or None after reporting."""
+    depth = 1 + max((st.app.depth for st in steps if st.app is not None), default=0)
+    size = sum(1 if st.app is None else st.app.size for st in steps)
+    if depth > MAX_NESTING:
+        path = _heaviest_path(app.name, steps, lambda a: a.depth)
+        names = [a for a, _, _ in path] + [path[-1][1].app.name]
+        rep.error("E120", path[0][1].pos, f"applications are nested {depth} deep here, more than the limit of "
+                  f"{MAX_NESTING}: {_path_text(names)}",
+                  notes=[Note(st.pos, f"'{a}' uses '{st.app.name}' here") for a, st, _ in path[1:]],
+                  help="each nested application is expanded into the one that uses it; use fewer levels, for "
+                       "example by listing the jobs of an inner application in the one that uses it")
+        return None
+    if size > MAX_STEPS:
+        path = _heaviest_path(app.name, steps, lambda a: a.size)
+        names = [a for a, _, _ in path] + [path[-1][1].app.name]
+        rep.error("E121", path[0][1].pos, f"application '{app.name}' expands to {size} steps, more than the "
+                  f"limit of {MAX_STEPS}: {_path_text(names)}",
+                  notes=[Note(st.pos, f"'{a}' uses '{st.app.name}' ({_steps(st.app.size)}) here"
+                                      f"{f', {n} times in all' if n > 1 else ''}") for a, st, n in path],
+                  help="a nested application is expanded in place each time it is used, so one used twice in one "
+                       "used twice runs four times: use nested applications fewer times, or split the program")
+        return None
+    return size, depth
 
 
 def nesting_cycle(name: str, pos: Pos, chain: tuple, rep: Reporter) -> bool:
@@ -233,25 +345,11 @@ def nesting_cycle(name: str, pos: Pos, chain: tuple, rep: Reporter) -> bool:
 def subsystem_jobs(sub: Subsystem) -> list[tuple[Job, dict[str, str]]]:
     """Every job a subsystem may run, with the renaming of its variables into
     the application's table: a nested application's renames apply first,
-    then those of the subsystems around it."""
-    out: list = []
-    _walk_jobs(sub.steps, dict(sub.renames), out)
-    return out
-
-
-def _walk_jobs(steps, inner: dict[str, str], out: list) -> None:
-    # A function of the module, not a closure: a closure that calls itself
-    # is a reference cycle, which would keep `out` (and every job in it)
-    # alive until the cycle collector runs.
-    for st in steps:
-        if st.job is not None:
-            out.append((st.job, inner))
-        elif st.app is not None:
-            for s in st.app.subsystems:
-                composed = {k: inner.get(v, v) for k, v in s.renames}
-                for k, v in inner.items():
-                    composed.setdefault(k, v)
-                _walk_jobs(s.steps, composed, out)
+    then those of the subsystems around it. Each (job, renaming) once, in
+    the order first met; the list was made when the application was checked."""
+    if sub.jobs or not sub.steps:
+        return list(sub.jobs)
+    return list(_job_renames(sub.steps, sub.renames))  # a subsystem made by hand, not by check_app
 
 
 def _renamed_shape(shape, rn: dict[str, str]):
@@ -277,14 +375,13 @@ def table_use(app: Application) -> list[tuple[Subsystem, dict, dict]]:
     return out
 
 
-def subsystem_renames(sub: SubsystemDecl, steps: list[Step], rep: Reporter) -> tuple[tuple[str, str], ...]:
+def subsystem_renames(sub: SubsystemDecl, jobs: list[Job], rep: Reporter) -> tuple[tuple[str, str], ...]:
     """E094: a subsystem's 'rename: {JOB_VARIABLE: TABLE_VARIABLE}' names a
     variable of its jobs, and does not merge two of them into one."""
     used = set()
-    for st in steps:
-        for job in _jobs_of(st):
-            used.update(v.name for v in job.variables)
-            used.update(x.name for x in job.external)
+    for job in jobs:
+        used.update(v.name for v in job.variables)
+        used.update(x.name for x in job.external)
     out = []
     targets: dict[str, str] = {}
     renamed = {r.port for r in sub.renames}
@@ -309,14 +406,13 @@ def service_subsystems(app: AppDecl, subs: list[Subsystem], rep: Reporter) -> No
     for sub in subs:
         if sub.service:
             continue
-        for st in sub.steps:
-            for job in _jobs_of(st):
-                if job.until.never:
-                    rep.error("E069", sub.pos, f"job '{job.name}' runs until never, but subsystem '{sub.name}' "
-                              "is not a service, so the application would never end",
-                              notes=[Note(job.decl.until_pos, "until: never")],
-                              help="mark the subsystem 'service: true', or give the job a post-condition")
-                    return
+        for job in _distinct_jobs(sub.steps):
+            if job.until.never:
+                rep.error("E069", sub.pos, f"job '{job.name}' runs until never, but subsystem '{sub.name}' "
+                          "is not a service, so the application would never end",
+                          notes=[Note(job.decl.until_pos, "until: never")],
+                          help="mark the subsystem 'service: true', or give the job a post-condition")
+                return
     if subs and all(s.service for s in subs):
         rep.error("E069", app.pos, f"every subsystem of '{app.name}' is a service, so nothing would end it",
                   help="an application ends when its subsystems that are not services are done")

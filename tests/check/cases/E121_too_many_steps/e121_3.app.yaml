@@ -1,0 +1,16 @@
+kind: application
+name: e121_3
+subsystems:
+  - name: arm
+    icons:
+      - app: e121_4
+      - app: e121_4
+      - app: e121_4
+      - app: e121_4
+      - app: e121_4
+      - app: e121_4
+      - app: e121_4
+      - app: e121_4
+      - app: e121_4
+      - app: e121_4
+      - app: e121_4
