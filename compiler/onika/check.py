@@ -18,8 +18,9 @@ from .model import AppDecl, Application, Gap, Job, JobDecl, Module, ObjectType
 from .rules import apps as app_rules
 from .rules import jobs as job_rules
 from .rules import modules as module_rules
-from .search import (SearchDir, build_search_path, describe, find_project_file, kind_of_file, scan)
-from .source import SourceFile, load_file
+from .search import (MAX_DOCUMENTS, MAX_ENTRIES, Problem, SearchDir, build_search_path, describe, find_project_file,
+                     kind_of_file, real_path, scan)
+from .source import SourceFile, link_loop, load_file
 
 Decl = Union[Module, tuple, JobDecl, AppDecl, None]
 
@@ -58,7 +59,11 @@ class Workspace:
         self._real: dict[Path, Path] = {}
         self.project_file = find_project_file(inputs[0] if inputs else self.cwd)
         project_dirs = self._project_dirs()
-        self.search_dirs: tuple[SearchDir, ...] = build_search_path(inputs, project_dirs, env.get("ONIKA_PATH"))
+        problems: list[Problem] = []
+        self.search_dirs: tuple[SearchDir, ...] = build_search_path(inputs, project_dirs, env.get("ONIKA_PATH"),
+                                                                    problems)
+        for pr in problems:
+            self._search_problem(pr)
 
     # --- files ---------------------------------------------------------------
 
@@ -71,12 +76,12 @@ class Workspace:
         return rel if not rel.startswith("..") else str(path)
 
     def real_path(self, path: Path) -> Path:
-        """path.resolve(), worked out once per path in a workspace: a
+        """The real path, worked out once per path in a workspace: a
         document is looked up by path several times (module, load), and
         the files found on the search path are real paths already."""
         real = self._real.get(path)
         if real is None:
-            real = self._real[path] = path.resolve()
+            real = self._real[path] = real_path(path)  # a loop of links stays one: load reports it (E122)
         return real
 
     def line(self, shown: str, n: int) -> Optional[str]:
@@ -106,7 +111,7 @@ class Workspace:
             valid = kind is not None and schema.validate(kind, src.root, self.rep)
             if valid and self.rep.error_count == errors_before:
                 decl = self._read(kind, src, path)
-        elif self.rep.error_count == errors_before:
+        elif self.rep.error_count == errors_before and not src.unread:
             self.rep.error("E002", Pos(shown, 1, 1), "file is empty (or holds only comments)",
                            help="an Onika document starts with 'kind: module', 'kind: types', 'kind: job' "
                                 "or 'kind: application'")
@@ -131,11 +136,37 @@ class Workspace:
 
     def index(self) -> dict:
         if self._index is None:
-            self._index = scan(self.search_dirs)
+            self._index, problems = scan(self.search_dirs)
             for files in self._index.values():
                 for f in files:
                     self._real.setdefault(f, f)
+            for pr in problems:
+                self._search_problem(pr)
         return self._index
+
+    def _search_problem(self, pr: Problem) -> None:
+        """E122, E123, E124: a part of the search path that could not be searched."""
+        shown = self.shown(pr.path)
+        where = {"input": "the folder of a file you named", "project": f"'search' in {self._project_shown()}",
+                 "ONIKA_PATH": "ONIKA_PATH", "library": "Onika's module library"}.get(pr.origin, pr.origin)
+        if pr.code == "E122":
+            link_loop(self.rep, shown, pr.why, help=f"it is on the search path through {where}: remove the link, "
+                      "or point it at a document or folder ('ls -l' shows where it points)")
+        elif pr.code == "E123":
+            self.rep.error("E123", None, f"cannot list folder '{shown}' on the search path ({pr.why}), so a "
+                           "document in it could not be found, nor its name be told apart from another's",
+                           help=f"it is searched through {where}: make it readable (chmod a+rx), take it off the "
+                                "search path, or rename it to start with '.' (such folders, and 'build', "
+                                "'__pycache__' and 'node_modules', are not searched)")
+        else:
+            self.rep.error("E124", None, f"the search path holds {pr.why}; the search stopped in '{shown}'",
+                           help=f"it was searching through {where}. A search folder is searched with all its "
+                                "subfolders: list the folders that hold the documents (onika.yaml, ONIKA_PATH), "
+                                f"not one above them (at most {MAX_DOCUMENTS} documents and {MAX_ENTRIES} files "
+                                "and folders in all)")
+
+    def _project_shown(self) -> str:
+        return self.shown(self.project_file) if self.project_file else "onika.yaml"
 
     def _where_looked(self) -> str:
         return "searched " + describe(self.search_dirs, self.shown)
@@ -356,11 +387,11 @@ def collect_inputs(args: list[str]) -> tuple[list[Path], list[str]]:
     missing: list[str] = []
     for a in args:
         p = Path(a)
-        if p.is_dir():
+        if os.path.isdir(p):  # which never raises (Path.is_dir does, on a folder that cannot be entered)
             for top, dirs, names in os.walk(p):
                 dirs[:] = sorted(d for d in dirs if not d.startswith(".") and d not in ("build", "__pycache__"))
                 files.extend(Path(top) / n for n in sorted(names) if kind_of_file(n))
-        elif p.is_file():
+        elif os.path.lexists(p):  # a file, or something else named so (a FIFO, a link loop): load says which
             files.append(p)
         else:
             missing.append(a)

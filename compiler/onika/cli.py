@@ -81,6 +81,7 @@ def cmd_check(args) -> int:
                          "in the folders given\n")
         return EXIT_USAGE
     ws = Workspace(files)
+    ws.index()  # the whole search path, so that a folder that cannot be searched is said even if unused
     for f in files:
         ws.check_file(f)
     status = _print_diagnostics(ws, args.format)
@@ -117,8 +118,8 @@ def cmd_explain(args) -> int:
 def cmd_lexicon(args) -> int:
     from .lexicon import lexicon, render
     p = Path(args.job)
-    ws = Workspace([p] if p.exists() else [])
-    if p.is_file():
+    ws = Workspace([p] if os.path.lexists(p) else [])
+    if os.path.lexists(p) and not p.is_dir():  # a file, or something else named so: load says which
         path: Optional[Path] = p
     elif p.exists():
         sys.stderr.write(f"onika: error: {args.job} is a folder; give a job file or a job name\n")
@@ -147,8 +148,8 @@ def _build(app_arg: str, out_arg: Optional[str], sanitize: Optional[str] = None)
     from .build import build
     from .plan import make_plan
     p = Path(app_arg)
-    ws = Workspace([p] if p.exists() else [])
-    if p.is_file():
+    ws = Workspace([p] if os.path.lexists(p) else [])
+    if os.path.lexists(p) and not p.is_dir():  # a file, or something else named so: load says which
         path: Optional[Path] = p
     elif p.exists():
         sys.stderr.write(f"onika: error: {app_arg} is a folder; give an application file or name\n")

@@ -52,11 +52,14 @@ A mapping has the same key twice. YAML parsers usually keep the last one
 and drop the first without a word; Onika refuses the document instead.
 Remove one of the two (the note shows the first)."""),
     Code("E007", "unreadable file", """
-The file cannot be read as a document: it cannot be opened, is not UTF-8
+The file cannot be read as a document: it cannot be opened, is not a
+regular file (a FIFO, a device or a socket named like a document: Onika
+never opens one, since reading it could wait for ever), is not UTF-8
 text, contains NUL bytes (binary data), is larger than 4 MiB, is nested more
 than 64 levels deep, or expands (through YAML aliases) to more than 200000
 values. Onika documents are small, so these limits only catch accidents
-and attacks."""),
+and attacks. Remove or replace the file, or give the document a file of
+its own."""),
     Code("E008", "file name does not match the name", """
 Modules, jobs and applications are found by name along the search path, by
 their file names: module M is in M.module.yaml, job J in J.job.yaml and
@@ -355,6 +358,30 @@ steps. An application, its nested applications expanded, has at most
 applications, and a note shows each 'app:' icon on it with the steps it
 stands for. Use the nested applications fewer times, or split the work into
 several programs."""),
+    Code("E122", "symbolic link loop on the search path", """
+A file named like a document (NAME.job.yaml, ...) or a search folder is a
+symbolic link that leads back to itself, directly or through other links
+(a -> b -> a), so there is nothing to read. The message names the link and
+the help says how it is on the search path. Remove the link, or point it at
+the document or folder meant ('ls -l' shows where each link points).
+Linked folders inside a search folder are not entered, so a loop of them
+is harmless and not reported."""),
+    Code("E123", "folder on the search path cannot be read", """
+A folder on the search path, or one of its subfolders, cannot be listed
+(permission denied, say). A document in it would not be found, so a name
+defined there would be reported unknown (E010), or one defined there and
+elsewhere would not be seen as ambiguous (E011): Onika refuses to guess.
+Make the folder readable and searchable (chmod a+rx FOLDER), take the
+search folder that holds it off the search path (onika.yaml, ONIKA_PATH),
+or rename the folder to start with '.': folders starting with '.', and
+those named build, __pycache__ or node_modules, are not searched."""),
+    Code("E124", "search path too large", """
+The search path holds more than 100000 documents, or more than 1000000
+files and folders in all: its folders are searched with all their
+subfolders, so this is almost always a search folder too high up (the
+home or the root folder), and the search stops there instead of taking
+minutes. The message names the folder where it stopped. List the folders
+that hold the documents, in onika.yaml ('search:') or ONIKA_PATH."""),
 ]
 
 CODES: dict[str, Code] = {c.code: c for c in _CODES}

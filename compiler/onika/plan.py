@@ -30,9 +30,11 @@ Every decision about the generated program is made here, and emission
 from __future__ import annotations
 
 import dataclasses
+import errno
 import hashlib
 import heapq
 import os
+import stat
 import sys
 from dataclasses import dataclass
 from fractions import Fraction
@@ -518,8 +520,10 @@ def _sources(app: Application, sequences: list, tasks: list[Task], modules: tupl
         except ValueError:  # another drive: no relative path
             rel = f
         rel = rel.replace(os.sep, "/")
-        try:
-            with open(f, "rb") as fh:
+        try:  # a regular file only, opened without blocking: a FIFO put there since the check is refused
+            with os.fdopen(os.open(f, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0)), "rb") as fh:
+                if not stat.S_ISREG(os.fstat(fh.fileno()).st_mode):
+                    raise OSError(errno.EINVAL, "not a regular file")
                 digest = hashlib.sha256(fh.read()).hexdigest()
         except OSError as e:
             rep.error("E019", None, f"cannot read '{f}' to record it in the program: {e.strerror}",

@@ -10,8 +10,11 @@ Nothing here raises: every problem becomes a diagnostic.
 
 from __future__ import annotations
 
+import errno
 import math
+import os
 import re
+import stat
 from dataclasses import dataclass, field
 from typing import Any, Optional, Union
 
@@ -88,6 +91,7 @@ class SourceFile:
     path: str            # as shown in diagnostics
     text: str
     root: Optional[Node]  # None when the file could not be read as YAML
+    unread: bool = field(default=False, compare=False)  # it could not be read at all (reported)
     lines: tuple = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -470,19 +474,54 @@ class _Converter:
         return Node(out, pos, keys, bad=bad)
 
 
+_FILE_KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
+               (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+
+
+def _not_regular(mode: int) -> Optional[str]:
+    """What a file is when it is not a regular file, in words; else None."""
+    if stat.S_ISREG(mode):
+        return None
+    return next((words for test, words in _FILE_KINDS if test(mode)), "not a regular file")
+
+
+def link_loop(rep: Reporter, shown: str, why: str, help: Optional[str] = None) -> None:
+    """E122, for a document or search folder that is a loop of symbolic links
+    (the scan of the search path and load_file say it alike)."""
+    rep.error("E122", None, f"'{shown}' is a symbolic link that leads back to itself ({why}), so it cannot be read",
+              help=help or "remove the link, or point it at the document ('ls -l' shows where it points)")
+
+
 def load_file(path: str, shown: str, rep: Reporter) -> SourceFile:
-    """Read and parse one file; shown is the path used in diagnostics."""
+    """Read and parse one file; shown is the path used in diagnostics. Only
+    a regular file is read: anything else (a FIFO, a device) is refused
+    without being opened, since reading one can block for ever; and it is
+    opened without blocking, so that one put there since is refused too."""
+    here = Pos(shown, 1, 1)
     try:
-        with open(path, "rb") as f:
-            # read(MAX_BYTES + 1) in two steps: asking for 4 MB at once allocates
-            # them, for documents of a few hundred bytes. A buffered read returns
-            # less than it was asked for only at the end of the file.
-            data = f.read(_FIRST_READ)
-            if len(data) == _FIRST_READ:
-                data += f.read(MAX_BYTES + 1 - _FIRST_READ)
+        what = _not_regular(os.stat(path).st_mode)
+        if what is None:
+            fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_CLOEXEC", 0))
+            with os.fdopen(fd, "rb") as f:
+                what = _not_regular(os.fstat(f.fileno()).st_mode)
+                if what is None:
+                    # read(MAX_BYTES + 1) in two steps: asking for 4 MB at once allocates
+                    # them, for documents of a few hundred bytes. A buffered read returns
+                    # less than it was asked for only at the end of the file.
+                    data = f.read(_FIRST_READ)
+                    if len(data) == _FIRST_READ:
+                        data += f.read(MAX_BYTES + 1 - _FIRST_READ)
     except OSError as e:
-        rep.error("E007", Pos(shown, 1, 1), f"cannot read file: {e.strerror or e}")
-        return SourceFile(shown, "", None)
+        if e.errno == errno.ELOOP:
+            link_loop(rep, shown, e.strerror)
+        else:
+            rep.error("E007", here, f"cannot read file: {e.strerror or e}")
+        return SourceFile(shown, "", None, unread=True)
+    if what is not None:
+        rep.error("E007", here, f"this is {what}, not a regular file, so it is not read as a document",
+                  help="a document is a regular file; remove or rename this one (Onika never opens a FIFO or a "
+                       "device, since reading one can wait for ever)")
+        return SourceFile(shown, "", None, unread=True)
     text = read_text(shown, data, rep)
     if text is None:
         return SourceFile(shown, "", None)

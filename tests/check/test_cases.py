@@ -41,6 +41,17 @@ def _targets():
 
 TARGETS = _targets()
 
+# Codes whose invalid input cannot be a file in this tree: git keeps no FIFO
+# and no folder that cannot be listed, and a loop of symbolic links would
+# trip every tool that walks tests/ (and 100000 documents would not be a
+# small case). Each is made in a temporary folder by the test named here,
+# which asserts the code.
+ELSEWHERE = {
+    "E122": "test_file_system.py",  # a loop of symbolic links on the search path
+    "E123": "test_file_system.py",  # a folder on the search path that cannot be listed
+    "E124": "test_file_system.py",  # a search path past its limits (lowered for the test)
+}
+
 
 @pytest.mark.parametrize("path,code,line,col", TARGETS)
 def test_case(path: Path, code: str, line: int, col: int, monkeypatch):
@@ -59,10 +70,12 @@ def test_case(path: Path, code: str, line: int, col: int, monkeypatch):
 
 def test_every_code_has_a_case():
     """Each documented code of onika check is exercised by at least one
-    invalid document; each code of onika build by a test under tests/build."""
+    invalid document (or, for the few in ELSEWHERE, by the test named
+    there); each code of onika build by a test under tests/build."""
     covered = {p.values[1] for p in TARGETS}
+    covered |= {c for c, test in ELSEWHERE.items() if c in (CASES.parent / test).read_text()}
     missing = sorted(c for c, code in CODES.items() if code.stage == "check" and c not in covered)
-    assert not missing, f"codes without a test case in tests/check/cases: {missing}"
+    assert not missing, f"codes without a test case in tests/check/cases (or a test in ELSEWHERE): {missing}"
     import importlib.util
     build = CASES.parent.parent / "build"
     spec = importlib.util.spec_from_file_location("test_build_errors", build / "test_build_errors.py")
