@@ -18,8 +18,9 @@ from .model import AppDecl, Application, Gap, Job, JobDecl, Module, ObjectType
 from .rules import apps as app_rules
 from .rules import jobs as job_rules
 from .rules import modules as module_rules
-from .search import (SearchDir, build_search_path, describe, find_project_file, kind_of_file, scan)
-from .source import SourceFile, load_file
+from .search import (MAX_DOCUMENTS, MAX_ENTRIES, Problem, SearchDir, build_search_path, describe, find_project_file,
+                     kind_of_file, real_path, scan)
+from .source import SourceFile, link_loop, load_file
 
 Decl = Union[Module, tuple, JobDecl, AppDecl, None]
 
@@ -31,6 +32,16 @@ class Loaded:
     source: SourceFile
     kind: Optional[str]
     decl: Decl         # Module, tuple[ObjectType], JobDecl, AppDecl; None if it could not be read
+
+
+@dataclasses.dataclass
+class _Frame:
+    """An application on the stack of Workspace.app_at: its nested icons
+    (name, position) not yet walked, and the one walked last."""
+    path: Path
+    decl: AppDecl
+    icons: object
+    at: Optional[Pos] = None
 
 
 class Workspace:
@@ -48,7 +59,11 @@ class Workspace:
         self._real: dict[Path, Path] = {}
         self.project_file = find_project_file(inputs[0] if inputs else self.cwd)
         project_dirs = self._project_dirs()
-        self.search_dirs: tuple[SearchDir, ...] = build_search_path(inputs, project_dirs, env.get("ONIKA_PATH"))
+        problems: list[Problem] = []
+        self.search_dirs: tuple[SearchDir, ...] = build_search_path(inputs, project_dirs, env.get("ONIKA_PATH"),
+                                                                    problems)
+        for pr in problems:
+            self._search_problem(pr)
 
     # --- files ---------------------------------------------------------------
 
@@ -61,12 +76,12 @@ class Workspace:
         return rel if not rel.startswith("..") else str(path)
 
     def real_path(self, path: Path) -> Path:
-        """path.resolve(), worked out once per path in a workspace: a
+        """The real path, worked out once per path in a workspace: a
         document is looked up by path several times (module, load), and
         the files found on the search path are real paths already."""
         real = self._real.get(path)
         if real is None:
-            real = self._real[path] = path.resolve()
+            real = self._real[path] = real_path(path)  # a loop of links stays one: load reports it (E122)
         return real
 
     def line(self, shown: str, n: int) -> Optional[str]:
@@ -96,7 +111,7 @@ class Workspace:
             valid = kind is not None and schema.validate(kind, src.root, self.rep)
             if valid and self.rep.error_count == errors_before:
                 decl = self._read(kind, src, path)
-        elif self.rep.error_count == errors_before:
+        elif self.rep.error_count == errors_before and not src.unread:
             self.rep.error("E002", Pos(shown, 1, 1), "file is empty (or holds only comments)",
                            help="an Onika document starts with 'kind: module', 'kind: types', 'kind: job' "
                                 "or 'kind: application'")
@@ -121,11 +136,37 @@ class Workspace:
 
     def index(self) -> dict:
         if self._index is None:
-            self._index = scan(self.search_dirs)
+            self._index, problems = scan(self.search_dirs)
             for files in self._index.values():
                 for f in files:
                     self._real.setdefault(f, f)
+            for pr in problems:
+                self._search_problem(pr)
         return self._index
+
+    def _search_problem(self, pr: Problem) -> None:
+        """E122, E123, E124: a part of the search path that could not be searched."""
+        shown = self.shown(pr.path)
+        where = {"input": "the folder of a file you named", "project": f"'search' in {self._project_shown()}",
+                 "ONIKA_PATH": "ONIKA_PATH", "library": "Onika's module library"}.get(pr.origin, pr.origin)
+        if pr.code == "E122":
+            link_loop(self.rep, shown, pr.why, help=f"it is on the search path through {where}: remove the link, "
+                      "or point it at a document or folder ('ls -l' shows where it points)")
+        elif pr.code == "E123":
+            self.rep.error("E123", None, f"cannot list folder '{shown}' on the search path ({pr.why}), so a "
+                           "document in it could not be found, nor its name be told apart from another's",
+                           help=f"it is searched through {where}: make it readable (chmod a+rx), take it off the "
+                                "search path, or rename it to start with '.' (such folders, and 'build', "
+                                "'__pycache__' and 'node_modules', are not searched)")
+        else:
+            self.rep.error("E124", None, f"the search path holds {pr.why}; the search stopped in '{shown}'",
+                           help=f"it was searching through {where}. A search folder is searched with all its "
+                                "subfolders: list the folders that hold the documents (onika.yaml, ONIKA_PATH), "
+                                f"not one above them (at most {MAX_DOCUMENTS} documents and {MAX_ENTRIES} files "
+                                "and folders in all)")
+
+    def _project_shown(self) -> str:
+        return self.shown(self.project_file) if self.project_file else "onika.yaml"
 
     def _where_looked(self) -> str:
         return "searched " + describe(self.search_dirs, self.shown)
@@ -235,21 +276,69 @@ class Workspace:
         return self.job_at(path) if path else None
 
     def app_at(self, path: Path, chain: tuple = ()) -> Optional[Application]:
+        """The checked application in this file. Each application it uses,
+        however deep, is checked first, once, and reused wherever it is used
+        (the result of a check depends on the document alone). The nesting
+        is walked with a stack of our own, not by recursion, since its depth
+        is the author's (E120 bounds it once it is known). chain: the
+        (application, icon position) pairs this one is used through."""
         path = self.real_path(path)
         if path in self._apps:
             return self._apps[path]
-        loaded = self.load(path)
-        if loaded.kind != "application" or loaded.decl is None:
-            if loaded.kind not in (None, "application"):
-                self._wrong_kind(loaded, "application")
-            self._apps[path] = None
-            return None
-        self._apps[path] = None  # while checking: a re-entry is a nesting cycle, caught by the chain
-        result = app_rules.check_app(loaded.decl, self.job, self.object_type, self.app, chain, self.rep)
-        self._apps[path] = result
-        return result
+        frames: list[_Frame] = []
+        on_stack: dict[str, int] = {}  # application name -> its first frame, for E066
+        outer = {c[0] for c in chain}
 
-    def app(self, name: str, pos: Optional[Pos], chain: tuple) -> Optional[Application]:
+        def enter(p: Path) -> None:
+            loaded = self.load(p)
+            self._apps[p] = None  # also while checking: a re-entry is a nesting cycle (E066, by name)
+            if loaded.kind != "application" or loaded.decl is None:
+                if loaded.kind not in (None, "application"):
+                    self._wrong_kind(loaded, "application")
+                return
+            decl = loaded.decl
+            on_stack.setdefault(decl.name, len(frames))
+            frames.append(_Frame(p, decl, iter([(i.name, i.pos) for s in decl.subsystems for i in s.icons
+                                                if i.kind == "app"])))
+
+        def nested(name: str, pos: Pos) -> Optional[Application]:
+            """check_app's lookup for the application at the top of the stack."""
+            if name in on_stack or name in outer:
+                cycle = chain + tuple((f.decl.name, f.at) for f in frames[:-1]) + ((frames[-1].decl.name, pos),)
+                app_rules.nesting_cycle(name, pos, cycle, self.rep)
+                return None
+            p = self.resolve("application", name, pos)
+            if p is None:
+                return None
+            p = self.real_path(p)
+            if p not in self._apps:  # not reached: the walk below checked every one it could resolve
+                return self.app_at(p, chain + tuple((f.decl.name, f.at) for f in frames))
+            return self._apps[p]
+
+        enter(path)
+        while frames:
+            f = frames[-1]
+            icon = next(f.icons, None)
+            if icon is not None:
+                name, f.at = icon
+                if name in on_stack or name in outer:
+                    continue  # a nesting cycle: check_app reports it
+                p = self._only_file("application", name)  # else check_app reports E010 or E011
+                if p is not None and self.real_path(p) not in self._apps:
+                    enter(self.real_path(p))
+                continue
+            self._apps[f.path] = app_rules.check_app(f.decl, self.job, self.object_type, nested, self.rep)
+            frames.pop()
+            if on_stack.get(f.decl.name) == len(frames):
+                del on_stack[f.decl.name]
+        return self._apps[path]
+
+    def _only_file(self, kind: str, name: str) -> Optional[Path]:
+        """The file that defines this name when there is exactly one, without a word."""
+        files = self.index().get((kind, name), [])
+        return files[0] if len(files) == 1 else None
+
+    def app(self, name: str, pos: Optional[Pos], chain: tuple = ()) -> Optional[Application]:
         if app_rules.nesting_cycle(name, pos, chain, self.rep):
             return None
         path = self.resolve("application", name, pos)
@@ -298,11 +387,11 @@ def collect_inputs(args: list[str]) -> tuple[list[Path], list[str]]:
     missing: list[str] = []
     for a in args:
         p = Path(a)
-        if p.is_dir():
+        if os.path.isdir(p):  # which never raises (Path.is_dir does, on a folder that cannot be entered)
             for top, dirs, names in os.walk(p):
                 dirs[:] = sorted(d for d in dirs if not d.startswith(".") and d not in ("build", "__pycache__"))
                 files.extend(Path(top) / n for n in sorted(names) if kind_of_file(n))
-        elif p.is_file():
+        elif os.path.lexists(p):  # a file, or something else named so (a FIFO, a link loop): load says which
             files.append(p)
         else:
             missing.append(a)
