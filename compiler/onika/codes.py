@@ -44,9 +44,14 @@ describes what it holds."""),
     Code("E005", "wrong type or value", """
 A value has the wrong type or form: a string where a number belongs, a
 negative frequency, a name that is not a valid identifier, a YAML tag, a
-non-string key, or a non-finite number (.nan, .inf), which Onika never
-passes to a control program. Names must start with a letter and contain
-only letters, digits and '_' (they become C identifiers)."""),
+non-string key, or a number that the program could not hold: a non-finite
+one (.nan, .inf), an integer beyond the range of a double (about 1.8e308,
+the type every value reaches the program in) or a nonzero number too small
+for one (1e-999, which would be read as 0). A string may not hold a NUL
+character (a \\0 escape): the program's C strings would end there. Names
+must start with a letter and contain only letters, digits and '_' (they
+become C identifiers). Frequencies are from 0.001 Hz (a period of 1000 s)
+to 1 MHz."""),
     Code("E006", "duplicate key", """
 A mapping has the same key twice. YAML parsers usually keep the last one
 and drop the first without a word; Onika refuses the document instead.
@@ -195,7 +200,7 @@ base tick must be at most 10000 Hz (a period of at least 100 us): 500 and
 333 Hz, whose common multiple is 166500 Hz, are refused. Choose rates that
 divide a common rate, such as 1000, 500, 250 and 100 Hz. All tasks of every
 job in a subsystem count, since a dynamic reconfiguration creates them all.
-Frequencies are positive (E005)."""),
+Frequencies are from 0.001 Hz to 1 MHz (E005)."""),
     Code("E052", "frequency for an aperiodic task", """
 An aperiodic task is woken by its event, not by the clock, so a job cannot
 give it a frequency."""),
@@ -239,8 +244,10 @@ A job's 'until' is one of:
   until: done              a bool state variable becomes true
   until: err < 0.01        a scalar state variable compared with a number
   until: ready == false    a bool compared with true or false
-with the operators == != < <= > >=. The job ends when it holds; 'timeout'
-(seconds) bounds how long that may take."""),
+with the operators == != < <= > >=. The number is one a double holds: 0,
+or between about 4.9e-324 and 1.8e308 in size (1e999 is refused, not read
+as infinity, and 1e-999 is refused, not read as 0). The job ends when it
+holds; 'timeout' (seconds) bounds how long that may take."""),
     Code("E071", "post-condition on an unknown variable", """
 The post-condition names a state variable that no task of the job writes."""),
     Code("E072", "post-condition of the wrong type", """

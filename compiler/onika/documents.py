@@ -8,6 +8,7 @@ post-condition's syntax (E070).
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from typing import Optional
@@ -138,6 +139,15 @@ def read_condition(node: Node, line_of, rep: Reporter) -> Optional[Condition]:
             val = raw == "true"
         elif _NUMBER.match(raw):
             val = float(raw)
+            why = ("is beyond the range of a double (about 1.8e308)" if math.isinf(val) else
+                   "is too small for a double: it would be read as 0"
+                   if val == 0.0 and re.match(r"[-+]?[0.]*[1-9]", raw) else None)
+            if why:
+                shown = raw if len(raw) <= 40 else f"{raw[:20]}...({len(raw)} characters)"
+                rep.error("E070", _inner_pos(node, line_of, m.start("val"), len(raw)),
+                          f"post-condition compares with {shown}, which {why}",
+                          help="compare with a number that a double holds: 0, or between about 4.9e-324 and 1.8e308 in size")
+                return None
         else:
             rep.error("E070", _inner_pos(node, line_of, m.start("val"), len(raw)),
                       f"post-condition compares with {raw!r}, which is not a number",

@@ -341,6 +341,24 @@ _VALUE_TAGS = frozenset(("tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "ta
                          "tag:yaml.org,2002:null"))
 
 
+_MAX_DIGITS = 4300  # sys.get_int_max_str_digits(): Python reads no longer integer
+_INT = "tag:yaml.org,2002:int"
+_NONZERO_MANTISSA = re.compile(r"[-+]?[0.]*[1-9]")  # a number written with a nonzero digit before any exponent
+
+
+def _brief(text: str) -> str:
+    """A scalar's text as quoted in a message, shortened if long."""
+    return repr(text) if len(text) <= 40 else f"{text[:20]!r}...({len(text)} characters)"
+
+
+def _fits_double(value: int) -> bool:
+    try:
+        float(value)
+        return True
+    except OverflowError:
+        return False
+
+
 def _convert(node, path, lines, constructor, rep: Reporter, depth: int, counter: list) -> Node:
     """The Node tree of a composed graph (lines is unused: positions come
     from the marks). counter is [values so far, memo of _expanded_size]."""
@@ -403,6 +421,10 @@ class _Converter:
         bad = False
         if tag == _STR:
             value = node.value
+            if "\x00" in value:
+                self.rep.error("E005", spos, "string holds a NUL character (\\0), which would cut it short in the "
+                               "program", help="remove the \\0 (or \\x00) escape; a C string ends at its first NUL")
+                bad = True
             if not value.isascii():
                 bad_char = next((c for c in value if "\ud800" <= c <= "\udfff"), None)
                 if bad_char is not None:
@@ -415,11 +437,25 @@ class _Converter:
             try:  # what construct_object does for a scalar, without remembering the node
                 value = constructor.yaml_constructors[tag](constructor, node)
             except (YAMLError, ValueError, OverflowError):
-                self.rep.error("E005", spos, f"cannot read {node.value!r} as a value")
+                if tag == _INT and len(node.value) > _MAX_DIGITS:  # Python reads no longer integer
+                    self.rep.error("E005", spos, f"integer {_brief(node.value)} is beyond the range of a double "
+                                   "(about 1.8e308)", help="numbers reach the program as doubles; write a smaller one")
+                else:
+                    self.rep.error("E005", spos, f"cannot read {_brief(node.value)} as a value")
                 value, bad = node.value, True
-            if isinstance(value, float) and not math.isfinite(value):
-                self.rep.error("E005", spos, f"non-finite number {node.value!r} is not allowed",
-                               help="state variables, modifiers and objects hold finite numbers; write a finite bound")
+            kind = type(value)
+            if kind is float:
+                if not math.isfinite(value):
+                    self.rep.error("E005", spos, f"non-finite number {_brief(node.value)} is not allowed",
+                                   help="state variables, modifiers and objects hold finite numbers; write a finite bound")
+                    bad = True
+                elif value == 0.0 and _NONZERO_MANTISSA.match(node.value):
+                    self.rep.error("E005", spos, f"number {_brief(node.value)} is too small for a double: it would "
+                                   "be read as 0", help="write 0 if 0 is meant; the smallest positive double is about 4.9e-324")
+                    bad = True
+            elif kind is int and value.bit_length() > 1023 and not _fits_double(value):
+                self.rep.error("E005", spos, f"integer {_brief(node.value)} is beyond the range of a double "
+                               "(about 1.8e308)", help="numbers reach the program as doubles; write a smaller one")
                 bad = True
         elif tag == _TIMESTAMP:
             value = node.value  # a date-looking string stays text
@@ -458,6 +494,9 @@ class _Converter:
                           help="quote the key, or use a name made of letters, digits and '_'")
                 continue
             key = knode.value
+            if "\x00" in key:
+                rep.error("E005", kpos, "key holds a NUL character (\\0)", help="remove the \\0 (or \\x00) escape")
+                bad = True
             if key in out:
                 rep.error("E006", kpos, f"duplicate key '{key}'",
                           notes=[Note(keys[key], f"'{key}' first appears here")],
