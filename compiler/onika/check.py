@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import stat
 from pathlib import Path
 from typing import Optional, Union
 
 from . import documents, schema
-from .diagnostics import Note, Pos, Reporter, suggest
+from .diagnostics import Note, Pos, Reporter, short_path, suggest
 from .model import AppDecl, Application, Gap, Job, JobDecl, Module, ObjectType
 from .rules import apps as app_rules
 from .rules import jobs as job_rules
@@ -48,7 +49,15 @@ class Workspace:
         self._real: dict[Path, Path] = {}
         self.project_file = find_project_file(inputs[0] if inputs else self.cwd)
         project_dirs = self._project_dirs()
-        self.search_dirs: tuple[SearchDir, ...] = build_search_path(inputs, project_dirs, env.get("ONIKA_PATH"))
+        env_dirs = []
+        for part in (env.get("ONIKA_PATH") or "").split(os.pathsep):
+            why = folder_problem(part.strip())
+            if why:
+                self.rep.error("E134", None, f"the ONIKA_PATH folder {short_path(part.strip())} cannot be used: {why}",
+                               help="fix or remove this entry of ONIKA_PATH (folders separated by ':')")
+            elif part.strip():
+                env_dirs.append(part)
+        self.search_dirs: tuple[SearchDir, ...] = build_search_path(inputs, project_dirs, os.pathsep.join(env_dirs))
 
     # --- files ---------------------------------------------------------------
 
@@ -61,12 +70,13 @@ class Workspace:
         return rel if not rel.startswith("..") else str(path)
 
     def real_path(self, path: Path) -> Path:
-        """path.resolve(), worked out once per path in a workspace: a
-        document is looked up by path several times (module, load), and
-        the files found on the search path are real paths already."""
+        """The path with its links resolved, worked out once per path in a
+        workspace: a document is looked up by path several times (module,
+        load), and the files found on the search path are real paths
+        already. A link loop stays a path (reading it says why, E007)."""
         real = self._real.get(path)
         if real is None:
-            real = self._real[path] = path.resolve()
+            real = self._real[path] = Path(os.path.realpath(path))
         return real
 
     def line(self, shown: str, n: int) -> Optional[str]:
@@ -78,9 +88,20 @@ class Workspace:
             return []
         loaded = self.load(self.project_file, expected="project")
         root = loaded.source.root
-        if loaded.kind != "project" or root is None:
-            return []
-        return [self.project_file.parent / n.value for n in root.get("search").value]
+        search = root.get("search") if loaded.kind == "project" and root is not None else None
+        if search is None or not search.is_seq:
+            return []  # the schema said why (E004, E005)
+        out = []
+        for n in search.value:
+            if not isinstance(n.value, str) or not n.value or n.bad:
+                continue  # said already (E005)
+            why = folder_problem(n.value)
+            if why:
+                self.rep.error("E134", n.pos, f"search folder {short_path(n.value)} cannot be used: {why}",
+                               help="fix or remove this entry of 'search' (folders relative to onika.yaml)")
+                continue
+            out.append(self.project_file.parent / n.value)
+        return out
 
     def load(self, path: Path, expected: Optional[str] = None) -> Loaded:
         path = self.real_path(path)
@@ -121,7 +142,13 @@ class Workspace:
 
     def index(self) -> dict:
         if self._index is None:
-            self._index = scan(self.search_dirs)
+            unlisted: list = []
+            self._index = scan(self.search_dirs, unlisted)
+            for folder, e in unlisted:
+                self.rep.error("E134", None, f"search folder {short_path(self.shown(folder))} cannot be listed: "
+                               f"{e.strerror or e}, so the documents in it cannot be found",
+                               help="make it readable (chmod +r), or take it off the search path (the folders of "
+                                    "the files named, onika.yaml, ONIKA_PATH)")
             for files in self._index.values():
                 for f in files:
                     self._real.setdefault(f, f)
@@ -291,19 +318,45 @@ class Workspace:
                                   "application, but not built, until an object fills each gap")
 
 
+def folder_problem(path: str) -> Optional[str]:
+    """Why a folder named on the search path cannot be used, or None. A
+    folder that is not there is not a problem: it is skipped, as before."""
+    if "\x00" in path:
+        return "it holds a NUL character"
+    if not path:
+        return None
+    try:
+        os.stat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        return None
+    except OSError as e:
+        return e.strerror or str(e)
+    return None
+
+
 def collect_inputs(args: list[str]) -> tuple[list[Path], list[str]]:
     """Files named on the command line; folders stand for the documents in them.
-    Returns (files, missing)."""
+    Returns (files, problems): a message for each argument that is not there
+    and each folder that cannot be listed."""
     files: list[Path] = []
-    missing: list[str] = []
+    problems: list[str] = []
     for a in args:
         p = Path(a)
-        if p.is_dir():
-            for top, dirs, names in os.walk(p):
+        try:
+            mode = os.stat(p).st_mode
+        except (FileNotFoundError, NotADirectoryError):
+            problems.append(f"no such file or folder: {a}")
+            continue
+        except (OSError, ValueError) as e:
+            problems.append(f"cannot use {short_path(a)}: {getattr(e, 'strerror', None) or e}")
+            continue
+        if stat.S_ISDIR(mode):
+            def unlisted(e: OSError) -> None:
+                problems.append(f"cannot list folder {e.filename}: {e.strerror} (make it readable, "
+                                "or name the documents in it)")
+            for top, dirs, names in os.walk(p, onerror=unlisted):
                 dirs[:] = sorted(d for d in dirs if not d.startswith(".") and d not in ("build", "__pycache__"))
                 files.extend(Path(top) / n for n in sorted(names) if kind_of_file(n))
-        elif p.is_file():
-            files.append(p)
         else:
-            missing.append(a)
-    return files, missing
+            files.append(p)  # a file, or something else that reading it says more about (E007)
+    return files, problems

@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import gc
 import os
+import stat
 import sys
 import traceback
 from pathlib import Path
@@ -23,7 +24,7 @@ from typing import Optional
 
 from . import __version__
 from .codes import CODES, explain
-from .diagnostics import render_text, summary, to_json, did_you_mean
+from .diagnostics import render_text, short_path, summary, to_json, did_you_mean
 from .check import Workspace, collect_inputs
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
@@ -72,9 +73,9 @@ def _print_diagnostics(ws: Workspace, fmt: str) -> int:
 
 
 def cmd_check(args) -> int:
-    files, missing = collect_inputs(args.files)
-    if missing:
-        sys.stderr.write("".join(f"onika: error: no such file or folder: {m}\n" for m in missing))
+    files, problems = collect_inputs(args.files)
+    if problems:
+        sys.stderr.write("".join(f"onika: error: {m}\n" for m in problems))
         return EXIT_USAGE
     if not files:
         sys.stderr.write("onika: error: no Onika documents (*.module.yaml, *.types.yaml, *.job.yaml, *.app.yaml) "
@@ -114,13 +115,30 @@ def cmd_explain(args) -> int:
     return EXIT_OK
 
 
+def _what_is(arg: str) -> tuple[Optional[str], Optional[str]]:
+    """("file" or "folder", None) for an argument naming something on disk,
+    (None, None) for one that names nothing (a name on the search path),
+    (None, why) for one that cannot be used as a path (too long, say)."""
+    try:
+        st = os.stat(arg)
+    except (FileNotFoundError, NotADirectoryError):
+        return None, None
+    except (OSError, ValueError) as e:
+        return None, f"cannot use {short_path(arg)}: {getattr(e, 'strerror', None) or e}"
+    return ("folder" if stat.S_ISDIR(st.st_mode) else "file"), None
+
+
 def cmd_lexicon(args) -> int:
     from .lexicon import lexicon, render
     p = Path(args.job)
-    ws = Workspace([p] if p.exists() else [])
-    if p.is_file():
+    what, why = _what_is(args.job)
+    if why:
+        sys.stderr.write(f"onika: error: {why}\n")
+        return EXIT_USAGE
+    ws = Workspace([p] if what else [])
+    if what == "file":
         path: Optional[Path] = p
-    elif p.exists():
+    elif what:
         sys.stderr.write(f"onika: error: {args.job} is a folder; give a job file or a job name\n")
         return EXIT_USAGE
     else:
@@ -147,10 +165,14 @@ def _build(app_arg: str, out_arg: Optional[str], sanitize: Optional[str] = None)
     from .build import build
     from .plan import make_plan
     p = Path(app_arg)
-    ws = Workspace([p] if p.exists() else [])
-    if p.is_file():
+    what, why = _what_is(app_arg)
+    if why:
+        sys.stderr.write(f"onika: error: {why}\n")
+        return EXIT_USAGE, None
+    ws = Workspace([p] if what else [])
+    if what == "file":
         path: Optional[Path] = p
-    elif p.exists():
+    elif what:
         sys.stderr.write(f"onika: error: {app_arg} is a folder; give an application file or name\n")
         return EXIT_USAGE, None
     else:

@@ -57,8 +57,9 @@ A mapping has the same key twice. YAML parsers usually keep the last one
 and drop the first without a word; Onika refuses the document instead.
 Remove one of the two (the note shows the first)."""),
     Code("E007", "unreadable file", """
-The file cannot be read as a document: it cannot be opened, is not UTF-8
-text, contains NUL bytes (binary data), is larger than 4 MiB, is nested more
+The file cannot be read as a document: it cannot be opened, is not a
+regular file (a folder, a FIFO or a device, which is never waited on), is
+not UTF-8 text, contains NUL bytes (binary data), is larger than 4 MiB, is nested more
 than 64 levels deep, or expands (through YAML aliases) to more than 200000
 values. Onika documents are small, so these limits only catch accidents
 and attacks."""),
@@ -340,6 +341,17 @@ A job lists a variable under 'external:' (another subsystem writes it), but
 no other subsystem of the application writes it. When checked, such an
 application gets warning W002 (it may be used inside another application
 whose subsystems write it); it cannot be built.""", "build"),
+]
+
+_CODES += [
+    Code("E134", "unusable search folder", """
+A folder on the search path cannot be used: an entry of 'search' in
+onika.yaml or of ONIKA_PATH holds a NUL character, is too long for the file
+system, or cannot be looked at (permission denied); or a search folder
+(one of these, or the folder of a file named on the command line) can be
+entered but not listed, so its documents cannot be found and a name
+defined there could not be told ambiguous. Fix or remove the entry, or make
+the folder readable. (A folder that does not exist is skipped.)"""),
 ]
 
 CODES: dict[str, Code] = {c.code: c for c in _CODES}

@@ -189,3 +189,14 @@ def suggest(word: str, candidates: Iterable[str]) -> str:
     """' (did you mean 'x'?)' or ''."""
     m = did_you_mean(word, candidates)
     return f"; did you mean '{m}'?" if m else ""
+
+
+MAX_SHOWN_PATH = 80  # a path longer than this is shown shortened in a message
+
+
+def short_path(path) -> str:
+    """A path as quoted in a message: shortened when long (a 5000-character entry)."""
+    text = str(path)
+    if len(text) <= MAX_SHOWN_PATH:
+        return repr(text)
+    return f"{text[:40]!r}...({len(text)} characters)"

@@ -59,11 +59,11 @@ def build_search_path(inputs: Iterable[Path], project_dirs: Iterable[Path], env:
     def add(p: Path, origin: str, recursive: bool) -> None:
         try:
             rp = p.resolve()
-        except OSError:
+            if (rp, recursive) in seen or (rp, True) in seen or not rp.is_dir():
+                return
+        except (OSError, ValueError, RuntimeError):  # the workspace says why (E134)
             return
         key = (rp, recursive)
-        if key in seen or (rp, True) in seen or not rp.is_dir():
-            return
         seen.add(key)
         dirs.append(SearchDir(rp, origin, recursive))
 
@@ -78,12 +78,24 @@ def build_search_path(inputs: Iterable[Path], project_dirs: Iterable[Path], env:
     return tuple(dirs)
 
 
-def scan(dirs: tuple[SearchDir, ...]) -> dict[tuple[str, str], list[Path]]:
-    """(kind, name) -> files, in search-path order; types files under ('types', '*')."""
+def scan(dirs: tuple[SearchDir, ...], errors: Optional[list] = None) -> dict[tuple[str, str], list[Path]]:
+    """(kind, name) -> files, in search-path order; types files under ('types', '*').
+    errors: gets (folder, OSError) for each search folder that cannot be listed."""
     found: dict[tuple[str, str], list[Path]] = {}
     count = 0
     for d in dirs:
-        walker = os.walk(d.path) if d.recursive else [(str(d.path), [], os.listdir(d.path))]
+        # a search folder that can be entered but not listed is said, not skipped (its subfolders are skipped)
+        def unlisted(e: OSError, d=d) -> None:
+            if errors is not None and e.filename == str(d.path):
+                errors.append((d.path, e))
+        if d.recursive:
+            walker = os.walk(d.path, onerror=unlisted)
+        else:
+            try:
+                walker = [(str(d.path), [], os.listdir(d.path))]
+            except OSError as e:
+                unlisted(e)
+                continue
         for top, subdirs, files in walker:
             subdirs[:] = sorted(s for s in subdirs if not s.startswith(".") and s not in ("build", "__pycache__", "node_modules"))
             for f in sorted(files):
@@ -99,7 +111,7 @@ def scan(dirs: tuple[SearchDir, ...]) -> dict[tuple[str, str], list[Path]]:
                 # enter linked folders), so only a linked file needs resolving
                 p = Path(top) / f
                 if os.path.islink(p):
-                    p = p.resolve()
+                    p = Path(os.path.realpath(p))  # not resolve(): a link loop is read (E007), not raised
                 lst = found.setdefault(key, [])
                 if p not in lst:
                     lst.append(p)

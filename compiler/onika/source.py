@@ -11,7 +11,9 @@ Nothing here raises: every problem becomes a diagnostic.
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from dataclasses import dataclass, field
 from typing import Any, Optional, Union
 
@@ -512,15 +514,22 @@ class _Converter:
 def load_file(path: str, shown: str, rep: Reporter) -> SourceFile:
     """Read and parse one file; shown is the path used in diagnostics."""
     try:
-        with open(path, "rb") as f:
+        # opened without blocking, so that a FIFO or a device never hangs the
+        # checker: only a regular file is read
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+        with open(fd, "rb") as f:
+            if not stat.S_ISREG(os.fstat(fd).st_mode):
+                rep.error("E007", Pos(shown, 1, 1), "cannot read file: it is not a regular file "
+                          "(a folder, a FIFO or a device)", help="a document is a regular file of YAML text")
+                return SourceFile(shown, "", None)
             # read(MAX_BYTES + 1) in two steps: asking for 4 MB at once allocates
             # them, for documents of a few hundred bytes. A buffered read returns
             # less than it was asked for only at the end of the file.
             data = f.read(_FIRST_READ)
             if len(data) == _FIRST_READ:
                 data += f.read(MAX_BYTES + 1 - _FIRST_READ)
-    except OSError as e:
-        rep.error("E007", Pos(shown, 1, 1), f"cannot read file: {e.strerror or e}")
+    except (OSError, ValueError) as e:
+        rep.error("E007", Pos(shown, 1, 1), f"cannot read file: {getattr(e, 'strerror', None) or e}")
         return SourceFile(shown, "", None)
     text = read_text(shown, data, rep)
     if text is None:

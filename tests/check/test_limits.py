@@ -60,3 +60,74 @@ def test_the_largest_integer_a_double_holds_plans(tmp_path):
     (tmp_path / "j.job.yaml").write_text(TIMER_JOB % ("", str(2**1024 - 2**971)))
     (tmp_path / "a.app.yaml").write_text(APP % "1.0")
     assert _codes(_check(tmp_path, "a.app.yaml")) == []
+
+
+def test_search_entries_that_are_not_folders_are_said(tmp_path):
+    (tmp_path / "j.job.yaml").write_text(TIMER_JOB % ("", "5"))
+    for search, code in [("5", "E005"), ('["a\\0b"]', "E005"), ("[%s]" % ("a" * 5000), "E134"),
+                         ("[%s]" % "/".join(["b" * 200] * 30), "E134")]:
+        (tmp_path / "onika.yaml").write_text(f"kind: project\nsearch: {search}\n")
+        ws = _check(tmp_path, "j.job.yaml")
+        assert _codes(ws) == [code], (search[:20], [d.message for d in ws.rep.items])
+        assert all(len(d.message) < 300 for d in ws.rep.items)  # a long entry is shown shortened
+
+
+@pytest.mark.parametrize("entry", ["/tmp/" + "a" * 5000, "/tmp/" + "/".join(["c" * 250] * 30), "x\0y"])
+def test_onika_path_entries_that_cannot_be_folders_are_said(tmp_path, entry):
+    (tmp_path / "j.job.yaml").write_text(TIMER_JOB % ("", "5"))
+    ws = _check(tmp_path, "j.job.yaml", env={"ONIKA_PATH": f"{tmp_path}:{entry}"})
+    assert _codes(ws) == ["E134"] and "ONIKA_PATH" in ws.rep.items[0].message
+
+
+def test_a_long_onika_path_from_the_shell(tmp_path):
+    (tmp_path / "j.job.yaml").write_text(TIMER_JOB % ("", "5"))
+    r = run_onika(["check", "j.job.yaml"], cwd=tmp_path, env_extra={"ONIKA_PATH": "/tmp/" + "a" * 5000})
+    assert r.returncode == 1 and "error[E134]" in r.stderr and "internal error" not in r.stderr, r.stderr
+
+
+def test_a_search_folder_that_can_be_entered_but_not_listed(tmp_path, monkeypatch):
+    """As root every folder can be listed, so the refusal is simulated: the
+    file system says EACCES for this one folder, as it does to a user
+    without read permission (chmod 311)."""
+    d = tmp_path / "hidden"
+    d.mkdir()
+    (d / "j.job.yaml").write_text(TIMER_JOB % ("", "5"))
+    real_listdir, real_scandir = os.listdir, os.scandir
+
+    def refuse(fn):
+        def wrapped(path="."):
+            if os.fspath(path) == str(d):
+                raise PermissionError(13, "Permission denied", str(d))
+            return fn(path)
+        return wrapped
+    monkeypatch.setattr(os, "listdir", refuse(real_listdir))
+    monkeypatch.setattr(os, "scandir", refuse(real_scandir))
+    ws = _check(tmp_path, "hidden/j.job.yaml")
+    assert _codes(ws) == ["E134"] and "cannot be listed: Permission denied" in ws.rep.items[0].message
+    files, problems = collect_inputs([str(d)])
+    assert files == [] and problems == [f"cannot list folder {d}: Permission denied (make it readable, "
+                                        "or name the documents in it)"]
+
+
+def test_file_system_objects_in_place_of_documents(tmp_path, capsys):
+    """A FIFO is never waited on; a link loop and a folder named like a
+    document are said; none is an internal error."""
+    os.mkfifo(tmp_path / "fifo.job.yaml")
+    (tmp_path / "loop.job.yaml").symlink_to("loop.job.yaml")
+    (tmp_path / "dir.app.yaml").mkdir()
+    (tmp_path / "a.app.yaml").write_text(APP.replace("{job: j}, {object: duration, value: %s}", "{job: fifo}, {job: loop}"))
+    assert main(["check", str(tmp_path / "fifo.job.yaml")]) == 1
+    assert "not a regular file" in capsys.readouterr().err
+    assert main(["check", str(tmp_path / "a.app.yaml")]) == 1
+    err = capsys.readouterr().err
+    assert err.count("error[E007]") == 2 and "Too many levels of symbolic links" in err, err
+    assert main(["check", str(tmp_path / "loop.job.yaml")]) == 2
+    assert "internal error" not in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", [["check"], ["build", "-o", "out"], ["lexicon"], ["run"]])
+def test_a_5000_character_argument_is_a_usage_error(tmp_path, command, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main([command[0], "a" * 5000, *command[1:]]) == 2
+    err = capsys.readouterr().err
+    assert "File name too long" in err and "internal error" not in err and len(err) < 300
