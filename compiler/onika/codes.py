@@ -131,7 +131,8 @@ A type file defines the same object type twice, or a type whose 'min' is
 above its 'max'."""),
     Code("E026", "module source not found", """
 A module descriptor's 'build: sources' lists C or C++ files, relative to the
-descriptor's folder, and each must exist. Fix the name, or add the file."""),
+descriptor's folder, and each must exist (so must each file under
+'sources_outside'). Fix the name, or add the file."""),
     Code("E030", "two writers of one state variable", """
 No output may share a state variable with another output (seed 4.3.2): with
 two writers, the value in the table would depend on which task ran last.
@@ -344,6 +345,24 @@ whose subsystems write it); it cannot be built.""", "build"),
 ]
 
 _CODES += [
+    Code("E130", "module source outside its folder", """
+A module is a folder: the sources listed under 'build: sources' lie inside
+it, once links are resolved, so that a descriptor cannot make the build
+compile (and print, when it fails) a file elsewhere without saying so:
+'../../x.c', '/abs/x.c' and a link x.c -> /etc/passwd are refused. A source
+that is meant to be elsewhere (code shared by several modules) is listed
+under 'build: sources_outside' instead, relative to the descriptor's folder
+or absolute, where a reader sees it. The modules of Onika's own library
+(modules/) may use the library's shared code (modules/common) from
+'sources'."""),
+    Code("E131", "module source is not a regular file", """
+A source listed under 'build: sources' or 'sources_outside' is a folder, a
+FIFO, a socket or a device (or a link to one), not a C or C++ file. List
+only source files."""),
+    Code("E132", "module source listed twice", """
+A module lists one file twice (as 'x.c' and './x.c', say, or through a
+link): it would be compiled twice and define its functions twice. List
+each source once."""),
     Code("E134", "unusable search folder", """
 A folder on the search path cannot be used: an entry of 'search' in
 onika.yaml or of ONIKA_PATH holds a NUL character, is too long for the file

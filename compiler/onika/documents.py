@@ -78,6 +78,10 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
         n = build.get(key) if build else None
         return tuple(x.value for x in n.value) if n else ()
 
+    def places(key: str) -> tuple[Pos, ...]:
+        n = build.get(key) if build else None
+        return tuple(x.pos for x in n.value) if n else ()
+
     res = root.get("resources")
     return Module(name=root.get("name").value, summary=_text(root.get("summary")), timing=root.get("timing").value,
                   frequency=_num(root.get("frequency")),
@@ -87,7 +91,8 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
                   ports=ports, modifiers=tuple(mods),
                   resources=tuple((r.get("name").value, _text(r.get("summary"))) for r in res.value) if res else (),
                   sources=strings("sources"), libraries=strings("libraries"), pkg_config=strings("pkg-config"),
-                  path=path, dir=folder, pos=root.get("name").pos)
+                  path=path, dir=folder, pos=root.get("name").pos, sources_outside=strings("sources_outside"),
+                  source_pos=places("sources") + places("sources_outside"))
 
 
 def read_types(root: Node, file: str = "") -> tuple[ObjectType, ...]:

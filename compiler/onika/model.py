@@ -106,6 +106,8 @@ class Module:
     path: str                 # descriptor file, as shown in diagnostics
     dir: str                  # the descriptor's folder (absolute): sources and path defaults are relative to it
     pos: Pos                  # the 'name' value
+    sources_outside: tuple[str, ...] = ()  # sources the descriptor says lie outside its folder
+    source_pos: tuple = field(default=(), compare=False)  # where each of sources, then sources_outside, is written
 
     def port(self, var: str) -> Optional[Port]:
         return next((p for p in self.ports if p.var == var), None)

@@ -131,3 +131,27 @@ def test_a_5000_character_argument_is_a_usage_error(tmp_path, command, capsys, m
     assert main([command[0], "a" * 5000, *command[1:]]) == 2
     err = capsys.readouterr().err
     assert "File name too long" in err and "internal error" not in err and len(err) < 300
+
+
+def test_a_source_may_be_outside_when_the_descriptor_says_so(tmp_path):
+    mod = tmp_path / "m"
+    mod.mkdir()
+    (tmp_path / "shared.c").write_text("int shared;\n")
+    (mod / "m.c").write_text("int m;\n")
+    (tmp_path / "d.c").mkdir()
+    text = ("kind: module\nname: m\nsummary: s\ntiming: periodic\nfrequency: 100\n"
+            "ports: [{var: d, type: bool, mode: out-var}]\nbuild:\n  sources: [m.c]\n  sources_outside: [%s]\n")
+    for outside, codes in [("../shared.c", []), (str(tmp_path / "shared.c"), []), ("../none.c", ["E026"]),
+                           ("../d.c", ["E131"])]:
+        (mod / "m.module.yaml").write_text(text % outside)
+        ws = Workspace([mod / "m.module.yaml"], env={}, cwd=tmp_path)
+        ws.check_file(mod / "m.module.yaml")
+        assert _codes(ws) == codes, (outside, [d.message for d in ws.rep.items])
+
+
+def test_the_library_shares_its_common_code():
+    """robot_mujoco builds from ../common/onika_kin_urdf.cpp: Onika's own
+    library may use its shared folder from 'sources'."""
+    ws = Workspace([ROOT / "modules" / "robot_mujoco" / "robot_mujoco.module.yaml"], env={}, cwd=ROOT)
+    assert ws.check_file(ROOT / "modules" / "robot_mujoco" / "robot_mujoco.module.yaml") is not None
+    assert _codes(ws) == []

@@ -1,9 +1,10 @@
-"""Rules for module descriptors (E020-E024) and type files (E025)."""
+"""Rules for module descriptors (E020-E024, E026, E130-E132) and type files (E025)."""
 
 from __future__ import annotations
 
 import os
 
+from .. import search
 from ..diagnostics import Note, Reporter
 from ..model import INPUTS, Module, ObjectType
 from .values import range_problem, type_problem
@@ -96,15 +97,62 @@ def module_name(m: Module, rep: Reporter) -> None:
                        "starting with 'onk' are taken")
 
 
-def sources_exist(m: Module, rep: Reporter) -> None:
-    """E026: the sources a module builds from exist, beside its descriptor."""
-    for src in m.sources:
-        if not os.path.isfile(os.path.join(m.dir, src)):
-            rep.error("E026", m.pos, f"module '{m.name}' builds from '{src}', which does not exist",
-                      help=f"sources are relative to the descriptor's folder ({os.path.dirname(m.path) or '.'})")
+def _inside(path: str, folder: str) -> bool:
+    return path == folder or path.startswith(folder.rstrip(os.sep) + os.sep)
 
 
-MODULE_RULES = (module_name, unique_ports, unique_modifiers, modifier_declarations, timing, sources_exist)
+def locate_sources(m: Module) -> tuple[list[tuple[str, str]], list[tuple[str, object, str, str]]]:
+    """The module's sources, as ([(source as written, its real path)],
+    [(code, position, message, help)]): E026 a source that is not there,
+    E130 one of 'sources' outside the module's folder once links are
+    resolved (a module of Onika's own library may use the library's shared
+    code, modules/common), E131 one that is not a regular file, E132 one
+    file listed twice. The build compiles the real paths, checked again."""
+    folder = os.path.realpath(m.dir)
+    library = os.path.realpath(search.ONIKA_HOME / "modules")
+    allowed = library if _inside(folder, library) else folder
+    found: list[tuple[str, str]] = []
+    problems: list[tuple[str, object, str, str]] = []
+    seen: dict[str, str] = {}
+    written = [(src, False) for src in m.sources] + [(src, True) for src in m.sources_outside]
+    for i, (src, outside) in enumerate(written):
+        pos = m.source_pos[i] if i < len(m.source_pos) else m.pos
+        path = os.path.join(m.dir, src)
+        real = os.path.realpath(path)
+        key = "sources_outside" if outside else "sources"
+        if not os.path.exists(path):
+            problems.append(("E026", m.pos, f"module '{m.name}' builds from '{src}', which does not exist",
+                             f"sources are relative to the descriptor's folder ({os.path.dirname(m.path) or '.'})"))
+            continue
+        link = f"a link to {real}" if os.path.islink(path) or os.path.normpath(path) != real else real
+        if not outside and not _inside(real, allowed):
+            problems.append(("E130", pos, f"source '{src}' of module '{m.name}' lies outside the module's folder "
+                             f"({link})", "a module builds from the files in its own folder: move the file there, "
+                             "or, if it is meant, list it under 'build: sources_outside', where readers see it"))
+            continue
+        if not os.path.isfile(real):
+            problems.append(("E131", pos, f"source '{src}' of module '{m.name}' is not a regular file "
+                             f"({'a folder' if os.path.isdir(real) else 'a FIFO, a socket or a device'}: {link})",
+                             f"list only C or C++ files under '{key}'"))
+            continue
+        if real in seen:
+            problems.append(("E132", pos, f"module '{m.name}' lists the file '{src}' twice (also as '{seen[real]}')",
+                             "list each source once: a file compiled twice defines its functions twice"))
+            continue
+        seen[real] = src
+        found.append((src, real))
+    return found, problems
+
+
+def sources_placed(m: Module, rep: Reporter) -> None:
+    """E026, E130, E131, E132: the sources a module builds from exist, are
+    regular files, are each listed once, and lie inside the module's folder
+    unless listed under 'sources_outside' (see locate_sources)."""
+    for code, pos, message, help in locate_sources(m)[1]:
+        rep.error(code, pos, message, help=help)
+
+
+MODULE_RULES = (module_name, unique_ports, unique_modifiers, modifier_declarations, timing, sources_placed)
 
 
 def object_types(types: tuple[ObjectType, ...], rep: Reporter) -> None:

@@ -1,0 +1,1 @@
+/* the module's own source (never compiled: the case is only checked) */

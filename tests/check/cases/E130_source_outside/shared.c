@@ -1,0 +1,1 @@
+/* outside the module's folder m/ */

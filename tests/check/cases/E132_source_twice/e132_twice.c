@@ -1,0 +1,1 @@
+/* listed twice by the descriptor beside it */
