@@ -363,6 +363,11 @@ only source files."""),
 A module lists one file twice (as 'x.c' and './x.c', say, or through a
 link): it would be compiled twice and define its functions twice. List
 each source once."""),
+    Code("E133", "application named like a build folder", """
+onika build writes the program of application APP as DIR/APP, beside its
+own folders DIR/include (the ports headers) and DIR/obj (the objects), so
+an application cannot be named 'include' or 'obj' (in any case). Rename it
+and its file."""),
     Code("E134", "unusable search folder", """
 A folder on the search path cannot be used: an entry of 'search' in
 onika.yaml or of ONIKA_PATH holds a NUL character, is too long for the file

@@ -21,6 +21,19 @@ TypeLookup = Callable[[str, Pos], Optional[ObjectType]]
 AppLookup = Callable[[str, Pos, tuple], Optional[Application]]  # (name, pos, chain of (app, pos))
 
 
+BUILD_FOLDERS = ("include", "obj")  # onika build's own folders in the output folder, beside the program APP
+
+
+def build_name(app: AppDecl, rep: Reporter) -> None:
+    """E133: an application's name is its program's file name in the output
+    folder, so it is not the name of a folder the build makes there (in any
+    case, for file systems that ignore it)."""
+    if app.name.lower() in BUILD_FOLDERS:
+        rep.error("E133", app.pos, f"an application cannot be named '{app.name}': its program would be "
+                  f"DIR/{app.name}, where onika build keeps its {app.name.lower()}/ folder",
+                  help=f"rename the application (and its file); the names {' and '.join(BUILD_FOLDERS)} are taken")
+
+
 def unique_subsystems(app: AppDecl, rep: Reporter) -> None:
     """E068: subsystem names are unique in an application."""
     seen = {}
@@ -143,6 +156,7 @@ def subsystem_rates(name: str, pos: Pos, steps: list[Step], rep: Reporter) -> Op
 def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup, chain: tuple,
               rep: Reporter) -> Optional[Application]:
     before = rep.error_count
+    build_name(app, rep)
     unique_subsystems(app, rep)
     subsystems = []
     all_gaps: list[Gap] = []
