@@ -376,6 +376,20 @@ system, or cannot be looked at (permission denied); or a search folder
 entered but not listed, so its documents cannot be found and a name
 defined there could not be told ambiguous. Fix or remove the entry, or make
 the folder readable. (A folder that does not exist is skipped.)"""),
+    Code("E140", "unusable output folder", """
+The folder given to onika build -o (or onika run -o) cannot hold the build:
+it is a file or a device (/dev/null), it cannot be created, or it cannot be
+written (permission denied, a read-only or full file system). Give a
+folder that can be created and written, such as build/APP.""", "build"),
+    Code("E141", "output folder holds files onika did not write", """
+onika build writes only into a folder of its own: a new or empty one, or
+one it made before, where its manifest (.onika-build) lists every file it
+wrote with the SHA-256 of its bytes. It refuses a folder that is not empty
+and has no manifest (a module's folder, a project, a build of an older
+onika), one that holds documents or C sources that it did not write, or a
+file it would write that it did not write (or that was changed since, or
+was replaced by a link). So a build never writes over a file that it did
+not generate. Give -o a new or empty folder, or move the file away.""", "build"),
 ]
 
 CODES: dict[str, Code] = {c.code: c for c in _CODES}

@@ -69,6 +69,7 @@ def test_every_code_has_a_case():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     asserted = {c for c, _, _ in mod.CASES}
-    asserted |= {c for c in CODES if f"error[{c}]" in (build / "test_e2e.py").read_text()}
+    tests = "".join(f.read_text() for f in sorted(build.glob("test_*.py")))
+    asserted |= {c for c in CODES if f"error[{c}]" in tests}
     untested = sorted(c for c, code in CODES.items() if code.stage == "build" and c not in asserted)
     assert not untested, f"build codes that no test under tests/build asserts: {untested}"

@@ -161,7 +161,7 @@ def test_mutated_documents_get_diagnostics_never_an_exception(tree, case):
             if plan is not None:
                 # what onika build would compile: it must compile, warnings as errors
                 out = tree / "build" / "fuzz"
-                write_sources(plan, out)
+                assert write_sources(plan, out, ws.rep) is not None, [d.message for d in ws.rep.items]
                 r = subprocess.run(["cc", "-std=c11", "-Wall", "-Wextra", "-Werror", "-fsyntax-only",
                                     "-I", str(ROOT / "runtime" / "include"), "-I", str(out / "include"),
                                     str(out / f"{plan.name}.c")], capture_output=True, text=True)
