@@ -43,7 +43,7 @@ class SearchDir:
 
 
 def find_project_file(start: Path) -> Optional[Path]:
-    start = start.resolve()
+    start = Path(os.path.realpath(start))  # not resolve(): a link loop is said when it is read (E007)
     d = start if start.is_dir() else start.parent
     for p in [d, *d.parents]:
         f = p / "onika.yaml"
