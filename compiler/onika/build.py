@@ -222,8 +222,11 @@ def prepare_output(out: Path, targets: list[str], rep: Reporter) -> Optional[Out
                       "another folder")
                 return None
         elif present:
-            shown = ", ".join(present[:5]) + (f" and {len(present) - 5} more" if len(present) > 5 else "")
-            _e141(rep, out, f"is not empty ({shown}) and onika did not make it (it has no {MANIFEST} manifest)",
+            sources = [r for r in present if kind_of_file(os.path.basename(r)) or r.endswith(SOURCE_SUFFIXES)]
+            listed = sorted(sources or present)
+            shown = ", ".join(listed[:5]) + (f" and {len(listed) - 5} more" if len(listed) > 5 else "")
+            _e141(rep, out, (f"holds documents or sources ({shown})" if sources else f"is not empty ({shown})") +
+                  f" and onika did not make it (it has no {MANIFEST} manifest)",
                   help="give -o a new or empty folder; if this is a build of an older onika, remove it first")
             return None
         else:

@@ -41,7 +41,8 @@ def test_a_module_folder_is_refused_and_left_as_it_was(project):
     before = _digests(project / "out_mod")
     r = run_onika(["build", "out_mod.app.yaml", "-o", "out_mod"], cwd=project, timeout=120)
     assert r.returncode == 1, r.stderr
-    assert "error[E141]: output folder 'out_mod' is not empty (a, b, out_mod.c, out_mod.module.yaml" in r.stderr
+    assert ("error[E141]: output folder 'out_mod' holds documents or sources (a/u.c, b/u.c, out_mod.c, "
+            "out_mod.module.yaml) and onika did not make it") in r.stderr
     assert "Traceback" not in r.stderr and "internal error" not in r.stderr
     assert _digests(project / "out_mod") == before
     assert sorted(p.name for p in (project / "out_mod").iterdir()) == ["a", "b", "out_mod.c", "out_mod.module.yaml"]
