@@ -44,9 +44,14 @@ describes what it holds."""),
     Code("E005", "wrong type or value", """
 A value has the wrong type or form: a string where a number belongs, a
 negative frequency, a name that is not a valid identifier, a YAML tag, a
-non-string key, or a non-finite number (.nan, .inf), which Onika never
-passes to a control program. Names must start with a letter and contain
-only letters, digits and '_' (they become C identifiers)."""),
+non-string key, or a number that the program could not hold: a non-finite
+one (.nan, .inf), an integer beyond the range of a double (about 1.8e308,
+the type every value reaches the program in) or a nonzero number too small
+for one (1e-999, which would be read as 0). A string may not hold a NUL
+character (a \\0 escape): the program's C strings would end there. Names
+must start with a letter and contain only letters, digits and '_' (they
+become C identifiers). Frequencies are from 0.001 Hz (a period of 1000 s)
+to 1 MHz."""),
     Code("E006", "duplicate key", """
 A mapping has the same key twice. YAML parsers usually keep the last one
 and drop the first without a word; Onika refuses the document instead.
@@ -128,7 +133,8 @@ A type file defines the same object type twice, or a type whose 'min' is
 above its 'max'."""),
     Code("E026", "module source not found", """
 A module descriptor's 'build: sources' lists C or C++ files, relative to the
-descriptor's folder, and each must exist. Fix the name, or add the file."""),
+descriptor's folder, and each must exist (so must each file under
+'sources_outside'). Fix the name, or add the file."""),
     Code("E030", "two writers of one state variable", """
 No output may share a state variable with another output (seed 4.3.2): with
 two writers, the value in the table would depend on which task ran last.
@@ -198,7 +204,7 @@ base tick must be at most 10000 Hz (a period of at least 100 us): 500 and
 333 Hz, whose common multiple is 166500 Hz, are refused. Choose rates that
 divide a common rate, such as 1000, 500, 250 and 100 Hz. All tasks of every
 job in a subsystem count, since a dynamic reconfiguration creates them all.
-Frequencies are positive (E005)."""),
+Frequencies are from 0.001 Hz to 1 MHz (E005)."""),
     Code("E052", "frequency for an aperiodic task", """
 An aperiodic task is woken by its event, not by the clock, so a job cannot
 give it a frequency."""),
@@ -242,8 +248,10 @@ A job's 'until' is one of:
   until: done              a bool state variable becomes true
   until: err < 0.01        a scalar state variable compared with a number
   until: ready == false    a bool compared with true or false
-with the operators == != < <= > >=. The job ends when it holds; 'timeout'
-(seconds) bounds how long that may take."""),
+with the operators == != < <= > >=. The number is one a double holds: 0,
+or between about 4.9e-324 and 1.8e308 in size (1e999 is refused, not read
+as infinity, and 1e-999 is refused, not read as 0). The job ends when it
+holds; 'timeout' (seconds) bounds how long that may take."""),
     Code("E071", "post-condition on an unknown variable", """
 The post-condition names a state variable that no task of the job writes."""),
     Code("E072", "post-condition of the wrong type", """
@@ -382,6 +390,54 @@ subfolders, so this is almost always a search folder too high up (the
 home or the root folder), and the search stops there instead of taking
 minutes. The message names the folder where it stopped. List the folders
 that hold the documents, in onika.yaml ('search:') or ONIKA_PATH."""),
+]
+
+_CODES += [
+    Code("E130", "module source outside its folder", """
+A module is a folder: the sources listed under 'build: sources' lie inside
+it, once links are resolved, so that a descriptor cannot make the build
+compile (and print, when it fails) a file elsewhere without saying so:
+'../../x.c', '/abs/x.c' and a link x.c -> /etc/passwd are refused. A source
+that is meant to be elsewhere (code shared by several modules) is listed
+under 'build: sources_outside' instead, relative to the descriptor's folder
+or absolute, where a reader sees it. The modules of Onika's own library
+(modules/) may use the library's shared code (modules/common) from
+'sources'."""),
+    Code("E131", "module source is not a regular file", """
+A source listed under 'build: sources' or 'sources_outside' is a folder, a
+FIFO, a socket or a device (or a link to one), not a C or C++ file. List
+only source files."""),
+    Code("E132", "module source listed twice", """
+A module lists one file twice (as 'x.c' and './x.c', say, or through a
+link): it would be compiled twice and define its functions twice. List
+each source once."""),
+    Code("E133", "application named like a build folder", """
+onika build writes the program of application APP as DIR/APP, beside its
+own folders DIR/include (the ports headers) and DIR/obj (the objects), so
+an application cannot be named 'include' or 'obj' (in any case). Rename it
+and its file."""),
+    Code("E134", "unusable search folder", """
+A folder on the search path cannot be used: an entry of 'search' in
+onika.yaml or of ONIKA_PATH holds a NUL character, is too long for the file
+system, or cannot be looked at (permission denied); or a search folder
+(one of these, or the folder of a file named on the command line) can be
+entered but not listed, so its documents cannot be found and a name
+defined there could not be told ambiguous. Fix or remove the entry, or make
+the folder readable. (A folder that does not exist is skipped.)"""),
+    Code("E140", "unusable output folder", """
+The folder given to onika build -o (or onika run -o) cannot hold the build:
+it is a file or a device (/dev/null), it cannot be created, or it cannot be
+written (permission denied, a read-only or full file system). Give a
+folder that can be created and written, such as build/APP.""", "build"),
+    Code("E141", "output folder holds files onika did not write", """
+onika build writes only into a folder of its own: a new or empty one, or
+one it made before, where its manifest (.onika-build) lists every file it
+wrote with the SHA-256 of its bytes. It refuses a folder that is not empty
+and has no manifest (a module's folder, a project, a build of an older
+onika), one that holds documents or C sources that it did not write, or a
+file it would write that it did not write (or that was changed since, or
+was replaced by a link). So a build never writes over a file that it did
+not generate. Give -o a new or empty folder, or move the file away.""", "build"),
 ]
 
 CODES: dict[str, Code] = {c.code: c for c in _CODES}

@@ -8,6 +8,7 @@ post-condition's syntax (E070).
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from typing import Optional
@@ -77,6 +78,10 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
         n = build.get(key) if build else None
         return tuple(x.value for x in n.value) if n else ()
 
+    def places(key: str) -> tuple[Pos, ...]:
+        n = build.get(key) if build else None
+        return tuple(x.pos for x in n.value) if n else ()
+
     res = root.get("resources")
     return Module(name=root.get("name").value, summary=_text(root.get("summary")), timing=root.get("timing").value,
                   frequency=_num(root.get("frequency")),
@@ -86,7 +91,8 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
                   ports=ports, modifiers=tuple(mods),
                   resources=tuple((r.get("name").value, _text(r.get("summary"))) for r in res.value) if res else (),
                   sources=strings("sources"), libraries=strings("libraries"), pkg_config=strings("pkg-config"),
-                  path=path, dir=folder, pos=root.get("name").pos)
+                  path=path, dir=folder, pos=root.get("name").pos, sources_outside=strings("sources_outside"),
+                  source_pos=places("sources") + places("sources_outside"))
 
 
 def read_types(root: Node, file: str = "") -> tuple[ObjectType, ...]:
@@ -138,6 +144,15 @@ def read_condition(node: Node, line_of, rep: Reporter) -> Optional[Condition]:
             val = raw == "true"
         elif _NUMBER.match(raw):
             val = float(raw)
+            why = ("is beyond the range of a double (about 1.8e308)" if math.isinf(val) else
+                   "is too small for a double: it would be read as 0"
+                   if val == 0.0 and re.match(r"[-+]?[0.]*[1-9]", raw) else None)
+            if why:
+                shown = raw if len(raw) <= 40 else f"{raw[:20]}...({len(raw)} characters)"
+                rep.error("E070", _inner_pos(node, line_of, m.start("val"), len(raw)),
+                          f"post-condition compares with {shown}, which {why}",
+                          help="compare with a number that a double holds: 0, or between about 4.9e-324 and 1.8e308 in size")
+                return None
         else:
             rep.error("E070", _inner_pos(node, line_of, m.start("val"), len(raw)),
                       f"post-condition compares with {raw!r}, which is not a number",

@@ -24,6 +24,19 @@ MAX_NESTING = 64     # applications in one chain of nested applications, the out
 MAX_STEPS = 100_000  # steps of an application once its nested applications are expanded (E121)
 
 
+BUILD_FOLDERS = ("include", "obj")  # onika build's own folders in the output folder, beside the program APP
+
+
+def build_name(app: AppDecl, rep: Reporter) -> None:
+    """E133: an application's name is its program's file name in the output
+    folder, so it is not the name of a folder the build makes there (in any
+    case, for file systems that ignore it)."""
+    if app.name.lower() in BUILD_FOLDERS:
+        rep.error("E133", app.pos, f"an application cannot be named '{app.name}': its program would be "
+                  f"DIR/{app.name}, where onika build keeps its {app.name.lower()}/ folder",
+                  help=f"rename the application (and its file); the names {' and '.join(BUILD_FOLDERS)} are taken")
+
+
 def unique_subsystems(app: AppDecl, rep: Reporter) -> None:
     """E068: subsystem names are unique in an application."""
     seen = {}
@@ -188,6 +201,7 @@ def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
     each checked before (check.py walks them first, without recursion);
     nothing here walks into them but the lists they carry."""
     before = rep.error_count
+    build_name(app, rep)
     unique_subsystems(app, rep)
     failed = False  # an icon names no valid job or application (reported there, maybe earlier)
     resolved = []
