@@ -8,6 +8,7 @@ declarations and lookups.
 from __future__ import annotations
 
 import dataclasses
+import errno
 import os
 import stat
 from pathlib import Path
@@ -412,6 +413,8 @@ def folder_problem(path: str) -> Optional[str]:
     except (FileNotFoundError, NotADirectoryError):
         return None
     except OSError as e:
+        if e.errno == errno.ELOOP:  # a loop of links: the search path says so (E122)
+            return None
         return e.strerror or str(e)
     return None
 
@@ -430,6 +433,9 @@ def collect_inputs(args: list[str]) -> tuple[list[Path], list[str]]:
             problems.append(f"no such file or folder: {a}")
             continue
         except (OSError, ValueError) as e:
+            if getattr(e, "errno", None) == errno.ELOOP:  # a loop of links: reading it says so (E122)
+                files.append(p)
+                continue
             problems.append(f"cannot use {short_path(a)}: {getattr(e, 'strerror', None) or e}")
             continue
         if stat.S_ISDIR(mode):

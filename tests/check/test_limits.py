@@ -103,7 +103,7 @@ def test_a_search_folder_that_can_be_entered_but_not_listed(tmp_path, monkeypatc
     monkeypatch.setattr(os, "listdir", refuse(real_listdir))
     monkeypatch.setattr(os, "scandir", refuse(real_scandir))
     ws = _check(tmp_path, "hidden/j.job.yaml")
-    assert _codes(ws) == ["E134"] and "cannot be listed: Permission denied" in ws.rep.items[0].message
+    assert _codes(ws) == ["E123"] and "Permission denied" in ws.rep.items[0].message  # (h1's code for it)
     files, problems = collect_inputs([str(d)])
     assert files == [] and problems == [f"cannot list folder {d}: Permission denied (make it readable, "
                                         "or name the documents in it)"]
@@ -120,8 +120,8 @@ def test_file_system_objects_in_place_of_documents(tmp_path, capsys):
     assert "not a regular file" in capsys.readouterr().err
     assert main(["check", str(tmp_path / "a.app.yaml")]) == 1
     err = capsys.readouterr().err
-    assert err.count("error[E007]") == 2 and "Too many levels of symbolic links" in err, err
-    assert main(["check", str(tmp_path / "loop.job.yaml")]) == 2
+    assert err.count("error[E007]") == 1 and "error[E122]" in err and "Too many levels of symbolic links" in err, err
+    assert main(["check", str(tmp_path / "loop.job.yaml")]) == 1
     assert "internal error" not in capsys.readouterr().err
 
 
