@@ -419,11 +419,9 @@ and its file."""),
     Code("E134", "unusable search folder", """
 A folder on the search path cannot be used: an entry of 'search' in
 onika.yaml or of ONIKA_PATH holds a NUL character, is too long for the file
-system, or cannot be looked at (permission denied); or a search folder
-(one of these, or the folder of a file named on the command line) can be
-entered but not listed, so its documents cannot be found and a name
-defined there could not be told ambiguous. Fix or remove the entry, or make
-the folder readable. (A folder that does not exist is skipped.)"""),
+system, or cannot be looked at (permission denied). Fix or remove the
+entry. (A folder that does not exist is skipped; one that can be entered
+but not listed is E123.)"""),
     Code("E140", "unusable output folder", """
 The folder given to onika build -o (or onika run -o) cannot hold the build:
 it is a file or a device (/dev/null), it cannot be created, or it cannot be
