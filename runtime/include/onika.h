@@ -19,8 +19,8 @@
  * Generated code must guard the contract:
  *
  *     #include "onika.h"
- *     #if ONK_ABI_VERSION != 2
- *     #error "this program needs Onika runtime ABI 2: rebuild it with the onika that matches this onika.h"
+ *     #if ONK_ABI_VERSION != 3
+ *     #error "this program needs Onika runtime ABI 3: rebuild it with the onika that matches this onika.h"
  *     #endif
  *     ...tables...
  *     const onk_program onk_generated_program = { .abi_version = ONK_ABI_VERSION, ... };
@@ -80,7 +80,12 @@
  *                        ERROR; when it passes the task returns to OFF and,
  *                        if the current job needs it, is turned On again in
  *                        that same tick.  The job timeout bounds the retries.
- *   Hold ticks (policy CLEAR): while a task the current job needs is in
+ *     ONK_ON_ERROR_WAIT  the operator decides: hold ticks (below) until the
+ *                        operator's `clear` of the task passes (OPERATOR),
+ *                        or a stop.  The message says the subsystem waits.
+ *                        The job's timeout does not run while it waits
+ *                        (the operator's reaction time is not the job's).
+ *   Hold ticks (policies CLEAR and WAIT): while a task the current job needs is in
  *   ERROR, the job is incomplete (that task's outputs are stale), so each
  *   tick of the subsystem is run like a reconfiguration tick: only
  *   critical tasks cycle, they see onk_reconfiguring() true (the robot
@@ -380,6 +385,18 @@
  *                         WATCHDOG); 0: off
  *   --trace               print every Init, On, Off, Kill, Error and Clear
  *                         call ("onika: trace: task robot: Off") on err
+ *   --serve [ADDRESS]     the operator's endpoint (OPERATOR; protocol in
+ *                         docs/operator-protocol.md): JSON-RPC 2.0, one
+ *                         message per line.  Default: a Unix socket
+ *                         $XDG_RUNTIME_DIR/onika-APP-PID.sock, else
+ *                         PROGRAM.sock next to the program, mode 0600;
+ *                         "tcp:127.0.0.1:PORT"; a non-loopback address needs
+ *                         --serve-token FILE.  Its address is printed at
+ *                         start ("onika: serving on ...").  A socket that
+ *                         exists or cannot be made: exit 4
+ *   --replay-operator FILE.csv.json   (simulated clock) apply the operator
+ *                         actions recorded in a run's metadata at the same
+ *                         ticks: the log is the recorded run's, byte for byte
  *
  * START-UP CHECKS (exit ONK_EXIT_STARTUP = 4, before any transition)
  *   invalid tables; out of memory; a log file that cannot be opened
@@ -426,9 +443,11 @@ extern "C" {
 /* Version of this contract.  Bump on any change to the tables or the module
  * interface.  Generated code checks it with #error and also stores it in
  * onk_program.abi_version, which onk_main checks at run time. */
-#define ONK_ABI_VERSION 2   /* 2: 2 KiB task messages; units on variables and
+#define ONK_ABI_VERSION 3   /* 2: 2 KiB task messages; units on variables and
                                   modifiers; the program's source documents;
-                                  onk_ctx.rt (module services)               */
+                                  onk_ctx.rt (module services).
+                                  3: live modifiers, on_error WAIT, the
+                                  operator's commands (OPERATOR)            */
 
 /* ===================================================================== */
 /* EXIT CODES (returned by onk_main)                                      */
@@ -552,6 +571,10 @@ typedef struct {
     const char *str_dflt; /* ONK_MOD_STRING: default (NULL: "")               */
     double min, max;      /* inclusive range for every element (numeric)      */
     const char *unit;     /* unit, for people; NULL or "" when none           */
+    uint8_t live;         /* 1: the module reads it in every Cycle, so the
+                             operator's `set` may change it while the task
+                             is ON (at a tick boundary, see OPERATOR); 0:
+                             it changes only while the task is not ON      */
 } onk_modifier;
 
 /* Module routine: returns ONK_OK or ONK_ERR (after onk_fail()).
@@ -640,7 +663,11 @@ typedef struct {
                           equal the object's count                           */
 } onk_sink;
 
-typedef enum { ONK_ON_ERROR_FAIL = 0, ONK_ON_ERROR_CLEAR = 1 } onk_on_error;
+/* Job control policy for a task suspended after an unrecovered error (see
+ * TASK STATES AND ERRORS): FAIL ends the job (exit 1); CLEAR calls Clear
+ * at every tick; WAIT holds (only critical tasks cycle, as in CLEAR's hold
+ * ticks) until the operator's `clear` (OPERATOR) passes, or a stop. */
+typedef enum { ONK_ON_ERROR_FAIL = 0, ONK_ON_ERROR_CLEAR = 1, ONK_ON_ERROR_WAIT = 2 } onk_on_error;
 
 /* A job: the configuration of tasks of one subsystem. */
 typedef struct {
@@ -850,6 +877,13 @@ typedef struct {
                                   (0 or 1: every one)                       */
     int log_special;           /* --log-special: the log may be a FIFO or a
                                   device (else a regular file or a terminal) */
+    const char *serve;         /* --serve [ADDRESS]: NULL: no endpoint; "":
+                                  the default Unix socket; else a socket path
+                                  or "tcp:HOST:PORT" (see OPERATOR)          */
+    const char *serve_token;   /* --serve-token FILE: every request carries
+                                  the token this file holds                 */
+    const char *replay_operator; /* --replay-operator FILE.csv.json: apply
+                                  the operator actions that run recorded   */
 } onk_config;
 
 /* Fill *cfg from argv (argv[0] is skipped).  Returns 0 or ONK_EXIT_USAGE
@@ -885,9 +919,11 @@ typedef struct {
     const int32_t *step;       /* [n_subsystems] the step each one ran (its
                                   current one if it did not tick; n_steps:
                                   done)                                      */
+    int ended;                 /* a job ended in this instant (or tick)      */
 } onk_row;
 
-typedef enum { ONK_NOTE_TRANSITION = 0, ONK_NOTE_MESSAGE = 1 } onk_note_kind;
+typedef enum { ONK_NOTE_TRANSITION = 0, ONK_NOTE_MESSAGE = 1, ONK_NOTE_OPERATOR = 2 } onk_note_kind;
+struct onk_cmd_result;
 typedef struct {
     onk_note_kind kind;
     uint32_t subsystem;
@@ -896,7 +932,12 @@ typedef struct {
     int32_t from, to;          /* transition: steps (-1: start; n_steps: done) */
     const char *text;          /* message: what was printed after the
                                   "[t=..., cycle N] arm: " prefix, without
-                                  the newline; valid during the call       */
+                                  the newline; valid during the call.
+                                  operator: the action in words ("set
+                                  pid.kp = 50", "off logger")              */
+    const struct onk_cmd_result *result; /* operator: the command and what
+                                  came of it (valid during the call), else
+                                  NULL                                      */
 } onk_note;
 
 typedef struct {
@@ -914,6 +955,14 @@ typedef struct {
     void (*note)(void *user, const onk_note *note);
     /* the program ends at once (watchdog): write out what is held */
     void (*flush)(void *user);
+    /* the result of an operator's command (OPERATOR), from the thread that
+     * applied or refused it (a control thread: must not wait, allocate or
+     * do I/O; or the caller of onk_rt_command when refused at once).
+     * Applied commands are also notes (ONK_NOTE_OPERATOR). */
+    void (*result)(void *user, const struct onk_cmd_result *r);
+    /* nonzero: time every Cycle (also with the simulated clock), for
+     * onk_rt_task_status (real time always does) */
+    int timing;
 } onk_observer;
 
 /* Connect an observer (copied), between onk_rt_new and onk_rt_start. */
@@ -961,6 +1010,137 @@ void onk_rt_shutdown(onk_rt *rt);
 
 /* Free everything (calls onk_rt_shutdown if needed). */
 void onk_rt_free(onk_rt *rt);
+
+/* ===================================================================== */
+/* OPERATOR: commands to a running program, and what it publishes         */
+/* ===================================================================== */
+/* The operator's endpoint (--serve, the front end's onk_serve.c) runs on a
+ * thread of its own; these are its only ways into the executive, and none
+ * of them makes a control thread wait:
+ *   - onk_rt_command() puts a command in a bounded lock-free queue (one per
+ *     subsystem for task commands, one for the program's), from any thread;
+ *   - a subsystem applies its queued commands at its next tick boundary
+ *     (the start of its tick, before any Cycle), in the order queued; the
+ *     program's commands (pause, resume, step, stop) are applied between
+ *     lockstep instants (simulated clock);
+ *   - each command's result goes to the observer's `result` callback, and
+ *     each applied one is also an ONK_NOTE_OPERATOR note (the run log's
+ *     metadata records it with its time and cycle; --replay-operator);
+ *   - onk_rt_task_status / onk_rt_ss_status read what the control threads
+ *     publish with relaxed atomic stores (any thread, any time);
+ *   - telemetry is the observer's `row` (a complete, consistent table).
+ * Semantics:
+ *   SET TASK.MOD  values already checked by the caller against the slot's
+ *                 kind and range (onk_rt_check_set); the element count is
+ *                 checked when applied (a symbolic length is known then).
+ *                 A live modifier (onk_modifier.live) of an ON task, or any
+ *                 modifier of a task that is not ON: written at the tick
+ *                 boundary (DONE).  A modifier that is not live, of an ON
+ *                 task: kept, and written just before its next On
+ *                 (DEFERRED).  String and path modifiers cannot be set.
+ *   OFF TASK      refused (REFUSED, with the reason) when the task is
+ *                 critical, writes the current job's post-condition
+ *                 variable, or writes a variable that another ON task
+ *                 reads (in any subsystem); else the task's Off.
+ *   ON TASK       refused when the current job does not include it, or it
+ *                 is in ERROR (clear it); else its On.  A task turned off
+ *                 by the operator is turned on again by the next job that
+ *                 includes it.
+ *   CLEAR TASK    refused when the task is not in ERROR; else Clear is
+ *                 called: DONE when it passes (the task returns to OFF and,
+ *                 if the current job includes it, is turned On in that
+ *                 tick), FAILED with Clear's message when it does not.
+ *   PAUSE, RESUME, STEP n   simulated clock only (REFUSED in real time):
+ *                 no instant starts while paused; STEP runs n instants
+ *                 and pauses again, its result comes after the n-th.
+ *   STOP          the orderly shutdown, as SIGTERM: exit 143, "stopped by
+ *                 the operator".
+ * A subsystem that is done applies nothing: its commands are refused at
+ * once. */
+typedef enum {
+    ONK_CMD_SET = 0, ONK_CMD_ON, ONK_CMD_OFF, ONK_CMD_CLEAR,
+    ONK_CMD_PAUSE, ONK_CMD_RESUME, ONK_CMD_STEP, ONK_CMD_STOP
+} onk_cmd_kind;
+
+#define ONK_CMD_VALUES 64      /* values in one SET (a longer slot: refused) */
+#define ONK_WHY_MAX 256        /* bytes of a result's reason, incl. NUL     */
+
+typedef struct {
+    uint64_t id;               /* the caller's, echoed in the result         */
+    onk_cmd_kind kind;
+    uint32_t task;             /* SET, ON, OFF, CLEAR: index in prog->tasks  */
+    uint32_t modifier;         /* SET: index in the task's modifiers         */
+    uint32_t n_values;         /* SET: 1 (every element) or the slot's length */
+    double values[ONK_CMD_VALUES];
+    uint64_t n;                /* STEP: instants to run                      */
+} onk_cmd;
+
+typedef enum {
+    ONK_CMDR_DONE = 0,         /* applied at `tick`                          */
+    ONK_CMDR_DEFERRED,         /* SET kept for the task's next On            */
+    ONK_CMDR_REFUSED,          /* not applied: `why`                          */
+    ONK_CMDR_FAILED            /* CLEAR: Clear did not pass (`why`: its
+                                  message); the task stays in ERROR         */
+} onk_cmd_status;
+
+typedef struct onk_cmd_result {
+    onk_cmd cmd;               /* the command                                */
+    onk_cmd_status status;
+    int32_t subsystem;         /* where it was applied, -1: the program's    */
+    uint64_t tick;             /* that subsystem's tick at whose start it was
+                                  applied (the program's: the instant)      */
+    uint64_t t_ns;             /* that tick's time                            */
+    uint64_t queued_tick;      /* its ticks (instants) when it was queued    */
+    onk_task_state state;      /* task commands: the task's state after it   */
+    char why[ONK_WHY_MAX];     /* REFUSED, FAILED: one sentence               */
+} onk_cmd_result;
+
+/* Queue a command (any thread).  Returns 0 (its result will come through
+ * the observer), 1 when it was refused at once (the result has been given
+ * to the observer already, on this thread), -1 when the queue is full. */
+int onk_rt_command(onk_rt *rt, const onk_cmd *cmd);
+
+/* Check SET values against a slot's kind and range (any thread, tables
+ * only): 0, or -1 with the reason in why[ONK_WHY_MAX]. */
+int onk_rt_check_set(const onk_rt *rt, uint32_t task, uint32_t modifier,
+                     const double *values, uint32_t n, char *why);
+
+/* What the control threads publish (relaxed atomics: each field is whole,
+ * the set is not one instant's). */
+typedef struct {
+    onk_task_state state;
+    uint64_t cycles;           /* Cycle calls                                */
+    uint64_t period_ns;        /* tick_ns * divisor (aperiodic: tick_ns)    */
+    uint64_t timed;            /* Cycles timed (real time, or timing on)     */
+    uint64_t last_ns, max_ns;  /* the last and the longest timed Cycle       */
+    uint64_t sum_ns;           /* of all timed Cycles (mean = sum / timed)   */
+    uint64_t overruns;         /* real time                                  */
+} onk_task_status;
+
+typedef struct {
+    uint64_t tick;             /* ticks run                                   */
+    int32_t step;              /* current step (n_steps: done)               */
+    int done;
+    int waiting;               /* holding for the operator (on_error WAIT)   */
+    uint64_t lat_n, lat_mean_ns, lat_max_ns, overruns; /* real time          */
+} onk_ss_status;
+
+void onk_rt_task_status(const onk_rt *rt, uint32_t task, onk_task_status *st);
+void onk_rt_ss_status(const onk_rt *rt, uint32_t subsystem, onk_ss_status *st);
+/* Instants run (the run log's cycle), and whether the program is paused. */
+uint64_t onk_rt_cycle(const onk_rt *rt);
+int onk_rt_paused(const onk_rt *rt);
+
+/* Operator actions to replay (--replay-operator): each is applied as if it
+ * had been queued just before tick `tick` of its subsystem (the program's:
+ * before instant `tick`).  Sorted by (subsystem, tick) by the caller;
+ * copied; call between onk_rt_new and onk_rt_start.  0, or -1 (memory). */
+typedef struct {
+    int32_t subsystem;         /* -1: the program's                          */
+    uint64_t tick;
+    onk_cmd cmd;
+} onk_replay_item;
+int onk_rt_replay(onk_rt *rt, const onk_replay_item *items, uint32_t n);
 
 /* Inspection (read-only, for tests and tools; call between steps or after
  * onk_rt_run, when every subsystem thread is idle). */
