@@ -9,7 +9,7 @@ AR      ?= ar
 OPT     ?= -O2
 # Always applied (a CFLAGS given on the command line adds to them):
 ALL_CFLAGS = -std=c11 -Wall -Wextra -Werror $(OPT) $(CFLAGS) -Iinclude
-LDLIBS  += -lpthread -lm
+LDLIBS  += -ljansson -lpthread -lm
 
 BUILD   ?= build
 SRCS    := $(wildcard src/*.c)

@@ -5,6 +5,7 @@
  * onk_rt_free).  Everything the tick path touches is allocated here, once.
  */
 #define _POSIX_C_SOURCE 200809L
+#include "onk_op.h"
 #include "onk_set.h"
 #include "onk_task.h"
 #include "onk_validate.h"
@@ -469,6 +470,7 @@ void onk_rt_free(onk_rt *rt)
 {
     if (!rt) return;
     onk_rt_shutdown(rt);
+    onk_op_free(rt);
     if (rt->tasks) {
         for (uint32_t t = 0; t < rt->prog->n_tasks; t++) {
             onk_task_rt *ts = &rt->tasks[t];

@@ -9,6 +9,7 @@
 #include "onk_exec.h"
 #include "onk_clock.h"
 #include "onk_job.h"
+#include "onk_op.h"
 #include "onk_say.h"
 #include "onk_task.h"
 #include "onk_watchdog.h"
@@ -53,7 +54,8 @@ static void emit_row(onk_rt *rt, uint64_t t_ns)
                 table = rt->row_buf;
             }
             fill_steps(rt, rt->ss[0].row_steps);
-            onk_row row = { .t_ns = t_ns, .cycle = cycle, .table = table, .step = rt->ss[0].row_steps };
+            onk_row row = { .t_ns = t_ns, .cycle = cycle, .table = table, .step = rt->ss[0].row_steps,
+                            .ended = ended };
             rt->sink.row(rt->sink.user, &row);
         }
     }
@@ -73,7 +75,8 @@ static void emit_tick_row(onk_rt *rt, onk_ss_rt *ss, uint64_t t_ns)
             for (uint32_t i = 0; i < ss->n_own; i++)
                 memcpy(ss->row_buf + ss->own[i].offset, ss->pre + ss->own[i].offset, ss->own[i].bytes);
         fill_steps(rt, ss->row_steps);
-        onk_row row = { .t_ns = t_ns, .cycle = cycle, .table = ss->row_buf, .step = ss->row_steps };
+        onk_row row = { .t_ns = t_ns, .cycle = cycle, .table = ss->row_buf, .step = ss->row_steps,
+                        .ended = ss->pre_valid };
         rt->sink.row(rt->sink.user, &row);
     }
     row_done(ss);
@@ -99,6 +102,13 @@ static int signal_code(onk_rt *rt)
     onk_out_sync(rt);
     fprintf(rt->err, "onika: stopped by %s at t=%.6f s\n", onk_signal_name(sig), onk_ns_to_s(rt->now_ns));
     return sig_exit_code(sig);
+}
+
+/* A signal, or a stop request, came between instants. */
+static int stop_code(onk_rt *rt)
+{
+    if (atomic_load(&onk_signal_received)) return signal_code(rt);
+    return atomic_load(&rt->ext_stop);
 }
 
 /* Every subsystem that is not a service subsystem has completed its steps. */
@@ -211,8 +221,10 @@ static void end_instant(onk_rt *rt)
     if (rc == ONK_RUNNING && atomic_load(&onk_signal_received)) rc = signal_code(rt);
     if (rc == ONK_RUNNING && atomic_load_explicit(&rt->ext_stop, memory_order_relaxed))
         rc = atomic_load(&rt->ext_stop);
-    if (rc == ONK_RUNNING && --rt->budget > 0 && (rc = begin_instant(rt)) == ONK_RUNNING)
-        return; /* the next instant is under way */
+    if (rc == ONK_RUNNING && --rt->budget > 0) {
+        if (onk_op_wants_main(rt)) rc = ONK_YIELD; /* the operator's: between instants */
+        else if ((rc = begin_instant(rt)) == ONK_RUNNING) return; /* the next instant is under way */
+    }
     rt->result = rc;
     rt->busy = 0;
     pthread_cond_signal(&rt->main_cv);
@@ -320,9 +332,18 @@ static int run_direct(onk_rt *rt, uint64_t budget)
     onk_tls_ss = ss; /* its ticks run on this thread */
     int rc = instant_time(rt);
     while (rc == ONK_RUNNING) {
+        if (rt->ops && onk_op_between(rt) == ONK_STOPPED) {
+            rc = stop_code(rt);
+            break;
+        }
         rc = onk_ss_tick(rt, ss);
         if (rt->sink.row) emit_row(rt, rt->now_ns);
-        else if (ss->done) row_done(ss); /* (no row to count: the tick path stays short) */
+        else {
+            if (rt->ops) /* the operator's cycle: counted all the same */
+                atomic_store_explicit(&rt->steps, atomic_load_explicit(&rt->steps, memory_order_relaxed) + 1,
+                                      memory_order_relaxed);
+            if (ss->done) row_done(ss); /* (no row to count: the tick path stays short) */
+        }
         if (!rt->wd_ok) onk_out_sync(rt); /* else the watchdog thread flushes */
         if (rc == ONK_RUNNING && (ss->def->service || ss->done)) rc = ONK_EXIT_DONE; /* main_done */
         if (rc == ONK_RUNNING && atomic_load(&onk_signal_received)) rc = signal_code(rt);
@@ -349,15 +370,29 @@ static int run_instants(onk_rt *rt, uint64_t budget)
     }
     pthread_mutex_lock(&rt->sync);
     if (rt->cfg.realtime && !rt->t0_set) onk_rt_set_t0(rt);
-    rt->budget = budget;
-    rt->busy = 1;
-    int rc = begin_instant(rt);
-    if (rc == ONK_RUNNING) {
-        while (rt->busy)
-            pthread_cond_wait(&rt->main_cv, &rt->sync);
-        rc = rt->result;
+    int rc;
+    for (;;) {
+        if (rt->ops) { /* the operator's commands, between instants (threads idle) */
+            pthread_mutex_unlock(&rt->sync);
+            int st = onk_op_between(rt);
+            pthread_mutex_lock(&rt->sync);
+            if (st == ONK_STOPPED) {
+                rc = stop_code(rt);
+                break;
+            }
+        }
+        rt->budget = budget;
+        rt->busy = 1;
+        rc = begin_instant(rt);
+        if (rc == ONK_RUNNING) {
+            while (rt->busy)
+                pthread_cond_wait(&rt->main_cv, &rt->sync);
+            rc = rt->result;
+        }
+        rt->busy = 0;
+        if (rc != ONK_YIELD) break;
+        budget = rt->budget; /* the instants still to run */
     }
-    rt->busy = 0;
     pthread_mutex_unlock(&rt->sync);
     onk_out_sync(rt);
     return rc;
@@ -418,14 +453,6 @@ static int run_free(onk_rt *rt)
     else if (rc == ONK_RUNNING) rc = all_main ? ONK_EXIT_DONE : duration_code(rt);
     else if (rc >= 128) rc = signal_code(rt);
     return rc;
-}
-
-void onk_rt_request_stop(onk_rt *rt, int code)
-{
-    int expected = 0;
-    atomic_compare_exchange_strong(&rt->ext_stop, &expected, code);
-    onk_request_stop(rt, code); /* the free run's threads */
-    if (rt->sync_ok) sem_post(&rt->doorbell);
 }
 
 int onk_rt_run(onk_rt *rt)

@@ -11,6 +11,7 @@
 #define ONK_INTERNAL_H
 
 #include "onika.h"
+#include "onk_ring.h"
 
 #include <pthread.h>
 #include <semaphore.h>
@@ -55,6 +56,14 @@ typedef struct {
     uint32_t divisor;               /* 1: every tick; 0: aperiodic; else N    */
     int critical;
 } onk_run;
+
+/* What a control thread publishes of a task for the operator (OPERATOR,
+ * onk_rt_task_status): relaxed atomics, each written by the task's thread. */
+typedef struct {
+    _Atomic int state;              /* onk_task_state (every change)          */
+    _Atomic uint64_t cycles;        /* at the end of each of its ticks        */
+    _Atomic uint64_t timed, last_ns, max_ns, sum_ns, overruns; /* timed Cycles */
+} onk_task_pub;
 
 /* Mutable data of one task. */
 typedef struct onk_task_rt {
@@ -107,6 +116,11 @@ typedef struct onk_task_rt {
                                        task's period                          */
     uint64_t cycle_max_ns;          /* real time: longest Cycle               */
     int32_t *log_steps;             /* [n_subsystems] a row of its run log   */
+    onk_task_pub pub;               /* for the operator                       */
+    uint32_t *pend_n;               /* [n_modifiers] values of an operator's
+                                       SET kept for the next On (0: none), or
+                                       NULL without an operator              */
+    uint32_t n_pend;                /* slots with a kept SET                  */
 } onk_task_rt;
 
 /* What a dynamic switch from job `from` to job `to` touches (with an
@@ -235,6 +249,16 @@ typedef struct onk_ss_rt {
     int exit_rc;                    /* sync: why (ONK_EXIT_DONE when its steps
                                        completed, ONK_STOPPED, or a code)     */
 
+    /* the operator (onk_op.c): commands queued by onk_rt_command (ring of
+     * onk_op_slot, single consumer: this thread), actions to replay */
+    ring cmdq;
+    int cmdq_ok;
+    const onk_replay_item *rp, *rp_end; /* replayed actions not applied yet */
+    int waiting;                    /* holding for the operator's clear       */
+    _Atomic uint64_t pub_tick;      /* published: ticks run                   */
+    _Atomic int pub_done, pub_waiting;
+    _Atomic uint64_t pub_lat_n, pub_lat_sum, pub_lat_max, pub_overruns;
+
     /* real-time statistics of this subsystem's ticks */
     uint32_t *hist;                 /* [ONK_HIST_BINS + 1] lateness, 1 us bins */
     uint64_t lat_n, lat_sum_ns, lat_max_ns; /* lateness samples, sum, max    */
@@ -322,6 +346,20 @@ struct onk_rt {
     pthread_t wd_thread;            /* the monitor thread                      */
     int wd_ok;                      /* started (joined at shutdown)            */
     atomic_int wd_quit;             /* the monitor thread must exit            */
+
+    /* the operator (onk_op.c) */
+    int ops;                        /* command queues exist (onk_op_prepare)  */
+    ring gq;                        /* the program's commands (pause, ...)    */
+    _Atomic uint64_t gq_pushed;     /* commands published in gq               */
+    uint64_t gq_taken;              /* commands taken (the calling thread)    */
+    atomic_int paused;              /* no instant starts                      */
+    uint64_t step_left;             /* STEP: instants still to run            */
+    int stepping;                   /* a STEP's result is owed                */
+    onk_cmd_result step_res;        /* its result, sent after the last one    */
+    double *mod_pending;            /* like mod_values: kept SET values       */
+    onk_replay_item *replay;        /* [n_replay] actions to replay, sorted   */
+    uint32_t n_replay;
+    const onk_replay_item *grp, *grp_end; /* the program's, not applied yet  */
 
     int started;                    /* onk_rt_start called                    */
     int shut;                       /* onk_rt_shutdown done                   */

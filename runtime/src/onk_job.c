@@ -5,6 +5,7 @@
  * and the timeout), and the switch to the next step in both modes.
  */
 #include "onk_job.h"
+#include "onk_op.h"
 #include "onk_say.h"
 #include "onk_task.h"
 
@@ -307,6 +308,8 @@ int onk_ss_tick(onk_rt *rt, onk_ss_rt *ss)
         rc = static_reconfigure(rt, ss);
         if (rc != ONK_RUNNING) goto out;
     }
+    /* The operator's commands, at this tick boundary (the job as it now is). */
+    if (rt->ops) onk_op_tick(rt, ss);
     const onk_job *job = onk_cur_job(ss);
 
     /* Job control, policy CLEAR: try to clear suspended tasks (none in
@@ -325,7 +328,7 @@ int onk_ss_tick(onk_rt *rt, onk_ss_rt *ss)
      * job is incomplete (its outputs are stale), so, as in a
      * reconfiguration tick, only critical tasks cycle and they see the
      * reconfiguring flag (the robot interface holds the arm still). */
-    if (job->on_error == ONK_ON_ERROR_CLEAR && !ss->in_reconfig && ss->n_err) {
+    if (job->on_error != ONK_ON_ERROR_FAIL && !ss->in_reconfig && ss->n_err) {
         FOR_INIT_ORDER(rt, ts, ss) {
             if (!ss->in_hold && ss->need[onk_task_index(rt, ts)] && ts->state == ONK_TS_ERROR) {
                 ss->in_hold = 1;
@@ -333,6 +336,9 @@ int onk_ss_tick(onk_rt *rt, onk_ss_rt *ss)
             }
         }
     }
+    /* Policy WAIT: the operator's reaction time is not the job's. */
+    if (ss->in_hold && job->on_error == ONK_ON_ERROR_WAIT) ss->job_start_tick++;
+    if (ss->waiting && !ss->n_err) ss->waiting = 0;
 
     /* Cycles: copy-in, Cycle, copy-out, in init order, over the tasks that
      * are ON (a task may leave ON during the pass, none can enter it). */
@@ -381,6 +387,13 @@ int onk_ss_tick(onk_rt *rt, onk_ss_rt *ss)
                 rc = job_failed(rt, ss, why);
                 goto out;
             }
+            if (job->on_error == ONK_ON_ERROR_WAIT && ts->state == ONK_TS_ERROR) {
+                ss->waiting = 1;
+                onk_ss_say(rt->err, ss, "job %s waits for the operator (on_error: wait): task %s is suspended; "
+                           "%s\n", job->name, ts->def->name, rt->sink.result
+                           ? "clear it once the problem is fixed (onika ctl SOCKET clear TASK), or stop the program"
+                           : "this program has no operator endpoint (start it with --serve): stop it with Ctrl-C");
+            }
         }
     }
 
@@ -407,5 +420,6 @@ out:
         atomic_fetch_sub(&rt->reconfiguring, 1);
     }
     ss->tick++;
+    if (rt->ops) onk_op_publish(rt, ss); /* for the operator's status */
     return rc;
 }

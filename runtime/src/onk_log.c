@@ -38,9 +38,7 @@
 #include <unistd.h>
 
 static char *dupstr(const char *s) { return s ? strdup(s) : NULL; }
-
 static uint64_t mono_ms(void) { return onk_mono_ns() / 1000000u; }
-
 /* ---- CSV ----------------------------------------------------------------- */
 
 /* Write out what is formatted.  A write that fails (a full disk) leaves
@@ -192,7 +190,7 @@ static size_t row_text_max(const onk_runlog *l)
 
 /* Append a record of `size` bytes to the growing array *arr (the log's
  * thread keeps every note for the metadata).  0, or -1 when out of memory. */
-static int keep(void *arr, size_t *n, size_t *cap, const void *rec, size_t size)
+int onk_log_keep(void *arr, size_t *n, size_t *cap, const void *rec, size_t size)
 {
     void **a = arr;
     if (*n == *cap) {
@@ -219,14 +217,15 @@ static int drain(onk_runlog *l)
         any = 1;
     }
     if (l->n_out) out_write(l);
-    while ((rec = onk_ring_peek(&l->trans)) && keep(&l->tl, &l->n_tl, &l->cap_tl, rec, sizeof(trans_rec)) == 0) {
+    while ((rec = onk_ring_peek(&l->trans)) && onk_log_keep(&l->tl, &l->n_tl, &l->cap_tl, rec, sizeof(trans_rec)) == 0) {
         onk_ring_pop(&l->trans);
         l->dirty = any = 1;
     }
-    while ((rec = onk_ring_peek(&l->msgs)) && keep(&l->ml, &l->n_ml, &l->cap_ml, rec, sizeof(msg_rec)) == 0) {
+    while ((rec = onk_ring_peek(&l->msgs)) && onk_log_keep(&l->ml, &l->n_ml, &l->cap_ml, rec, sizeof(msg_rec)) == 0) {
         onk_ring_pop(&l->msgs);
         l->dirty = any = 1;
     }
+    if (onk_logops_take(l)) l->dirty = any = 1;
     return any;
 }
 
@@ -275,6 +274,7 @@ static void free_log(onk_runlog *l)
     free(l->msgs.slots);
     free(l->tl);
     free(l->ml);
+    onk_logops_free(l);
     free(l->out);
     for (uint32_t i = 0; l->spec.cols && i < l->spec.n_cols; i++) {
         free((char *)l->spec.cols[i].var);
@@ -443,7 +443,7 @@ onk_runlog *onk_runlog_open(const onk_logspec *spec, char *why, size_t n)
     while (cap < 65536 && (uint64_t)cap * 2 * (l->row_bytes + 8) <= ROW_RING_BYTES) cap *= 2;
     l->out = malloc(OUTBUF + 2 * row_text_max(l));
     if (!l->out || onk_ring_init(&l->rows, l->row_bytes, cap) || onk_ring_init(&l->trans, sizeof(trans_rec), TRANS_CAP) ||
-        onk_ring_init(&l->msgs, sizeof(msg_rec), MSG_CAP))
+        onk_ring_init(&l->msgs, sizeof(msg_rec), MSG_CAP) || onk_logops_init(l))
         goto oom;
     int regular = 0;
     l->fd = onk_log_open_file(spec->path, spec->allow_special, &regular, why, n);
@@ -507,7 +507,9 @@ void onk_runlog_row(onk_runlog *l, uint64_t t_ns, uint64_t cycle, const int32_t 
 void onk_runlog_note(onk_runlog *l, const onk_note *note)
 {
     uint64_t pos;
-    if (note->kind == ONK_NOTE_TRANSITION) {
+    if (note->kind == ONK_NOTE_OPERATOR) {
+        onk_logops_note(l, note);
+    } else if (note->kind == ONK_NOTE_TRANSITION) {
         trans_rec *t = (trans_rec *)claim(l, &l->trans, &pos);
         if (!t) { atomic_fetch_add(&l->lost_notes, 1); return; }
         *t = (trans_rec){ note->subsystem, note->from, note->to, note->tick, note->t_ns };

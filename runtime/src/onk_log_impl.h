@@ -37,6 +37,13 @@ typedef struct {
     char text[MSG_TEXT];
 } msg_rec;
 
+/* An operator's action (onk_logops.c). */
+#define OPS_CAP 64u
+typedef struct {
+    onk_cmd_result r;
+    char text[ONK_WHY_MAX + 64];
+} op_rec;
+
 struct onk_runlog {
     onk_logspec spec;            /* copied; cols, consts, mods owned         */
     char *csv_path, *json_path, *tmp_path;
@@ -45,12 +52,13 @@ struct onk_runlog {
     uint32_t *col_pos;           /* [n_cols] each column's bytes in a row    */
     span *spans;                 /* gather list: base -> row data            */
     uint32_t n_spans;
-    ring rows, trans, msgs;
+    ring rows, trans, msgs, ops;
     _Atomic uint64_t dropped, first_dropped; /* rows dropped (real time)     */
     _Atomic uint64_t lost_notes;
     /* the log's thread only */
     trans_rec *tl;  size_t n_tl, cap_tl;   /* every transition so far       */
     msg_rec *ml;    size_t n_ml, cap_ml;   /* every message so far          */
+    op_rec *ol;     size_t n_ol, cap_ol;   /* every operator action so far  */
     uint64_t rows_written, last_cycle;
     int dirty;                   /* notes since the metadata was written     */
     int no_meta;                 /* the CSV is not a regular file: no metadata */
@@ -100,5 +108,15 @@ static inline const char *onk_log_step_name(const onk_program *p, uint32_t s, in
 /* The metadata file, written aside and renamed over the old one (final:
  * the log is closed). */
 void onk_logmeta_write(onk_runlog *l, int final);
+
+/* onk_logops.c: the operator's actions (ring `ops`, list `ol`). */
+int onk_logops_init(onk_runlog *l);
+void onk_logops_free(onk_runlog *l);
+void onk_logops_note(onk_runlog *l, const onk_note *note);   /* any thread */
+int onk_logops_take(onk_runlog *l);                          /* log thread */
+void onk_logops_write(onk_runlog *l, FILE *f);               /* metadata   */
+void onk_log_jstr(FILE *f, const char *s);   /* onk_logmeta.c: JSON string */
+void onk_log_jnum(FILE *f, double x);        /* and number                 */
+int onk_log_keep(void *arr, size_t *n, size_t *cap, const void *rec, size_t size);
 
 #endif

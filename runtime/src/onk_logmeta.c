@@ -16,7 +16,7 @@
 
 /* ---- the metadata file ------------------------------------------------------ */
 
-static void jstr(FILE *f, const char *s)
+void onk_log_jstr(FILE *f, const char *s)
 {
     if (!s) { fputs("null", f); return; }
     fputc('"', f);
@@ -30,7 +30,7 @@ static void jstr(FILE *f, const char *s)
     fputc('"', f);
 }
 
-static void jnum(FILE *f, double x)
+void onk_log_jnum(FILE *f, double x)
 {
     if (isfinite(x)) fprintf(f, "%.17g", x);
     else fputs("null", f);
@@ -45,7 +45,7 @@ static void jvalue(FILE *f, onk_type t, const void *p, uint32_t i)
     } else if (t == ONK_BOOL) {
         fputs(onk_elem_as_double(t, p, i) != 0 ? "true" : "false", f);
     } else {
-        jnum(f, onk_elem_as_double(t, p, i));
+        onk_log_jnum(f, onk_elem_as_double(t, p, i));
     }
 }
 
@@ -54,7 +54,7 @@ static void write_columns(onk_runlog *l, FILE *f)
     fputs("  \"columns\": [\n    {\"name\": \"time\", \"unit\": \"s\"},\n    {\"name\": \"cycle\", \"unit\": null}", f);
     for (uint32_t s = 0; s < l->n_ss; s++) {
         fprintf(f, ",\n    {\"name\": \"job[%s]\", \"subsystem\": ", l->spec.prog->subsystems[s].name);
-        jstr(f, l->spec.prog->subsystems[s].name);
+        onk_log_jstr(f, l->spec.prog->subsystems[s].name);
         fputs(", \"unit\": null}", f);
     }
     char name[256];
@@ -62,16 +62,16 @@ static void write_columns(onk_runlog *l, FILE *f)
         const onk_logcol *c = &l->spec.cols[i];
         onk_logcol_name(c, name, sizeof name);
         fputs(",\n    {\"name\": ", f);
-        jstr(f, name);
+        onk_log_jstr(f, name);
         fputs(", \"variable\": ", f);
-        jstr(f, c->var);
+        onk_log_jstr(f, c->var);
         fputs(", \"element\": ", f);
         if (c->elem < 0) fputs("null", f);
         else fprintf(f, "%d", c->elem);
         fputs(", \"element_name\": ", f);
-        jstr(f, c->elem_name);
+        onk_log_jstr(f, c->elem_name);
         fprintf(f, ", \"type\": \"%s\", \"unit\": ", onk_type_name(c->type));
-        jstr(f, c->unit && c->unit[0] ? c->unit : NULL);
+        onk_log_jstr(f, c->unit && c->unit[0] ? c->unit : NULL);
         fputc('}', f);
     }
     fputs("\n  ],\n", f);
@@ -83,9 +83,9 @@ static void write_constants(onk_runlog *l, FILE *f)
     for (uint32_t i = 0; i < l->spec.n_consts; i++) {
         const onk_logconst *c = &l->spec.consts[i];
         fputs(i ? ",\n    {\"variable\": " : "\n    {\"variable\": ", f);
-        jstr(f, c->var);
+        onk_log_jstr(f, c->var);
         fprintf(f, ", \"type\": \"%s\", \"unit\": ", onk_type_name(c->type));
-        jstr(f, c->unit && c->unit[0] ? c->unit : NULL);
+        onk_log_jstr(f, c->unit && c->unit[0] ? c->unit : NULL);
         fputs(", \"value\": ", f);
         if (c->vector) fputc('[', f);
         for (uint32_t e = 0; e < c->count; e++) {
@@ -97,7 +97,7 @@ static void write_constants(onk_runlog *l, FILE *f)
             fputs(", \"element_names\": [", f);
             for (uint32_t e = 0; e < c->count; e++) {
                 if (e) fputs(", ", f);
-                jstr(f, c->elem_names[e]);
+                onk_log_jstr(f, c->elem_names[e]);
             }
             fputc(']', f);
         }
@@ -108,21 +108,21 @@ static void write_constants(onk_runlog *l, FILE *f)
     for (uint32_t i = 0; i < l->spec.n_mods; i++) {
         const onk_logmod *m = &l->spec.mods[i];
         fputs(i ? ",\n    {\"task\": " : "\n    {\"task\": ", f);
-        jstr(f, m->task);
+        onk_log_jstr(f, m->task);
         fputs(", \"modifier\": ", f);
-        jstr(f, m->name);
+        onk_log_jstr(f, m->name);
         fputs(", \"unit\": ", f);
-        jstr(f, m->unit && m->unit[0] ? m->unit : NULL);
+        onk_log_jstr(f, m->unit && m->unit[0] ? m->unit : NULL);
         fputs(", \"value\": ", f);
         if (m->text) {
-            jstr(f, m->text);
+            onk_log_jstr(f, m->text);
         } else if (m->count == 1) {
-            jnum(f, m->values[0]);
+            onk_log_jnum(f, m->values[0]);
         } else {
             fputc('[', f);
             for (uint32_t e = 0; e < m->count; e++) {
                 if (e) fputs(", ", f);
-                jnum(f, m->values[e]);
+                onk_log_jnum(f, m->values[e]);
             }
             fputc(']', f);
         }
@@ -138,11 +138,11 @@ static void write_notes(onk_runlog *l, FILE *f)
     for (size_t i = 0; i < l->n_tl; i++) {
         const trans_rec *t = &l->tl[i];
         fputs(i ? ",\n    {\"subsystem\": " : "\n    {\"subsystem\": ", f);
-        jstr(f, p->subsystems[t->subsystem].name);
+        onk_log_jstr(f, p->subsystems[t->subsystem].name);
         fprintf(f, ", \"time\": %.6f, \"cycle\": %llu, \"from\": ", onk_ns_to_s(t->t_ns), (unsigned long long)t->tick);
-        jstr(f, onk_log_step_name(p, t->subsystem, t->from));
+        onk_log_jstr(f, onk_log_step_name(p, t->subsystem, t->from));
         fputs(", \"to\": ", f);
-        jstr(f, onk_log_step_name(p, t->subsystem, t->to));
+        onk_log_jstr(f, onk_log_step_name(p, t->subsystem, t->to));
         fputc('}', f);
     }
     fputs(l->n_tl ? "\n  ],\n" : "],\n", f);
@@ -150,13 +150,13 @@ static void write_notes(onk_runlog *l, FILE *f)
     for (size_t i = 0; i < l->n_ml; i++) {
         const msg_rec *m = &l->ml[i];
         fputs(i ? ",\n    {\"subsystem\": " : "\n    {\"subsystem\": ", f);
-        jstr(f, p->subsystems[m->subsystem].name);
+        onk_log_jstr(f, p->subsystems[m->subsystem].name);
         fprintf(f, ", \"time\": %.6f, \"cycle\": %llu, \"text\": ", onk_ns_to_s(m->t_ns), (unsigned long long)m->tick);
-        jstr(f, m->text);
+        onk_log_jstr(f, m->text);
         fputc('}', f);
     }
     fputs(l->n_ml ? "\n  ],\n" : "],\n", f);
-    fputs("  \"operator_actions\": [],\n", f);
+    onk_logops_write(l, f);
 }
 
 /* The whole metadata file, written aside and renamed over the old one. */
@@ -197,34 +197,34 @@ void onk_logmeta_write(onk_runlog *l, int final)
     }
     fputs("{\n  \"format\": \"onika run log 1\",\n  \"csv\": ", f);
     const char *base = strrchr(l->csv_path, '/');
-    jstr(f, base ? base + 1 : l->csv_path);
+    onk_log_jstr(f, base ? base + 1 : l->csv_path);
     fputs(",\n  \"written_by\": ", f);
-    jstr(f, l->spec.writer);
+    onk_log_jstr(f, l->spec.writer);
     fputs(",\n  \"application\": ", f);
-    jstr(f, p->name);
+    onk_log_jstr(f, p->name);
     fputs(",\n  \"sources\": [", f);
     for (uint32_t i = 0; i < p->n_sources; i++) {
         fputs(i ? ",\n    {\"path\": " : "\n    {\"path\": ", f);
-        jstr(f, p->sources[i].path);
+        onk_log_jstr(f, p->sources[i].path);
         fputs(", \"sha256\": ", f);
-        jstr(f, p->sources[i].sha256);
+        onk_log_jstr(f, p->sources[i].sha256);
         fputc('}', f);
     }
     fputs(p->n_sources ? "\n  ],\n" : "],\n", f);
     fputs("  \"mode\": ", f);
-    jstr(f, l->spec.mode);
+    onk_log_jstr(f, l->spec.mode);
     fputs(",\n  \"clock\": ", f);
-    jstr(f, l->spec.clock);
+    onk_log_jstr(f, l->spec.clock);
     fputs(",\n  \"subsystems\": [", f);
     for (uint32_t s = 0; s < l->n_ss; s++) {
         const onk_subsystem *d = &p->subsystems[s];
         fputs(s ? ",\n    {\"name\": " : "\n    {\"name\": ", f);
-        jstr(f, d->name);
+        onk_log_jstr(f, d->name);
         fprintf(f, ", \"base_tick_s\": %.9g, \"base_tick_ns\": %llu, \"service\": %s, \"steps\": [", onk_ns_to_s(d->tick_ns),
                 (unsigned long long)d->tick_ns, d->service ? "true" : "false");
         for (uint32_t k = 0; k < d->n_steps; k++) {
             if (k) fputs(", ", f);
-            jstr(f, d->jobs[d->steps[k].job].name);
+            onk_log_jstr(f, d->jobs[d->steps[k].job].name);
         }
         fputs("]}", f);
     }
@@ -239,7 +239,7 @@ void onk_logmeta_write(onk_runlog *l, int final)
     fprintf(f, "  \"lost_notes\": %llu,\n", (unsigned long long)atomic_load(&l->lost_notes));
     if (l->write_failed) {
         fputs("  \"write_error\": ", f);
-        jstr(f, strerror(l->write_errno));
+        onk_log_jstr(f, strerror(l->write_errno));
         fprintf(f, ",\n  \"incomplete_from_row\": %llu,\n", (unsigned long long)l->failed_at);
     }
     if (l->ended) {
@@ -247,7 +247,7 @@ void onk_logmeta_write(onk_runlog *l, int final)
         if (l->exit_code >= 0) fprintf(f, "%d", l->exit_code);
         else fputs("null", f);
         fputs(", \"reason\": ", f);
-        jstr(f, l->reason);
+        onk_log_jstr(f, l->reason);
         fprintf(f, ", \"time\": %.6f", isfinite(l->end_s) ? l->end_s : 0.0);
         fputs("},\n", f);
     }

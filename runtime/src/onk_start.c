@@ -3,6 +3,7 @@
  * CHECKS: the creation of the tasks and the lengths checked right after
  * it) and the inspection functions of the STEP API.
  */
+#include "onk_op.h"
 #include "onk_exec.h"
 #include "onk_job.h"
 #include "onk_say.h"
@@ -76,6 +77,10 @@ int onk_rt_start(onk_rt *rt)
     const onk_program *p = rt->prog;
     rt->started = 1;
     rt->shut = 0;
+    if (onk_op_prepare(rt)) { /* the operator's queues, before any thread */
+        fprintf(rt->err, "onika: out of memory for the operator's command queues\n");
+        return ONK_EXIT_STARTUP;
+    }
     onk_watchdog_start(rt); /* Init may hang too */
     int dynamic = rt->cfg.mode == ONK_MODE_DYNAMIC;
     /* What to create: static = first job's tasks; dynamic = union of jobs. */
@@ -143,7 +148,7 @@ onk_task_state onk_rt_task_state(const onk_rt *rt, uint32_t task) { return rt->t
 const onk_ctx *onk_rt_task_ctx(const onk_rt *rt, uint32_t task) { return &rt->tasks[task].ctx; }
 /* No lock: for single-threaded inspection between steps. */
 const void *onk_rt_var(const onk_rt *rt, uint32_t var) { return rt->global + rt->prog->vars[var].offset; }
-uint32_t onk_rt_var_count(const onk_rt *rt, uint32_t var) { return rt->var_count[var]; }
+uint32_t onk_rt_var_count(const onk_rt *rt, uint32_t var) { return __atomic_load_n(&rt->var_count[var], __ATOMIC_RELAXED); }
 uint64_t onk_rt_ticks(const onk_rt *rt, uint32_t subsystem) { return rt->ss[subsystem].tick; }
 int32_t onk_rt_step_index(const onk_rt *rt, uint32_t subsystem) { return (int32_t)rt->ss[subsystem].step; }
 uint64_t onk_rt_cycles(const onk_rt *rt, uint32_t task) { return rt->tasks[task].cycles; }

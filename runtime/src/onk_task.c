@@ -75,6 +75,7 @@ static void set_state(onk_rt *rt, onk_task_rt *ts, onk_task_state st)
     if (st == ONK_TS_ERROR) ss->n_err++;
     ts->state = st;
     ss->on_dirty = 1;
+    atomic_store_explicit(&ts->pub.state, (int)st, memory_order_relaxed); /* for the operator */
 }
 
 /* The task entered ERROR: job control is told at the end of the tick. */
@@ -92,13 +93,30 @@ uint64_t onk_period_ns(const onk_rt *rt, const onk_task_rt *ts)
     return rt->prog->subsystems[ts->def->subsystem].tick_ns * (ts->def->divisor ? ts->def->divisor : 1);
 }
 
-/* A Cycle in real time: timed, and an overrun reported. */
+/* A timed Cycle, for the operator's status (relaxed stores: only this
+ * thread writes them). */
+static void publish_time(onk_task_rt *ts, uint64_t d)
+{
+    onk_task_pub *pb = &ts->pub;
+    atomic_store_explicit(&pb->timed, atomic_load_explicit(&pb->timed, memory_order_relaxed) + 1, memory_order_relaxed);
+    atomic_store_explicit(&pb->last_ns, d, memory_order_relaxed);
+    atomic_store_explicit(&pb->sum_ns, atomic_load_explicit(&pb->sum_ns, memory_order_relaxed) + d,
+                          memory_order_relaxed);
+    if (d > atomic_load_explicit(&pb->max_ns, memory_order_relaxed))
+        atomic_store_explicit(&pb->max_ns, d, memory_order_relaxed);
+}
+
+/* A Cycle in real time (or with the observer's timing): timed; in real
+ * time an overrun is reported. */
 static __attribute__((noinline)) int call_timed(onk_rt *rt, onk_task_rt *ts, onk_fn f)
 {
     uint64_t t0 = onk_mono_ns();
     int rc = onk_call_marked(ts, ONK_R_CYCLE, f);
     uint64_t d = onk_mono_ns() - t0, per = onk_period_ns(rt, ts);
+    publish_time(ts, d);
+    if (!rt->cfg.realtime) return rc;
     if (d > ts->cycle_max_ns) ts->cycle_max_ns = d;
+    if (d > per) atomic_store_explicit(&ts->pub.overruns, ts->overruns + 1, memory_order_relaxed);
     if (d > per && ts->overruns++ == 0)
         onk_ss_say(rt->err, &rt->ss[ts->def->subsystem],
                "task %s: overrun: its Cycle took %.3f ms, longer than its period %.3f ms (the count is "
@@ -115,7 +133,7 @@ static inline int call_fn(onk_rt *rt, onk_task_rt *ts, int r, onk_fn f)
 {
     if (rt->cfg.trace && r != ONK_R_CYCLE) trace_call(rt, ts, r);
     if (!f) return r == ONK_R_ERROR ? ONK_ERR : ONK_OK;
-    if (r == ONK_R_CYCLE && rt->cfg.realtime) return call_timed(rt, ts, f);
+    if (r == ONK_R_CYCLE && (rt->cfg.realtime || rt->sink.timing)) return call_timed(rt, ts, f);
     return onk_call_marked(ts, r, f);
 }
 
@@ -186,7 +204,7 @@ static void set_copy_bytes(onk_rt *rt, onk_task_rt *ts)
     /* the cycle pass's view of the task */
     onk_run *r = &ts->run;
     r->ts = ts;
-    r->cycle = rt->cfg.realtime ? NULL : ts->def->module->cycle;
+    r->cycle = rt->cfg.realtime || rt->sink.timing ? NULL : ts->def->module->cycle;
     r->in = ts->copies + ts->list_start[ONK_L_CYC_IN];
     r->in_end = r->in + ts->list_len[ONK_L_CYC_IN];
     r->out = ts->copies + ts->list_start[ONK_L_CYC_OUT];
@@ -281,7 +299,7 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
             return -1;
         }
         ts->port_len[i] = (uint32_t)n;
-        rt->var_count[v] = (uint32_t)n;
+        __atomic_store_n(&rt->var_count[v], (uint32_t)n, __ATOMIC_RELAXED); /* the operator reads it */
     }
     for (uint32_t i = 0; i < tk->n_modifiers; i++) {
         const onk_modifier *md = &tk->modifiers[i];
@@ -342,7 +360,7 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
             return -1;
         }
         ts->port_len[i] = (uint32_t)n;
-        rt->var_count[tk->ports[i].var] = (uint32_t)n;
+        __atomic_store_n(&rt->var_count[tk->ports[i].var], (uint32_t)n, __ATOMIC_RELAXED);
     }
     set_copy_bytes(rt, ts);
     xfer(rt, ts, ONK_L_INIT_OUT);
@@ -361,9 +379,23 @@ int onk_task_create(onk_rt *rt, uint32_t t)
     return r;
 }
 
+/* The operator's SET values kept for this On (onk_op.c), now written. */
+static void take_pending(onk_rt *rt, onk_task_rt *ts)
+{
+    for (uint32_t m = 0; m < ts->def->n_modifiers; m++) {
+        if (!ts->pend_n[m]) continue;
+        double *slot = (double *)ts->mod_ptr[m];
+        memcpy(slot, rt->mod_pending + (slot - rt->mod_values), ts->def->modifiers[m].count * sizeof *slot);
+        ts->mod_given[m] = ts->pend_n[m];
+        ts->pend_n[m] = 0;
+    }
+    ts->n_pend = 0;
+}
+
 void onk_task_on(onk_rt *rt, onk_task_rt *ts)
 {
     if (ts->state != ONK_TS_CREATED && ts->state != ONK_TS_OFF) return;
+    if (ts->n_pend) take_pending(rt, ts);
     set_time(rt, ts);
     copy_in(rt, ts, ONK_L_CYC_IN, rt->table_shared);
     set_state(rt, ts, ONK_TS_ON);

@@ -150,10 +150,10 @@ def build_harness(build: Path, n_switches: int) -> tuple[Path, dict]:
         src = build / "gen" / f"{name}.c"
         jobs.append(([CC, *C_FLAGS, *includes, f"-Dmain=onk_main_{name}", f"-Donk_generated_program={name}",
                       "-c", str(src), "-o", str(obj / f"{name}.o")], obj / f"{name}.o", [src, hdr]))
-    for src in ("harness.c", "hand_loops.c"):
+    for src in ("harness.c", "hand_loops.c", "op_client.c"):
         s = BENCH / "harness" / src
         jobs.append(([CC, *C_FLAGS, "-Wno-missing-field-initializers", *includes, "-I", str(hdir), "-c", str(s),
-                      "-o", str(obj / (src + ".o"))], obj / (src + ".o"), [s, hdr, hdir / "progs.h"]))
+                      "-o", str(obj / (src + ".o"))], obj / (src + ".o"), [s, hdr, hdir / "progs.h", BENCH / "harness" / "op_client.h"]))
     stale_jobs = [(cmd, o) for cmd, o, deps in jobs if stale(o, deps)]
     if os.environ.get("BENCH_VERBOSE"):
         log("bench: compiling " + " ".join(o.name for _, o in stale_jobs))
@@ -163,7 +163,7 @@ def build_harness(build: Path, n_switches: int) -> tuple[Path, dict]:
         list(ex.map(lambda j: run(j[0]), stale_jobs))
     exe = hdir / "harness"
     objs = [str(o) for _, o, _ in jobs]
-    run([CXX, "-o", str(exe), *objs, str(lib), *libs, *pkg_config(pkgs, "--libs"), "-lpthread", "-lm",
+    run([CXX, "-o", str(exe), *objs, str(lib), *libs, *pkg_config(pkgs, "--libs"), "-ljansson", "-lpthread", "-lm",
          *[f"-Wl,--wrap={w}" for w in WRAPPED]])
     log(f"bench: built {exe.relative_to(ROOT)} ({len(stale_jobs)} compiler runs, {time.perf_counter() - t0:.1f} s)")
     return exe, tasks
@@ -410,6 +410,51 @@ def fig4(exe, q):
     detail("no goal on the absolute lateness: this machine has no real-time kernel")
 
 
+def fig7(exe, q):
+    """The operator's connection (issue 14): the same program through
+    onk_main, with --serve and a client (20 variables at 100 Hz, 10 sets a
+    second) against without --serve, alternately in one process."""
+    print("\n== 7. The operator's connection (a client subscribed to 20 variables at 100 Hz, 10 sets/s)", flush=True)
+    reps, n = (1, 300) if q else (12, 20000)
+    ra, rb = harness(exe, reps, n, ["serve:p_arm3", "main:p_arm3"])
+    check_rc(ra + rb)
+    for r in ra:
+        if not r["op"]["connected"]:
+            raise SystemExit("bench: figure 7: the client never connected to the program's socket")
+    sa, sb = samples(ra), samples(rb)
+    ma, mb = statistics.median(sa), statistics.median(sb)
+    figure("7a median tick, client attached vs no endpoint (arm3, MuJoCo, simulated clock)", ma / mb, 1.02)
+    detail(f"with the client: median {us(ma)}, p90 {us(pct(sa, 90))} ({len(sa)} ticks); "
+           f"without --serve: median {us(mb)}, p90 {us(pct(sb, 90))} ({len(sb)} ticks)")
+    ops = [r["op"] for r in ra]
+    detail(f"client: {ops[0]['vars']} variables, {sum(o['samples'] for o in ops)} samples received, "
+           f"{sum(o['dropped'] for o in ops)} dropped by the server, {sum(len(o['lat_ticks']) for o in ops)} sets "
+           f"answered, {sum(o['errors'] for o in ops)} errors")
+    detail_per_process(ra, rb)
+    # real time: lateness of every wake-up, the same pairing; the sets' latency
+    reps, n = (1, 100) if q else (6, 3000)
+    ra, rb = harness(exe, reps, n, ["rtserve:p_arm3", "rtmain:p_arm3"])
+    check_rc(ra + rb)
+    la = [x for r in ra for x in r["late"]]
+    lb = [x for r in rb for x in r["late"]]
+    pa, pb = pct(la, 99), pct(lb, 99)
+    figure("7b real-time p99 lateness, client attached vs no endpoint (arm3, 2 ms tick)", pa / pb, 1.10)
+    detail(f"with the client: p99 {us(pa)}, median {us(statistics.median(la))}, max {us(max(la))} ({len(la)} wake-ups); "
+           f"without: p99 {us(pb)}, median {us(statistics.median(lb))}, max {us(max(lb))} ({len(lb)})")
+    tick_ns = 2_000_000
+    wall = [w / tick_ns for r in ra for w in r["op"]["lat_wall_ns"]]
+    ticks = [x for r in ra for x in r["op"]["lat_ticks"]]
+    if not wall:
+        raise SystemExit("bench: figure 7c: no set was answered")
+    med, p99 = statistics.median(wall), pct(wall, 99)
+    figure("7c command latency, from the request sent to its reply (applied at a tick boundary), median ticks",
+           med, 2.0)
+    detail(f"median {med:.2f} ticks, p99 {p99:.2f} ticks of 2 ms ({len(wall)} sets); ticks from queued to applied: "
+           f"median {statistics.median(ticks):.0f}, p99 {pct(ticks, 99):.0f}, max {max(ticks)}")
+    detail("a set is applied at the start of the subsystem's next tick; its reply is sent after that, "
+           "so the time to the reply bounds the time to the first tick that sees it")
+
+
 def fig5(exe, q):
     reps, n = (1, 100) if q else (21, 5000)
     print("\n== 5. Simulated mode (steps per second)", flush=True)
@@ -499,7 +544,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="tiny sizes: checks that every benchmark works")
     ap.add_argument("--build", default=str(BENCH / "build"), help="build folder (default tests/bench/build)")
-    ap.add_argument("--only", default="123456", help="figures to run, e.g. 13")
+    ap.add_argument("--only", default="1234567", help="figures to run, e.g. 13")
     args = ap.parse_args(argv)
     build = Path(args.build).resolve()
     n_switches = 1000   # also in quick mode: the no-cycle-lost check is the point of figure 3
@@ -513,6 +558,7 @@ def main(argv=None) -> int:
     if "4" in args.only: fig4(exe, args.quick)
     if "5" in args.only: fig5(exe, args.quick)
     if "6" in args.only: fig6(build, args.quick)
+    if "7" in args.only: fig7(exe, args.quick)
     print(f"\n== Summary ({time.perf_counter() - t0:.0f} s{', quick: ratios not meaningful' if args.quick else ''})")
     for name, v, g, op in FIGURES:
         ok = v <= g if op == "<=" else v >= g

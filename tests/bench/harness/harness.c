@@ -13,6 +13,11 @@
  *                  simulated clock) for N ticks (--duration); N = 0: to the end
  *   step:PROG      the same, one onk_rt_step call per instant (STEP API)
  *   rt:PROG        the generated program with --realtime for N ticks
+ *   main:PROG      the generated program through onk_main_io (the front end
+ *                  too: options, signals), simulated clock, N ticks
+ *   serve:PROG     the same with --serve SOCKET and the operator's client of
+ *                  figure 7 attached (op_client.c)
+ *   rtmain:PROG, rtserve:PROG   the same two with --realtime
  *   sleep:NS       a bare clock_nanosleep(TIMER_ABSTIME) loop of period NS, N ticks
  *   hand:PLANT     hand-written loop: same module calls and copies (hand_loops.c)
  *   handchk:PLANT  the same, with the runtime's check of float outputs
@@ -46,6 +51,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "op_client.h"
 #include "progs.h" /* #define BENCH_PROGS X(p_cheap) X(p_arm3) ... (written by bench.py) */
 
 #define X(n) extern const onk_program n;
@@ -225,6 +231,44 @@ static void run_gen(const char *name, int kind, uint64_t n, gen_result *res, FIL
     fclose(err);
 }
 
+/* Through onk_main_io, as a user starts the program; serve: with the
+ * operator's endpoint and its client. */
+static const op_client_result *run_main(const char *name, int realtime, int serve, uint64_t n, gen_result *res)
+{
+    const onk_program *p = find_prog(name);
+    char dur[64], sock[128];
+    snprintf(dur, sizeof dur, "%.9f", (double)n * (double)p->subsystems[0].tick_ns / 1e9 - 1e-7);
+    snprintf(sock, sizeof sock, "/tmp/onika-bench-%d.sock", (int)getpid());
+    unlink(sock);
+    char *argv[10] = { "bench", "--duration", dur, NULL };
+    int argc = 3;
+    if (realtime) argv[argc++] = "--realtime";
+    if (serve) { argv[argc++] = "--serve"; argv[argc++] = sock; }
+    argv[argc] = NULL;
+    FILE *out = tmpfile(), *err = tmpfile();
+    reset_probes();
+    record_late = realtime;
+    if (serve) op_client_start(p, sock);
+    uint64_t t0 = now_ns();
+    res->rc = onk_main_io(p, argc, argv, out, err);
+    res->wall_ns = now_ns() - t0;
+    record_late = 0;
+    const op_client_result *c = serve ? op_client_stop() : NULL;
+    res->ticks = bench_n_stamps;
+    res->rtline[0] = 0;
+    rewind(err);
+    char line[512];
+    while (fgets(line, sizeof line, err))
+        if (strncmp(line, "onika: realtime: ", 17) == 0 && !res->rtline[0]) {
+            line[strcspn(line, "\n")] = 0;
+            for (char *ch = line; *ch; ch++) if (*ch == '"' || *ch == '\\') *ch = '\'';
+            snprintf(res->rtline, sizeof res->rtline, "%s", line + 17);
+        }
+    fclose(out);
+    fclose(err);
+    return c;
+}
+
 static uint64_t sleep_loop(uint64_t period, uint64_t n)
 {
     reset_probes();
@@ -274,6 +318,7 @@ int main(int argc, char **argv)
             memset(&g, 0, sizeof g);
             uint64_t marks[4096];
             uint64_t n_marks = 0;
+            const op_client_result *op = NULL;
             if (strncmp(spec, "gen:", 4) == 0 || strncmp(spec, "step:", 5) == 0 || strncmp(spec, "rt:", 3) == 0) {
                 int kind = spec[0] == 'g' ? 0 : spec[0] == 's' ? 1 : 2;
                 FILE *out = tmpfile(); /* the transition lines, "[t=..., cycle N] arm: a -> b" */
@@ -289,6 +334,10 @@ int main(int argc, char **argv)
                         marks[n_marks++] = strtoull(c + 6, NULL, 10);
                 }
                 fclose(out);
+            } else if (strncmp(spec, "main:", 5) == 0 || strncmp(spec, "serve:", 6) == 0 ||
+                       strncmp(spec, "rtmain:", 7) == 0 || strncmp(spec, "rtserve:", 8) == 0) {
+                int realtime = spec[0] == 'r', serve = strstr(spec, "serve:") != NULL;
+                op = run_main(arg, realtime, serve, n, &g);
             } else if (strncmp(spec, "sleep:", 6) == 0) {
                 g.wall_ns = sleep_loop(strtoull(arg, NULL, 10), n);
                 g.ticks = n;
@@ -319,6 +368,14 @@ int main(int argc, char **argv)
             print_u64s(f, "late", late, n_late);
             print_u64s(f, "marks", marks, n_marks);
             print_u64s(f, "cycles", g.cycles, g.n_cycles);
+            if (op) {
+                fprintf(f, ",\"op\":{\"connected\":%d,\"vars\":%u,\"samples\":%llu,\"dropped\":%llu,\"errors\":%llu",
+                        op->connected, op->n_vars, (unsigned long long)op->samples, (unsigned long long)op->dropped,
+                        (unsigned long long)op->errors);
+                print_u64s(f, "lat_ticks", op->lat_ticks, op->n_sets);
+                print_u64s(f, "lat_wall_ns", op->lat_wall_ns, op->n_sets);
+                fputc('}', f);
+            }
             fputs("}\n", f);
             fflush(f);
         }
