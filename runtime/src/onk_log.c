@@ -188,23 +188,6 @@ static size_t row_text_max(const onk_runlog *l)
 
 /* ---- the log's thread -------------------------------------------------------- */
 
-/* Append a record of `size` bytes to the growing array *arr (the log's
- * thread keeps every note for the metadata).  0, or -1 when out of memory. */
-int onk_log_keep(void *arr, size_t *n, size_t *cap, const void *rec, size_t size)
-{
-    void **a = arr;
-    if (*n == *cap) {
-        size_t c = *cap ? 2 * *cap : 64;
-        void *grown = realloc(*a, c * size);
-        if (!grown) return -1;
-        *a = grown;
-        *cap = c;
-    }
-    memcpy((uint8_t *)*a + *n * size, rec, size);
-    (*n)++;
-    return 0;
-}
-
 /* Everything in the rings now: rows formatted and written, notes kept. */
 static int drain(onk_runlog *l)
 {

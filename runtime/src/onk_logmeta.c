@@ -16,26 +16,6 @@
 
 /* ---- the metadata file ------------------------------------------------------ */
 
-void onk_log_jstr(FILE *f, const char *s)
-{
-    if (!s) { fputs("null", f); return; }
-    fputc('"', f);
-    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
-        if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
-        else if (*c == '\n') fputs("\\n", f);
-        else if (*c == '\t') fputs("\\t", f);
-        else if (*c < 0x20 || *c == 0x7f) fprintf(f, "\\u%04x", *c);
-        else fputc(*c, f);
-    }
-    fputc('"', f);
-}
-
-void onk_log_jnum(FILE *f, double x)
-{
-    if (isfinite(x)) fprintf(f, "%.17g", x);
-    else fputs("null", f);
-}
-
 static void jvalue(FILE *f, onk_type t, const void *p, uint32_t i)
 {
     if (t == ONK_I64) {

@@ -7,13 +7,58 @@
  *
  * The control threads put each action in a bounded lock-free ring (never
  * waiting: a full ring loses the action, counted as a lost note); the
- * log's thread keeps them all.
+ * log's thread keeps them all.  This file also holds the small JSON
+ * writers and the growing arrays that the log's thread uses.
  */
 #include "onk_log_impl.h"
 #include "onk_util.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* ---- helpers of the run log's thread (also onk_log.c's and onk_logmeta.c's) ---- */
+
+/* A JSON string and a JSON number (null when not finite). */
+void onk_log_jstr(FILE *f, const char *s)
+{
+    if (!s) { fputs("null", f); return; }
+    fputc('"', f);
+    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
+        if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
+        else if (*c == '\n') fputs("\\n", f);
+        else if (*c == '\t') fputs("\\t", f);
+        else if (*c < 0x20 || *c == 0x7f) fprintf(f, "\\u%04x", *c);
+        else fputc(*c, f);
+    }
+    fputc('"', f);
+}
+
+void onk_log_jnum(FILE *f, double x)
+{
+    if (isfinite(x)) fprintf(f, "%.17g", x);
+    else fputs("null", f);
+}
+
+/* Append a record of `size` bytes to the growing array *arr (the log's
+ * thread keeps every note for the metadata).  0, or -1 when out of memory. */
+int onk_log_keep(void *arr, size_t *n, size_t *cap, const void *rec, size_t size)
+{
+    void **a = arr;
+    if (*n == *cap) {
+        size_t c = *cap ? 2 * *cap : 64;
+        void *grown = realloc(*a, c * size);
+        if (!grown) return -1;
+        *a = grown;
+        *cap = c;
+    }
+    memcpy((uint8_t *)*a + *n * size, rec, size);
+    (*n)++;
+    return 0;
+}
+
+/* ---- the operator's actions ---------------------------------------------------- */
+
 
 int onk_logops_init(onk_runlog *l) { return onk_ring_init(&l->ops, sizeof(op_rec), OPS_CAP); }
 
