@@ -26,7 +26,7 @@ POBJS   := $(BUILD)/tobj/stamp_writer.o $(BUILD)/tobj/stamp_checker.o $(BUILD)/t
 TOBJS   += $(POBJS)
 TBIN    := $(BUILD)/onk_tests
 HDRS    := include/onika.h $(wildcard src/*.h)
-THDRS   := $(HDRS) tests/stub.h
+THDRS   := $(HDRS) tests/stub.h tests/test_op.inc
 
 .PHONY: all test asan-test tsan-test demo clean
 all: $(LIB)

@@ -502,13 +502,13 @@ int onk_op_wants_main(onk_rt *rt)
 int onk_op_between(onk_rt *rt)
 {
     if (!rt->ops) return ONK_RUNNING;
-    take_program_commands(rt);
-    if (rt->stepping && rt->step_left == 0) {
+    if (rt->stepping && rt->step_left == 0) { /* a step's instants have run */
         rt->stepping = 0;
         rt->step_res.tick = atomic_load_explicit(&rt->steps, memory_order_relaxed);
         rt->step_res.t_ns = rt->now_ns;
         deliver(rt, &rt->step_res, 1);
     }
+    take_program_commands(rt);
     while (atomic_load(&rt->paused) && rt->step_left == 0) {
         if (atomic_load(&onk_signal_received) || atomic_load_explicit(&rt->ext_stop, memory_order_relaxed))
             return ONK_STOPPED;

@@ -1538,6 +1538,8 @@ static void test_trace_shows_off_then_kill(void)
 
 /* ------------------------------------------------------------------ */
 
+#include "test_op.inc" /* the operator's commands (OPERATOR) */
+
 static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "init order respected, reverse-order shutdown", test_init_order_and_reverse_shutdown },
     { "in-const sees the producer's value", test_in_const_sees_producer },
@@ -1592,6 +1594,9 @@ static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "objects checked against symbolic lengths right after start-up", test_objects_checked_against_lengths_at_start_up },
     { "--trace: Off then Kill, in reverse init order", test_trace_shows_off_then_kill },
     { "more transitions than the ring holds: all written, in order", test_many_transitions_all_written_in_order },
+    { "operator: set, on, off, clear at tick boundaries; refusals", test_op_task_commands },
+    { "operator: pause, step, resume, stop between instants", test_op_program_commands },
+    { "operator: commands from another thread during a lockstep run", test_op_commands_while_running },
 };
 
 int main(void)
