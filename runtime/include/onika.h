@@ -1123,6 +1123,7 @@ typedef struct {
     int done;
     int waiting;               /* holding for the operator (on_error WAIT)   */
     uint64_t lat_n, lat_mean_ns, lat_max_ns, overruns; /* real time          */
+    uint64_t lat_p99_ns;       /* real time: from the lateness histogram     */
 } onk_ss_status;
 
 void onk_rt_task_status(const onk_rt *rt, uint32_t task, onk_task_status *st);

@@ -56,7 +56,8 @@ int onk_ss_wait(onk_rt *rt, onk_ss_rt *ss, uint64_t t_ns)
     int64_t late = ts_diff_ns(now, target);
     if (late < 0) late = 0;
     uint64_t bin = (uint64_t)late / 1000u;
-    ss->hist[bin < ONK_HIST_BINS ? bin : ONK_HIST_BINS]++;
+    uint32_t *h = &ss->hist[bin < ONK_HIST_BINS ? bin : ONK_HIST_BINS];
+    __atomic_store_n(h, *h + 1, __ATOMIC_RELAXED); /* the operator's status reads it from its thread */
     ss->lat_n++;
     ss->lat_sum_ns += (uint64_t)late;
     if ((uint64_t)late > ss->lat_max_ns) ss->lat_max_ns = (uint64_t)late;

@@ -551,6 +551,19 @@ void onk_rt_ss_status(const onk_rt *rt, uint32_t subsystem, onk_ss_status *st)
     st->lat_mean_ns = st->lat_n ? sum / st->lat_n : 0;
     st->lat_max_ns = atomic_load_explicit(&ss->pub_lat_max, memory_order_relaxed);
     st->overruns = atomic_load_explicit(&ss->pub_overruns, memory_order_relaxed);
+    /* p99 from the histogram (1 us bins), each bin read whole */
+    st->lat_p99_ns = 0;
+    if (rt->cfg.realtime && ss->hist) {
+        uint64_t n = 0, cum = 0;
+        for (uint32_t b = 0; b <= ONK_HIST_BINS; b++) n += __atomic_load_n(&ss->hist[b], __ATOMIC_RELAXED);
+        for (uint32_t b = 0; b <= ONK_HIST_BINS && n; b++) {
+            cum += __atomic_load_n(&ss->hist[b], __ATOMIC_RELAXED);
+            if (cum * 100 >= n * 99) {
+                st->lat_p99_ns = (uint64_t)(b + 1) * 1000u;
+                break;
+            }
+        }
+    }
 }
 
 uint64_t onk_rt_cycle(const onk_rt *rt) { return atomic_load_explicit(&rt->steps, memory_order_relaxed); }
