@@ -135,6 +135,15 @@ above its 'max'."""),
 A module descriptor's 'build: sources' lists C or C++ files, relative to the
 descriptor's folder, and each must exist (so must each file under
 'sources_outside'). Fix the name, or add the file."""),
+    Code("E027", "string or path modifier marked live", """
+'live: true' on a modifier says that the module reads it in every Cycle,
+so the operator's connection (onika attach, onika ctl ... set TASK.MOD V)
+may change it while the task is on, at the next tick boundary; a modifier
+that is not live changes at the task's next On. Only numeric and bool
+modifiers can be live: a string or a path is read once (a file opened in
+Init, a prefix matched against names) and the operator cannot set it at
+all; only --set changes it, before start-up. Remove 'live: true' from the
+modifier, or make it a number if the module really reads it every cycle."""),
     Code("E030", "two writers of one state variable", """
 No output may share a state variable with another output (seed 4.3.2): with
 two writers, the value in the table would depend on which task ran last.

@@ -71,7 +71,9 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
                              min=_num(m.get("min")), max=_num(m.get("max")), unit=_text(m.get("unit")),
                              object_type=m.get("object").value if m.get("object") else None,
                              summary=_text(m.get("summary")), pos=m.get("name").pos,
-                             object_pos=m.get("object").pos if m.get("object") else None))
+                             object_pos=m.get("object").pos if m.get("object") else None,
+                             live=bool(m.get("live").value) if m.get("live") else False,
+                             live_pos=m.key_pos("live") if m.get("live") else None))
     build = root.get("build")
 
     def strings(key: str) -> tuple[str, ...]:

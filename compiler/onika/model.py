@@ -86,6 +86,8 @@ class Modifier:
     pos: Pos                  # the name
     object_pos: Optional[Pos] = None  # the object type's name
     object_file: str = ""     # object modifiers: the types file of the object type (absolute)
+    live: bool = False        # read in every Cycle: the operator may change it while the task is on
+    live_pos: Optional[Pos] = None  # the 'live' key, when written
 
 
 @dataclass(frozen=True)
@@ -182,7 +184,7 @@ class JobDecl:
     pos: Pos                  # the 'name' value
     until_pos: Pos
     external: tuple[tuple[str, Pos], ...] = ()  # variables another subsystem writes
-    on_error: str = "fail"    # job control's policy for a suspended task: "fail" or "clear"
+    on_error: str = "fail"    # job control's policy for a suspended task: "fail", "clear" or "wait"
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""Rules for module descriptors (E020-E024, E026, E130-E132) and type files (E025)."""
+"""Rules for module descriptors (E020-E024, E026, E027, E130-E132) and type files (E025)."""
 
 from __future__ import annotations
 
@@ -56,6 +56,18 @@ def modifier_declarations(m: Module, rep: Reporter) -> None:
                 range_problem(mod.default, mod.min, mod.max)
             if why:
                 rep.error("E022", mod.default.pos, f"default of modifier '{mod.name}': {why}")
+
+
+def live_modifiers(m: Module, rep: Reporter) -> None:
+    """E027: only a numeric or bool modifier may be live. A live modifier is
+    written into the task's slot while it runs (the operator's set); a
+    string or path is read once (a file opened in Init, a name), and the
+    operator's set cannot change it."""
+    for mod in m.modifiers:
+        if mod.live and mod.type in ("string", "path"):
+            rep.error("E027", mod.live_pos or mod.pos, f"{mod.type} modifier '{mod.name}' cannot be live",
+                      notes=[Note(mod.pos, f"modifier '{mod.name}' is declared here")] if mod.live_pos else [],
+                      help="remove 'live: true': a string or path changes only with --set, before start-up")
 
 
 def timing(m: Module, rep: Reporter) -> None:
@@ -152,7 +164,8 @@ def sources_placed(m: Module, rep: Reporter) -> None:
         rep.error(code, pos, message, help=help)
 
 
-MODULE_RULES = (module_name, unique_ports, unique_modifiers, modifier_declarations, timing, sources_placed)
+MODULE_RULES = (module_name, unique_ports, unique_modifiers, modifier_declarations, live_modifiers, timing,
+                sources_placed)
 
 
 def object_types(types: tuple[ObjectType, ...], rep: Reporter) -> None:
