@@ -57,6 +57,7 @@ C_TYPE = {"double": "ONK_F64", "float": "ONK_F32", "int32": "ONK_I32", "int64": 
 TYPE_SIZE = {"double": 8, "float": 4, "int32": 4, "int64": 8, "uint32": 4, "bool": 1}
 C_DIR = {"in-const": "ONK_IN_CONST", "out-const": "ONK_OUT_CONST", "in-var": "ONK_IN_VAR",
          "out-var": "ONK_OUT_VAR", "in-both": "ONK_IN_BOTH", "out-both": "ONK_OUT_BOTH"}
+C_ON_ERROR = {"fail": "ONK_ON_ERROR_FAIL", "clear": "ONK_ON_ERROR_CLEAR", "wait": "ONK_ON_ERROR_WAIT"}
 C_OP = {None: "ONK_OP_TRUE", "==": "ONK_OP_EQ", "!=": "ONK_OP_NE", "<": "ONK_OP_LT", "<=": "ONK_OP_LE",
         ">": "ONK_OP_GT", ">=": "ONK_OP_GE"}
 
@@ -85,6 +86,7 @@ class PModifier:
     max: float
     origin: str          # "job", "default" or "object"
     unit: Optional[str] = None  # the descriptor's (an object type's for an object modifier)
+    live: bool = False   # the module reads it in every Cycle: the operator may set it while the task is on
 
 
 @dataclass(frozen=True)
@@ -112,7 +114,7 @@ class PJob:
     post_text: str
     timeout: float
     sinks: tuple[tuple[int, int], ...]  # (task index, modifier index)
-    on_error: str                  # ONK_ON_ERROR_FAIL or ONK_ON_ERROR_CLEAR
+    on_error: str                  # ONK_ON_ERROR_FAIL, _CLEAR or _WAIT
 
 
 @dataclass(frozen=True)
@@ -265,7 +267,8 @@ def _modifier(mv: ModifierValue, var_index: dict[str, int], out_dir: str) -> PMo
         lo, hi = max(lo, 0.0), min(hi, 4294967295.0)
     elif m.type == "int32":
         lo, hi = max(lo, -2147483648.0), min(hi, 2147483647.0)
-    return PModifier(m.name, kind, count, len_var, default, None, float(lo), float(hi), mv.origin, m.unit or None)
+    return PModifier(m.name, kind, count, len_var, default, None, float(lo), float(hi), mv.origin, m.unit or None,
+                     m.live)
 
 
 def make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Optional[Plan]:
@@ -399,7 +402,7 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                     writer = task_of[own.writer.task] if own is not None else -1
                 jobs.append(PJob(job.name, tuple(idx), pvar, writer, C_OP[c.op], pvalue, c.text,
                                  job.timeout, tuple(sinks),
-                                 "ONK_ON_ERROR_CLEAR" if job.decl.on_error == "clear" else "ONK_ON_ERROR_FAIL"))
+                                 C_ON_ERROR[job.decl.on_error]))
             oi = -1
             if obj is not None:
                 oi = len(objects)

@@ -113,3 +113,21 @@ def test_generated_c_is_the_same_in_another_clone(tmp_path, monkeypatch):
         plan = make_plan(ws.app_at(app_file), ws.shown(app_file), str(root / "build" / "tour"), ws.rep)
         texts.append(program_c(plan))
     assert texts[0] == texts[1] and "static const onk_source sources[]" in texts[0]
+
+
+def test_on_error_policies_and_live_modifiers():
+    from onika.emit import program_c
+    plan = _plan(HERE / "apps" / "waiting.app.yaml")
+    (arm,) = plan.subsystems
+    assert {j.name: j.on_error for j in arm.jobs} == {"wait_move": "ONK_ON_ERROR_WAIT", "home": "ONK_ON_ERROR_FAIL"}
+    tasks = {t.name: t for t in plan.tasks}
+    # joint_pid reads its gains in every Cycle; joint_traj reads its duration in On
+    assert [(m.name, m.live) for m in tasks["pid"].modifiers] == [
+        ("kp", True), ("kd", True), ("ki", True), ("tau_max", True)]
+    assert not any(m.live for m in tasks["traj"].modifiers)
+    assert _mod(tasks["robot"], "hold_kp").live and not _mod(tasks["robot"], "model").live
+    c = program_c(plan)
+    assert "#if ONK_ABI_VERSION != 3" in c and ".on_error = ONK_ON_ERROR_WAIT" in c
+    kp = next(line for line in c.splitlines() if '.name = "kp"' in line)
+    duration = next(line for line in c.splitlines() if '.name = "duration"' in line)
+    assert ".live = 1" in kp and ".live" not in duration
