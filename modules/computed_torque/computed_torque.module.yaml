@@ -19,8 +19,8 @@ ports:
   - {var: tau, type: double, shape: NDOF, mode: out-var, unit: N*m, summary: Commanded joint torques (N*m).}
   - {var: q_err, type: double, mode: out-var, unit: rad, summary: Largest absolute joint error (rad).}
 modifiers:
-  - {name: kp, type: double, default: 400, min: 0, max: 1000000, unit: 1/s^2, summary: Position gain of the linearized error dynamics (natural frequency squared).}
-  - {name: kd, type: double, default: 40, min: 0, max: 10000, unit: 1/s, summary: Velocity gain (2 zeta omega).}
+  - {name: kp, type: double, default: 400, min: 0, max: 1000000, unit: 1/s^2, live: true, summary: Position gain of the linearized error dynamics (natural frequency squared).}
+  - {name: kd, type: double, default: 40, min: 0, max: 10000, unit: 1/s, live: true, summary: Velocity gain (2 zeta omega).}
   - {name: gravity, type: bool, default: true, summary: "Include g(q); false when a gravity_comp task supplies it (summed by torque_sum)."}
 build:
   sources: [computed_torque.cpp]

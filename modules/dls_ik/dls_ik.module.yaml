@@ -19,8 +19,8 @@ ports:
   - {var: qd_ref, type: double, shape: NDOF, mode: out-var, unit: rad/s, summary: Joint reference velocity (rad/s).}
   - {var: qdd_ref, type: double, shape: NDOF, mode: out-var, unit: rad/s^2, summary: "Joint reference acceleration (rad/s^2): the difference of successive qd_ref."}
 modifiers:
-  - {name: damping, type: double, default: 0.02, min: 0, max: 10, unit: m, summary: "DLS damping: bounds the joint speeds near singularities."}
-  - {name: gain, type: double, default: 20, min: 0, max: 1000, unit: 1/s, summary: Feedback of the Cartesian error of the joint reference (closed-loop IK).}
+  - {name: damping, type: double, default: 0.02, min: 0, max: 10, unit: m, live: true, summary: "DLS damping: bounds the joint speeds near singularities."}
+  - {name: gain, type: double, default: 20, min: 0, max: 1000, unit: 1/s, live: true, summary: Feedback of the Cartesian error of the joint reference (closed-loop IK).}
 build:
   sources: [dls_ik.cpp]
   pkg-config: [eigen3]

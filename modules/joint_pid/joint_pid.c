@@ -2,14 +2,19 @@
  * joint_pid.c - joint-space PID controller with torque saturation
  * (module joint_pid).
  *
- * For each joint j, with e = q_ref - q and I the integral of e:
- *     tau = kp e + kd (qd_ref - qd) + ki I,   saturated to [-tau_max, tau_max]
- * Anti-windup (conditional integration): I += e dt only in cycles where tau
- * is not saturated.  q_err = max_j |e_j|.  On resets I.
+ * For each joint j, with e = q_ref - q:
+ *     tau = kp e + kd (qd_ref - qd) + I,   saturated to [-tau_max, tau_max]
+ * where I, the integral term (N*m), sums ki e dt.  Anti-windup
+ * (conditional integration): I grows only in cycles where tau is not
+ * saturated.  q_err = max_j |e_j|.  On resets I.
  * Each gain may have one value (used for every joint) or NDOF values:
  * joint j uses element min(j, len - 1).  dt is the task period ctx->dt_s.
- * The gains are read once, in On: a task's modifiers change only while it
- * is not ON (onika.h), so Cycle works from a per-joint copy.
+ * The gains are live (joint_pid.module.yaml): the operator may change them
+ * while the task is on, so Cycle reads them from the modifier slots every
+ * time (a few loads per joint; nothing is copied).  Summing ki e dt, rather
+ * than multiplying the integral of e by ki, makes a change of ki bumpless:
+ * the torque the integral already gives stays, and only its growth rate
+ * changes (ki = 0 holds it; the next On resets it).
  *
  * Port and modifier indices come from the generated joint_pid.ports.h.
  */
@@ -20,8 +25,7 @@
 
 typedef struct {
     uint32_t ndof;
-    double *integral;   /* [ndof] integral of the position error (rad*s) */
-    double *kp, *kd, *ki, *tau_max; /* [ndof] each, per joint, set in On  */
+    double *integral;   /* [ndof] the integral term, ki e dt summed (N*m) */
 } pid_state;
 
 /* Element j of modifier slot i, the last element standing for the rest. */
@@ -40,25 +44,15 @@ int joint_pid_init(onk_ctx *ctx)
     if (!s) return onk_fail(ctx, "out of memory");
     ctx->state = s;
     s->ndof = n;
-    s->integral = calloc(5u * (n ? n : 1), sizeof *s->integral);
+    s->integral = calloc(n ? n : 1, sizeof *s->integral);
     if (!s->integral) return onk_fail(ctx, "out of memory");
-    s->kp = s->integral + n;
-    s->kd = s->kp + n;
-    s->ki = s->kd + n;
-    s->tau_max = s->ki + n;
     return ONK_OK;
 }
 
 int joint_pid_on(onk_ctx *ctx)
 {
     pid_state *s = ctx->state;
-    for (uint32_t j = 0; j < s->ndof; j++) {
-        s->integral[j] = 0.0;
-        s->kp[j] = gain(ctx, joint_pid_MOD_kp, j);
-        s->kd[j] = gain(ctx, joint_pid_MOD_kd, j);
-        s->ki[j] = gain(ctx, joint_pid_MOD_ki, j);
-        s->tau_max[j] = gain(ctx, joint_pid_MOD_tau_max, j);
-    }
+    for (uint32_t j = 0; j < s->ndof; j++) s->integral[j] = 0.0;
     return ONK_OK;
 }
 
@@ -74,14 +68,15 @@ int joint_pid_cycle(onk_ctx *ctx)
 
     for (uint32_t j = 0; j < s->ndof; j++) {
         double e = q_ref[j] - q[j];
-        double u = s->kp[j] * e + s->kd[j] * (qd_ref[j] - qd[j]) + s->ki[j] * s->integral[j];
-        double lim = s->tau_max[j];
+        double u = gain(ctx, joint_pid_MOD_kp, j) * e + gain(ctx, joint_pid_MOD_kd, j) * (qd_ref[j] - qd[j]) +
+                   s->integral[j];
+        double lim = gain(ctx, joint_pid_MOD_tau_max, j);
         if (u > lim)
             u = lim;
         else if (u < -lim)
             u = -lim;
         else
-            s->integral[j] += e * dt; /* not saturated: integrate */
+            s->integral[j] += gain(ctx, joint_pid_MOD_ki, j) * e * dt; /* not saturated: integrate */
         tau[j] = u;
         if (fabs(e) > err_max || isnan(e)) err_max = fabs(e); /* a NaN error shows as NaN */
     }

@@ -13,10 +13,11 @@ ports:
   - {var: tau, type: double, shape: NDOF, mode: out-var, unit: N*m, summary: Commanded joint torques (N*m).}
   - {var: q_err, type: double, mode: out-var, unit: rad, summary: Largest absolute joint error (rad).}
 modifiers:
-  - {name: kp, type: double, shape: NDOF, default: 100, min: 0, max: 100000, unit: N*m/rad}
-  - {name: kd, type: double, shape: NDOF, default: 10, min: 0, max: 10000, unit: N*m*s/rad}
-  - {name: ki, type: double, shape: NDOF, default: 0, min: 0, max: 100000, unit: N*m/(rad*s)}
-  - {name: tau_max, type: double, shape: NDOF, default: 50, min: 0, max: 10000, unit: N*m, summary: Saturation of each torque.}
+  # live: Cycle reads them, so the operator may tune them while the task is on
+  - {name: kp, type: double, shape: NDOF, default: 100, min: 0, max: 100000, unit: N*m/rad, live: true}
+  - {name: kd, type: double, shape: NDOF, default: 10, min: 0, max: 10000, unit: N*m*s/rad, live: true}
+  - {name: ki, type: double, shape: NDOF, default: 0, min: 0, max: 100000, unit: N*m/(rad*s), live: true, summary: "Integral gain; a change is bumpless (the integral term sums ki e dt)."}
+  - {name: tau_max, type: double, shape: NDOF, default: 50, min: 0, max: 10000, unit: N*m, live: true, summary: Saturation of each torque.}
 build:
   sources: [joint_pid.c]
   libraries: [m]

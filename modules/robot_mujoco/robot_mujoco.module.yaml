@@ -19,8 +19,8 @@ ports:
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: out-const, summary: "The robot's kinematic and dynamic parameters, from its URDF (layout: modules/common/onika_kin.h); no joints for an MJCF model."}
 modifiers:
   - {name: model, type: path, summary: "The robot's URDF file (or an MJCF file with one motor per joint)."}
-  - {name: hold_kp, type: double, default: 200, min: 0, max: 100000, unit: N*m/rad, summary: Stiffness of the locally stable hold.}
-  - {name: hold_kd, type: double, default: 20, min: 0, max: 10000, unit: N*m*s/rad, summary: Damping of the locally stable hold.}
+  - {name: hold_kp, type: double, default: 200, min: 0, max: 100000, unit: N*m/rad, live: true, summary: Stiffness of the locally stable hold.}
+  - {name: hold_kd, type: double, default: 20, min: 0, max: 10000, unit: N*m*s/rad, live: true, summary: Damping of the locally stable hold.}
 resources:
   - {name: simulation, summary: The MuJoCo model and data that the task owns and steps.}
 build:

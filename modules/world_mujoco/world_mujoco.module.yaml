@@ -25,8 +25,8 @@ modifiers:
   - {name: model, type: path, summary: The MJCF file of the world (one file with both arms).}
   - {name: left_prefix, type: string, default: left_, summary: The left arm's joints are the hinge and slide joints whose names start with this.}
   - {name: right_prefix, type: string, default: right_, summary: The right arm's joints are the hinge and slide joints whose names start with this.}
-  - {name: hold_kp, type: double, default: 200, min: 0, max: 100000, unit: N*m/rad, summary: Stiffness of the locally stable hold.}
-  - {name: hold_kd, type: double, default: 20, min: 0, max: 10000, unit: N*m*s/rad, summary: Damping of the locally stable hold.}
+  - {name: hold_kp, type: double, default: 200, min: 0, max: 100000, unit: N*m/rad, live: true, summary: Stiffness of the locally stable hold.}
+  - {name: hold_kd, type: double, default: 20, min: 0, max: 10000, unit: N*m*s/rad, live: true, summary: Damping of the locally stable hold.}
 resources:
   - {name: simulation, summary: "The one MuJoCo model and data of the world: owned and stepped by this task."}
 build:

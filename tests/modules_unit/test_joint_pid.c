@@ -1,4 +1,4 @@
-/* Unit test of modules/joint_pid: PID output, saturation, anti-windup, gains per joint. */
+/* Unit test of modules/joint_pid: PID output, saturation, anti-windup, gains per joint, live gains. */
 #include "fake_ctx.h"
 #include "joint_pid.ports.h"
 
@@ -61,14 +61,11 @@ static void test_pd_and_saturation(void)
     CHECK(joint_pid_on(&f->c) == ONK_OK);
     CHECK(joint_pid_cycle(&f->c) == ONK_OK);
     NEAR(tau[0], 8, 1e-12);
-    /* gains are read in On (modifiers change only while a task is not ON):
-     * a new kp takes effect at the next On */
+    /* the gains are live: Cycle reads them, so a new kp (set by the
+     * operator while the task is on) takes effect at the next Cycle */
     f->mval[joint_pid_MOD_kp][0] = 50;
     CHECK(joint_pid_cycle(&f->c) == ONK_OK);
-    NEAR(tau[0], 8.05, 1e-12);                 /* still kp 100 (+ the integral) */
-    CHECK(joint_pid_on(&f->c) == ONK_OK);
-    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
-    NEAR(tau[0], 3, 1e-12);                    /* 50*0.1 + 2*(0-1) */
+    NEAR(tau[0], 3 + 0.05, 1e-12);             /* 50*0.1 + 2*(0-1) + the integral 50*0.1*0.01 */
     f->mval[joint_pid_MOD_kp][0] = 100;
     CHECK(joint_pid_on(&f->c) == ONK_OK);
     /* a NaN error shows as NaN in q_err */
@@ -126,10 +123,53 @@ static void test_anti_windup(void)
     free(f);
 }
 
+/* Live gains: kd and tau_max take effect at the next Cycle; a change of ki
+ * is bumpless (the integral term keeps its torque, only its growth
+ * changes), and ki = 0 holds it until the next On. */
+static void test_live_gains(void)
+{
+    fake *f = make(1, 0.01);
+    double *q = P(f, joint_pid_PORT_q), *qd = P(f, joint_pid_PORT_qd), *qr = P(f, joint_pid_PORT_q_ref);
+    double *tau = P(f, joint_pid_PORT_tau);
+    CHECK(joint_pid_init(&f->c) == ONK_OK);
+    f->mval[joint_pid_MOD_kp][0] = 10;
+    f->mval[joint_pid_MOD_kd][0] = 0;
+    f->mval[joint_pid_MOD_ki][0] = 100;
+    f->mval[joint_pid_MOD_tau_max][0] = 100;
+    CHECK(joint_pid_on(&f->c) == ONK_OK);
+    qr[0] = 0.5; q[0] = 0; qd[0] = 0;
+    for (int k = 0; k < 4; k++) CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    NEAR(tau[0], 5 + 3 * 100 * 0.5 * 0.01, 1e-12);  /* kp e + three cycles of ki e dt: 5 + 1.5 */
+    f->mval[joint_pid_MOD_ki][0] = 1000;            /* ten times ki: no jump ... */
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    NEAR(tau[0], 5 + 2.0, 1e-12);                   /* ... the fourth cycle's 0.5 was integrated with the old ki */
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    NEAR(tau[0], 5 + 2.0 + 5.0, 1e-12);             /* ... then 1000 * 0.5 * 0.01 a cycle */
+    f->mval[joint_pid_MOD_ki][0] = 0;               /* ki = 0 holds the integral term */
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    NEAR(tau[0], 5 + 12.0, 1e-12);
+    f->mval[joint_pid_MOD_tau_max][0] = 4;          /* a lower saturation acts at once */
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    NEAR(tau[0], 4, 0);
+    f->mval[joint_pid_MOD_kd][0] = 3;               /* so does kd */
+    f->mval[joint_pid_MOD_tau_max][0] = 100;
+    qd[0] = 1;
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    NEAR(tau[0], 5 + 12.0 - 3, 1e-12);
+    CHECK(joint_pid_on(&f->c) == ONK_OK);           /* On resets the integral term */
+    CHECK(joint_pid_cycle(&f->c) == ONK_OK);
+    NEAR(tau[0], 5 - 3, 1e-12);
+    CHECK(joint_pid_kill(&f->c) == ONK_OK);
+    free(f);
+}
+
 int main(void)
 {
     test_init();
     test_pd_and_saturation();
     test_anti_windup();
+    test_live_gains();
     return fake_report();
 }
