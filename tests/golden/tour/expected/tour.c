@@ -7,8 +7,8 @@
  */
 #include "onika.h"
 
-#if ONK_ABI_VERSION != 2
-#error "this program needs Onika runtime ABI 2: rebuild it with the onika that matches this onika.h"
+#if ONK_ABI_VERSION != 3
+#error "this program needs Onika runtime ABI 3: rebuild it with the onika that matches this onika.h"
 #endif
 
 #define N(a) ((uint32_t)(sizeof(a) / sizeof((a)[0])))
@@ -76,8 +76,8 @@ static const double task0_mod1[] = { 200.0 };
 static const double task0_mod2[] = { 20.0 };
 static const onk_modifier task0_mods[] = {
     { .name = "model", .kind = ONK_MOD_PATH, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "../../../examples/robots/arm3.urdf", .min = 0.0, .max = 0.0, .unit = NULL }, /* job */
-    { .name = "hold_kp", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad" }, /* default */
-    { .name = "hold_kd", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad" }, /* default */
+    { .name = "hold_kp", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad", .live = 1 }, /* default */
+    { .name = "hold_kd", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad", .live = 1 }, /* default */
 };
 
 /* task 1: traj (joint_traj), every 1 base ticks (500 Hz); in move_to */
@@ -111,10 +111,10 @@ static const double task2_mod1[] = { 4.0 };
 static const double task2_mod2[] = { 2000.0 };
 static const double task2_mod3[] = { 50.0 };
 static const onk_modifier task2_mods[] = {
-    { .name = "kp", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod0, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad" }, /* job */
-    { .name = "kd", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad" }, /* job */
-    { .name = "ki", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/(rad*s)" }, /* job */
-    { .name = "tau_max", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod3, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m" }, /* default */
+    { .name = "kp", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod0, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad", .live = 1 }, /* job */
+    { .name = "kd", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad", .live = 1 }, /* job */
+    { .name = "ki", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/(rad*s)", .live = 1 }, /* job */
+    { .name = "tau_max", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task2_mod3, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m", .live = 1 }, /* default */
 };
 
 /* task 3: hold (joint_hold), every 1 base ticks (500 Hz); in hold */
@@ -258,10 +258,10 @@ static const onk_subsystem subsystems[] = {
 static const onk_source sources[] = {
     { .path = "../../modules/core.types.yaml", .sha256 = "105fe2cdba605d48aa21db5d9394492c0b4d4e37cb641ef97dd0946a54a1472b" },
     { .path = "../../modules/joint_hold/joint_hold.module.yaml", .sha256 = "ecf495637a53bea0bb40f415f6ba446818e46024ee50d861741f38b0c6cb4418" },
-    { .path = "../../modules/joint_pid/joint_pid.module.yaml", .sha256 = "fa9549a1e44824e23ea7ce8ac5306cca691fd4b33cd3501368fdc6b3489e826a" },
+    { .path = "../../modules/joint_pid/joint_pid.module.yaml", .sha256 = "69b45c72e2bbbff42a4fb757af6c4a35cedb8892d49f929abbaa50851adc8b2b" },
     { .path = "../../modules/joint_traj/joint_traj.module.yaml", .sha256 = "5af6d4ef43c58732a0ddf5dd65a6c2a4aba4818628257411eb55b0ee29086b24" },
     { .path = "../../modules/logger/logger.module.yaml", .sha256 = "d097918bad74fed067637318a43465ca374dc541b999401b79b50b02a5701f39" },
-    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "a93204d01e7c06c49c85572ddde0931da49220024effd3733463ad6e725a0a6a" },
+    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "491d90501d05a24f3650222c56c91f6d21483e25e270179040ebbc88a223e41f" },
     { .path = "../../modules/timer/timer.module.yaml", .sha256 = "cbdcdd6db4f4e324283e02fb519c40e8c3be9a2bf637ebd2bec5634a0a645150" },
     { .path = "../jobs/hold.job.yaml", .sha256 = "c7a5067b000215912b4968b6c332ae7c6606c731784b816e6f96365e03953201" },
     { .path = "../jobs/home.job.yaml", .sha256 = "e44b8617eee67566d9bb5eeafe40eea2b42f4fea863bb9b6860f90573ddfb044" },
