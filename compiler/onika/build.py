@@ -34,6 +34,9 @@ from .search import ONIKA_HOME, kind_of_file
 RUNTIME = ONIKA_HOME / "runtime"
 C_FLAGS = ["-std=c11", "-Wall", "-Wextra", "-Werror", "-O2"]
 CXX_FLAGS = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-O2"]
+# What the runtime itself links against: the operator's endpoint parses and
+# writes JSON with Jansson (Debian libjansson-dev).
+RUNTIME_LIBS = ["-ljansson", "-lpthread", "-lm"]
 
 MANIFEST = ".onika-build"   # in the output folder: what onika wrote there
 SOURCE_SUFFIXES = (".c", ".cc", ".cpp", ".cxx", ".h", ".hh", ".hpp")
@@ -401,7 +404,7 @@ def _build(plan: Plan, output: Output, sources: dict, rep: Reporter, sanitize: O
         return None
     exe = output.clear(plan.name)
     link = [cxx if cplusplus else cc, *san, "-o", str(exe), str(prog_obj), *objs, str(rt_build / "libonika_rt.a"),
-            *libs, *plibs, "-lpthread", "-lm"]
+            *libs, *plibs, *RUNTIME_LIBS]
     if not _run(link, f"linking {exe.name}", rep):
         return None
     output.written(plan.name)

@@ -38,7 +38,7 @@ sys.path.insert(0, str(ROOT / "compiler"))
 sys.path.insert(0, str(BENCH))
 
 import gen  # noqa: E402
-from onika.build import C_FLAGS, CXX_FLAGS  # noqa: E402
+from onika.build import C_FLAGS, CXX_FLAGS, RUNTIME_LIBS  # noqa: E402
 from onika.check import Workspace  # noqa: E402
 from onika.emit import module_header, program_c  # noqa: E402
 from onika.plan import make_plan  # noqa: E402
@@ -163,7 +163,7 @@ def build_harness(build: Path, n_switches: int) -> tuple[Path, dict]:
         list(ex.map(lambda j: run(j[0]), stale_jobs))
     exe = hdir / "harness"
     objs = [str(o) for _, o, _ in jobs]
-    run([CXX, "-o", str(exe), *objs, str(lib), *libs, *pkg_config(pkgs, "--libs"), "-lpthread", "-lm",
+    run([CXX, "-o", str(exe), *objs, str(lib), *libs, *pkg_config(pkgs, "--libs"), *RUNTIME_LIBS,
          *[f"-Wl,--wrap={w}" for w in WRAPPED]])
     log(f"bench: built {exe.relative_to(ROOT)} ({len(stale_jobs)} compiler runs, {time.perf_counter() - t0:.1f} s)")
     return exe, tasks

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import pytest
 
-from onika.build import C_FLAGS, CXX_FLAGS
+from onika.build import C_FLAGS, CXX_FLAGS, RUNTIME_LIBS
 from onika.check import Workspace
 from onika.emit import module_header
 
@@ -163,7 +163,7 @@ def built(tmp_path_factory) -> dict[str, Built]:
         libs = list(dict.fromkeys(list(m.libraries) + (CXX_TEST_LIBS if test_cxx else [])))
         exe = out / f"test_{name}"
         link[name] = [cxx if any_cxx else cc, "-o", str(exe), *map(str, objects[name]), str(librt),
-                      *[f"-l{lib}" for lib in libs], *plibs, "-lpthread", "-lm"]
+                      *[f"-l{lib}" for lib in libs], *plibs, *RUNTIME_LIBS]
 
     # The heavy translation units (Simbody, Eigen) first, so that two cores stay busy.
     def weight(cmd):
