@@ -136,7 +136,7 @@ static int validate_subsystems(const onk_program *p, FILE *err)
                 if (pc->writer < -1) VFAIL("job %s: bad post-condition writer", job->name);
             }
             if (!(job->timeout_s >= 0)) VFAIL("job %s: negative timeout", job->name);
-            if ((unsigned)job->on_error > ONK_ON_ERROR_CLEAR) VFAIL("job %s: bad on_error policy", job->name);
+            if ((unsigned)job->on_error > ONK_ON_ERROR_WAIT) VFAIL("job %s: bad on_error policy", job->name);
             for (uint32_t k = 0; k < job->n_sinks; k++) {
                 const onk_sink *sk = &job->sinks[k];
                 if (sk->task >= p->n_tasks || !task_in_job(job, sk->task))
