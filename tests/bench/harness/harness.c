@@ -50,6 +50,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "op_client.h"
 #include "progs.h" /* #define BENCH_PROGS X(p_cheap) X(p_arm3) ... (written by bench.py) */
