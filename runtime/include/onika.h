@@ -960,8 +960,8 @@ typedef struct {
      * do I/O; or the caller of onk_rt_command when refused at once).
      * Applied commands are also notes (ONK_NOTE_OPERATOR). */
     void (*result)(void *user, const struct onk_cmd_result *r);
-    /* nonzero: time every Cycle (also with the simulated clock), for
-     * onk_rt_task_status (real time always does) */
+    /* nonzero: time Cycles for onk_rt_task_status also with the simulated
+     * clock, one tick in 16 (real time times every Cycle) */
     int timing;
 } onk_observer;
 
@@ -1111,7 +1111,8 @@ typedef struct {
     onk_task_state state;
     uint64_t cycles;           /* Cycle calls                                */
     uint64_t period_ns;        /* tick_ns * divisor (aperiodic: tick_ns)    */
-    uint64_t timed;            /* Cycles timed (real time, or timing on)     */
+    uint64_t timed;            /* Cycles timed (real time: all; simulated,
+                                  with the observer's timing: 1 tick in 16) */
     uint64_t last_ns, max_ns;  /* the last and the longest timed Cycle       */
     uint64_t sum_ns;           /* of all timed Cycles (mean = sum / timed)   */
     uint64_t overruns;         /* real time                                  */

@@ -347,6 +347,9 @@ int onk_ss_tick(onk_rt *rt, onk_ss_rt *ss)
     uint64_t tick = ss->tick;
     double time_s = onk_ss_time_s(ss);
     int shared = rt->table_shared;
+    /* the operator's status: with the simulated clock, Cycles are timed one
+     * tick in ONK_TIME_EVERY (real time times every one) */
+    int timed = rt->sink.timing && !rt->cfg.realtime && tick % ONK_TIME_EVERY == 0;
     for (const onk_run *const *rp = ss->run, *const *end = rp + ss->n_on; rp < end; rp++) {
         const onk_run *r = *rp;
         onk_task_rt *ts = r->ts;
@@ -357,7 +360,8 @@ int onk_ss_tick(onk_rt *rt, onk_ss_rt *ss)
             if (div ? (tick % div) != 0 : !ts->pending) continue;
             ts->pending = 0;
         }
-        onk_task_cycle(rt, r, tick, time_s, shared);
+        if (timed) onk_task_cycle_timed(rt, r, tick, time_s, shared);
+        else onk_task_cycle(rt, r, tick, time_s, shared);
     }
 
     /* Aperiodic wake-ups on variable change (after all copy-outs). */

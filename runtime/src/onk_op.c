@@ -189,8 +189,13 @@ int onk_rt_command(onk_rt *rt, const onk_cmd *cmd)
         r.cmd = *cmd;
         r.subsystem = -1;
         r.tick = r.queued_tick = atomic_load_explicit(&rt->steps, memory_order_relaxed);
+        for (uint32_t s = 0; s < p->n_subsystems; s++) { /* the latest tick of any subsystem */
+            uint64_t ts = atomic_load_explicit(&rt->ss[s].pub_tick, memory_order_relaxed) * p->subsystems[s].tick_ns;
+            if (ts > r.t_ns) r.t_ns = ts;
+        }
         r.status = ONK_CMDR_DONE;
         deliver(rt, &r, 1);
+        fprintf(rt->err, "onika: stopped by the operator at t=%.6f s\n", onk_ns_to_s(r.t_ns));
         onk_rt_request_stop(rt, ONK_EXIT_SIGTERM);
         return 1;
     }

@@ -133,7 +133,7 @@ static inline int call_fn(onk_rt *rt, onk_task_rt *ts, int r, onk_fn f)
 {
     if (rt->cfg.trace && r != ONK_R_CYCLE) trace_call(rt, ts, r);
     if (!f) return r == ONK_R_ERROR ? ONK_ERR : ONK_OK;
-    if (r == ONK_R_CYCLE && (rt->cfg.realtime || rt->sink.timing)) return call_timed(rt, ts, f);
+    if (r == ONK_R_CYCLE && rt->cfg.realtime) return call_timed(rt, ts, f);
     return onk_call_marked(ts, r, f);
 }
 
@@ -204,7 +204,7 @@ static void set_copy_bytes(onk_rt *rt, onk_task_rt *ts)
     /* the cycle pass's view of the task */
     onk_run *r = &ts->run;
     r->ts = ts;
-    r->cycle = rt->cfg.realtime || rt->sink.timing ? NULL : ts->def->module->cycle;
+    r->cycle = rt->cfg.realtime ? NULL : ts->def->module->cycle;
     r->in = ts->copies + ts->list_start[ONK_L_CYC_IN];
     r->in_end = r->in + ts->list_len[ONK_L_CYC_IN];
     r->out = ts->copies + ts->list_start[ONK_L_CYC_OUT];
@@ -442,6 +442,25 @@ void onk_task_kill(onk_rt *rt, onk_task_rt *ts)
     set_state(rt, ts, ONK_TS_NOT_CREATED);
     ts->pending = 0;
     ts->report = 0;
+}
+
+/* A sampled tick with the observer's timing (simulated clock): the same
+ * as onk_task_cycle, with the Cycle timed for the operator's status. */
+void onk_task_cycle_timed(onk_rt *rt, const onk_run *r, uint64_t tick, double time_s, int shared)
+{
+    onk_task_rt *ts = r->ts;
+    ts->ctx.tick = tick;
+    ts->ctx.time_s = time_s;
+    onk_copy_range(rt, r->in, r->in_end, 1, shared);
+    ts->cycles++;
+    const onk_fn f = ts->def->module->cycle;
+    int rc = f ? call_timed(rt, ts, f) : ONK_OK;
+    if (rc == ONK_OK && !onk_run_nonfinite(r->f64, r->f32, r->f_end)) {
+        onk_copy_range(rt, r->out, r->out_end, 0, shared);
+        ts->cycled_in_job = 1;
+    } else {
+        onk_task_cycle_trouble(rt, ts, rc);
+    }
 }
 
 /* After a Cycle that failed (rc) or left a non-finite output: Error, and
