@@ -7,6 +7,8 @@
 #include "onk_args.h"
 #include "onk_util.h"
 
+#include <ctype.h>
+#include <errno.h>
 #include <getopt.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,6 +32,13 @@ void onk_usage(FILE *f, const char *argv0, const onk_program *prog)
             "  --watchdog SECONDS     end the program (exit 6) when a task routine runs longer than this\n"
             "                         (default: max(1 s, 100 task periods); Init and Kill 30 s; 0: off)\n"
             "  --trace                print every Init, On, Off, Kill, Error and Clear call\n"
+            "  --serve [ADDRESS]      the operator's endpoint (JSON-RPC 2.0, one message a line): a Unix\n"
+            "                         socket PATH (default: $XDG_RUNTIME_DIR/onika-APP-PID.sock, else\n"
+            "                         PROGRAM.sock beside the program), or tcp:HOST:PORT (PORT 0: any)\n"
+            "  --serve-token FILE     every request must carry the token in FILE's first line (needed\n"
+            "                         for a TCP address that is not loopback)\n"
+            "  --replay-operator FILE.csv.json  apply the operator's actions recorded in that run's\n"
+            "                         metadata at the same ticks (simulated clock)\n"
             "  --help                 this text\n"
             "exit codes: 0 done, 1 task/job error, 2 usage, 3 job timeout, 4 start-up error,\n"
             "            5 duration elapsed, 6 watchdog (a routine hangs), 7 the run log cannot be written,\n"
@@ -39,7 +48,7 @@ void onk_usage(FILE *f, const char *argv0, const onk_program *prog)
 }
 
 enum { O_DURATION = 256, O_REALTIME, O_MODE, O_LOG, O_LOG_VARS, O_LOG_EVERY, O_LOG_SPECIAL, O_SET, O_STATS,
-       O_REPORT, O_WATCHDOG, O_TRACE, O_HELP };
+       O_REPORT, O_WATCHDOG, O_TRACE, O_SERVE, O_SERVE_TOKEN, O_REPLAY_OPERATOR, O_HELP };
 
 static const struct option options[] = {
     { "duration", required_argument, NULL, O_DURATION },
@@ -54,6 +63,9 @@ static const struct option options[] = {
     { "report", required_argument, NULL, O_REPORT },
     { "watchdog", required_argument, NULL, O_WATCHDOG },
     { "trace", no_argument, NULL, O_TRACE },
+    { "serve", optional_argument, NULL, O_SERVE },
+    { "serve-token", required_argument, NULL, O_SERVE_TOKEN },
+    { "replay-operator", required_argument, NULL, O_REPLAY_OPERATOR },
     { "help", no_argument, NULL, O_HELP },
     { NULL, 0, NULL, 0 },
 };
@@ -70,6 +82,9 @@ static const char *needs(int o)
     case O_SET: return "--set needs TASK.MODIFIER=VALUE";
     case O_REPORT: return "--report needs a list of variables";
     case O_WATCHDOG: return "--watchdog needs a number of seconds (0: off)";
+    case O_SERVE: return "--serve needs a socket path or tcp:HOST:PORT (or nothing: the default socket)";
+    case O_SERVE_TOKEN: return "--serve-token needs a file name";
+    case O_REPLAY_OPERATOR: return "--replay-operator needs a run log's metadata file (FILE.csv.json)";
     }
     return "an option needs a value";
 }
@@ -113,6 +128,15 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
         case O_REPORT: if (!*v) goto bad; cfg->report_vars = v; break;
         case O_LOG_VARS: if (!*v) goto bad; cfg->log_vars = v; break;
         case O_LOG: if (!*v) goto bad; cfg->log_path = v; break;
+        case O_SERVE:
+            /* optional_argument takes only "--serve=ADDR": "--serve ADDR" too,
+             * when the next argument is not an option */
+            if (!v && optind < argc && argv[optind][0] && argv[optind][0] != '-') v = argv[optind++];
+            if (v && !*v) goto bad;
+            cfg->serve = v ? v : "";
+            break;
+        case O_SERVE_TOKEN: if (!*v) goto bad; cfg->serve_token = v; break;
+        case O_REPLAY_OPERATOR: if (!*v) goto bad; cfg->replay_operator = v; break;
         case O_LOG_EVERY: {
             char *end;
             unsigned long n = strtoul(v, &end, 10);
@@ -160,5 +184,44 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
         fprintf(err, "onika: --log-every needs --log FILE.csv\n");
         return ONK_EXIT_USAGE;
     }
+    if (cfg->serve_token && !cfg->serve) {
+        fprintf(err, "onika: --serve-token needs --serve\n");
+        return ONK_EXIT_USAGE;
+    }
+    if (cfg->replay_operator && cfg->realtime) {
+        fprintf(err, "onika: --replay-operator needs the simulated clock (not --realtime)\n");
+        return ONK_EXIT_USAGE;
+    }
+    return 0;
+}
+
+int onk_read_token(const char *path, char *tok, size_t cap, FILE *err)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(err, "onika: --serve-token: cannot read %s: %s\n", path, strerror(errno));
+        return ONK_EXIT_STARTUP;
+    }
+    char line[1024];
+    int got = fgets(line, sizeof line, f) != NULL;
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        fprintf(err, "onika: --serve-token: cannot read %s\n", path);
+        return ONK_EXIT_STARTUP;
+    }
+    size_t b = 0, e = got ? strcspn(line, "\r\n") : 0;
+    while (b < e && isspace((unsigned char)line[b])) b++;
+    while (e > b && isspace((unsigned char)line[e - 1])) e--;
+    if (e == b) {
+        fprintf(err, "onika: --serve-token: %s holds no token (its first line is empty): write one in it\n", path);
+        return ONK_EXIT_STARTUP;
+    }
+    if (e - b >= cap) {
+        fprintf(err, "onika: --serve-token: the token in %s is longer than %zu bytes\n", path, cap - 1);
+        return ONK_EXIT_STARTUP;
+    }
+    memcpy(tok, line + b, e - b);
+    tok[e - b] = 0;
     return 0;
 }

@@ -10,4 +10,9 @@
 /* The usage text (--help). */
 void onk_usage(FILE *f, const char *argv0, const onk_program *prog);
 
+/* --serve-token FILE: its first line, spaces trimmed, into tok[cap].  0, or
+ * ONK_EXIT_STARTUP with a message on err (missing, unreadable, empty, too
+ * long). */
+int onk_read_token(const char *path, char *tok, size_t cap, FILE *err);
+
 #endif
