@@ -8,7 +8,7 @@
  * (write(2), atomics, digits formatted by hand); asks the run log's thread
  * to write out the rows it holds, whole, and the metadata; then raises the
  * signal again with its default action, so that the exit status and the
- * core dump stay the standard ones.  A module that calls exit() while the
+ * core dump stay the standard ones; the operator's socket is removed.  A module that calls exit() while the
  * application runs is said to have done so, and the program ends with
  * ONK_EXIT_ERROR: it never looks like a completed application.
  */
@@ -25,6 +25,12 @@
 
 static onk_rt *_Atomic watched_rt;
 static onk_runlog *_Atomic watched_log;
+static const char *_Atomic watched_socket;
+
+void onk_fatal_socket(const char *path)
+{
+    atomic_store(&watched_socket, path && *path ? path : NULL);
+}
 
 void onk_fatal_watch(onk_rt *rt, onk_runlog *log)
 {
@@ -51,6 +57,8 @@ static void report(const char *what, const char *tail)
     n += onk_put_str(line + n, sizeof line - n, "\n");
     ssize_t w = write(2, line, n);
     (void)w;
+    const char *sock = atomic_exchange(&watched_socket, NULL);
+    if (sock) unlink(sock); /* the operator's socket: not left behind */
     onk_runlog *log = atomic_load(&watched_log);
     if (log) onk_runlog_crash_flush(log, reason);
 }

@@ -13,5 +13,7 @@ void onk_fatal_install(void);
 /* The runtime (and its run log, or NULL) that a fatal end reports on;
  * onk_fatal_watch(NULL, NULL) when it has shut down. */
 void onk_fatal_watch(onk_rt *rt, onk_runlog *log);
+/* The operator's socket file (--serve), removed at a fatal end; NULL: none. */
+void onk_fatal_socket(const char *path);
 
 #endif

@@ -1,8 +1,9 @@
 /*
  * onk_main.c - the executable's front end (onika.h, ENTRY POINTS): signals,
- * the options (onk_args.c), the program's run log connected to the
- * executive through its sink, --stats, --report and the last line.  It
- * sits above the executive: the executive calls nothing here.
+ * the options (onk_args.c), the program's run log and the operator's
+ * endpoint (--serve, onk_serve.c) connected to the executive through one
+ * observer, --stats, --report and the last line.  It sits above the
+ * executive: the executive calls nothing here.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "onk_args.h"
@@ -10,6 +11,8 @@
 #include "onk_internal.h"
 #include "onk_log.h"
 #include "onk_record.h"
+#include "onk_replay.h"
+#include "onk_serve.h"
 #include "onk_util.h"
 
 #include <errno.h>
@@ -159,6 +162,58 @@ static void log_flush(void *user)
     if (fl->log) onk_runlog_flush(fl->log);
 }
 
+/* The one observer: the run log's parts and the endpoint's, each given
+ * what it takes.  With the endpoint every row comes up (it samples at its
+ * clients' rates), so the log takes every `every`th and those that ended
+ * a job, as the executive would have given them to it alone. */
+typedef struct {
+    front_log *fl;                /* NULL: no --log                       */
+    onk_serve *srv;               /* NULL: no --serve                     */
+    uint32_t log_every;
+} front_obs;
+
+static int obs_started(void *user, onk_rt *rt)
+{
+    front_obs *o = user;
+    if (o->srv && onk_serve_started(o->srv, rt) != 0) return -1;
+    return o->fl ? log_started(o->fl, rt) : 0;
+}
+static void obs_row(void *user, const onk_row *row)
+{
+    front_obs *o = user;
+    if (o->fl && (!o->srv || row->ended || o->log_every <= 1 || row->cycle % o->log_every == 0))
+        log_row(o->fl, row);
+    if (o->srv) onk_serve_row(o->srv, row);
+}
+static void obs_note(void *user, const onk_note *note)
+{
+    front_obs *o = user;
+    if (o->fl) log_note(o->fl, note);
+    if (o->srv) onk_serve_note(o->srv, note);
+}
+static void obs_flush(void *user)
+{
+    front_obs *o = user;
+    if (o->fl) log_flush(o->fl);
+    if (o->srv) onk_serve_unlink(o->srv); /* the program ends at once: no socket left behind */
+}
+static void obs_result(void *user, const onk_cmd_result *r)
+{
+    front_obs *o = user;
+    if (o->srv) onk_serve_result(o->srv, r);
+}
+
+/* --serve: the token read, the socket bound and said.  0, or an exit code. */
+static int serve_open(onk_rt *rt, const onk_config *cfg, FILE *err, onk_serve **srv)
+{
+    char token[512] = "";
+    int code = cfg->serve_token ? onk_read_token(cfg->serve_token, token, sizeof token, err) : 0;
+    if (code) return code;
+    *srv = onk_serve_open(rt, token, err, &code);
+    memset(token, 0, sizeof token);
+    return *srv ? 0 : code;
+}
+
 /* Before start-up: the names of --log-vars (a usage error) and a log file
  * that can be written (a start-up error). */
 static int log_check(const onk_program *prog, const onk_config *cfg, FILE *err)
@@ -197,8 +252,11 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
     if (cfg.report_vars && report(prog, NULL, cfg.report_vars, err) != 0)
         return ONK_EXIT_USAGE;
     int code;
+    onk_serve *srv = NULL;
     onk_rt *rt = onk_rt_new(prog, &cfg, out, err, &code);
-    if (rt && cfg.log_path && (code = log_check(prog, &cfg, err)) != 0) {
+    if (rt && ((cfg.log_path && (code = log_check(prog, &cfg, err)) != 0) ||
+               (cfg.replay_operator && (code = onk_replay_load(rt, cfg.replay_operator, err)) != 0) ||
+               (cfg.serve && (code = serve_open(rt, &cfg, err, &srv)) != 0))) {
         onk_rt_free(rt);
         rt = NULL;
     }
@@ -215,16 +273,26 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
     }
 
     onk_fatal_watch(rt, NULL);
+    if (srv) onk_fatal_socket(onk_serve_path(srv));
     front_log fl = { &cfg, err, NULL, rt, 0 };
-    if (cfg.log_path) {
-        onk_observer o = { .user = &fl, .started = log_started, .row = log_row, .every = cfg.log_every,
-                           .note = log_note, .flush = log_flush };
+    front_obs fo = { cfg.log_path ? &fl : NULL, srv, cfg.log_every };
+    if (cfg.log_path || srv) {
+        /* serving: every row (the endpoint samples them), every Cycle timed */
+        onk_observer o = { .user = &fo, .started = obs_started, .row = obs_row,
+                           .every = srv ? 1 : cfg.log_every, .note = obs_note, .flush = obs_flush,
+                           .result = obs_result, .timing = srv != NULL };
         onk_rt_observe(rt, &o);
     }
     rc = onk_rt_start(rt);
+    if (rc == ONK_RUNNING && srv && onk_serve_start(srv) != 0) { /* clients answered before the first tick */
+        onk_rt_request_stop(rt, ONK_EXIT_STARTUP);
+        rc = ONK_EXIT_STARTUP;
+    }
     if (rc == ONK_RUNNING)
         rc = onk_rt_run(rt);
     onk_rt_shutdown(rt);
+    onk_serve_close(srv); /* pending requests answered, the socket removed */
+    onk_fatal_socket(NULL);
     onk_fatal_watch(NULL, NULL); /* from here on the program ends as it says */
     if (cfg.stats) {
         for (uint32_t s = 0; s < prog->n_subsystems; s++)
