@@ -25,6 +25,9 @@ PSRCS   := $(PMODS)/stamp_writer/stamp_writer.c $(PMODS)/stamp_checker/stamp_che
 POBJS   := $(BUILD)/tobj/stamp_writer.o $(BUILD)/tobj/stamp_checker.o $(BUILD)/tobj/fault.o
 TOBJS   += $(POBJS)
 TBIN    := $(BUILD)/onk_tests
+# The operator's endpoint's own tests (sockets, JSON): a second binary.
+SBIN    := $(BUILD)/onk_serve_tests
+SOBJS   := $(BUILD)/tobj/test_serve.o $(BUILD)/tobj/stub_modules.o $(BUILD)/tobj/stub_program.o $(POBJS)
 HDRS    := include/onika.h $(wildcard src/*.h)
 THDRS   := $(HDRS) tests/stub.h tests/test_op.inc
 
@@ -60,12 +63,15 @@ $(BUILD)/tobj/fault.o: ../modules/fault/fault.c tests/ports/fault.ports.h includ
 $(TBIN): $(TOBJS) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $(TOBJS) $(LIB) $(LDFLAGS) $(LDLIBS)
 
+$(SBIN): $(SOBJS) $(LIB)
+	$(CC) $(ALL_CFLAGS) -o $@ $(SOBJS) $(LIB) $(LDFLAGS) $(LDLIBS)
+
 DEMO    := $(BUILD)/onk_demo
 $(DEMO): $(BUILD)/tobj/stub_main.o $(BUILD)/tobj/stub_modules.o $(BUILD)/tobj/stub_program.o $(POBJS) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $(filter %.o,$^) $(LIB) $(LDFLAGS) $(LDLIBS)
 
-test: $(TBIN) $(DEMO)
-	cd $(BUILD) && $(TEST_ENV) ./onk_tests
+test: $(TBIN) $(SBIN) $(DEMO)
+	cd $(BUILD) && $(TEST_ENV) ./onk_tests && $(TEST_ENV) ./onk_serve_tests
 
 asan-test:
 	$(MAKE) BUILD=build/asan OPT="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
