@@ -274,6 +274,7 @@ int onk_serve_started(onk_serve *s, onk_rt *rt)
             if (!mv->val || !mv->pend) goto oom;
             mv->len = ctx->mod_len ? ctx->mod_len[m] : count;
             if (mv->len > count) mv->len = count;
+            mv->resolved = tk->modifiers[m].len_var < 0 || onk_rt_task_state(rt, t) != ONK_TS_NOT_CREATED;
             if (ctx->mod && ctx->mod[m]) memcpy(mv->val, ctx->mod[m], count * sizeof *mv->val);
             mv->str = ctx->mod_str ? ctx->mod_str[m] : NULL;
         }

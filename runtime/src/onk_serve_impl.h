@@ -127,7 +127,9 @@ const onk_sample *onk_tap_latest(onk_tap *t);
 typedef struct {
     double *val;               /* count values: as the endpoint knows them  */
     double *pend;              /* count values: a deferred set, for the next On */
-    uint32_t len;              /* resolved length                            */
+    uint32_t len;              /* its length                                 */
+    int resolved;              /* len is known (not a symbolic length of a
+                                  task not created at start-up)             */
     uint32_t n_pend;           /* values in pend (0: none)                   */
     const char *str;           /* a string or path modifier's value          */
 } onk_modval;

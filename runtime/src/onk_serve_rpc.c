@@ -124,8 +124,9 @@ static void m_set(const onk_req *q)
     cmd.task = (uint32_t)t;
     cmd.modifier = mi;
     size_t n = json_is_array(jv) ? json_array_size(jv) : 1;
-    uint32_t len = s->mods[s->mod_base[t] + mi].len;
-    if (!jv || n == 0 || n > ONK_CMD_VALUES || (n > 1 && m->len_var < 0 && n != len) || n > m->count) {
+    const onk_modval *mv = &s->mods[s->mod_base[t] + mi];
+    uint32_t len = mv->len;
+    if (!jv || n == 0 || n > ONK_CMD_VALUES || (n > 1 && mv->resolved && n != len) || n > m->count) {
         if (m->count <= 1 && m->len_var < 0)
             ONK_FAIL(q, ONK_RPC_PARAMS, NULL, "%s takes one value", target);
         else
@@ -181,7 +182,7 @@ void onk_rpc_line(void *srv, onk_conn *c, const char *line, size_t n)
         return;
     }
     json_error_t e;
-    json_t *m = json_loadb(line, n, JSON_REJECT_DUPLICATES, &e);
+    json_t *m = json_loadb(line, n, JSON_REJECT_DUPLICATES | JSON_DECODE_ANY, &e);
     if (!m) {
         onk_rpc_fail(s, ci, c->gen, NULL, 1, ONK_RPC_PARSE, NULL, "not JSON: %s (at byte %d)", e.text, e.position);
         return;
