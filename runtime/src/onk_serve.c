@@ -433,9 +433,12 @@ static void *serve_thread(void *arg)
 
 int onk_serve_start(onk_serve *s)
 {
-    /* the orderly signals go to the program's own threads, not this one */
+    /* the orderly signals go to the program's own threads, not this one
+     * (a fault of its own still ends the program as any fault does) */
+    static const int orderly[] = { SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGPIPE };
     sigset_t all, old;
-    sigfillset(&all);
+    sigemptyset(&all);
+    for (size_t i = 0; i < sizeof orderly / sizeof orderly[0]; i++) sigaddset(&all, orderly[i]);
     pthread_sigmask(SIG_BLOCK, &all, &old);
     int r = pthread_create(&s->thread, NULL, serve_thread, s);
     pthread_sigmask(SIG_SETMASK, &old, NULL);

@@ -839,6 +839,19 @@ static void test_start_up_errors(void)
     CHECK_HAS(r.err, want);
     unsetenv("XDG_RUNTIME_DIR");
     CHECK_INT(rmdir(dir), 0); /* the socket was removed */
+    /* without it: PROGRAM.sock beside the program */
+    char exe[512];
+    ssize_t k = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    CHECK(k > 0);
+    exe[k > 0 ? k : 0] = 0;
+    snprintf(want, sizeof want, "serving on unix:%.100s.sock\n", exe);
+    if (strlen(exe) + 5 < 108) {
+        run_start(&r, &prog_serve, "--serve --duration 0.01");
+        CHECK_INT(run_end(&r), ONK_EXIT_DURATION);
+        CHECK_HAS(r.err, want);
+        snprintf(want, sizeof want, "%.100s.sock", exe);
+        CHECK(access(want, F_OK) != 0);
+    }
 }
 
 static const struct {
