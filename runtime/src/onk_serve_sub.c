@@ -138,8 +138,8 @@ void onk_sub_sample(onk_serve *s, const onk_sample *sm)
         if (ring != sb->ring_drops_seen && sb->samples && sm->t_ns >= sb->next_ns + sb->period_ns)
             sb->dropped += (sm->t_ns - sb->next_ns) / sb->period_ns; /* the rows the full ring lost it */
         sb->ring_drops_seen = ring;
-        uint64_t next = sb->next_ns + sb->period_ns;
-        sb->next_ns = next > sm->t_ns ? next : sm->t_ns + sb->period_ns;
+        uint64_t next = sb->next_ns + sb->period_ns; /* on its grid, from its first sample */
+        sb->next_ns = sb->samples && next > sm->t_ns ? next : sm->t_ns + sb->period_ns;
         json_t *pr = sample_json(s, sm, sb->vars, sb->n_vars);
         json_object_set_new(pr, "subscription", json_integer(sb->id));
         json_object_set_new(pr, "dropped", json_integer((json_int_t)sb->dropped));

@@ -86,8 +86,8 @@ void onk_tap_row(onk_tap *t, const onk_row *row)
     if (period) {
         uint64_t due = atomic_load_explicit(&t->next_due, memory_order_relaxed);
         while (row->t_ns >= due) {
-            uint64_t next = due + period; /* on the grid, unless it fell behind */
-            if (next <= row->t_ns) next = row->t_ns + period;
+            uint64_t next = due + period; /* on the grid, unless it fell behind or starts */
+            if (!due || next <= row->t_ns) next = row->t_ns + period;
             if (atomic_compare_exchange_weak_explicit(&t->next_due, &due, next, memory_order_relaxed,
                                                       memory_order_relaxed)) {
                 take = 1;
