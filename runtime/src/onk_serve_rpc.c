@@ -324,8 +324,10 @@ void onk_rpc_pump(onk_serve *s, uint64_t now)
         onk_sub_sample(s, (const onk_sample *)slot);
         onk_ring_pop(&s->tap.samples);
     }
+    int paused = onk_rt_paused(s->rt); /* a command waits for the next instant, as long as it takes */
     for (uint32_t i = 0; i < s->n_pend;) {
         onk_pend *pd = &s->pend[i];
+        if (paused && pd->kind == ONK_PEND_CMD && pd->deadline_ns) pd->deadline_ns = now + ONK_SRV_TIMEOUT_NS;
         if (!pd->deadline_ns || now < pd->deadline_ns) {
             i++;
             continue;

@@ -420,6 +420,7 @@ typedef struct {
     int id;
     int samples;              /* sample notifications seen                   */
     json_t *last_sample;
+    json_t *other;            /* the last reply to another request           */
 } client;
 
 static int cl_connect_to(client *c, const struct sockaddr *sa, socklen_t sl, int family)
@@ -495,7 +496,8 @@ static json_t *cl_call(client *c, const char *method, const char *params)
             c->last_sample = m;
             continue;
         }
-        json_decref(m);
+        json_decref(c->other);
+        c->other = m;
     }
 }
 
@@ -515,8 +517,9 @@ static void cl_close(client *c)
 {
     if (c->fd >= 0) close(c->fd);
     json_decref(c->last_sample);
+    json_decref(c->other);
     c->fd = -1;
-    c->last_sample = NULL;
+    c->last_sample = c->other = NULL;
 }
 
 /* ---- round trips ---------------------------------------------------------------- */
@@ -577,6 +580,19 @@ static void test_round_trip(void)
     m = cl_call(&c, "step", "{\"n\":2}");
     json_decref(m);
     CHECK_INT(n_read(&c), a + 10);
+    /* a set while paused waits for the next instant, however long (no -32004) */
+    const char *later = "{\"jsonrpc\":\"2.0\",\"id\":900,\"method\":\"set\",\"params\":{\"target\":\"cnt.step\","
+                        "\"value\":1}}\n";
+    cl_send(&c, later, strlen(later));
+    usleep(5500000);
+    m = cl_call(&c, "step", NULL);
+    json_decref(m);
+    CHECK(c.other && ival(c.other, "id") == 900);
+    CHECK_HAS(sval(result(c.other), "status"), "done");
+    a = n_read(&c);
+    m = cl_call(&c, "step", "{\"n\":2}");
+    json_decref(m);
+    CHECK_INT(n_read(&c), a + 2);
     /* set refused before queuing: kind, range, count, string, names */
     m = cl_call(&c, "set", "{\"target\":\"cnt.step\",\"value\":2.5}");
     CHECK_INT(err_code(m), -32602);
@@ -731,9 +747,14 @@ static void test_round_trip(void)
     CHECK_INT(ival(mon, "subscriptions"), 1);
     long long cyc = ival(result(m), "cycle");
     json_decref(m);
-    m = cl_call(&c, "status", NULL);
-    CHECK(ival(result(m), "cycle") > cyc); /* the program never waited for it */
-    json_decref(m);
+    long long now = cyc;
+    for (int i = 0; i < 100 && now == cyc; i++) { /* 2 cores, 3 threads: it may wait for a core, not for a client */
+        usleep(10000);
+        m = cl_call(&c, "status", NULL);
+        now = ival(result(m), "cycle");
+        json_decref(m);
+    }
+    CHECK(now > cyc); /* the program never waited for it */
     cl_close(&slow);
 
     m = cl_call(&c, "stop", NULL);
