@@ -101,11 +101,13 @@ int onk_rpc_find_task(const onk_req *q, const char *name, size_t n)
             if (strlen(p->tasks[t].name) == n && strncmp(p->tasks[t].name, name, n) == 0)
                 json_array_append_new(names, json_sprintf("%s/%s", p->subsystems[p->tasks[t].subsystem].name,
                                                           p->tasks[t].name));
-        ONK_FAIL(q, ONK_RPC_PARAMS, onk_rpc_valid(names), "task '%.*s' is in several subsystems: name it SUBSYSTEM/TASK",
-             (int)n, name);
+        ONK_FAIL(q, ONK_RPC_PARAMS, onk_rpc_valid(names),
+                 "task '%.*s' is in several subsystems: name it SUBSYSTEM/TASK",
+                 (int)n, name);
         return -1;
     }
-    ONK_FAIL(q, ONK_RPC_PARAMS, onk_rpc_valid(onk_json_task_names(q->s)), "no task '%.*s'", (int)(n > 200 ? 200 : n), name);
+    ONK_FAIL(q, ONK_RPC_PARAMS, onk_rpc_valid(onk_json_task_names(q->s)), "no task '%.*s'",
+             (int)(n > 200 ? 200 : n), name);
     return -1;
 }
 
@@ -128,7 +130,8 @@ uint32_t *onk_rpc_vars_param(const onk_req *q, uint32_t *n)
     json_t *list = one ? one : j;
     size_t k = json_is_array(list) ? json_array_size(list) : 0;
     if (!k) {
-        ONK_FAIL(q, ONK_RPC_PARAMS, onk_rpc_valid(onk_json_var_names(q->s)), "'vars' must be a list of state variables");
+        ONK_FAIL(q, ONK_RPC_PARAMS, onk_rpc_valid(onk_json_var_names(q->s)),
+                 "'vars' must be a list of state variables");
         json_decref(one);
         return NULL;
     }
@@ -140,7 +143,7 @@ uint32_t *onk_rpc_vars_param(const onk_req *q, uint32_t *n)
         while (name && v < q->s->prog->n_vars && strcmp(q->s->prog->vars[v].name, name) != 0) v++;
         if (!name || v == q->s->prog->n_vars) {
             ONK_FAIL(q, ONK_RPC_PARAMS, onk_rpc_valid(onk_json_var_names(q->s)), "no state variable %s%.200s%s",
-                 name ? "'" : "", name ? name : "(not a string)", name ? "'" : "");
+                     name ? "'" : "", name ? name : "(not a string)", name ? "'" : "");
             free(out);
             json_decref(one);
             return NULL;

@@ -2,11 +2,11 @@
  * onk_serve_rpc.c - the operator's methods (onika.h, OPERATOR: onk_cmd,
  * onk_rt_command, onk_rt_check_set; docs/operator-protocol.md, "Requests
  * and replies", "Methods", "Errors"), on the server's thread: a request
- * line parsed (Jansson) and checked, answered at once (describe, status,
- * read, subscribe, unsubscribe) or turned into a command for the
- * executive, answered when its result comes back through the tap; the
- * samples of each subscription at its own rate; what the endpoint knows of
- * the modifiers' values kept up to date.
+ * line parsed (Jansson) and checked (its form, the token, the method),
+ * answered at once (describe, status; read, subscribe and unsubscribe in
+ * onk_serve_sub.c) or turned into a command for the executive, answered
+ * when its result comes back through the tap (or -32004 when none comes);
+ * what the endpoint knows of the modifiers' values kept up to date.
  */
 #include "onk_serve_impl.h"
 
@@ -85,8 +85,11 @@ static int set_value(const onk_req *q, const onk_modifier *m, json_t *j, double 
         return 0;
     }
     ONK_FAIL(q, ONK_RPC_PARAMS, NULL, "modifier %s takes %s, not %s", m->name,
-         m->kind == ONK_MOD_BOOL ? "true or false" : m->kind == ONK_MOD_INT ? "integers" : "numbers",
-         json_is_string(j) ? "a string" : json_is_boolean(j) ? "a bool" : json_is_null(j) ? "null" : "a list or object");
+             m->kind == ONK_MOD_BOOL ? "true or false" : m->kind == ONK_MOD_INT ? "integers" : "numbers",
+             json_is_string(j)    ? "a string"
+             : json_is_boolean(j) ? "a bool"
+             : json_is_null(j)    ? "null"
+                                  : "a list or object");
     return -1;
 }
 
@@ -115,7 +118,7 @@ static void m_set(const onk_req *q)
     const onk_modifier *m = &tk->modifiers[mi];
     if (m->kind == ONK_MOD_STRING || m->kind == ONK_MOD_PATH) {
         ONK_FAIL(q, ONK_RPC_PARAMS, NULL, "%s is a %s modifier: only --set changes it, before start-up", target,
-             m->kind == ONK_MOD_STRING ? "string" : "path");
+                 m->kind == ONK_MOD_STRING ? "string" : "path");
         return;
     }
     onk_cmd cmd;
@@ -131,7 +134,7 @@ static void m_set(const onk_req *q)
             ONK_FAIL(q, ONK_RPC_PARAMS, NULL, "%s takes one value", target);
         else
             ONK_FAIL(q, ONK_RPC_PARAMS, NULL, "%s takes one value (for every element) or %u%s", target, len,
-                 m->len_var >= 0 ? " (its length)" : "");
+                     m->len_var >= 0 ? " (its length)" : "");
         return;
     }
     for (size_t i = 0; i < n; i++)
@@ -212,7 +215,7 @@ void onk_rpc_line(void *srv, onk_conn *c, const char *line, size_t n)
     q.params = params ? params : empty;
     if (s->token[0] && !token_ok(s->token, json_object_get(q.params, "token"))) {
         ONK_FAIL(&q, ONK_RPC_TOKEN, NULL, "%s", json_object_get(q.params, "token") ? "wrong token" : "no token "
-             "(params.token): this endpoint needs the one in its --serve-token file");
+                 "(params.token): this endpoint needs the one in its --serve-token file");
         json_decref(empty);
         goto done;
     }

@@ -116,7 +116,8 @@ void onk_sub_unsubscribe(const onk_req *q)
     }
     json_t *ids = json_array();
     for (uint32_t i = 0; i < s->n_subs; i++)
-        if (s->subs[i].conn == q->ci && s->subs[i].gen == q->gen) json_array_append_new(ids, json_integer(s->subs[i].id));
+        if (s->subs[i].conn == q->ci && s->subs[i].gen == q->gen)
+            json_array_append_new(ids, json_integer(s->subs[i].id));
     ONK_FAIL(q, ONK_RPC_PARAMS, onk_rpc_valid(ids), "'subscription' must be the number of one of your subscriptions");
 }
 

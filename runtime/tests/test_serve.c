@@ -501,7 +501,10 @@ static json_t *cl_call(client *c, const char *method, const char *params)
     }
 }
 
-static int err_code(const json_t *m) { return (int)json_integer_value(json_object_get(json_object_get(m, "error"), "code")); }
+static int err_code(const json_t *m)
+{
+    return (int)json_integer_value(json_object_get(json_object_get(m, "error"), "code"));
+}
 static json_t *result(const json_t *m) { return json_object_get(m, "result"); }
 static long long ival(const json_t *o, const char *k) { return json_integer_value(json_object_get(o, k)); }
 static const char *sval(const json_t *o, const char *k) { return json_string_value(json_object_get(o, k)); }
@@ -536,7 +539,8 @@ static void test_round_trip(void)
     CHECK_INT(cl_unix(&c, path), 0);
     struct stat st;
     CHECK(stat(path, &st) == 0 && (st.st_mode & 0777) == 0600);
-    for (int i = 0; i < 500 && !strstr(run_err(&r), "onika: serving on unix:"); i++) usleep(10000); /* said after listen() */
+    for (int i = 0; i < 500 && !strstr(run_err(&r), "onika: serving on unix:"); i++)
+        usleep(10000); /* said after listen() */
     CHECK_HAS(r.err, "onika: serving on unix:");
 
     json_t *m = cl_call(&c, "pause", NULL);
@@ -774,7 +778,7 @@ static void test_tcp_with_a_token(void)
     fclose(f);
     run_t r;
     char args[256];
-    snprintf(args, sizeof args, "--serve tcp:localhost:0 --serve-token %s --realtime --duration 60", tok);
+    snprintf(args, sizeof args, "--serve tcp:127.0.0.1:0 --serve-token %s --realtime --duration 60", tok);
     run_start(&r, &prog_serve, args);
     int port = 0;
     for (int i = 0; i < 500 && !port; i++) {
