@@ -225,9 +225,11 @@ onk_serve *onk_serve_open(onk_rt *rt, const char *token, FILE *err, int *code)
         onk_serve_close(s);
         return NULL;
     }
-    /* the simulated clock's rows come one at a time: the latest is kept,
-     * so that a read is answered at once, paused or not */
-    atomic_store(&s->tap.keep_latest, !s->realtime);
+    /* the simulated clock's rows come one at a time: while the program
+     * may pause (a pause or a step asked for, replayed actions) the latest
+     * is kept, so that a read is answered when no instant runs */
+    s->replaying = cfg->replay_operator != NULL;
+    atomic_store(&s->tap.keep_latest, !s->realtime && s->replaying);
     fprintf(err, "onika: serving on %s\n", s->addr);
     fflush(err);
     return s;
@@ -280,11 +282,11 @@ int onk_serve_started(onk_serve *s, onk_rt *rt)
         }
         m0 += tk->n_modifiers;
     }
-    if (atomic_load(&s->tap.keep_latest) && p->n_vars) {
-        /* the table before the first instant: what a read gets until then
-         * (paused before it starts, for instance) */
+    if (!s->realtime && p->n_vars) {
+        /* the table before the first instant: what a read gets when the
+         * program is paused before it */
         const uint8_t *base = (const uint8_t *)onk_rt_var(rt, 0) - p->vars[0].offset;
-        onk_row row = { .t_ns = 0, .cycle = 0, .table = base };
+        onk_row row = { .t_ns = ONK_SAMPLE_START, .cycle = 0, .table = base };
         onk_tap_keep(&s->tap, &row);
     }
     s->started = 1;

@@ -80,9 +80,11 @@ int onk_conn_flush(onk_conn *c);
 
 /* ---- the tap: rows and results from the control threads (onk_serve_tap.c) ---- */
 typedef struct {
-    uint64_t t_ns, cycle;
+    uint64_t t_ns, cycle;      /* t_ns ONK_SAMPLE_START: the table before the
+                                  first instant (said as time 0, cycle 0)   */
     uint8_t table[];           /* table_size bytes                           */
 } onk_sample;
+#define ONK_SAMPLE_START UINT64_MAX
 
 enum { ONK_TAP_RESULT = 0, ONK_TAP_TRANSITION = 1 };
 typedef struct {
@@ -100,7 +102,8 @@ typedef struct {
                                      time (0: none); set by the server       */
     _Atomic uint64_t next_due;    /* the time of the next row wanted         */
     atomic_int want_one;          /* one row wanted now (read, real time)    */
-    atomic_int keep_latest;       /* every row kept in `latest` (simulated)  */
+    atomic_int keep_latest;       /* every row kept in `latest` (simulated,
+                                     while the program may pause)            */
     _Atomic uint64_t rows_dropped;   /* rows wanted, the ring full           */
     _Atomic uint64_t events_dropped; /* results and transitions, ring full   */
     /* the latest row, a triple buffer: one producer at a time (the
@@ -164,6 +167,7 @@ struct onk_serve {
     const onk_program *prog;
     FILE *err;
     int realtime;
+    int replaying;             /* --replay-operator: it may pause by itself */
     /* the socket */
     int lfd;                   /* listening                                  */
     int wake[2];               /* a pipe: onk_serve_close wakes the thread   */
@@ -241,6 +245,7 @@ void onk_sub_read(const onk_req *q);
 void onk_sub_subscribe(const onk_req *q);
 void onk_sub_unsubscribe(const onk_req *q);
 void onk_sub_sample(onk_serve *s, const onk_sample *sm); /* from the tap */
+void onk_sub_paused(onk_serve *s);  /* paused: the reads waiting, from the latest row */
 void onk_sub_forget(onk_serve *s, int conn);             /* a client closed */
 
 /* ---- the methods (onk_serve_rpc.c) ---- */

@@ -54,6 +54,8 @@ static void m_clear(const onk_req *q) { m_task_cmd(q, ONK_CMD_CLEAR); }
 
 static void m_program_cmd(const onk_req *q, onk_cmd_kind kind, uint64_t n)
 {
+    if (!q->s->realtime && (kind == ONK_CMD_PAUSE || kind == ONK_CMD_STEP))
+        atomic_store(&q->s->tap.keep_latest, 1); /* from now on: the last row before it pauses */
     onk_cmd cmd;
     memset(&cmd, 0, sizeof cmd);
     cmd.kind = kind;
@@ -265,6 +267,12 @@ static void result(onk_serve *s, const onk_cmd_result *r)
             mv->n_pend = c->n_values;
         }
     }
+    if (c->kind == ONK_CMD_RESUME && r->status == ONK_CMDR_DONE && !s->replaying) {
+        int pausing = 0; /* a command asked for since (a pause, a step?) */
+        for (uint32_t i = 0; i < s->n_pend; i++)
+            pausing |= s->pend[i].kind == ONK_PEND_CMD && s->pend[i].cmd_id > c->id;
+        if (!pausing) atomic_store(&s->tap.keep_latest, 0);
+    }
     if (s->started && c->kind == ONK_CMD_ON && r->status == ONK_CMDR_DONE && c->task < s->prog->n_tasks)
         for (uint32_t m = 0; m < s->prog->tasks[c->task].n_modifiers; m++) apply_pending(modval(s, c->task, m));
     for (uint32_t i = 0; i < s->n_pend; i++) {
@@ -328,6 +336,7 @@ void onk_rpc_pump(onk_serve *s, uint64_t now)
         onk_ring_pop(&s->tap.samples);
     }
     int paused = onk_rt_paused(s->rt); /* a command waits for the next instant, as long as it takes */
+    if (paused) onk_sub_paused(s);
     for (uint32_t i = 0; i < s->n_pend;) {
         onk_pend *pd = &s->pend[i];
         if (paused && pd->kind == ONK_PEND_CMD && pd->deadline_ns) pd->deadline_ns = now + ONK_SRV_TIMEOUT_NS;

@@ -16,8 +16,35 @@
 
 static json_t *sample_json(const onk_serve *s, const onk_sample *sm, const uint32_t *vars, uint32_t n)
 {
-    return json_pack("{s:o, s:I, s:o}", "time", onk_json_real(onk_json_secs(sm->t_ns)), "cycle",
-                     (json_int_t)sm->cycle, "values", onk_json_values(s, sm->table, vars, n));
+    uint64_t t = sm->t_ns == ONK_SAMPLE_START ? 0 : sm->t_ns;
+    return json_pack("{s:o, s:I, s:o}", "time", onk_json_real(onk_json_secs(t)), "cycle", (json_int_t)sm->cycle,
+                     "values", onk_json_values(s, sm->table, vars, n));
+}
+
+/* Paused (simulated clock): the row of the last instant that ran, when the
+ * tap kept it, else NULL. */
+static const onk_sample *paused_row(onk_serve *s)
+{
+    if (s->realtime || !onk_rt_paused(s->rt)) return NULL;
+    const onk_sample *l = onk_tap_latest(&s->tap);
+    uint64_t ran = onk_rt_cycle(s->rt);
+    if (!l) return NULL;
+    return (l->t_ns == ONK_SAMPLE_START ? ran == 0 : l->cycle + 1 == ran) ? l : NULL;
+}
+
+void onk_sub_paused(onk_serve *s)
+{
+    const onk_sample *l = NULL;
+    for (uint32_t i = 0; i < s->n_pend;) {
+        onk_pend *pd = &s->pend[i];
+        if (pd->kind != ONK_PEND_READ || (!l && !(l = paused_row(s)))) {
+            if (pd->kind == ONK_PEND_READ) return;
+            i++;
+            continue;
+        }
+        onk_rpc_reply(s, pd->conn, pd->gen, pd->id, sample_json(s, l, pd->vars, pd->n_vars));
+        onk_rpc_pend_remove(s, pd);
+    }
 }
 
 void onk_sub_read(const onk_req *q)
@@ -25,7 +52,7 @@ void onk_sub_read(const onk_req *q)
     onk_serve *s = q->s;
     uint32_t n, *vars = onk_rpc_vars_param(q, &n);
     if (!vars) return;
-    const onk_sample *latest = s->realtime ? NULL : onk_tap_latest(&s->tap);
+    const onk_sample *latest = paused_row(s); /* else the next row */
     if (latest || !q->id) {
         if (latest) onk_rpc_reply(s, q->ci, q->gen, q->id, sample_json(s, latest, vars, n));
         free(vars);
