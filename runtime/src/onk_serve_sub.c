@@ -168,6 +168,12 @@ void onk_sub_sample(onk_serve *s, const onk_sample *sm)
         sb->ring_drops_seen = ring;
         uint64_t next = sb->next_ns + sb->period_ns; /* on its grid, from its first sample */
         sb->next_ns = sb->samples && next > sm->t_ns ? next : sm->t_ns + sb->period_ns;
+        const onk_conn *c = &s->conns[sb->conn];
+        if (c->out_len - c->out_head >= ONK_SRV_OUT_SAMPLES) { /* it would be dropped: not even written */
+            sb->dropped++;
+            s->samples_dropped++;
+            continue;
+        }
         json_t *pr = sample_json(s, sm, sb->vars, sb->n_vars);
         json_object_set_new(pr, "subscription", json_integer(sb->id));
         json_object_set_new(pr, "dropped", json_integer((json_int_t)sb->dropped));
