@@ -152,12 +152,18 @@ def test_bad_input_costs_no_tick(tour, tmp_path):
         assert e["code"] == -32602, e
 
         # half a message, then gone; 200 clients that come and go
+        # (with the 60 held subscribers, only a few slots are free: a client that
+        # comes before the server has seen the last one go is turned away, and
+        # its write may then meet a closed socket)
         for i in range(200):
             k = connect(sock)
-            if i % 3 == 0:
-                k.sendall(b'{"jsonrpc":"2.0","id":1,"method":"sta')
-            elif i % 3 == 1:
-                k.sendall(bytes(rng.randrange(256) for _ in range(64)))
+            try:
+                if i % 3 == 0:
+                    k.sendall(b'{"jsonrpc":"2.0","id":1,"method":"sta')
+                elif i % 3 == 1:
+                    k.sendall(bytes(rng.randrange(256) for _ in range(64)))
+            except (BrokenPipeError, ConnectionResetError):
+                pass
             k.close()
 
         # more clients at once than it takes: those past 64 get one error and are closed

@@ -129,10 +129,13 @@ def live(exes, tmp_path_factory):
         time.sleep(0.3)
         q2 = c.result("read", vars=["q"])
         seen["reads"] = (q1, q2)
-        seen["set"] = c.call("set", target="pid.kp", value=350)
+        # the faulty job's pid is its own task (its torques are renamed): pid@faulty_move_wait
+        seen["set"] = c.call("set", target="pid@faulty_move_wait.kp", value=350)
         seen["off_robot"] = c.call("off", task="robot")
-        seen["off_pid"] = c.call("off", task="pid")
-        seen["on_pid"] = c.call("on", task="pid")
+        seen["off_other_pid"] = c.call("off", task="pid")
+        seen["off_pid"] = c.call("off", task="pid@faulty_move_wait")
+        seen["on_other_pid"] = c.call("on", task="pid")
+        seen["on_pid"] = c.call("on", task="pid@faulty_move_wait")
         seen["on_other"] = c.call("on", task="nobody")
         seen["clear1"] = c.call("clear", task="fault")
         seen["clear2"] = c.call("clear", task="fault")
@@ -182,6 +185,8 @@ def test_commands_while_waiting(live):
     refused = live["off_robot"]["error"]
     assert refused["code"] == -32001 and refused["data"]["status"] == "refused", refused
     assert "critical" in refused["data"]["why"]
+    assert "is not on" in live["off_other_pid"]["error"]["data"]["why"]       # clean_move's pid
+    assert "not part of job faulty_move_wait" in live["on_other_pid"]["error"]["data"]["why"]
     assert live["off_pid"]["result"]["state"] == "off"
     assert live["on_pid"]["result"]["state"] == "on"
     unknown = live["on_other"]["error"]
@@ -197,8 +202,10 @@ def test_it_continues_after_the_clear(live):
     assert "arm: clean_move -> done" in live["out"]
     meta = json.loads((live["dir"] / "run.csv.json").read_text())
     acts = [(a["action"], a.get("task"), a["status"]) for a in meta["operator_actions"]]
-    assert acts == [("set", "pid", "done"), ("off", "robot", "refused"), ("off", "pid", "done"),
-                    ("on", "pid", "done"), ("clear", "fault", "failed"), ("clear", "fault", "done")], acts
+    p = "pid@faulty_move_wait"
+    assert acts == [("set", p, "done"), ("off", "robot", "refused"), ("off", "pid", "refused"), ("off", p, "done"),
+                    ("on", "pid", "refused"), ("on", p, "done"), ("clear", "fault", "failed"),
+                    ("clear", "fault", "done")], acts
     for a in meta["operator_actions"]:
         assert a["subsystem"] == "arm" and a["cycle"] >= a["queued_cycle"] and a["time"] > 0
 
@@ -243,9 +250,11 @@ def test_two_arms_status_per_subsystem_and_named_tasks(exes, tmp_path):
         right_pid = next(t for t in desc["tasks"] if t["subsystem"] == "right" and t["module"] == "joint_pid")
         r = c.result("set", target=f"right/{right_pid['name']}.kp", value=310)
         assert r["subsystem"] == "right" and r["status"] == "done", r
-        left_robot = next(n for n, s in names.items() if s == "left" and "robot" in n)
-        e = c.call("off", task=f"left/{left_robot}")["error"]
+        # left's pid writes tau_left, which the world (another subsystem) reads
+        left_pid = next(n for n, s in names.items() if s == "left" and n.startswith("pid"))
+        e = c.call("off", task=f"left/{left_pid}")["error"]
         assert e["code"] == -32001 and e["data"]["subsystem"] == "left", e
+        assert "world reads tau_left" in e["data"]["why"], e
         bad = c.call("set", target=f"world/{right_pid['name']}.kp", value=1)["error"]
         assert bad["code"] == -32602, bad
         c.result("stop")

@@ -31,7 +31,7 @@
 static pthread_t thr;
 static atomic_int quit;
 static const onk_program *prog;
-static char path[256];
+static char path[100];
 static op_client_result res;
 
 static uint64_t mono_ns(void)
@@ -46,7 +46,11 @@ static int connect_unix(void)
     int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
     if (fd < 0) return -1;
     struct sockaddr_un a = { .sun_family = AF_UNIX };
-    snprintf(a.sun_path, sizeof a.sun_path, "%s", path);
+    if (strlen(path) >= sizeof a.sun_path) {
+        close(fd);
+        return -1;
+    }
+    memcpy(a.sun_path, path, strlen(path) + 1);
     if (connect(fd, (struct sockaddr *)&a, sizeof a) != 0) {
         close(fd);
         return -1;
