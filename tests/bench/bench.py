@@ -414,7 +414,8 @@ def fig7(exe, q):
     """The operator's connection (issue 14): the same program through
     onk_main, with --serve and a client (20 variables at 100 Hz, 10 sets a
     second) against without --serve, alternately in one process."""
-    print("\n== 7. The operator's connection (a client subscribed to 20 variables at 100 Hz, 10 sets/s)", flush=True)
+    print("\n== 7. The operator's connection (a client subscribed to 20 variables at 100 Hz, 10 sets/s, "
+          "both of the program's time)", flush=True)
     reps, n = (1, 300) if q else (12, 20000)
     ra, rb = harness(exe, reps, n, ["serve:p_arm3", "main:p_arm3"])
     check_rc(ra + rb)

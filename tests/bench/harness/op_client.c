@@ -87,6 +87,8 @@ static int pick_target(char *target, size_t n, double *value)
 
 static uint64_t sent_at[MAX_SETS];
 
+static double last_sample_time = -1;
+
 static void handle(const char *line)
 {
     json_error_t e;
@@ -96,6 +98,8 @@ static void handle(const char *line)
     const char *method = json_string_value(json_object_get(j, "method"));
     if (method && strcmp(method, "sample") == 0) {
         res.samples++;
+        json_t *tm = json_object_get(json_object_get(j, "params"), "time");
+        if (json_is_number(tm)) last_sample_time = json_number_value(tm);
         json_t *d = json_object_get(json_object_get(j, "params"), "dropped");
         if (json_is_integer(d) && (uint64_t)json_integer_value(d) > res.dropped) res.dropped = (uint64_t)json_integer_value(d);
     } else if (json_is_integer(id) && json_integer_value(id) >= 100) {
@@ -146,15 +150,16 @@ static void *client(void *arg)
     int can_set = pick_target(target, sizeof target, &value) == 0;
     static char in[1 << 20];
     size_t have = 0;
-    uint64_t next_set = mono_ns() + 100000000u, k = 0;
+    double next_set = 0.1;
+    uint64_t k = 0;
+    last_sample_time = -1;
     while (!atomic_load(&quit)) {
-        uint64_t now = mono_ns();
-        if (can_set && now >= next_set && k < MAX_SETS) {
+        if (can_set && last_sample_time >= next_set && k < MAX_SETS) {
             snprintf(buf, sizeof buf, "{\"jsonrpc\":\"2.0\",\"id\":%llu,\"method\":\"set\",\"params\":{\"target\":\"%s\","
                      "\"value\":%.17g}}\n", (unsigned long long)(100 + k), target, value);
             sent_at[k++] = mono_ns();
             send_line(fd, buf);
-            next_set += 100000000u; /* 10 a second */
+            while (next_set <= last_sample_time) next_set += 0.1; /* 10 a second of the program's time */
         }
         struct pollfd p = { fd, POLLIN, 0 };
         if (poll(&p, 1, 5) <= 0) continue;
