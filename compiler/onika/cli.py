@@ -5,8 +5,12 @@
     onika lexicon JOB         the modules that can be added to a job, and why not the others
     onika build APP -o DIR    generate C for a complete application and build the program
     onika run APP [-- ARGS]   build, then run the program with ARGS
+    onika ctl SOCKET METHOD [ARGS...]   one request to a running program (--serve);
+                              its JSON reply on stdout, exit 0 (a result) or 1
+    onika attach PROGRAM|SOCKET         the operator's console on a running program
 
-Exit status: 0 valid (warnings allowed), 1 errors found, 2 usage error,
+Exit status: 0 valid (warnings allowed), 1 errors found (ctl, attach: an
+error reply, or no connection), 2 usage error,
 3 internal error (a bug in Onika: it is reported in one paragraph, never as
 a traceback, unless ONIKA_DEBUG=1 is set).
 """
@@ -57,6 +61,29 @@ def _parser() -> argparse.ArgumentParser:
                                    "the arguments after '--' (see the program's --help).")
     r.add_argument("app", metavar="APP", help="an application file, or an application name on the search path")
     r.add_argument("-o", "--output", metavar="DIR", help="folder for the build (default: build/APP)")
+    ct = sub.add_parser("ctl", help="send one request to a running program (started with --serve)",
+                        description="Send one request to a running program's operator endpoint and print its "
+                                    "JSON reply: the result (exit 0) or the error object (exit 1). ARGS are "
+                                    "key=value (values are JSON when they parse, else strings), or the "
+                                    "method's words: set TASK.MOD VALUE..., on|off|clear TASK, read VAR..., "
+                                    "subscribe VAR... [rate=HZ], unsubscribe N, step [N].")
+    ct.add_argument("socket", metavar="SOCKET", help="the socket (or unix:PATH, tcp:HOST:PORT), or the program")
+    ct.add_argument("method", metavar="METHOD", help="status, describe, read, set, on, off, clear, pause, resume, "
+                                                     "step, stop, subscribe, unsubscribe")
+    ct.add_argument("args", nargs=argparse.REMAINDER, metavar="ARGS", help="key=value, or the method's words")
+    ct.add_argument("--token", metavar="FILE", help="the token file given to the program's --serve-token")
+    ct.add_argument("--samples", type=int, metavar="N",
+                    help="subscribe: stop after N samples (default: until Ctrl-C or the program ends)")
+    ct.add_argument("--timeout", type=float, default=10.0, metavar="SECONDS",
+                    help="how long to wait for the reply (default 10; step waits for ever)")
+    at = sub.add_parser("attach", help="the operator's console on a running program (started with --serve)",
+                        description="An interactive console on a running program: commands as in 'onika ctl' "
+                                    "('help' lists them), completion of task, modifier and variable names, "
+                                    "history, and 'watch VAR...': a live table. Without a terminal it reads "
+                                    "commands line by line and prints each reply.")
+    at.add_argument("target", metavar="PROGRAM|SOCKET",
+                    help="the program (its socket is found), or the socket it printed at start")
+    at.add_argument("--token", metavar="FILE", help="the token file given to the program's --serve-token")
     return p
 
 
@@ -214,6 +241,118 @@ def cmd_run(args) -> int:
     return EXIT_INTERNAL  # not reached: execv replaces this process
 
 
+def _connect(target: str, token_file: Optional[str], timeout: Optional[float]):
+    """(client, None), or (None, exit status) after saying why not."""
+    from .client import Client, NoConnection, find_socket, read_token
+    try:
+        token = read_token(token_file) if token_file else None
+    except OSError as e:
+        sys.stderr.write(f"onika: error: cannot read the token file {token_file}: {e.strerror}\n")
+        return None, EXIT_USAGE
+    try:
+        address = find_socket(target)
+        return Client(address, token=token, timeout=timeout), None
+    except ValueError as e:
+        sys.stderr.write(f"onika: error: {e}\n")
+        return None, EXIT_USAGE
+    except NoConnection as e:
+        sys.stderr.write(f"onika: {e}\n")
+        return None, EXIT_ERRORS
+
+
+_CTL_OPTIONS = {"--token": "token", "--samples": "samples", "--timeout": "timeout"}
+
+
+def _ctl_options_after(args) -> Optional[str]:
+    """ctl's own options may also follow METHOD (`ctl SOCK subscribe q
+    --samples 3`): take them out of ARGS. A problem, or None."""
+    rest, words = [], list(args.args)
+    while words:
+        w = words.pop(0)
+        name, eq, value = w.partition("=")
+        if name in _CTL_OPTIONS:
+            if not eq:
+                if not words:
+                    return f"{name} needs a value"
+                value = words.pop(0)
+            try:
+                conv = {"samples": int, "timeout": float}.get(_CTL_OPTIONS[name], str)
+                setattr(args, _CTL_OPTIONS[name], conv(value))
+            except ValueError:
+                return f"{name}: {value!r} is not a number"
+        else:
+            rest.append(w)
+    args.args = rest
+    return None
+
+
+def cmd_ctl(args) -> int:
+    import json
+    from .client import NoConnection, OperatorError
+    from .console import UsageError, parse_command
+    problem = _ctl_options_after(args)
+    if problem:
+        sys.stderr.write(f"onika: error: {problem}\n")
+        return EXIT_USAGE
+    try:
+        method, params = parse_command([args.method, *args.args])
+    except UsageError as e:
+        sys.stderr.write(f"onika: error: {e}\n")
+        return EXIT_USAGE
+    if method in ("watch", "help", "quit", "exit"):
+        sys.stderr.write(f"onika: error: '{method}' is a command of the console (onika attach), not a method\n")
+        return EXIT_USAGE
+    client, status = _connect(args.socket, args.token, args.timeout)
+    if client is None:
+        return status
+    with client:
+        try:
+            if method == "subscribe":
+                sub = client.subscribe(params.pop("vars"), **params)
+                print(json.dumps(sub.reply), flush=True)
+                n = 0
+                try:
+                    for s in sub:
+                        print(json.dumps({"subscription": s.subscription, "time": s.time, "cycle": s.cycle,
+                                          "values": s.values, "dropped": s.dropped}), flush=True)
+                        n += 1
+                        if args.samples is not None and n >= args.samples:
+                            break
+                except KeyboardInterrupt:
+                    pass
+                sub.close()
+                return EXIT_OK
+            result = client.request(method, params, timeout=None if method == "step" else args.timeout)
+        except OperatorError as e:
+            print(json.dumps(e.as_json()))
+            return EXIT_ERRORS
+        except TypeError as e:   # subscribe with a param the client does not take
+            sys.stderr.write(f"onika: error: {method}: {e}\n")
+            return EXIT_USAGE
+        except NoConnection as e:
+            sys.stderr.write(f"onika: {e}\n")
+            return EXIT_ERRORS
+    print(json.dumps(result))
+    return EXIT_OK
+
+
+def cmd_attach(args) -> int:
+    from .client import NoConnection
+    from .console import Console
+    client, status = _connect(args.target, args.token, 10.0)
+    if client is None:
+        return status
+    with client:
+        try:
+            console = Console(client)
+        except NoConnection as e:
+            sys.stderr.write(f"onika: {e}\n")
+            return EXIT_ERRORS
+        if sys.stdin.isatty() and sys.stdout.isatty():
+            return console.run_terminal()
+        return console.run_lines(sys.stdin)
+
+
 def tune_gc() -> None:
     """A run is short and builds many objects without cycles (a node per YAML
     value): collect cycles less often. On a 1000-task job this saves about
@@ -236,7 +375,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         return EXIT_USAGE
     try:
         return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "build": cmd_build,
-                "run": cmd_run}[args.command](args)
+                "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach}[args.command](args)
     except BrokenPipeError:
         return EXIT_OK
     except KeyboardInterrupt:

@@ -11,6 +11,7 @@ answered after a later quick one).
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import socket
@@ -56,12 +57,13 @@ class Endpoint:
         self.token = token
         self.split_replies = split_replies
         self.glue_samples = glue_samples
+        self.tasks = copy.deepcopy(TASKS)   # set changes the values: each endpoint has its own
         self.received: list[dict] = []      # every request, as parsed
         self.applied: list[dict] = []       # every command result that was done or deferred
         self.cycle = 617
         self.paused = False
         self.stopped = threading.Event()
-        self.state = {t["name"]: "on" for t in TASKS}
+        self.state = {t["name"]: "on" for t in self.tasks}
         self.state["fault"] = "error"
         self.state["logger"] = "on"
         self.values = {"q": [0.1, 0.2, 0.3], "qd": [0.0, 0.0, 0.0], "q_err": 0.004, "traj_done": False}
@@ -177,9 +179,9 @@ class Endpoint:
 
     # --- methods --------------------------------------------------------------
     def _task(self, name) -> dict:
-        t = next((t for t in TASKS if t["name"] == name or f"arm/{t['name']}" == name), None)
+        t = next((t for t in self.tasks if t["name"] == name or f"arm/{t['name']}" == name), None)
         if t is None:
-            raise RpcError(-32602, f"no task '{name}'", {"valid": [x["name"] for x in TASKS]})
+            raise RpcError(-32602, f"no task '{name}'", {"valid": [x["name"] for x in self.tasks]})
         return t
 
     def _result(self, command: str, status: str = "done", **kw) -> dict:
@@ -194,7 +196,7 @@ class Endpoint:
             return {"application": "tour", "mode": "dynamic", "clock": "simulated",
                     "subsystems": [{"name": "arm", "service": False, "tick": 0.002,
                                     "jobs": ["move_to", "hold", "home"]}],
-                    "tasks": [{**t, "qualified": f"arm/{t['name']}", "subsystem": "arm"} for t in TASKS],
+                    "tasks": [{**t, "qualified": f"arm/{t['name']}", "subsystem": "arm"} for t in self.tasks],
                     "variables": VARIABLES}
         if method == "status":
             return {"application": "tour", "mode": "dynamic", "clock": "simulated", "paused": self.paused,
@@ -206,7 +208,7 @@ class Endpoint:
                     "tasks": [{"name": t["name"], "subsystem": "arm", "state": self.state[t["name"]],
                                "cycles": self.cycle, "period": t["period"],
                                "cycle_time": {"last": 3.1e-6, "mean": 2.9e-6, "max": 1.1e-5}, "overruns": 0}
-                              for t in TASKS],
+                              for t in self.tasks],
                     "monitor": {"clients": len(self._conns), "samples": 1200, "dropped": 0, "commands": 3,
                                 "commands_dropped": 0}}
         if method == "read":
