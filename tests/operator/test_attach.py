@@ -13,7 +13,7 @@ from prompt_toolkit.document import Document
 from conftest import run_onika
 from endpoint import Endpoint
 from onika.client import Client
-from onika.console import Completer, Console, Names, complete, format_status, history_path, names_from_describe
+from onika.console import Completer, Console, complete, format_status, history_path, names_from_describe
 
 
 @pytest.fixture
