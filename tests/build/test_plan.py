@@ -117,7 +117,7 @@ def test_generated_c_is_the_same_in_another_clone(tmp_path, monkeypatch):
 
 def test_on_error_policies_and_live_modifiers():
     from onika.emit import program_c
-    plan = _plan(HERE / "apps" / "waiting.app.yaml")
+    plan = _plan(HERE / "fixtures" / "on_error" / "waiting.app.yaml")
     (arm,) = plan.subsystems
     assert {j.name: j.on_error for j in arm.jobs} == {"wait_move": "ONK_ON_ERROR_WAIT", "home": "ONK_ON_ERROR_FAIL"}
     tasks = {t.name: t for t in plan.tasks}
