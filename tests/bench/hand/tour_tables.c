@@ -33,17 +33,18 @@ static const onk_port p_timer[] = { { TIMER_DONE, ONK_OUT_VAR } };
 static const onk_port p_log[] = { { NDOF, ONK_IN_CONST }, { Q, ONK_IN_VAR }, { Q_REF, ONK_IN_VAR }, { TAU, ONK_IN_VAR } };
 
 static const double d200 = 200, d20 = 20, d1_5 = 1.5, d400 = 400, d4 = 4, d2000 = 2000, d50 = 50, d0 = 0, d2 = 2;
-#define R(n, c, l, d, lo, hi) { n, ONK_MOD_REAL, c, l, d, 1, NULL, lo, hi, NULL }     /* one default value */
-#define R0(n, c, l, lo, hi) { n, ONK_MOD_REAL, c, l, NULL, 0, NULL, lo, hi, NULL }  /* none: zeros or the object */
+#define R(n, c, l, d, lo, hi) { n, ONK_MOD_REAL, c, l, d, 1, NULL, lo, hi, NULL, 0 }     /* one default value */
+#define RL(n, c, l, d, lo, hi) { n, ONK_MOD_REAL, c, l, d, 1, NULL, lo, hi, NULL, 1 }    /* the same, live */
+#define R0(n, c, l, lo, hi) { n, ONK_MOD_REAL, c, l, NULL, 0, NULL, lo, hi, NULL, 0 }  /* none: zeros or the object */
 static const onk_modifier m_robot_mods[] = {
-    { "model", ONK_MOD_PATH, 1, -1, NULL, 0, "../../work/main/examples/robots/arm3.urdf", 0, 0, NULL },
-    R("hold_kp", 1, -1, &d200, 0, 1e5), R("hold_kd", 1, -1, &d20, 0, 1e4) };
+    { "model", ONK_MOD_PATH, 1, -1, NULL, 0, "../../work/main/examples/robots/arm3.urdf", 0, 0, NULL, 0 },
+    RL("hold_kp", 1, -1, &d200, 0, 1e5), RL("hold_kd", 1, -1, &d20, 0, 1e4) };
 static const onk_modifier m_traj_mods[] = { R0("goal", 32, NDOF, -6.2832, 6.2832), R("duration", 1, -1, &d1_5, 0.01, 600) };
-static const onk_modifier m_pid_mods[] = { R("kp", 32, NDOF, &d400, 0, 1e5), R("kd", 32, NDOF, &d4, 0, 1e4),
-    R("ki", 32, NDOF, &d2000, 0, 1e5), R("tau_max", 32, NDOF, &d50, 0, 1e4) };
+static const onk_modifier m_pid_mods[] = { RL("kp", 32, NDOF, &d400, 0, 1e5), RL("kd", 32, NDOF, &d4, 0, 1e4),
+    RL("ki", 32, NDOF, &d2000, 0, 1e5), RL("tau_max", 32, NDOF, &d50, 0, 1e4) };
 static const onk_modifier m_timer_mods[] = { R0("duration", 1, -1, 0, 86400) };
 static const onk_modifier m_home_mods[] = { R("goal", 32, NDOF, &d0, -6.2832, 6.2832), R("duration", 1, -1, &d2, 0.01, 600) };
-static const onk_modifier m_log_mods[] = { { "file", ONK_MOD_STRING, 1, -1, NULL, 0, "home_log.csv", 0, 0, NULL } };
+static const onk_modifier m_log_mods[] = { { "file", ONK_MOD_STRING, 1, -1, NULL, 0, "home_log.csv", 0, 0, NULL, 0 } };
 
 #define T(n, m, p, mods, div, crit) { n, &m, 0, p, N(p), mods, N(mods), div, ONK_EV_JOB_START, -1, crit }
 static const onk_task tasks[] = {
