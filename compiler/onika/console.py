@@ -515,7 +515,13 @@ class Console:
 
     def _watch_rows(self, sub: Subscription, vars: list[str], limit: Optional[int], lines: "_Lines") -> None:
         """Without a terminal: a header, then a row a sample, until `limit`
-        samples, the next line of input, or the end of the connection."""
+        samples, the next line of input, Ctrl-C, or the end of the connection."""
+        try:
+            self._rows(sub, vars, limit, lines)
+        except KeyboardInterrupt:
+            pass
+
+    def _rows(self, sub: Subscription, vars: list[str], limit: Optional[int], lines: "_Lines") -> None:
         header = None
         n = 0
         while limit is None or n < limit:

@@ -117,6 +117,9 @@ def test_an_error_reply_is_printed_and_exits_1(ep):
     assert r.returncode == 1 and json.loads(r.stdout)["data"]["valid"][:3] == ["robot", "traj", "pid"]
     r = _ctl(ep, "frobnicate")
     assert r.returncode == 1 and json.loads(r.stdout)["code"] == -32601
+    r = _ctl(ep, "set", "robot.hold_kp", "-5")   # a negative number is a value, not an option
+    assert r.returncode == 1 and "outside [0, 100000]" in json.loads(r.stdout)["message"]
+    assert ep.received[-1]["params"] == {"target": "robot.hold_kp", "value": -5}
 
 
 def test_a_usage_error_exits_2_and_sends_nothing(ep):
