@@ -196,15 +196,29 @@ _END = object()
 class Subscription:
     """The samples of one subscription, in order, as an iterator (or a
     queue: `get(timeout)`). Iteration ends when it is closed or the
-    connection ends; `close()` unsubscribes."""
+    connection ends; `close()` unsubscribes. At most `max_pending` samples
+    wait to be taken: past that the oldest is dropped, and counted in
+    `lost` (the reader thread never waits for a slow consumer)."""
 
     client: "Client"
     id: int
     rate: float
     vars: tuple
     reply: dict = field(default_factory=dict)
+    max_pending: int = 10000
+    lost: int = 0
     _queue: "queue.Queue" = field(default_factory=queue.Queue, repr=False)
     _closed: bool = False
+
+    def _put(self, sample: Sample) -> None:
+        """From the reader thread: never blocks."""
+        while self._queue.qsize() >= self.max_pending:
+            try:
+                self._queue.get_nowait()
+                self.lost += 1
+            except queue.Empty:
+                break
+        self._queue.put(sample)
 
     def get(self, timeout: Optional[float] = None) -> Sample:
         """The next sample; queue.Empty after timeout seconds, NoConnection
@@ -408,7 +422,7 @@ class Client:
                 if len(early) < 1000:
                     early.append(sample)
                 return
-        sub._queue.put(sample)
+        sub._put(sample)
 
     def _drop_subscription(self, sid: int) -> None:
         with self._lock:
@@ -465,22 +479,22 @@ class Client:
                 raise NoConnection(f"{self.address}: {self._why_closed}")
         self._send({"jsonrpc": "2.0", "method": method, "params": self._params(params)})
 
-    def subscribe(self, vars, rate: float = 10.0) -> Subscription:
+    def subscribe(self, vars, rate: float = 10.0, max_pending: int = 10000) -> Subscription:
         """Samples of these variables, at most `rate` per second of the
         program's time. The reply (with the rate the program granted) is in
-        `.reply`."""
+        `.reply`; at most `max_pending` samples wait to be taken."""
         names = (vars,) if isinstance(vars, str) else tuple(vars)
         holder: dict = {}
 
         def hook(result):
             if isinstance(result, dict) and isinstance(result.get("subscription"), int):
                 sid = result["subscription"]
-                sub = Subscription(self, sid, float(result.get("rate", rate)), names, result)
+                sub = Subscription(self, sid, float(result.get("rate", rate)), names, result, max(1, max_pending))
                 with self._lock:
                     self._subs[sid] = sub
                     early = self._early.pop(sid, [])
                 for s in early:
-                    sub._queue.put(s)
+                    sub._put(s)
                 holder["sub"] = sub
 
         result = self.request("subscribe", {"vars": list(names), "rate": rate}, hook=hook)

@@ -37,7 +37,7 @@ USAGE = {
     "describe": "describe                      the program: subsystems, jobs, tasks, modifiers, variables",
     "status": "status                        the running program: jobs, tasks, timing, the monitor",
     "read": "read VAR...                   one sample of these variables",
-    "subscribe": "subscribe VAR... [rate=HZ]    samples of these variables (ctl: printed as they come)",
+    "subscribe": "subscribe VAR... [rate=HZ]    (ctl) samples of these variables, printed as they come",
     "unsubscribe": "unsubscribe N                 end subscription N",
     "set": "set TASK.MODIFIER VALUE...    change a modifier (one value for every element, or one each)",
     "on": "on TASK                       turn a task on",
@@ -390,7 +390,7 @@ def help_text(topic: Optional[str] = None) -> str:
             return f"no command '{topic}'; 'help' lists them"
         return USAGE[topic]
     order = ["status", "describe", "read", "watch", "set", "on", "off", "clear", "pause", "resume", "step", "stop",
-             "subscribe", "unsubscribe", "help", "quit"]
+             "help", "quit"]
     return ("commands (Tab completes methods, tasks, TASK.MODIFIER and variables):\n" +
             "\n".join("  " + USAGE[c] for c in order) +
             "\nany other METHOD key=value... is sent as it is (values are JSON when they parse)")
@@ -477,6 +477,9 @@ class Console:
             return True
         if method == "watch":
             return self.watch(params, lines)
+        if method == "subscribe":
+            self.say("error: in the console, 'watch VAR... [rate=HZ]' subscribes and shows the samples")
+            return True
         try:
             result = self.client.request(method, params, timeout=None if method == "step" else "default")
         except OperatorError as e:

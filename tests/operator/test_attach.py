@@ -81,7 +81,7 @@ def test_an_empty_line_ends_a_watch(ep):
 
 def test_mistakes_are_said_and_the_console_goes_on(ep):
     r = _attach(ep, "set pid.kp\nwatch\nwatch q rate=0\nwatch nope samples=1\nfrobnicate x=1\n'unclosed\n"
-                    "# a comment\n\nstatus\n")
+                    "subscribe q\n# a comment\n\nstatus\n")
     assert r.returncode == 0
     text = r.stdout
     assert "error: set needs a modifier and a value" in text
@@ -90,6 +90,7 @@ def test_mistakes_are_said_and_the_console_goes_on(ep):
     assert "error -32602: no variable 'nope'" in text
     assert "error -32601: no method 'frobnicate'" in text
     assert "error: No closing quotation" in text
+    assert "error: in the console, 'watch VAR... [rate=HZ]' subscribes and shows the samples" in text
     assert "monitor:" in text   # status ran at the end
 
 

@@ -305,3 +305,16 @@ def test_the_wire_is_one_json_object_a_line():
     first = json.loads(lines[0])
     assert first["jsonrpc"] == "2.0" and first["method"] == "set" and first["params"]["value"] == [1, 2.5, 3]
     assert json.loads(lines[1])["params"] == {}
+
+
+def test_a_consumer_that_never_reads_loses_the_oldest_samples(ep):
+    with Client(ep.address) as c:
+        sub = c.subscribe(["q"], rate=500, max_pending=5)
+        deadline = time.monotonic() + 10
+        while sub.lost < 10 and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert sub.lost >= 10 and sub.pending() <= 5
+        first = sub.get(timeout=1)
+        assert all(sub.get(timeout=5).cycle > first.cycle for _ in range(3))   # still in order
+        assert c.status()["cycle"] == 617   # replies are not held up by the samples
+        sub.close()
