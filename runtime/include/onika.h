@@ -554,9 +554,11 @@ typedef enum {
  * the length is read from that variable when the task is created (like
  * ports).  A value list given by --set or an object has either 1 element
  * (copied to every element) or exactly the slot's length.
- * A task's modifier values change only while it is not ON: --set before
- * start-up, an object between the Off and the On of the task that needs it.
- * A module may therefore read them once in On. */
+ * A task's modifier values change only while it is not ON (--set before
+ * start-up, an object between the Off and the On of the task that needs it,
+ * the operator's `set`, kept for the next On), so a module may read them
+ * once in On; except a live one (`live`), which the operator's `set` may
+ * change at a tick boundary while the task is ON: read it in every Cycle. */
 typedef struct {
     const char *name;     /* e.g. "kp" (used by --set TASK.kp=...)            */
     onk_mod_kind kind;
