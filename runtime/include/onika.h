@@ -962,8 +962,14 @@ typedef struct {
      * do I/O; or the caller of onk_rt_command when refused at once).
      * Applied commands are also notes (ONK_NOTE_OPERATOR). */
     void (*result)(void *user, const struct onk_cmd_result *r);
+    /* NULL, or: rows also at the instants (real time: ticks) whose time is
+     * >= *row_due_ns (read with a relaxed load on the control thread: 0,
+     * now; UINT64_MAX, none), for a consumer that samples (the operator's
+     * endpoint); `every` = 0 then means no rows but those (and the ones
+     * that end a job).  Without it, `every` = 0 means every instant. */
+    const _Atomic uint64_t *row_due_ns;
     /* nonzero: time Cycles for onk_rt_task_status also with the simulated
-     * clock, one tick in 16 (real time times every Cycle) */
+     * clock, one tick in 64 (real time times every Cycle) */
     int timing;
 } onk_observer;
 
@@ -1111,10 +1117,11 @@ int onk_rt_check_set(const onk_rt *rt, uint32_t task, uint32_t modifier,
  * the set is not one instant's). */
 typedef struct {
     onk_task_state state;
-    uint64_t cycles;           /* Cycle calls                                */
+    uint64_t cycles;           /* Cycle calls (published every 16 ticks of
+                                  its subsystem, and exactly while paused)  */
     uint64_t period_ns;        /* tick_ns * divisor (aperiodic: tick_ns)    */
     uint64_t timed;            /* Cycles timed (real time: all; simulated,
-                                  with the observer's timing: 1 tick in 16) */
+                                  with the observer's timing: 1 tick in 64) */
     uint64_t last_ns, max_ns;  /* the last and the longest timed Cycle       */
     uint64_t sum_ns;           /* of all timed Cycles (mean = sum / timed)   */
     uint64_t overruns;         /* real time                                  */
@@ -1134,6 +1141,8 @@ void onk_rt_ss_status(const onk_rt *rt, uint32_t subsystem, onk_ss_status *st);
 /* Instants run (the run log's cycle), and whether the program is paused. */
 uint64_t onk_rt_cycle(const onk_rt *rt);
 int onk_rt_paused(const onk_rt *rt);
+/* Did the operator's STOP end the run (exit 143, as SIGTERM)? */
+int onk_rt_operator_stopped(const onk_rt *rt);
 
 /* Operator actions to replay (--replay-operator): each is applied as if it
  * had been queued just before tick `tick` of its subsystem (the program's:

@@ -30,6 +30,19 @@ static void row_done(onk_ss_rt *ss)
     if (ss->done) atomic_store_explicit(&ss->shown_step, (int32_t)ss->def->n_steps, memory_order_relaxed);
 }
 
+/* Is the row of instant (tick) `cycle` at t_ns wanted: every `every`th,
+ * and those a sampling consumer asks for (onk_observer.row_due_ns)? */
+static inline int row_due(const onk_rt *rt, uint64_t cycle, uint64_t t_ns)
+{
+    uint32_t every = rt->sink.every;
+    if (rt->sink.row_due_ns) {
+        if (t_ns >= atomic_load_explicit(rt->sink.row_due_ns, memory_order_relaxed)) return 1;
+    } else if (every == 0) {
+        return 1;
+    }
+    return every == 1 || (every && cycle % every == 0); /* (no division for every row) */
+}
+
 /* Threads idle (the end of an instant): its row to the sink, when due. */
 static void emit_row(onk_rt *rt, uint64_t t_ns)
 {
@@ -40,8 +53,7 @@ static void emit_row(onk_rt *rt, uint64_t t_ns)
     if (rt->sink.row) {
         int ended = 0;
         for (uint32_t s = 0; s < p->n_subsystems; s++) ended |= rt->ss[s].pre_valid;
-        uint32_t every = rt->sink.every ? rt->sink.every : 1;
-        if (ended || cycle % every == 0) {
+        if (ended || row_due(rt, cycle, t_ns)) {
             const uint8_t *table = rt->global;
             if (ended) {
                 memcpy(rt->row_buf, rt->global, p->table_size);
@@ -66,8 +78,7 @@ static void emit_row(onk_rt *rt, uint64_t t_ns)
 static void emit_tick_row(onk_rt *rt, onk_ss_rt *ss, uint64_t t_ns)
 {
     uint64_t cycle = atomic_fetch_add_explicit(&rt->steps, 1, memory_order_relaxed);
-    uint32_t every = rt->sink.every ? rt->sink.every : 1;
-    if (rt->sink.row && (ss->pre_valid || cycle % every == 0)) {
+    if (rt->sink.row && (ss->pre_valid || row_due(rt, cycle, t_ns))) {
         onk_table_lock(rt);
         memcpy(ss->row_buf, rt->global, rt->prog->table_size);
         onk_table_unlock(rt);
@@ -332,7 +343,7 @@ static int run_direct(onk_rt *rt, uint64_t budget)
     onk_tls_ss = ss; /* its ticks run on this thread */
     int rc = instant_time(rt);
     while (rc == ONK_RUNNING) {
-        if (rt->ops && onk_op_between(rt) == ONK_STOPPED) {
+        if (rt->ops && onk_op_between_due(rt) && onk_op_between(rt) == ONK_STOPPED) {
             rc = stop_code(rt);
             break;
         }
@@ -372,7 +383,7 @@ static int run_instants(onk_rt *rt, uint64_t budget)
     if (rt->cfg.realtime && !rt->t0_set) onk_rt_set_t0(rt);
     int rc;
     for (;;) {
-        if (rt->ops) { /* the operator's commands, between instants (threads idle) */
+        if (rt->ops && onk_op_between_due(rt)) { /* the operator's commands, between instants (threads idle) */
             pthread_mutex_unlock(&rt->sync);
             int st = onk_op_between(rt);
             pthread_mutex_lock(&rt->sync);

@@ -353,6 +353,7 @@ struct onk_rt {
     _Atomic uint64_t gq_pushed;     /* commands published in gq               */
     uint64_t gq_taken;              /* commands taken (the calling thread)    */
     atomic_int paused;              /* no instant starts                      */
+    atomic_int op_stopped;          /* the operator's STOP was applied         */
     uint64_t step_left;             /* STEP: instants still to run            */
     int stepping;                   /* a STEP's result is owed                */
     onk_cmd_result step_res;        /* its result, sent after the last one    */

@@ -309,7 +309,7 @@ int onk_ss_tick(onk_rt *rt, onk_ss_rt *ss)
         if (rc != ONK_RUNNING) goto out;
     }
     /* The operator's commands, at this tick boundary (the job as it now is). */
-    if (rt->ops) onk_op_tick(rt, ss);
+    if (rt->ops && onk_op_tick_due(ss)) onk_op_tick(rt, ss);
     const onk_job *job = onk_cur_job(ss);
 
     /* Job control, policy CLEAR: try to clear suspended tasks (none in

@@ -163,9 +163,10 @@ static void log_flush(void *user)
 }
 
 /* The one observer: the run log's parts and the endpoint's, each given
- * what it takes.  With the endpoint every row comes up (it samples at its
- * clients' rates), so the log takes every `every`th and those that ended
- * a job, as the executive would have given them to it alone. */
+ * what it takes.  With the endpoint, rows also come when it asks for them
+ * (it samples at its clients' rates), so the log takes every `every`th
+ * and those that ended a job, as the executive would have given them to
+ * it alone. */
 typedef struct {
     front_log *fl;                /* NULL: no --log                       */
     onk_serve *srv;               /* NULL: no --serve                     */
@@ -277,10 +278,13 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
     front_log fl = { &cfg, err, NULL, rt, 0 };
     front_obs fo = { cfg.log_path ? &fl : NULL, srv, cfg.log_every };
     if (cfg.log_path || srv) {
-        /* serving: every row (the endpoint samples them), every Cycle timed */
+        /* serving: the rows the log takes (none without --log), and those the
+         * endpoint asks for (row_due_ns: its next sample); Cycles timed */
+        uint32_t log_every = cfg.log_every ? cfg.log_every : 1;
         onk_observer o = { .user = &fo, .started = obs_started, .row = obs_row,
-                           .every = srv ? 1 : cfg.log_every, .note = obs_note, .flush = obs_flush,
-                           .result = obs_result, .timing = srv != NULL };
+                           .every = srv ? (cfg.log_path ? log_every : 0) : cfg.log_every,
+                           .row_due_ns = srv ? onk_serve_row_due(srv) : NULL, .note = obs_note,
+                           .flush = obs_flush, .result = obs_result, .timing = srv != NULL };
         onk_rt_observe(rt, &o);
     }
     rc = onk_rt_start(rt);
@@ -308,11 +312,13 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
     if (fl.log && onk_runlog_sync(fl.log) != 0 && (rc == ONK_EXIT_DONE || rc == ONK_EXIT_DURATION))
         rc = ONK_EXIT_LOG;
     double end_s = (double)onk_rt_now_ns(rt) / 1e9;
+    const char *ending = rc == ONK_EXIT_SIGTERM && onk_rt_operator_stopped(rt) ? "stopped by the operator"
+                                                                              : exit_reason(rc);
     fprintf(rc == ONK_EXIT_DONE ? out : err, "onika: %s: %s at t=%.6f s (exit %d)\n",
-            prog->name ? prog->name : "application", exit_reason(rc), end_s, rc);
+            prog->name ? prog->name : "application", ending, end_s, rc);
     if (fl.log) {
         char why[ONK_ERRMSG_MAX];
-        if (onk_runlog_close(fl.log, rc, exit_reason(rc), end_s, why, sizeof why) && !atomic_load(&fl.failed))
+        if (onk_runlog_close(fl.log, rc, ending, end_s, why, sizeof why) && !atomic_load(&fl.failed))
             fprintf(err, "onika: warning: %s\n", why);
     }
     fflush(out);

@@ -196,6 +196,7 @@ int onk_rt_command(onk_rt *rt, const onk_cmd *cmd)
         r.status = ONK_CMDR_DONE;
         deliver(rt, &r, 1);
         fprintf(rt->err, "onika: stopped by the operator at t=%.6f s\n", onk_ns_to_s(r.t_ns));
+        atomic_store(&rt->op_stopped, 1);
         onk_rt_request_stop(rt, ONK_EXIT_SIGTERM);
         return 1;
     }
@@ -423,8 +424,9 @@ void onk_op_publish(onk_rt *rt, onk_ss_rt *ss)
     atomic_store_explicit(&ss->pub_tick, ss->tick, memory_order_relaxed);
     atomic_store_explicit(&ss->pub_done, ss->done, memory_order_relaxed);
     atomic_store_explicit(&ss->pub_waiting, ss->waiting, memory_order_relaxed);
-    for (uint32_t i = 0; i < ss->n_order; i++)
-        atomic_store_explicit(&ss->order[i]->pub.cycles, ss->order[i]->cycles, memory_order_relaxed);
+    if (ss->tick % 16 == 0 || ss->done) /* the tasks' counts: status needs no more */
+        for (uint32_t i = 0; i < ss->n_order; i++)
+            atomic_store_explicit(&ss->order[i]->pub.cycles, ss->order[i]->cycles, memory_order_relaxed);
     if (rt->cfg.realtime) {
         atomic_store_explicit(&ss->pub_lat_n, ss->lat_n, memory_order_relaxed);
         atomic_store_explicit(&ss->pub_lat_sum, ss->lat_sum_ns, memory_order_relaxed);
@@ -470,6 +472,7 @@ static void apply_program(onk_rt *rt, const onk_cmd *c, uint64_t queued)
     case ONK_CMD_STOP:
         onk_out_sync(rt);
         fprintf(rt->err, "onika: stopped by the operator at t=%.6f s\n", onk_ns_to_s(rt->now_ns));
+        atomic_store(&rt->op_stopped, 1);
         onk_rt_request_stop(rt, ONK_EXIT_SIGTERM);
         break;
     default:
@@ -514,6 +517,9 @@ int onk_op_between(onk_rt *rt)
         deliver(rt, &rt->step_res, 1);
     }
     take_program_commands(rt);
+    if (atomic_load(&rt->paused) && rt->step_left == 0) /* status shows the exact counts while paused */
+        for (uint32_t t = 0; t < rt->prog->n_tasks; t++)
+            atomic_store_explicit(&rt->tasks[t].pub.cycles, rt->tasks[t].cycles, memory_order_relaxed);
     while (atomic_load(&rt->paused) && rt->step_left == 0) {
         if (atomic_load(&onk_signal_received) || atomic_load_explicit(&rt->ext_stop, memory_order_relaxed))
             return ONK_STOPPED;
@@ -573,3 +579,4 @@ void onk_rt_ss_status(const onk_rt *rt, uint32_t subsystem, onk_ss_status *st)
 
 uint64_t onk_rt_cycle(const onk_rt *rt) { return atomic_load_explicit(&rt->steps, memory_order_relaxed); }
 int onk_rt_paused(const onk_rt *rt) { return atomic_load(&rt->paused); }
+int onk_rt_operator_stopped(const onk_rt *rt) { return atomic_load(&rt->op_stopped); }

@@ -5,6 +5,7 @@
 #define ONK_RING_H
 
 #include <stdatomic.h>
+#include <stddef.h>
 #include <stdint.h>
 
 typedef struct {
@@ -23,5 +24,11 @@ void onk_ring_publish(ring *r, uint64_t pos);
 /* The one consumer: the oldest published slot, or NULL; then pop it. */
 const uint8_t *onk_ring_peek(ring *r);
 void onk_ring_pop(ring *r);
+/* Is a published slot waiting (the consumer, cheaply, on a tick path)? */
+static inline int onk_ring_ready(const ring *r)
+{
+    const _Atomic uint64_t *seq = (const _Atomic uint64_t *)(r->slots + (size_t)(r->tail & (r->cap - 1)) * r->size);
+    return atomic_load_explicit(seq, memory_order_acquire) == r->tail + 1;
+}
 
 #endif

@@ -230,6 +230,7 @@ onk_serve *onk_serve_open(onk_rt *rt, const char *token, FILE *err, int *code)
      * is kept, so that a read is answered when no instant runs */
     s->replaying = cfg->replay_operator != NULL;
     atomic_store(&s->tap.keep_latest, !s->realtime && s->replaying);
+    onk_tap_wake(&s->tap);
     fprintf(err, "onika: serving on %s\n", s->addr);
     fflush(err);
     return s;
@@ -299,6 +300,7 @@ oom:
 /* ---- the observer's parts (control threads: the tap only) ------------------- */
 
 void onk_serve_row(onk_serve *s, const onk_row *row) { onk_tap_row(&s->tap, row); }
+const _Atomic uint64_t *onk_serve_row_due(onk_serve *s) { return &s->tap.row_due; }
 void onk_serve_result(onk_serve *s, const onk_cmd_result *r) { onk_tap_result(&s->tap, r); }
 void onk_serve_note(onk_serve *s, const onk_note *note)
 {

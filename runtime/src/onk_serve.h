@@ -19,6 +19,8 @@
 
 #include "onika.h"
 
+#include <stdatomic.h>
+
 typedef struct onk_serve onk_serve;
 
 /* The address of cfg->serve (see onk_config) bound; token: "" or the
@@ -26,6 +28,9 @@ typedef struct onk_serve onk_serve;
  * a message on err when it cannot be (an address refused, a socket that
  * exists, a path that cannot be made). */
 onk_serve *onk_serve_open(onk_rt *rt, const char *token, FILE *err, int *code);
+/* The time from which the endpoint wants the next row (the observer's
+ * row_due_ns). */
+const _Atomic uint64_t *onk_serve_row_due(onk_serve *s);
 
 /* The observer's parts. */
 int onk_serve_started(onk_serve *s, onk_rt *rt);          /* main thread: 0 */

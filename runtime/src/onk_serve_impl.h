@@ -104,6 +104,10 @@ typedef struct {
     atomic_int want_one;          /* one row wanted now (read, real time)    */
     atomic_int keep_latest;       /* every row kept in `latest` (simulated,
                                      while the program may pause)            */
+    _Atomic uint64_t row_due;     /* the executive gives a row at the first
+                                     instant whose time is >= this (0: now;
+                                     UINT64_MAX: none wanted): the
+                                     observer's row_due_ns                   */
     _Atomic uint64_t rows_dropped;   /* rows wanted, the ring full           */
     _Atomic uint64_t events_dropped; /* results and transitions, ring full   */
     /* the latest row, a triple buffer: one producer at a time (the
@@ -119,6 +123,9 @@ int onk_tap_init(onk_tap *t, uint32_t table_size);  /* 0, or -1: no memory */
 void onk_tap_free(onk_tap *t);
 /* control threads: never wait, allocate or do I/O */
 void onk_tap_row(onk_tap *t, const onk_row *row);
+/* The server changed what the tap wants (a read, the period, keep_latest):
+ * rows again from the next instant, until the tap has seen one. */
+void onk_tap_wake(onk_tap *t);
 /* row as the latest (keep_latest), and nothing else (a producer's call) */
 void onk_tap_keep(onk_tap *t, const onk_row *row);
 void onk_tap_result(onk_tap *t, const onk_cmd_result *r);

@@ -54,8 +54,10 @@ static void m_clear(const onk_req *q) { m_task_cmd(q, ONK_CMD_CLEAR); }
 
 static void m_program_cmd(const onk_req *q, onk_cmd_kind kind, uint64_t n)
 {
-    if (!q->s->realtime && (kind == ONK_CMD_PAUSE || kind == ONK_CMD_STEP))
+    if (!q->s->realtime && (kind == ONK_CMD_PAUSE || kind == ONK_CMD_STEP)) {
         atomic_store(&q->s->tap.keep_latest, 1); /* from now on: the last row before it pauses */
+        onk_tap_wake(&q->s->tap);
+    }
     onk_cmd cmd;
     memset(&cmd, 0, sizeof cmd);
     cmd.kind = kind;
@@ -271,7 +273,10 @@ static void result(onk_serve *s, const onk_cmd_result *r)
         int pausing = 0; /* a command asked for since (a pause, a step?) */
         for (uint32_t i = 0; i < s->n_pend; i++)
             pausing |= s->pend[i].kind == ONK_PEND_CMD && s->pend[i].cmd_id > c->id;
-        if (!pausing) atomic_store(&s->tap.keep_latest, 0);
+        if (!pausing) {
+            atomic_store(&s->tap.keep_latest, 0);
+            onk_tap_wake(&s->tap);
+        }
     }
     if (s->started && c->kind == ONK_CMD_ON && r->status == ONK_CMDR_DONE && c->task < s->prog->n_tasks)
         for (uint32_t m = 0; m < s->prog->tasks[c->task].n_modifiers; m++) apply_pending(modval(s, c->task, m));

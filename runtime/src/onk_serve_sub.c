@@ -69,6 +69,7 @@ void onk_sub_read(const onk_req *q)
     pd->n_vars = n;
     pd->deadline_ns = q->s->now + ONK_SRV_TIMEOUT_NS;
     atomic_store(&s->tap.want_one, 1);
+    onk_tap_wake(&s->tap);
 }
 
 /* The tap's period: the fastest subscription's (0: none). */
@@ -79,6 +80,7 @@ static void tap_period(onk_serve *s)
         if (!p || s->subs[i].period_ns < p) p = s->subs[i].period_ns;
     atomic_store(&s->tap.period_ns, p);
     atomic_store(&s->tap.next_due, 0); /* the next row */
+    onk_tap_wake(&s->tap);
 }
 
 void onk_sub_subscribe(const onk_req *q)

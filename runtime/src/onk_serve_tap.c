@@ -43,6 +43,7 @@ int onk_tap_init(onk_tap *t, uint32_t table_size)
     atomic_init(&t->period_ns, 0);
     atomic_init(&t->next_due, 0);
     atomic_init(&t->want_one, 0);
+    atomic_init(&t->row_due, UINT64_MAX);
     atomic_init(&t->keep_latest, 0);
     atomic_init(&t->rows_dropped, 0);
     atomic_init(&t->events_dropped, 0);
@@ -75,9 +76,23 @@ void onk_tap_keep(onk_tap *t, const onk_row *row)
     t->back = old & 3;
 }
 
+void onk_tap_wake(onk_tap *t) { atomic_store(&t->row_due, 0); }
+
+/* When the next row is wanted, from what the tap now holds; then checked
+ * again, so that a wake-up of the server's between the two is not lost
+ * (it stores 0 after changing what it wants). */
+static void set_due(onk_tap *t, uint64_t period, int keep)
+{
+    uint64_t due = keep || atomic_load(&t->want_one) ? 0 : period ? atomic_load(&t->next_due) : UINT64_MAX;
+    atomic_store(&t->row_due, due);
+    if (atomic_load(&t->want_one) || atomic_load(&t->period_ns) != period || atomic_load(&t->keep_latest) != keep)
+        atomic_store(&t->row_due, 0);
+}
+
 void onk_tap_row(onk_tap *t, const onk_row *row)
 {
-    if (atomic_load_explicit(&t->keep_latest, memory_order_relaxed)) onk_tap_keep(t, row);
+    int keep = atomic_load_explicit(&t->keep_latest, memory_order_relaxed);
+    if (keep) onk_tap_keep(t, row);
     uint64_t period = atomic_load_explicit(&t->period_ns, memory_order_relaxed);
     int take = 0;
     if (atomic_load_explicit(&t->want_one, memory_order_relaxed) &&
@@ -95,6 +110,7 @@ void onk_tap_row(onk_tap *t, const onk_row *row)
             }
         }
     }
+    if (row->t_ns >= atomic_load_explicit(&t->row_due, memory_order_relaxed)) set_due(t, period, keep);
     if (!take) return;
     uint64_t pos;
     uint8_t *slot = onk_ring_claim(&t->samples, &pos);

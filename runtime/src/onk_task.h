@@ -125,8 +125,8 @@ static inline void onk_task_cycle(onk_rt *rt, const onk_run *r, uint64_t tick, d
 }
 
 /* The same, with the Cycle timed (the operator's status, simulated clock:
- * one tick in ONK_TIME_EVERY). */
-#define ONK_TIME_EVERY 16u
+ * one tick in ONK_TIME_EVERY; a timed Cycle costs two clock reads). */
+#define ONK_TIME_EVERY 64u
 void onk_task_cycle_timed(onk_rt *rt, const onk_run *r, uint64_t tick, double time_s, int shared);
 
 /* Create (Init) task t: resolve lengths, in-consts in, Init, out-consts

@@ -99,7 +99,8 @@ static void test_op_task_commands(void)
     onk_task_status st;
     onk_rt_task_status(rt, (uint32_t)op_task(p, "cnt"), &st);
     CHECK_INT(st.state, ONK_TS_ON);
-    CHECK_INT(st.cycles, onk_rt_cycles(rt, (uint32_t)op_task(p, "cnt")));
+    CHECK(st.cycles <= onk_rt_cycles(rt, (uint32_t)op_task(p, "cnt")));  /* published every 16 ticks */
+    CHECK(st.cycles + 16 > onk_rt_cycles(rt, (uint32_t)op_task(p, "cnt")));
     CHECK_INT(st.period_ns, 10000000);
     onk_ss_status ss;
     onk_rt_ss_status(rt, 0, &ss);

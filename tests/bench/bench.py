@@ -413,35 +413,57 @@ def fig4(exe, q):
 def fig7(exe, q):
     """The operator's connection (issue 14): the same program through
     onk_main, with --serve and a client (20 variables at 100 Hz, 10 sets a
-    second) against without --serve, alternately in one process."""
-    print("\n== 7. The operator's connection (a client subscribed to 20 variables at 100 Hz, 10 sets/s, "
-          "both of the program's time)", flush=True)
+    second) against without --serve, alternately in one process.  7a: the
+    median tick with the simulated clock, flat out (the client's rates are
+    then of the program's time, far heavier than of the wall clock's).  In
+    real time (2 ms tick): the wake-ups' lateness (7b), the sets' latency
+    (7c), and each tick's work as a detail."""
+    print("\n== 7. The operator's connection (a client subscribed to 20 variables at 100 Hz, 10 sets/s)", flush=True)
     reps, n = (1, 300) if q else (12, 20000)
-    ra, rb = harness(exe, reps, n, ["serve:p_arm3", "main:p_arm3"])
-    check_rc(ra + rb)
-    for r in ra:
+    sa_, sb_, si_ = harness(exe, reps, n, ["serve:p_arm3", "main:p_arm3", "idle:p_arm3"])
+    check_rc(sa_ + sb_ + si_)
+    sa, sb, si = samples(sa_), samples(sb_), samples(si_)
+    msa, msb, msi = statistics.median(sa), statistics.median(sb), statistics.median(si)
+    figure("7a median tick, client attached vs no endpoint (arm3, MuJoCo, simulated clock)", msa / msb, 1.02)
+    detail(f"with the client: median {us(msa)}, p90 {us(pct(sa, 90))} ({len(sa)} ticks); without --serve: median "
+           f"{us(msb)}, p90 {us(pct(sb, 90))}; the endpoint with no client: median {us(msi)}, ratio {msi / msb:.3f}")
+    detail_per_process(sa_, sb_)
+    ops = [r["op"] for r in sa_]
+    detail(f"client: {ops[0]['vars']} variables at 100 Hz and 10 sets/s of the program's time (which runs "
+           f"{statistics.mean(r['ticks'] * 2e6 / r['wall_ns'] for r in sb_):.0f} times the wall clock here): "
+           f"{sum(o['samples'] for o in ops)} samples received, {sum(o['dropped'] for o in ops)} dropped by the server "
+           f"(the client could not keep up), {sum(len(o['lat_ticks']) for o in ops)} sets answered")
+    reps, n = (1, 100) if q else (6, 3000)
+    ra, rb, ri = harness(exe, reps, n, ["rtserve:p_arm3", "rtmain:p_arm3", "rtidle:p_arm3"])
+    check_rc(ra + rb + ri)
+    for r in ra + sa_:
         if not r["op"]["connected"]:
             raise SystemExit("bench: figure 7: the client never connected to the program's socket")
-    sa, sb = samples(ra), samples(rb)
-    ma, mb = statistics.median(sa), statistics.median(sb)
-    figure("7a median tick, client attached vs no endpoint (arm3, MuJoCo, simulated clock)", ma / mb, 1.02)
-    detail(f"with the client: median {us(ma)}, p90 {us(pct(sa, 90))} ({len(sa)} ticks); "
-           f"without --serve: median {us(mb)}, p90 {us(pct(sb, 90))} ({len(sb)} ticks)")
-    ops = [r["op"] for r in ra]
-    detail(f"client: {ops[0]['vars']} variables, {sum(o['samples'] for o in ops)} samples received, "
-           f"{sum(o['dropped'] for o in ops)} dropped by the server, {sum(len(o['lat_ticks']) for o in ops)} sets "
-           f"answered, {sum(o['errors'] for o in ops)} errors")
-    detail_per_process(ra, rb)
-    # real time: lateness of every wake-up, the same pairing; the sets' latency
-    reps, n = (1, 100) if q else (6, 3000)
-    ra, rb = harness(exe, reps, n, ["rtserve:p_arm3", "rtmain:p_arm3"])
-    check_rc(ra + rb)
     la = [x for r in ra for x in r["late"]]
     lb = [x for r in rb for x in r["late"]]
     pa, pb = pct(la, 99), pct(lb, 99)
     figure("7b real-time p99 lateness, client attached vs no endpoint (arm3, 2 ms tick)", pa / pb, 1.10)
     detail(f"with the client: p99 {us(pa)}, median {us(statistics.median(la))}, max {us(max(la))} ({len(la)} wake-ups); "
            f"without: p99 {us(pb)}, median {us(statistics.median(lb))}, max {us(max(lb))} ({len(lb)})")
+    lpp = []
+    for k in sorted({r["proc"] for r in ra}):
+        x = [v for r in ra if r["proc"] == k for v in r["late"]]
+        y = [v for r in rb if r["proc"] == k for v in r["late"]]
+        lpp.append(pct(x, 99) / pct(y, 99))
+    if len(lpp) > 1:
+        detail("per process: " + ", ".join(f"{v:.3f}" for v in lpp))
+    ops = [r["op"] for r in ra]
+    detail(f"client: {sum(o['samples'] for o in ops)} samples received, {sum(o['dropped'] for o in ops)} dropped, "
+           f"{sum(len(o['lat_ticks']) for o in ops)} sets answered, {sum(o['errors'] for o in ops)} error replies")
+    wa = [x for r in ra for x in r["work"][SKIP:]]
+    wb = [x for r in rb for x in r["work"][SKIP:]]
+    wi = [x for r in ri for x in r["work"][SKIP:]]
+    detail(f"each real-time tick's work (its first Cycle to its sleep): median {us(statistics.median(wa))} with the "
+           f"client, {us(statistics.median(wb))} without --serve (ratio {statistics.median(wa) / statistics.median(wb):.3f}), "
+           f"{us(statistics.median(wi))} with the endpoint and no client (ratio "
+           f"{statistics.median(wi) / statistics.median(wb):.3f}); after each 2 ms sleep the caches are cold, and the "
+           f"endpoint's and the client's threads wake on the same two cores")
+    detail_per_process([dict(r, d=r["work"]) for r in ra], [dict(r, d=r["work"]) for r in rb])
     tick_ns = 2_000_000
     wall = [w / tick_ns for r in ra for w in r["op"]["lat_wall_ns"]]
     ticks = [x for r in ra for x in r["op"]["lat_ticks"]]
@@ -450,8 +472,9 @@ def fig7(exe, q):
     med, p99 = statistics.median(wall), pct(wall, 99)
     figure("7c command latency, from the request sent to its reply (applied at a tick boundary), median ticks",
            med, 2.0)
-    detail(f"median {med:.2f} ticks, p99 {p99:.2f} ticks of 2 ms ({len(wall)} sets); ticks from queued to applied: "
-           f"median {statistics.median(ticks):.0f}, p99 {pct(ticks, 99):.0f}, max {max(ticks)}")
+    detail(f"median {med:.2f} ticks, p99 {p99:.2f} ticks of 2 ms ({len(wall)} sets); ticks from queued to applied "
+           f"(0: at the next tick boundary): median {statistics.median(ticks):.0f}, p99 {pct(ticks, 99):.0f}, "
+           f"max {max(ticks)}")
     detail("a set is applied at the start of the subsystem's next tick; its reply is sent after that, "
            "so the time to the reply bounds the time to the first tick that sees it")
 

@@ -17,6 +17,8 @@
  *                  too: options, signals), simulated clock, N ticks
  *   serve:PROG     the same with --serve SOCKET and the operator's client of
  *                  figure 7 attached (op_client.c)
+ *   idle:PROG, rtidle:PROG   --serve SOCKET with no client (the endpoint's own
+ *                  cost), simulated clock or --realtime
  *   rtmain:PROG, rtserve:PROG   the same two with --realtime
  *   sleep:NS       a bare clock_nanosleep(TIMER_ABSTIME) loop of period NS, N ticks
  *   hand:PLANT     hand-written loop: same module calls and copies (hand_loops.c)
@@ -39,7 +41,7 @@
  *
  * Output: one JSON object per runner and repetition, one per line:
  *   {"runner":i,"rep":r,"wall_ns":..,"ticks":..,"d":[per-tick ns...],
- *    "late":[ns...],"marks":[transition cycles...],"cycles":[per task...],
+ *    "late":[ns...],"work":[real time: each tick's work, ns...],"marks":[transition cycles...],"cycles":[per task...],
  *    "rc":exit code,"rtline":"the runtime's realtime statistics line"}
  */
 #define _GNU_SOURCE
@@ -102,8 +104,17 @@ WRAP(onkm_bs0_cycle)
 
 int __real_clock_nanosleep(clockid_t, int, const struct timespec *, struct timespec *);
 int __wrap_clock_nanosleep(clockid_t clk, int flags, const struct timespec *t, struct timespec *rem);
+/* Real time: each tick's work, from its first Cycle to the sleep that
+ * follows it (the first clock_nanosleep call after the tick's stamp). */
+static uint64_t *work, n_work, work_tick = UINT64_MAX;
+
 int __wrap_clock_nanosleep(clockid_t clk, int flags, const struct timespec *t, struct timespec *rem)
 {
+    if (record_late && last_tick != UINT64_MAX && last_tick != work_tick && last_tick < MAX_STAMPS &&
+        n_work < MAX_STAMPS) {
+        work[n_work++] = now_ns() - bench_stamps[last_tick];
+        work_tick = last_tick;
+    }
     int r = __real_clock_nanosleep(clk, flags, t, rem);
     if (record_late && r == 0 && (flags & TIMER_ABSTIME) && n_late < MAX_STAMPS) {
         uint64_t target = (uint64_t)t->tv_sec * 1000000000u + (uint64_t)t->tv_nsec, now = now_ns();
@@ -145,6 +156,8 @@ static void reset_probes(void)
     last_tick = UINT64_MAX;
     bench_n_stamps = 0;
     n_late = 0;
+    n_work = 0;
+    work_tick = UINT64_MAX;
 }
 
 /* ---- hand-written loops (hand_loops.c) ------------------------------------ */
@@ -249,12 +262,12 @@ static const op_client_result *run_main(const char *name, int realtime, int serv
     FILE *out = tmpfile(), *err = tmpfile();
     reset_probes();
     record_late = realtime;
-    if (serve) op_client_start(p, sock);
+    if (serve == 1) op_client_start(p, sock); /* 2: the endpoint, no client */
     uint64_t t0 = now_ns();
     res->rc = onk_main_io(p, argc, argv, out, err);
     res->wall_ns = now_ns() - t0;
     record_late = 0;
-    const op_client_result *c = serve ? op_client_stop() : NULL;
+    const op_client_result *c = serve == 1 ? op_client_stop() : NULL;
     res->ticks = bench_n_stamps;
     res->rtline[0] = 0;
     rewind(err);
@@ -307,6 +320,7 @@ int main(int argc, char **argv)
     uint64_t n = strtoull(argv[4], NULL, 10);
     bench_stamps = calloc(MAX_STAMPS, sizeof *bench_stamps);
     late = calloc(MAX_STAMPS, sizeof *late);
+    work = calloc(MAX_STAMPS, sizeof *work);
     uint64_t *d = calloc(MAX_STAMPS, sizeof *d);
     mju_user_warning = NULL;
     time_mj = getenv("BENCH_TIME_MJSTEP") != NULL;
@@ -335,6 +349,8 @@ int main(int argc, char **argv)
                         marks[n_marks++] = strtoull(c + 6, NULL, 10);
                 }
                 fclose(out);
+            } else if (strncmp(spec, "idle:", 5) == 0 || strncmp(spec, "rtidle:", 7) == 0) {
+                run_main(arg, spec[0] == 'r', 2, n, &g);
             } else if (strncmp(spec, "main:", 5) == 0 || strncmp(spec, "serve:", 6) == 0 ||
                        strncmp(spec, "rtmain:", 7) == 0 || strncmp(spec, "rtserve:", 8) == 0) {
                 int realtime = spec[0] == 'r', serve = strstr(spec, "serve:") != NULL;
@@ -367,6 +383,7 @@ int main(int argc, char **argv)
                     (unsigned long long)mj_ns, (unsigned long long)mj_n);
             print_u64s(f, "d", d, nd);
             print_u64s(f, "late", late, n_late);
+            print_u64s(f, "work", work, n_work);
             print_u64s(f, "marks", marks, n_marks);
             print_u64s(f, "cycles", g.cycles, g.n_cycles);
             if (op) {
