@@ -1109,7 +1109,8 @@ typedef struct onk_cmd_result {
 int onk_rt_command(onk_rt *rt, const onk_cmd *cmd);
 
 /* Check SET values against a slot's kind and range (any thread, tables
- * only): 0, or -1 with the reason in why[ONK_WHY_MAX]. */
+ * only): 0, or -1 with the reason in why[ONK_WHY_MAX] (a sentence about
+ * the values, to follow "TASK.MOD: "). */
 int onk_rt_check_set(const onk_rt *rt, uint32_t task, uint32_t modifier,
                      const double *values, uint32_t n, char *why);
 

@@ -216,32 +216,31 @@ int onk_rt_check_set(const onk_rt *rt, uint32_t task, uint32_t modifier, const d
     const onk_task *tk = &p->tasks[task];
     const onk_modifier *md = &tk->modifiers[modifier];
     if (md->kind == ONK_MOD_STRING || md->kind == ONK_MOD_PATH) {
-        snprintf(why, ONK_WHY_MAX, "%s.%s is a %s: it is given at start-up only (--set)", tk->name, md->name,
+        snprintf(why, ONK_WHY_MAX, "a %s: it is given at start-up only (--set)",
                  md->kind == ONK_MOD_PATH ? "path" : "string");
         return -1;
     }
     if (n < 1 || n > md->count || n > ONK_CMD_VALUES || (md->len_var < 0 && n != 1 && n != md->count)) {
-        snprintf(why, ONK_WHY_MAX, "%s.%s takes %s%u value(s) (or 1 for all), got %u", tk->name, md->name,
+        snprintf(why, ONK_WHY_MAX, "it takes %s%u value(s) (or 1 for all), got %u",
                  md->len_var >= 0 ? "at most " : "", md->count, n);
         return -1;
     }
     for (uint32_t i = 0; i < n; i++) {
         double v = values[i];
         if (!isfinite(v)) {
-            snprintf(why, ONK_WHY_MAX, "%s.%s: %g is not a finite number", tk->name, md->name, v);
+            snprintf(why, ONK_WHY_MAX, "%g is not a finite number", v);
             return -1;
         }
         if ((md->kind == ONK_MOD_INT || md->kind == ONK_MOD_BOOL) && v != floor(v)) {
-            snprintf(why, ONK_WHY_MAX, "%s.%s takes integers, got %.17g", tk->name, md->name, v);
+            snprintf(why, ONK_WHY_MAX, "it takes integers, got %.17g", v);
             return -1;
         }
         if (md->kind == ONK_MOD_BOOL && v != 0 && v != 1) {
-            snprintf(why, ONK_WHY_MAX, "%s.%s is a bool (0, 1, true or false), got %.17g", tk->name, md->name, v);
+            snprintf(why, ONK_WHY_MAX, "it is a bool (0, 1, true or false), got %.17g", v);
             return -1;
         }
         if (!(v >= md->min && v <= md->max)) {
-            snprintf(why, ONK_WHY_MAX, "value %.17g out of range [%g, %g] for %s.%s", v, md->min, md->max, tk->name,
-                     md->name);
+            snprintf(why, ONK_WHY_MAX, "value %.17g is out of its range [%g, %g]", v, md->min, md->max);
             return -1;
         }
     }

@@ -21,11 +21,11 @@ int onk_rpc_send(onk_serve *s, int conn, uint32_t gen, json_t *msg, int sample)
     if (c->fd < 0 || c->gen != gen || c->dead) return -3;
     size_t room;
     char *p = onk_conn_out_room(c, &room, sample);
-    size_t n = json_dumpb(msg, p, room, JSON_COMPACT);
+    size_t n = json_dumpb(msg, p, room, JSON_COMPACT | JSON_REAL_PRECISION(15));
     if (n > room) { /* did not fit: make all of the buffer usable, and once more */
         onk_conn_compact(c);
         p = onk_conn_out_room(c, &room, sample);
-        n = json_dumpb(msg, p, room, JSON_COMPACT);
+        n = json_dumpb(msg, p, room, JSON_COMPACT | JSON_REAL_PRECISION(15));
     }
     if (n == 0) return -3; /* cannot be written (no memory) */
     if (n > room) {

@@ -603,7 +603,7 @@ static void test_round_trip(void)
     json_decref(m);
     m = cl_call(&c, "set", "{\"target\":\"cnt.step\",\"value\":1000}");
     CHECK_INT(err_code(m), -32602);
-    CHECK_HAS(sval(json_object_get(m, "error"), "message"), "out of range");
+    CHECK_HAS(sval(json_object_get(m, "error"), "message"), "out of its range");
     json_decref(m);
     m = cl_call(&c, "set", "{\"target\":\"cnt.step\",\"value\":\"5\"}");
     CHECK_INT(err_code(m), -32602);
