@@ -266,3 +266,17 @@ def test_two_arms_status_per_subsystem_and_named_tasks(exes, tmp_path):
             p.communicate()
     assert p.returncode == 143, err
     assert "stopped by the operator" in err
+
+
+@pytest.mark.parametrize("every", [1, 7])
+def test_the_endpoint_leaves_the_log_as_it_is(exes, tmp_path, every):
+    """With --serve (and no client), the run log has the same rows, byte for
+    byte: the endpoint's rows come on top of the log's, never instead."""
+    logs = []
+    for k, extra in enumerate(([], ["--serve", str(tmp_path / "s.sock")])):
+        log = tmp_path / f"run{k}.csv"
+        r = subprocess.run([str(exes["faulty_wait"]), "--log", str(log), "--log-every", str(every), *extra],
+                           cwd=tmp_path, capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stderr
+        logs.append(log.read_bytes())
+    assert len(logs[0]) > 1000 and logs[0] == logs[1]
