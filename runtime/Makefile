@@ -29,7 +29,7 @@ TBIN    := $(BUILD)/onk_tests
 SBIN    := $(BUILD)/onk_serve_tests
 SOBJS   := $(BUILD)/tobj/test_serve.o $(BUILD)/tobj/stub_modules.o $(BUILD)/tobj/stub_program.o $(POBJS)
 HDRS    := include/onika.h $(wildcard src/*.h)
-THDRS   := $(HDRS) tests/stub.h tests/test_op.inc
+THDRS   := $(HDRS) tests/stub.h tests/check.h tests/test_op.inc
 
 .PHONY: all test asan-test tsan-test demo clean
 all: $(LIB)

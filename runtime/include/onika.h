@@ -968,6 +968,12 @@ typedef struct {
      * endpoint); `every` = 0 then means no rows but those (and the ones
      * that end a job).  Without it, `every` = 0 means every instant. */
     const _Atomic uint64_t *row_due_ns;
+    /* the program has paused (the operator's pause, or the end of a step;
+     * simulated clock): the table as the last instant left it (t_ns and
+     * cycle: that instant's), for a consumer that answers reads while
+     * nothing runs; not a row of the log.  The calling thread, every
+     * control thread idle. */
+    void (*paused)(void *user, const onk_row *row);
     /* nonzero: time Cycles for onk_rt_task_status also with the simulated
      * clock, one tick in 64 (real time times every Cycle) */
     int timing;

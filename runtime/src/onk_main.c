@@ -186,6 +186,11 @@ static void obs_row(void *user, const onk_row *row)
         log_row(o->fl, row);
     if (o->srv) onk_serve_row(o->srv, row);
 }
+static void obs_paused(void *user, const onk_row *row)
+{
+    front_obs *o = user;
+    if (o->srv) onk_serve_paused(o->srv, row); /* not a row of the log */
+}
 static void obs_note(void *user, const onk_note *note)
 {
     front_obs *o = user;
@@ -284,7 +289,8 @@ static int main_io(const onk_program *prog, int argc, char **argv, FILE *out, FI
         onk_observer o = { .user = &fo, .started = obs_started, .row = obs_row,
                            .every = srv ? (cfg.log_path ? log_every : 0) : cfg.log_every,
                            .row_due_ns = srv ? onk_serve_row_due(srv) : NULL, .note = obs_note,
-                           .flush = obs_flush, .result = obs_result, .timing = srv != NULL };
+                           .flush = obs_flush, .result = obs_result, .paused = obs_paused,
+                           .timing = srv != NULL };
         onk_rt_observe(rt, &o);
     }
     rc = onk_rt_start(rt);

@@ -506,6 +506,23 @@ int onk_op_wants_main(onk_rt *rt)
     return rt->grp < rt->grp_end && rt->grp->tick <= atomic_load_explicit(&rt->steps, memory_order_relaxed);
 }
 
+/* Paused, every control thread idle: the table as the last instant left
+ * it, to the observer. */
+static void tell_paused(onk_rt *rt)
+{
+    if (!rt->sink.paused) return;
+    const onk_program *p = rt->prog;
+    uint64_t cycle = atomic_load_explicit(&rt->steps, memory_order_relaxed), t_ns = 0;
+    int32_t *steps = rt->ss[0].row_steps;
+    for (uint32_t s = 0; s < p->n_subsystems; s++) {
+        const onk_ss_rt *ss = &rt->ss[s];
+        steps[s] = atomic_load_explicit(&ss->shown_step, memory_order_relaxed);
+        if (ss->tick && (ss->tick - 1) * ss->def->tick_ns > t_ns) t_ns = (ss->tick - 1) * ss->def->tick_ns;
+    }
+    onk_row row = { .t_ns = t_ns, .cycle = cycle ? cycle - 1 : 0, .table = rt->global, .step = steps };
+    rt->sink.paused(rt->sink.user, &row);
+}
+
 int onk_op_between(onk_rt *rt)
 {
     if (!rt->ops) return ONK_RUNNING;
@@ -516,9 +533,11 @@ int onk_op_between(onk_rt *rt)
         deliver(rt, &rt->step_res, 1);
     }
     take_program_commands(rt);
-    if (atomic_load(&rt->paused) && rt->step_left == 0) /* status shows the exact counts while paused */
+    if (atomic_load(&rt->paused) && rt->step_left == 0) { /* status shows the exact counts while paused */
         for (uint32_t t = 0; t < rt->prog->n_tasks; t++)
             atomic_store_explicit(&rt->tasks[t].pub.cycles, rt->tasks[t].cycles, memory_order_relaxed);
+        if (atomic_load_explicit(&rt->steps, memory_order_relaxed)) tell_paused(rt);
+    }
     while (atomic_load(&rt->paused) && rt->step_left == 0) {
         if (atomic_load(&onk_signal_received) || atomic_load_explicit(&rt->ext_stop, memory_order_relaxed))
             return ONK_STOPPED;

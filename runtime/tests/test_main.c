@@ -27,55 +27,7 @@
 /* harness                                                             */
 /* ------------------------------------------------------------------ */
 
-static int t_checks, t_failed;
-
-static void check_(int ok, const char *what, const char *file, int line)
-{
-    t_checks++;
-    if (!ok) {
-        t_failed++;
-        fprintf(stderr, "  %s:%d: CHECK failed: %s\n", file, line, what);
-    }
-}
-static void check_int_(long long a, long long b, const char *ea, const char *eb, const char *file, int line)
-{
-    t_checks++;
-    if (a != b) {
-        t_failed++;
-        fprintf(stderr, "  %s:%d: CHECK failed: %s == %s (%lld vs %lld)\n", file, line, ea, eb, a, b);
-    }
-}
-static void check_dbl_(double a, double b, const char *ea, const char *eb, const char *file, int line)
-{
-    t_checks++;
-    if (!(fabs(a - b) <= 1e-12 * (1 + fabs(b)))) {
-        t_failed++;
-        fprintf(stderr, "  %s:%d: CHECK failed: %s == %s (%.17g vs %.17g)\n", file, line, ea, eb, a, b);
-    }
-}
-static void check_str_(const char *a, const char *b, const char *ea, const char *file, int line)
-{
-    t_checks++;
-    if (strcmp(a, b) != 0) {
-        t_failed++;
-        fprintf(stderr, "  %s:%d: CHECK failed: %s is\n    \"%s\"\n  expected\n    \"%s\"\n", file, line, ea, a, b);
-    }
-}
-static void check_has_(const char *hay, const char *needle, int want, const char *ea, const char *file, int line)
-{
-    t_checks++;
-    if ((strstr(hay, needle) != NULL) != want) {
-        t_failed++;
-        fprintf(stderr, "  %s:%d: CHECK failed: %s %s \"%s\"; it is:\n%s\n", file, line, ea,
-                want ? "contains" : "does not contain", needle, hay);
-    }
-}
-#define CHECK(c) check_(!!(c), #c, __FILE__, __LINE__)
-#define CHECK_INT(a, b) check_int_((long long)(a), (long long)(b), #a, #b, __FILE__, __LINE__)
-#define CHECK_DBL(a, b) check_dbl_((a), (b), #a, #b, __FILE__, __LINE__)
-#define CHECK_STR(a, b) check_str_((a), (b), #a, __FILE__, __LINE__)
-#define CHECK_HAS(hay, s) check_has_((hay), (s), 1, #hay, __FILE__, __LINE__)
-#define CHECK_LACKS(hay, s) check_has_((hay), (s), 0, #hay, __FILE__, __LINE__)
+#include "check.h"
 
 /* ------------------------------------------------------------------ */
 /* running programs                                                    */

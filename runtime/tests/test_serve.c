@@ -28,35 +28,7 @@
 
 /* ---- harness ---------------------------------------------------------------- */
 
-static int t_checks, t_failed;
-static void check_(int ok, const char *what, const char *file, int line)
-{
-    t_checks++;
-    if (!ok) {
-        t_failed++;
-        fprintf(stderr, "  %s:%d: CHECK failed: %s\n", file, line, what);
-    }
-}
-static void check_int_(long long a, long long b, const char *ea, const char *eb, const char *file, int line)
-{
-    t_checks++;
-    if (a != b) {
-        t_failed++;
-        fprintf(stderr, "  %s:%d: CHECK failed: %s == %s (%lld vs %lld)\n", file, line, ea, eb, a, b);
-    }
-}
-static void check_has_(const char *hay, const char *needle, const char *ea, const char *file, int line)
-{
-    t_checks++;
-    if (!hay || !strstr(hay, needle)) {
-        t_failed++;
-        fprintf(stderr, "  %s:%d: CHECK failed: %s contains \"%s\"; it is:\n%s\n", file, line, ea, needle,
-                hay ? hay : "(null)");
-    }
-}
-#define CHECK(c) check_(!!(c), #c, __FILE__, __LINE__)
-#define CHECK_INT(a, b) check_int_((long long)(a), (long long)(b), #a, #b, __FILE__, __LINE__)
-#define CHECK_HAS(hay, s) check_has_((hay), (s), #hay, __FILE__, __LINE__)
+#include "check.h"
 
 static uint64_t mono_ms(void)
 {
