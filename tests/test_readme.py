@@ -28,7 +28,7 @@ def test_readme_lists_every_option_of_the_program():
     the README's list of program options, and the reverse."""
     text = (ROOT / "README.md").read_text()
     src = (ROOT / "runtime" / "src" / "onk_args.c").read_text()
-    options = set(re.findall(r'\{ "([a-z-]+)", (?:no|required)_argument', src))
+    options = set(re.findall(r'\{ "([a-z-]+)", (?:no|required|optional)_argument', src))
     assert {"duration", "log", "log-every", "watchdog"} <= options
     block = text.split("The built program runs the application and exits:", 1)[1].split("Exit status:", 1)[0]
     listed = set(re.findall(r"^    --([a-z-]+)", block, re.M))

@@ -429,10 +429,12 @@
 #ifdef __cplusplus
 #include <atomic>
 typedef std::atomic<int> onk_atomic_int;
+typedef std::atomic<uint64_t> onk_atomic_u64;
 #define ONK_ATOMIC_LOAD(p) ((p)->load())
 #else
 #include <stdatomic.h>
 typedef atomic_int onk_atomic_int;
+typedef _Atomic uint64_t onk_atomic_u64;
 #define ONK_ATOMIC_LOAD(p) atomic_load(p)
 #endif
 
@@ -967,7 +969,7 @@ typedef struct {
      * now; UINT64_MAX, none), for a consumer that samples (the operator's
      * endpoint); `every` = 0 then means no rows but those (and the ones
      * that end a job).  Without it, `every` = 0 means every instant. */
-    const _Atomic uint64_t *row_due_ns;
+    const onk_atomic_u64 *row_due_ns;
     /* the program has paused (the operator's pause, or the end of a step;
      * simulated clock): the table as the last instant left it (t_ns and
      * cycle: that instant's), for a consumer that answers reads while

@@ -300,7 +300,7 @@ oom:
 /* ---- the observer's parts (control threads: the tap only) ------------------- */
 
 void onk_serve_row(onk_serve *s, const onk_row *row) { onk_tap_row(&s->tap, row); }
-const _Atomic uint64_t *onk_serve_row_due(onk_serve *s) { return &s->tap.row_due; }
+const onk_atomic_u64 *onk_serve_row_due(onk_serve *s) { return &s->tap.row_due; }
 void onk_serve_paused(onk_serve *s, const onk_row *row) { onk_tap_keep(&s->tap, row); }
 void onk_serve_result(onk_serve *s, const onk_cmd_result *r) { onk_tap_result(&s->tap, r); }
 void onk_serve_note(onk_serve *s, const onk_note *note)

@@ -30,7 +30,7 @@ typedef struct onk_serve onk_serve;
 onk_serve *onk_serve_open(onk_rt *rt, const char *token, FILE *err, int *code);
 /* The time from which the endpoint wants the next row (the observer's
  * row_due_ns). */
-const _Atomic uint64_t *onk_serve_row_due(onk_serve *s);
+const onk_atomic_u64 *onk_serve_row_due(onk_serve *s);
 /* The program paused: the last instant's table, kept for reads. */
 void onk_serve_paused(onk_serve *s, const onk_row *row);
 
