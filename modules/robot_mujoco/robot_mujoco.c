@@ -9,6 +9,8 @@
  *        period must be an integer multiple of the model's timestep: each
  *        Cycle advances the simulation by exactly one task period.
  * Cycle  applies the joint torques tau, steps the simulation, writes q, qd.
+ *        With --render, the pose is offered to a render thread of the
+ *        task's own (modules/common/onika_mj_render.h): never waited for.
  *
  * Two kinds of model:
  *   - a model with actuators (an MJCF file with <motor>s): one torque
@@ -54,6 +56,7 @@
  *
  * Port and modifier indices come from the generated robot_mujoco.ports.h.
  */
+#define _POSIX_C_SOURCE 200809L /* nanosleep, for the render thread (onika_mj_render.h) */
 #include "robot_mujoco.ports.h"
 
 #include <errno.h>
@@ -67,6 +70,7 @@
 #include "../common/onika_kin.h"
 #include "../common/onika_mj_check.h"
 #include "../common/onika_mj_load.h"
+#include "../common/onika_mj_render.h"
 
 /* q_min / q_max reported for a joint without limits (rad or m): "no limit"
  * for the joint_traj goal clamp, while keeping logs readable. */
@@ -90,6 +94,7 @@ typedef struct {
     double *effort;     /* |tau| limit of a joint without actuator (0: none) */
     onika_mj_watch watch; /* MuJoCo's warning counters as last seen          */
     double *q_hold;     /* pose held during a reconfiguration               */
+    onika_renderer *render; /* --render: frames drawn on a thread of their own */
 } robot_state;
 
 /* Write the measured joint positions and velocities to ports q, qd. */
@@ -352,12 +357,23 @@ int robot_mujoco_on(onk_ctx *ctx)
 {
     robot_state *s = ctx->state;
     s->holding = 0; /* a new hold captures a fresh pose */
-    return ONK_OK;
+    /* --render: the render thread, its context made before the first Cycle */
+    return onika_render_start(ctx, s->m, &s->render);
 }
 
+static int cycle(onk_ctx *ctx, robot_state *s);
+
+/* A period of the robot, then (with --render) its pose offered for a frame. */
 int robot_mujoco_cycle(onk_ctx *ctx)
 {
     robot_state *s = ctx->state;
+    int rc = cycle(ctx, s);
+    onika_render_offer(s->render, ctx, s->d);
+    return rc;
+}
+
+static int cycle(onk_ctx *ctx, robot_state *s)
+{
     const double *tau = ONK_PORT(ctx, robot_mujoco_PORT_tau, double);
     double *q = ONK_PORT(ctx, robot_mujoco_PORT_q, double);
     double *qd = ONK_PORT(ctx, robot_mujoco_PORT_qd, double);
@@ -411,6 +427,7 @@ int robot_mujoco_kill(onk_ctx *ctx)
 {
     robot_state *s = ctx->state;
     if (!s) return ONK_OK;
+    onika_render_stop(s->render); /* the last frame drawn: the model is still there */
     if (s->d) mj_deleteData(s->d);
     if (s->m) mj_deleteModel(s->m);
     free(s->jnt);

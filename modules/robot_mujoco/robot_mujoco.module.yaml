@@ -25,5 +25,5 @@ resources:
   - {name: simulation, summary: The MuJoCo model and data that the task owns and steps.}
 build:
   sources: [robot_mujoco.c, ../common/onika_kin_urdf.cpp]
-  libraries: [mujoco, m]
+  libraries: [mujoco, m, EGL, z, pthread]   # EGL and zlib: --render's offscreen frames
   pkg-config: [urdfdom]

@@ -394,6 +394,11 @@
  *                         --serve-token FILE.  Its address is printed at
  *                         start ("onika: serving on ...").  A socket that
  *                         exists or cannot be made: exit 4
+ *   --render DIR          frames of the robot, rendered offscreen by the robot
+ *                         interfaces (onk_render_request), --render-rate HZ
+ *                         of the program's time (default 30);
+ *                         --render-at-transitions: a still as each job
+ *                         begins.  A folder that cannot be made: exit 4
  *   --replay-operator FILE.csv.json   (simulated clock) apply the operator
  *                         actions recorded in a run's metadata at the same
  *                         ticks: the log is the recorded run's, byte for byte
@@ -828,6 +833,24 @@ int onk_fail(onk_ctx *ctx, const char *fmt, ...)
 #define ONK_NAME_MAX 64
 int onk_name_elements(onk_ctx *ctx, uint32_t port, const char *const *names, uint32_t n);
 
+/* Renders (--render DIR, --render-rate HZ, --render-at-transitions): what
+ * the command line asks of a module that can draw its robot (the robot
+ * interfaces), or NULL when nothing is to be rendered (or in a context
+ * made by hand).  The folder exists (made at start-up).  A module renders
+ * on a thread of its own and never makes its Cycle wait for a frame
+ * (modules/common/onika_mj_render.h). */
+typedef struct {
+    const char *dir;           /* the frames' folder                          */
+    double rate_hz;            /* frames per second of the program's time     */
+    int at_transitions;        /* also a still as each job begins             */
+    uint32_t width, height;    /* pixels                                      */
+} onk_render_req;
+const onk_render_req *onk_render_request(const onk_ctx *ctx);
+
+/* The name of the job that the task's subsystem runs now ("done" after its
+ * last step), for a caption; any routine of the task, on its thread. */
+const char *onk_job_name(const onk_ctx *ctx);
+
 /* A run log written by a module (the `logger` module): the same CSV and
  * metadata file as the program's --log (see RUN LOG), whose columns are the
  * task's input ports (in-var and in-both; the constants among its inputs go
@@ -888,6 +911,10 @@ typedef struct {
                                   the token this file holds                 */
     const char *replay_operator; /* --replay-operator FILE.csv.json: apply
                                   the operator actions that run recorded   */
+    const char *render_dir;    /* --render DIR: frames of the robot (made at
+                                  start-up; see onk_render_request)         */
+    double render_rate;        /* --render-rate HZ (0: 30)                   */
+    int render_at_transitions; /* --render-at-transitions                    */
 } onk_config;
 
 /* Fill *cfg from argv (argv[0] is skipped).  Returns 0 or ONK_EXIT_USAGE

@@ -10,7 +10,9 @@
 #include "onk_task.h"
 #include "onk_validate.h"
 
+#include <errno.h>
 #include <math.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -301,6 +303,40 @@ static int alloc_crossing(onk_rt *rt)
     return 0;
 }
 
+
+/* --render DIR: the folder, made with its parents (a module's render
+ * thread writes the frames there); the request modules get. */
+static int make_render_dir(onk_rt *rt, FILE *err)
+{
+    char path[1024];
+    if (strlen(rt->cfg.render_dir) >= sizeof path) {
+        fprintf(err, "onika: --render %s: the folder's name is too long\n", rt->cfg.render_dir);
+        return -1;
+    }
+    snprintf(path, sizeof path, "%s", rt->cfg.render_dir);
+    for (char *c = path + 1;; c++) {
+        int end = *c == 0;
+        if (*c == '/' || end) {
+            *c = 0;
+            struct stat st;
+            if (mkdir(path, 0777) != 0 && errno != EEXIST) {
+                fprintf(err, "onika: --render %s: cannot make the folder %s: %s\n", rt->cfg.render_dir, path,
+                        strerror(errno));
+                return -1;
+            }
+            if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode)) {
+                fprintf(err, "onika: --render %s: %s is not a folder\n", rt->cfg.render_dir, path);
+                return -1;
+            }
+            if (end) break;
+            *c = '/';
+        }
+    }
+    rt->render = (onk_render_req){ rt->cfg.render_dir, rt->cfg.render_rate > 0 ? rt->cfg.render_rate : 30.0,
+                                   rt->cfg.render_at_transitions, 640, 480 };
+    return 0;
+}
+
 /* The run log's row buffers of subsystem ss and the spans its tasks write
  * (kept before a switch, see onk_job.c). */
 static int alloc_rows(onk_rt *rt, onk_ss_rt *ss)
@@ -456,6 +492,11 @@ onk_rt *onk_rt_new(const onk_program *prog, const onk_config *cfg, FILE *out, FI
             onk_rt_free(rt);
             return NULL;
         }
+    }
+    if (rt->cfg.render_dir && make_render_dir(rt, err)) {
+        *code = ONK_EXIT_STARTUP;
+        onk_rt_free(rt);
+        return NULL;
     }
     *code = 0;
     return rt;

@@ -39,6 +39,10 @@ void onk_usage(FILE *f, const char *argv0, const onk_program *prog)
             "                         for a TCP address that is not loopback)\n"
             "  --replay-operator FILE.csv.json  apply the operator's actions recorded in that run's\n"
             "                         metadata at the same ticks (simulated clock)\n"
+            "  --render DIR           render the robot offscreen into DIR/frame_NNNNNN.png (the job and\n"
+            "                         the time on each frame; needs OpenGL through EGL, e.g. Mesa's)\n"
+            "  --render-rate HZ       frames per second of the program's time (default 30)\n"
+            "  --render-at-transitions  also one still DIR/still_NNN_JOB.png as each job begins\n"
             "  --help                 this text\n"
             "exit codes: 0 done, 1 task/job error, 2 usage, 3 job timeout, 4 start-up error,\n"
             "            5 duration elapsed, 6 watchdog (a routine hangs), 7 the run log cannot be written,\n"
@@ -48,7 +52,8 @@ void onk_usage(FILE *f, const char *argv0, const onk_program *prog)
 }
 
 enum { O_DURATION = 256, O_REALTIME, O_MODE, O_LOG, O_LOG_VARS, O_LOG_EVERY, O_LOG_SPECIAL, O_SET, O_STATS,
-       O_REPORT, O_WATCHDOG, O_TRACE, O_SERVE, O_SERVE_TOKEN, O_REPLAY_OPERATOR, O_HELP };
+       O_REPORT, O_WATCHDOG, O_TRACE, O_SERVE, O_SERVE_TOKEN, O_REPLAY_OPERATOR,
+       O_RENDER, O_RENDER_RATE, O_RENDER_AT, O_HELP };
 
 static const struct option options[] = {
     { "duration", required_argument, NULL, O_DURATION },
@@ -66,6 +71,9 @@ static const struct option options[] = {
     { "serve", optional_argument, NULL, O_SERVE },
     { "serve-token", required_argument, NULL, O_SERVE_TOKEN },
     { "replay-operator", required_argument, NULL, O_REPLAY_OPERATOR },
+    { "render", required_argument, NULL, O_RENDER },
+    { "render-rate", required_argument, NULL, O_RENDER_RATE },
+    { "render-at-transitions", no_argument, NULL, O_RENDER_AT },
     { "help", no_argument, NULL, O_HELP },
     { NULL, 0, NULL, 0 },
 };
@@ -85,6 +93,8 @@ static const char *needs(int o)
     case O_SERVE: return "--serve needs a socket path or tcp:HOST:PORT (or nothing: the default socket)";
     case O_SERVE_TOKEN: return "--serve-token needs a file name";
     case O_REPLAY_OPERATOR: return "--replay-operator needs a run log's metadata file (FILE.csv.json)";
+    case O_RENDER: return "--render needs a folder for the frames";
+    case O_RENDER_RATE: return "--render-rate needs frames per second, above 0 and at most 1000";
     }
     return "an option needs a value";
 }
@@ -137,6 +147,12 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
             break;
         case O_SERVE_TOKEN: if (!*v) goto bad; cfg->serve_token = v; break;
         case O_REPLAY_OPERATOR: if (!*v) goto bad; cfg->replay_operator = v; break;
+        case O_RENDER: if (!*v) goto bad; cfg->render_dir = v; break;
+        case O_RENDER_AT: cfg->render_at_transitions = 1; break;
+        case O_RENDER_RATE:
+            if (!number(v, &d) || !(d > 0) || d > 1000) goto bad;
+            cfg->render_rate = d;
+            break;
         case O_LOG_EVERY: {
             char *end;
             unsigned long n = strtoul(v, &end, 10);
@@ -160,7 +176,7 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
         }
         continue;
     bad:
-        if (v && (o == O_DURATION || o == O_WATCHDOG))
+        if (v && (o == O_DURATION || o == O_WATCHDOG || o == O_RENDER_RATE))
             fprintf(err, "onika: %s, in decimal (for example 2.5 or 1e-3), not '%s'\n", needs(o), v);
         else if (v && o == O_LOG_EVERY)
             fprintf(err, "onika: %s (for example 10), not '%s'\n", needs(o), v);
@@ -186,6 +202,10 @@ int onk_parse_args(const onk_program *prog, int argc, char **argv, onk_config *c
     }
     if (cfg->serve_token && !cfg->serve) {
         fprintf(err, "onika: --serve-token needs --serve\n");
+        return ONK_EXIT_USAGE;
+    }
+    if ((cfg->render_rate > 0 || cfg->render_at_transitions) && !cfg->render_dir) {
+        fprintf(err, "onika: --render-rate and --render-at-transitions need --render DIR\n");
         return ONK_EXIT_USAGE;
     }
     if (cfg->replay_operator && cfg->realtime) {

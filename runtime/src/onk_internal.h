@@ -362,6 +362,9 @@ struct onk_rt {
     uint32_t n_replay;
     const onk_replay_item *grp, *grp_end; /* the program's, not applied yet  */
 
+    onk_render_req render;          /* --render: what modules are asked (dir
+                                       NULL: none)                            */
+
     int started;                    /* onk_rt_start called                    */
     int shut;                       /* onk_rt_shutdown done                   */
 };

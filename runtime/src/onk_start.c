@@ -1,7 +1,8 @@
 /*
  * onk_start.c - start-up (onika.h, STEP API: onk_rt_start; START-UP
  * CHECKS: the creation of the tasks and the lengths checked right after
- * it) and the inspection functions of the STEP API.
+ * it), the inspection functions of the STEP API, and two MODULE SERVICES
+ * (onk_render_request, onk_job_name).
  */
 #include "onk_op.h"
 #include "onk_exec.h"
@@ -174,4 +175,18 @@ int onk_rt_var_constant(const onk_rt *rt, uint32_t var)
                 (p->tasks[t].ports[i].dir == ONK_OUT_VAR || p->tasks[t].ports[i].dir == ONK_OUT_BOTH))
                 return 0;
     return 1;
+}
+
+/* ---- module services: renders and the job's name ------------------------------ */
+
+const onk_render_req *onk_render_request(const onk_ctx *ctx)
+{
+    return ctx->rt && ctx->rt->render.dir ? &ctx->rt->render : NULL;
+}
+
+const char *onk_job_name(const onk_ctx *ctx)
+{
+    if (!ctx->rt || !ctx->task) return "";
+    const onk_ss_rt *ss = &ctx->rt->ss[ctx->task->subsystem];
+    return ss->step < ss->def->n_steps ? onk_cur_job(ss)->name : "done";
 }

@@ -1,0 +1,90 @@
+"""Renders of the robot (issue 15, --render): the tour built by `onika
+build`, run headless; its robot interface draws frames offscreen through
+EGL (Mesa, surfaceless: no display) on a thread of its own.  The frames
+exist, are PNG images whose pixels change as the arm moves, and carry the
+job's name (written on the image, and as a PNG text chunk that a test can
+read); --render-at-transitions writes one still as each job begins."""
+
+from __future__ import annotations
+
+import struct
+import subprocess
+import zlib
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, run_onika
+
+
+@pytest.fixture(scope="module")
+def tour(tmp_path_factory):
+    out = tmp_path_factory.mktemp("render") / "tour"
+    r = run_onika(["build", ROOT / "examples" / "apps" / "tour.app.yaml", "-o", out], timeout=600)
+    assert r.returncode == 0, r.stderr
+    return out / "tour"
+
+
+def png(path: Path) -> tuple[dict, bytes, int, int]:
+    """The text chunks, the raw (filtered) pixel rows, the width and height."""
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, text, idat, w, h = 8, {}, b"", 0, 0
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        crc, = struct.unpack(">I", data[pos + 8 + n:pos + 12 + n])
+        assert crc == zlib.crc32(kind + body) & 0xffffffff, f"{path}: bad CRC in {kind}"
+        if kind == b"IHDR":
+            w, h = struct.unpack(">II", body[:8])
+        elif kind == b"tEXt":
+            k, v = body.split(b"\0", 1)
+            text[k.decode()] = v.decode()
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    return text, zlib.decompress(idat), w, h
+
+
+def render(tour, tmp_path, *args):
+    r = subprocess.run([str(tour), *args], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    if "--render: " in r.stderr and ("EGL" in r.stderr or "OpenGL" in r.stderr):
+        pytest.skip("no offscreen OpenGL here: " + r.stderr.strip().splitlines()[-2])
+    return r
+
+
+def test_frames_follow_the_arm_and_carry_the_job(tour, tmp_path):
+    r = render(tour, tmp_path, "--realtime", "--render", "frames", "--render-rate", "10", "--duration", "2.2")
+    assert r.returncode == 5, r.stderr           # --duration before the tour's end
+    frames = sorted((tmp_path / "frames").glob("frame_*.png"))
+    assert len(frames) >= 15, [f.name for f in frames]   # 10 a second for 2.2 s, a few may be dropped
+    first, last = png(frames[0]), png(frames[-1])
+    assert first[2:] == (640, 480) and len(first[1]) == 480 * (640 * 3 + 1)
+    assert first[1] != last[1], "the arm moved, but the first and last frames are the same"
+    assert first[0]["job"] == "move_to" and float(first[0]["time"]) < 0.2
+    jobs = {png(f)[0]["job"] for f in frames}
+    assert jobs == {"move_to", "hold"}, jobs     # move_to ends at 1.5 s
+    times = [float(png(f)[0]["time"]) for f in frames]
+    assert times == sorted(times) and times[-1] > 1.9
+
+
+def test_a_still_as_each_job_begins(tour, tmp_path):
+    r = render(tour, tmp_path, "--render", "out/shots", "--render-at-transitions")
+    assert r.returncode == 0, r.stderr
+    stills = sorted(p.name for p in (tmp_path / "out" / "shots").glob("still_*.png"))
+    assert stills == ["still_001_move_to.png", "still_002_hold.png", "still_003_move_to.png", "still_004_hold.png",
+                      "still_005_move_to.png", "still_006_home.png"], stills
+    text = png(tmp_path / "out" / "shots" / "still_006_home.png")[0]
+    assert text["job"] == "home" and float(text["time"]) > 5
+
+
+def test_bad_render_options(tour, tmp_path):
+    r = subprocess.run([str(tour), "--render-rate", "10"], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 2 and "--render-rate and --render-at-transitions need --render DIR" in r.stderr
+    r = subprocess.run([str(tour), "--render", "x", "--render-rate", "0"], cwd=tmp_path, capture_output=True,
+                       text=True)
+    assert r.returncode == 2 and "--render-rate needs frames per second" in r.stderr
+    (tmp_path / "afile").write_text("")
+    r = subprocess.run([str(tour), "--render", "afile/frames"], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 4, r.stderr
+    assert "--render afile/frames: afile is not a folder" in r.stderr
