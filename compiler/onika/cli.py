@@ -84,7 +84,24 @@ def _parser() -> argparse.ArgumentParser:
     at.add_argument("target", metavar="PROGRAM|SOCKET",
                     help="the program (its socket is found), or the socket it printed at start")
     at.add_argument("--token", metavar="FILE", help="the token file given to the program's --serve-token")
+    vd = sub.add_parser("video", help="assemble a program's --render frames into a video (ffmpeg)",
+                        description="Assemble the frames that a program rendered with --render DIR into an "
+                                    "MP4 or a GIF, at the rate they were rendered unless --fps is given.")
+    vd.add_argument("folder", metavar="DIR", help="the folder given to the program's --render")
+    vd.add_argument("-o", "--output", required=True, metavar="FILE", help="the video: FILE.mp4 or FILE.gif")
+    vd.add_argument("--fps", type=float, metavar="HZ", help="frames per second (default: the rendering rate)")
     return p
+
+
+def cmd_video(args) -> int:
+    from .video import VideoError, make_video
+    try:
+        n, rate = make_video(Path(args.folder), Path(args.output), args.fps)
+    except VideoError as e:
+        sys.stderr.write(f"onika: error: {e}\n")
+        return EXIT_USAGE
+    sys.stderr.write(f"onika: wrote {args.output} ({n} frames at {rate:g} a second)\n")
+    return EXIT_OK
 
 
 def _print_diagnostics(ws: Workspace, fmt: str) -> int:
@@ -375,7 +392,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         return EXIT_USAGE
     try:
         return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "build": cmd_build,
-                "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach}[args.command](args)
+                "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach, "video": cmd_video}[args.command](args)
     except BrokenPipeError:
         return EXIT_OK
     except KeyboardInterrupt:

@@ -88,3 +88,24 @@ def test_bad_render_options(tour, tmp_path):
     r = subprocess.run([str(tour), "--render", "afile/frames"], cwd=tmp_path, capture_output=True, text=True)
     assert r.returncode == 4, r.stderr
     assert "--render afile/frames: afile is not a folder" in r.stderr
+
+
+def test_a_video_of_the_frames(tour, tmp_path):
+    r = render(tour, tmp_path, "--realtime", "--render", "frames", "--render-rate", "10", "--duration", "1.2")
+    assert r.returncode == 5, r.stderr
+    n = len(list((tmp_path / "frames").glob("frame_*.png")))
+    for name in ("run.mp4", "run.gif"):
+        v = run_onika(["video", tmp_path / "frames", "-o", tmp_path / name])
+        assert v.returncode == 0, v.stderr
+        assert f"({n} frames at 10 a second)" in v.stderr, v.stderr
+    probe = subprocess.run(["ffprobe", "-v", "error", "-show_entries", "format=duration:stream=width,height",
+                            "-of", "default=nw=1", str(tmp_path / "run.mp4")], capture_output=True, text=True)
+    facts = dict(line.split("=", 1) for line in probe.stdout.split())
+    assert facts["width"] == "640" and facts["height"] == "480", probe.stdout
+    assert abs(float(facts["duration"]) - n / 10) < 0.15, probe.stdout
+    bad = run_onika(["video", tmp_path / "frames", "-o", tmp_path / "run.avi"])
+    assert bad.returncode == 2 and "an .mp4 or a .gif" in bad.stderr
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    bad = run_onika(["video", empty, "-o", tmp_path / "x.mp4"])
+    assert bad.returncode == 2 and "has no frames" in bad.stderr
