@@ -165,10 +165,12 @@ static EGLDisplay onika_render_display(void)
     return d;
 }
 
-/* A grey floor under the model, for depth (a URDF has none): a plane in
- * the scene only, not in the physics. */
+/* A grey floor under a model that has none (a URDF), for depth: a plane
+ * in the scene only, not in the physics. */
 static void onika_render_floor(const mjModel *m, mjvScene *scn)
 {
+    for (int i = 0; i < m->ngeom; i++)
+        if (m->geom_type[i] == mjGEOM_PLANE) return; /* the model has its own floor */
     if (scn->ngeom >= scn->maxgeom) return;
     mjvGeom *g = &scn->geoms[scn->ngeom++];
     mjtNum size[3] = { 2 * m->stat.extent, 2 * m->stat.extent, 0.05 };

@@ -35,6 +35,7 @@
  *
  * Port and modifier indices come from the generated world_mujoco.ports.h.
  */
+#define _POSIX_C_SOURCE 200809L /* nanosleep, for the render thread (onika_mj_render.h) */
 #include "world_mujoco.ports.h"
 
 #include <errno.h>
@@ -47,6 +48,7 @@
 
 #include "../common/onika_mj_check.h"
 #include "../common/onika_mj_load.h"
+#include "../common/onika_mj_render.h"
 
 /* q_min / q_max reported for a joint without limits (rad or m). */
 #define WORLD_MUJOCO_UNLIMITED 1e3
@@ -87,6 +89,7 @@ typedef struct {
     int substeps;
     arm_state arm[N_ARMS];
     onika_mj_watch watch;   /* MuJoCo's warning counters as last seen */
+    onika_renderer *render; /* --render: frames drawn on a thread of their own */
 } world_state;
 
 static int starts_with(const char *s, const char *prefix)
@@ -260,7 +263,7 @@ int world_mujoco_init(onk_ctx *ctx)
     if (!w->d) return onk_fail(ctx, "%s: mj_makeData failed", file);
     mj_forward(w->m, w->d); /* qpos = qpos0; qfrc_bias for the first hold */
     write_state(w, ctx);    /* q_left, q_right are out-both: copied out after Init */
-    return ONK_OK;
+    return onika_render_start(ctx, w->m, &w->render); /* --render: the render thread */
 }
 
 int world_mujoco_on(onk_ctx *ctx)
@@ -271,9 +274,19 @@ int world_mujoco_on(onk_ctx *ctx)
     return ONK_OK;
 }
 
+static int cycle(onk_ctx *ctx, world_state *w);
+
+/* A period of the world, then (with --render) its pose offered for a frame. */
 int world_mujoco_cycle(onk_ctx *ctx)
 {
     world_state *w = ctx->state;
+    int rc = cycle(ctx, w);
+    onika_render_offer(w->render, ctx, w->d);
+    return rc;
+}
+
+static int cycle(onk_ctx *ctx, world_state *w)
+{
     double kp = onk_mod(ctx, world_mujoco_MOD_hold_kp, 0), kd = onk_mod(ctx, world_mujoco_MOD_hold_kd, 0);
     int reconf = onk_reconfiguring(ctx);
     int bad_arm = -1;
@@ -333,6 +346,7 @@ int world_mujoco_kill(onk_ctx *ctx)
 {
     world_state *w = ctx->state;
     if (!w) return ONK_OK;
+    onika_render_stop(w->render); /* the last frame drawn: the model is still there */
     if (w->d) mj_deleteData(w->d);
     if (w->m) mj_deleteModel(w->m);
     for (int i = 0; i < N_ARMS; i++) {

@@ -31,4 +31,4 @@ resources:
   - {name: simulation, summary: "The one MuJoCo model and data of the world: owned and stepped by this task."}
 build:
   sources: [world_mujoco.c]
-  libraries: [mujoco, m]
+  libraries: [mujoco, m, EGL, z, pthread]   # EGL and zlib: --render's offscreen frames
