@@ -350,15 +350,15 @@ int robot_mujoco_init(onk_ctx *ctx)
     free(names);
     if (named != ONK_OK) return ONK_ERR;
     write_state(s, ONK_PORT(ctx, robot_mujoco_PORT_q, double), ONK_PORT(ctx, robot_mujoco_PORT_qd, double));
-    return ONK_OK;
+    /* --render: the render thread, its context made before the first Cycle */
+    return onika_render_start(ctx, s->m, &s->render);
 }
 
 int robot_mujoco_on(onk_ctx *ctx)
 {
     robot_state *s = ctx->state;
     s->holding = 0; /* a new hold captures a fresh pose */
-    /* --render: the render thread, its context made before the first Cycle */
-    return onika_render_start(ctx, s->m, &s->render);
+    return ONK_OK;
 }
 
 static int cycle(onk_ctx *ctx, robot_state *s);
