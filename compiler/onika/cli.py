@@ -8,6 +8,8 @@
     onika ctl SOCKET METHOD [ARGS...]   one request to a running program (--serve);
                               its JSON reply on stdout, exit 0 (a result) or 1
     onika attach PROGRAM|SOCKET         the operator's console on a running program
+    onika plot RUN.csv [VAR...] -o FILE.png|.svg|.pdf [RUN2.csv...]   a run log as a figure,
+                              with warnings (saturation, chatter, a growing error) on stderr
 
 Exit status: 0 valid (warnings allowed), 1 errors found (ctl, attach: an
 error reply, or no connection), 2 usage error,
@@ -84,7 +86,35 @@ def _parser() -> argparse.ArgumentParser:
     at.add_argument("target", metavar="PROGRAM|SOCKET",
                     help="the program (its socket is found), or the socket it printed at start")
     at.add_argument("--token", metavar="FILE", help="the token file given to the program's --serve-token")
+    pl = sub.add_parser("plot", help="draw a run log (RUN.csv and RUN.csv.json) as a figure",
+                        description="Draw a run log as a figure: without VAR, measured against reference "
+                                    "joint positions, joint torques with their limits and the tracking error, "
+                                    "with the job transitions; with VARs, one panel per variable. Several runs "
+                                    "are overlaid. Warnings (a torque at its limit on more than 10%% of a job, "
+                                    "chatter, an error growing at the end of a job) are printed on stderr.")
+    pl.add_argument("args", nargs="+", metavar="RUN.csv|VAR",
+                    help="run logs (ending in .csv) and the variables or columns to draw")
+    pl.add_argument("-o", "--output", required=True, metavar="FILE", help="the figure: .png, .svg or .pdf")
     return p
+
+
+def cmd_plot(args) -> int:
+    try:
+        from .plot import plot, split_arguments, PlotError
+    except ImportError as e:  # matplotlib is a dependency; say so rather than trace
+        sys.stderr.write(f"onika: plot: error: {e} (pip install matplotlib)\n")
+        return EXIT_USAGE
+    runs, names = split_arguments(args.args)
+    try:
+        _, warnings = plot(runs, names, args.output)
+    except PlotError as e:
+        sys.stderr.write(f"onika: plot: error: {e}\n")
+        return EXIT_USAGE
+    for w in warnings:
+        sys.stderr.write(f"onika: plot: warning: {w}\n")
+    sys.stderr.write(f"onika: plot: wrote {args.output}"
+                     + (f" ({len(warnings)} warning{'s' if len(warnings) != 1 else ''})" if warnings else "") + "\n")
+    return EXIT_OK
 
 
 def _print_diagnostics(ws: Workspace, fmt: str) -> int:
@@ -375,7 +405,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         return EXIT_USAGE
     try:
         return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "build": cmd_build,
-                "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach}[args.command](args)
+                "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach, "plot": cmd_plot}[args.command](args)
     except BrokenPipeError:
         return EXIT_OK
     except KeyboardInterrupt:
