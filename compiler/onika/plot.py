@@ -402,6 +402,8 @@ def default_figure(runs: Sequence[Run]):
         top_row = row
         group_axes = []
         title = f" ({g.suffix})" if g.suffix else ""
+        sources = {src for _, src in limits(runs[0], g).values()}
+        one_source = sources.pop() if len(sources) == 1 and len(limits(runs[0], g)) == len(g.tau) else None
         for jkey, jname in g.joints():
             cols = []
             if g.q:
@@ -432,11 +434,12 @@ def default_figure(runs: Sequence[Run]):
                         unit = next((c.unit for c in g.tau), None)
                         ax.set_ylabel(f"{jname}\n" + _ylabel("tau", unit))
                 if what == "tau":
-                    _draw_limit(ax, runs[0], g, jkey)
+                    _draw_limit(ax, runs[0], g, jkey, one_source)
                 _legend(ax, runs)
                 if row == top_row:
                     ax.set_title(("joint position: measured q, reference q_ref" if what == "q"
-                                  else "joint torque tau, and its limit") + title, fontsize=11, pad=16)
+                                  else "joint torque tau, and its limit"
+                                  + (f" ({one_source})" if one_source else "")) + title, fontsize=11, pad=16)
             row += 1
         if g.q_err:
             ax = fig.add_subplot(grid[row, :], sharex=first)
@@ -454,6 +457,7 @@ def default_figure(runs: Sequence[Run]):
             _mark_jobs([], runs, g.subsystem, group_axes[1])
         if g.q_err and len(group_axes) > 1:
             _mark_jobs([], runs, g.subsystem, group_axes[-1])
+            group_axes[-1].set_title(" ", fontsize=8, pad=2)  # room for the job names above the panel
         allaxes += group_axes
     for ax in allaxes:
         ax.grid(True, lw=0.3, alpha=0.6)
@@ -495,7 +499,7 @@ def _run_legend(fig, runs: Sequence[Run]) -> None:
                title="runs (colour); dashed: the reference")
 
 
-def _draw_limit(ax, run: Run, g: Group, jkey) -> None:
+def _draw_limit(ax, run: Run, g: Group, jkey, one_source: Optional[str] = None) -> None:
     lim = limits(run, g).get(jkey)
     if not lim:
         return
@@ -504,7 +508,8 @@ def _draw_limit(ax, run: Run, g: Group, jkey) -> None:
     off = max(abs(lo), abs(hi)) < value / 3  # far off: keep the data readable, say where the limit is
     unit = _unit(g.tau[0].unit)
     ax.axhline(value, color="C3", ls="--", lw=1.0, gid="limit",
-               label=f"limit ±{value:g} {unit}{' (off scale)' if off else ''}: {source}")
+               label=f"limit ±{value:g} {unit}{' (off scale)' if off else ''}"
+                     + ("" if one_source else f": {source}"))
     ax.axhline(-value, color="C3", ls="--", lw=1.0, gid="limit", label="_limit")
     if off:
         ax.set_ylim(lo, hi)

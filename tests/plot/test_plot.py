@@ -65,7 +65,9 @@ def test_default_figure_has_the_panels_labels_units_and_transitions(logs, tmp_pa
         limit = [line for line in tau.lines if line.get_gid() == "limit"]
         effort = {"yaw": 20, "shoulder": 30, "elbow": 15}[j]   # the URDF effort, below pid.tau_max 50
         assert sorted(line.get_ydata()[0] for line in limit) == [-effort, effort]
-        assert "URDF effort" in limit[0].get_label() and "pid.tau_max 50" in limit[0].get_label()
+        assert limit[0].get_label().startswith(f"limit ±{effort} N·m")
+    # where the limits come from: the column's title
+    assert by["yaw\ntau [N·m]"].get_title() == "joint torque tau, and its limit (URDF effort < pid.tau_max 50)"
     err = by["tracking error\nq_err [rad]"]
     assert [line.get_label() for line in err.lines if line.get_gid() is None] == ["q_err"]
     assert err.get_xlabel() == "time [s]"
