@@ -128,6 +128,8 @@ def _key(c: Column):
 
 def load_run(path) -> Run:
     path = Path(path)
+    if path.is_dir():
+        raise PlotError(f"{path} is a folder, not a run log (RUN.csv)")
     if not path.is_file():
         raise PlotError(f"no such file: {path}")
     mpath = Path(str(path) + ".json")
@@ -332,7 +334,7 @@ def _transitions(run: Run, subsystem: Optional[str]) -> list:
     service = {s.get("name") for s in run.meta.get("subsystems", []) if isinstance(s, dict) and s.get("service")}
     out = []
     for t in run.meta.get("transitions", []):
-        if not isinstance(t, dict) or t.get("subsystem") in service:
+        if not isinstance(t, dict) or t.get("subsystem") in service or not isinstance(t.get("time"), (int, float)):
             continue
         if subsystem is None or t.get("subsystem") == subsystem:
             out.append(t)
@@ -340,11 +342,19 @@ def _transitions(run: Run, subsystem: Optional[str]) -> list:
 
 
 def _mark_jobs(axes: list, runs: Sequence[Run], subsystem: Optional[str], top) -> None:
-    """A vertical line at each transition on every axes (gid "transition"),
-    the next job's name at the top of TOP, and every other job shaded."""
-    seen = set()
+    """A vertical line at each transition within the logged time on every
+    axes (gid "transition"), each job's name at the top of TOP, over the
+    middle of its logged stretch, and every other job shaded."""
+    lo = min(r.time[0] for r in runs)
+    hi = max(r.time[-1] for r in runs)
+    eps = 1e-9 * max(1.0, abs(hi))
+    seen, drawn = set(), set()
     for k, run in enumerate(runs):
         trs = _transitions(run, subsystem)
+        order = list(dict.fromkeys(t.get("subsystem") for t in trs))
+        several = len(order) > 1
+        if several and k == 0 and not top.get_title():
+            top.set_title(" ", fontsize=8, pad=10 * len(order))  # room for a row of job names per subsystem
         color = "0.35" if len(runs) == 1 else f"C{k}"
         for i, t in enumerate(trs):
             key = (t.get("time"), t.get("to"), t.get("subsystem"))
@@ -352,17 +362,24 @@ def _mark_jobs(axes: list, runs: Sequence[Run], subsystem: Optional[str], top) -
                 continue
             seen.add(key)
             x = float(t["time"])
+            nxt = [u for u in trs[i + 1:] if u.get("subsystem") == t.get("subsystem")]
+            end = min(float(nxt[0]["time"]) if nxt else hi, hi)
+            a, b = max(x, lo), end
+            inside = lo - eps <= x <= hi + eps and x not in drawn  # one line where subsystems switch at once
+            drawn.add(x)
             for ax in axes:
-                ax.axvline(x, color=color, lw=0.8, ls=":", gid="transition", zorder=1)
-                if k == 0 and i % 2 == 1:
-                    end = float(trs[i + 1]["time"]) if i + 1 < len(trs) else run.time[-1]
-                    ax.axvspan(x, end, color="0.93", zorder=0, gid="job-span")
-            if t.get("to") != "done":
-                end = float(trs[i + 1]["time"]) if i + 1 < len(trs) else run.time[-1]
-                who = f"{t['subsystem']}: " if subsystem is None and len({u.get('subsystem') for u in trs}) > 1 else ""
-                top.annotate(f"{who}{t.get('to')}", xy=((x + end) / 2, 1.0), xycoords=("data", "axes fraction"),
-                             xytext=(0, 2), textcoords="offset points", fontsize=8, color=color,
+                if inside:
+                    ax.axvline(x, color=color, lw=0.8, ls=":", gid="transition", zorder=1)
+                if k == 0 and i % 2 == 1 and b > a and not several:
+                    ax.axvspan(a, b, color="0.93", zorder=0, gid="job-span")
+            if t.get("to") != "done" and b > a:
+                who = f"{t['subsystem']}: " if several else ""
+                top.annotate(f"{who}{t.get('to')}", xy=((a + b) / 2, 1.0), xycoords=("data", "axes fraction"),
+                             xytext=(0, 2 + 10 * order.index(t.get("subsystem"))), textcoords="offset points",
+                             fontsize=8, color=color,
                              ha="center", va="bottom", gid="transition-label")
+    for ax in axes:
+        ax.set_xlim(lo, hi)
 
 
 def _style(k: int, runs: int, ref: bool = False) -> dict:
@@ -595,5 +612,5 @@ def split_arguments(args: Sequence[str]) -> tuple:
     or naming a file) and the variables (the others)."""
     runs, names = [], []
     for a in args:
-        (runs if a.lower().endswith(".csv") or os.path.isfile(a) else names).append(a)
+        (runs if a.lower().endswith(".csv") or os.path.exists(a) or os.sep in a else names).append(a)
     return runs, names

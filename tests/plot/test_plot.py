@@ -182,3 +182,16 @@ def test_an_error_growing_at_the_end_of_a_job_is_warned_about(logs, tmp_path):
 def test_a_log_without_joint_roles_gets_a_panel_per_variable(logs):
     fig, warnings = plot([logs["qd_only"]])
     assert [ax.get_ylabel() for ax in fig.axes] == ["qd [rad/s]", "traj_done"] and warnings == []
+
+
+def test_a_logger_task_log_is_drawn_over_its_own_time(logs):
+    """The logger module's log (home_log.csv, the home job only): the
+    transitions outside its rows are left out, and home is named."""
+    home = logs["normal"].parent / "home_log.csv"
+    fig, warnings = plot([home])
+    ax = axes_by_ylabel(fig)["yaw\nq [rad]"]
+    lo, hi = ax.get_xlim()
+    assert lo == pytest.approx(5.5, abs=0.03) and hi == pytest.approx(7.5)
+    assert transition_xs(ax) == pytest.approx([7.5])
+    assert [t.get_text() for t in ax.texts if t.get_gid() == "transition-label"] == ["home"]
+    assert warnings == []
