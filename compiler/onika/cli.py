@@ -3,6 +3,8 @@
     onika check FILE|DIR...   check documents and everything they use
     onika explain [CODE]      what a diagnostic code means, and how to fix it
     onika lexicon JOB         the modules that can be added to a job, and why not the others
+    onika draw DOC -o FILE    a module, job or application as the paper's icons (.svg, .png, .pdf);
+                              --lexicon JOB: the lexicon of a job, the modules that cannot join dimmed
     onika build APP -o DIR    generate C for a complete application and build the program
     onika run APP [-- ARGS]   build, then run the program with ARGS
     onika ctl SOCKET METHOD [ARGS...]   one request to a running program (--serve);
@@ -51,6 +53,15 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("code", nargs="?", metavar="CODE", help="for example E030; without it, list every code")
     lx = sub.add_parser("lexicon", help="list the modules that can be added to a job")
     lx.add_argument("job", metavar="JOB", help="a job file, or a job name on the search path")
+    dr = sub.add_parser("draw", help="draw a module, job or application as icons (SVG, PNG or PDF)",
+                        description="Draw DOC as the paper's icons, laid out by Graphviz: a module as a block "
+                                    "icon, a job as its canvas of wired tasks, an application as its rows of "
+                                    "icons. A document with errors is drawn as far as it can be, the icons at "
+                                    "fault in red with the diagnostics beside them.")
+    dr.add_argument("doc", metavar="DOC", help="a document file, or a job or application name on the search path")
+    dr.add_argument("-o", "--output", required=True, metavar="FILE", help="the picture: FILE.svg, FILE.png or FILE.pdf")
+    dr.add_argument("--lexicon", action="store_true",
+                    help="DOC is a job: draw every module on the search path, those that cannot join it dimmed")
     b = sub.add_parser("build", help="generate C for a complete application and build the program")
     b.add_argument("app", metavar="APP", help="an application file, or an application name on the search path")
     b.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the sources and the executable")
@@ -186,6 +197,50 @@ def cmd_lexicon(args) -> int:
     entries = lexicon(loaded.decl, modules, ws.module)
     sys.stdout.write(render(loaded.decl.name, entries))
     return EXIT_OK
+
+
+def cmd_draw(args) -> int:
+    from .draw import FORMATS, draw_document, render
+    out = Path(args.output)
+    fmt = out.suffix.lower().lstrip(".")
+    if fmt not in FORMATS:
+        sys.stderr.write(f"onika: error: -o {args.output}: give a file ending in .svg, .png or .pdf\n")
+        return EXIT_USAGE
+    p = Path(args.doc)
+    what, why = _what_is(args.doc)
+    if why:
+        sys.stderr.write(f"onika: error: {why}\n")
+        return EXIT_USAGE
+    if what == "folder":
+        sys.stderr.write(f"onika: error: {args.doc} is a folder; give a document file or name\n")
+        return EXIT_USAGE
+    ws = Workspace([p] if what else [])
+    path: Optional[Path] = p
+    if not what:
+        kinds = [k for k in ("job", "application", "module") if ws._only_file(k, args.doc)]
+        path = ws.resolve(kinds[0] if kinds else ("job" if args.lexicon else "application"), args.doc, None)
+    source, said = draw_document(ws, path, lexicon_of=args.lexicon) if path else (None, "")
+    if source is None:
+        status = _print_diagnostics(ws, "text")
+        if said and not ws.rep.error_count:
+            sys.stderr.write(f"onika: error: cannot draw {args.doc}: {said}\n")
+            return EXIT_USAGE
+        return status or EXIT_ERRORS
+    try:
+        data = render(source, fmt)
+    except Exception as e:  # dot missing, or failing: say so in one line
+        sys.stderr.write(f"onika: error: Graphviz could not draw the picture: {str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__} "
+                         "(is Debian's graphviz installed? make setup installs it)\n")
+        return EXIT_ERRORS
+    try:
+        out.write_bytes(data)
+    except OSError as e:
+        sys.stderr.write(f"onika: error: cannot write {args.output}: {e.strerror}\n")
+        return EXIT_ERRORS
+    status = _print_diagnostics(ws, "text")
+    sys.stderr.write(f"onika: drew {said} {args.doc} into {args.output}"
+                     f"{' (with its errors in red)' if status else ''}\n")
+    return status
 
 
 def _build(app_arg: str, out_arg: Optional[str], sanitize: Optional[str] = None) -> tuple[int, Optional[Path]]:
@@ -374,7 +429,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         _parser().print_help(sys.stderr)
         return EXIT_USAGE
     try:
-        return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "build": cmd_build,
+        return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "draw": cmd_draw, "build": cmd_build,
                 "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach}[args.command](args)
     except BrokenPipeError:
         return EXIT_OK

@@ -1,0 +1,569 @@
+"""`onika draw DOC -o FILE.svg|.png|.pdf`: documents as the paper's icons
+(seed 4.3-4.4, Figures 1 to 4), laid out by Graphviz's dot.
+
+A module is a block icon with its input pins on the left and its outputs on
+the right; a job is a canvas of such icons, pins of one state variable wired
+together; an application is a workspace of rows of icons, one row per
+subsystem, with objects filling the notches of the actions that need them;
+`--lexicon JOB` draws every module on the search path, the ones that cannot
+join JOB dimmed with the reason.
+
+The drawing is made from the documents as written (the declarations), with
+the checked model's diagnostics laid over it: a document with errors still
+draws what it can, and the icon at fault is red, with the code and message
+beside it. No coordinates are placed by hand: this module writes a dot graph
+and Graphviz lays it out. SVG output is made deterministic by dropping the
+comments dot writes (its version, the graph's name).
+"""
+
+from __future__ import annotations
+
+import html
+import re
+import textwrap
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional
+
+from .diagnostics import Diagnostic
+from .model import INPUTS, OUTPUTS, AppDecl, JobDecl, Module, Port
+
+FONT = "DejaVu Sans"
+RED = "#c00000"
+DIM = "#a0a0a0"
+HEAD = "#34495e"
+CRITICAL = "#b35900"
+FORMATS = ("svg", "png", "pdf")
+
+# The six modes (seed 4.3.2): the side says the direction, the marker and the
+# pin's fill say const, var or both.
+MARK = {"const": "\u25a0", "var": "\u25b6", "both": "\u25c6"}          # ■ ▶ ◆
+FILL = {"const": "#e3e3e3", "var": "#ffffff", "both": "#dcebf9"}
+MODE_WORDS = {"const": "const: once, at Init", "var": "var: every cycle",
+              "both": "both: at Init, then every cycle"}
+
+
+def esc(text) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def wrap(text: str, width: int = 46) -> str:
+    """Text for an HTML-like label: escaped, wrapped, lines left-aligned."""
+    lines = textwrap.wrap(" ".join(str(text).split()), width) or [""]
+    return '<BR ALIGN="LEFT"/>'.join(esc(l) for l in lines) + '<BR ALIGN="LEFT"/>'
+
+
+def kind_of(mode: str) -> str:
+    return mode.split("-", 1)[1]
+
+
+def fmt_value(data) -> str:
+    if isinstance(data, tuple):
+        return "[" + ", ".join(fmt_value(d) for d in data) + "]"
+    if isinstance(data, bool):
+        return "true" if data else "false"
+    if isinstance(data, float) and data.is_integer() and abs(data) < 1e15:
+        return str(int(data))
+    return str(data)
+
+
+def port_text(p: Port) -> str:
+    shape = "" if p.shape.kind == "scalar" else str(p.shape)
+    unit = f" {p.unit}" if p.unit else ""
+    return f"{p.type}{shape}{unit}"
+
+
+def pid(name: str) -> str:
+    """A port name for dot: letters, digits and '_' only."""
+    return "p_" + re.sub(r"[^A-Za-z0-9_]", "_", name)
+
+
+# --- the graph as text --------------------------------------------------------
+
+def q(s: str) -> str:
+    return '"' + str(s).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def attrs(**kw) -> str:
+    parts = []
+    for k, v in kw.items():
+        if v is None:
+            continue
+        k = k.rstrip("_")
+        v = str(v)
+        parts.append(f"{k}=<{v[1:-1]}>" if v.startswith("<") and v.endswith(">") else f"{k}={q(v)}")
+    return "[" + ", ".join(parts) + "]" if parts else ""
+
+
+@dataclass
+class Graph:
+    lines: list[str] = field(default_factory=list)
+
+    def add(self, line: str) -> None:
+        self.lines.append(line)
+
+    def node(self, name: str, **kw) -> None:
+        self.add(f"{q(name)} {attrs(**kw)}")
+
+    def edge(self, a: str, b: str, **kw) -> None:
+        self.add(f"{a} -> {b} {attrs(**kw)}")
+
+    def source(self, name: str, **kw) -> str:
+        head = [f"digraph {q(name)} {{",
+                f"graph {attrs(fontname=FONT, fontsize=12, **kw)}",
+                f"node [fontname={q(FONT)}, fontsize=10, shape=plaintext, margin=0]",
+                f"edge [fontname={q(FONT)}, fontsize=9]"]
+        return "\n".join(head + self.lines + ["}"]) + "\n"
+
+
+def end(node: str, port: Optional[str] = None, side: Optional[str] = None) -> str:
+    out = q(node)
+    if port:
+        out += ":" + q(port)
+    if side:
+        out += ":" + side
+    return out
+
+
+# --- diagnostics ----------------------------------------------------------------
+
+def problem_lines(diags: list[Diagnostic]) -> str:
+    def text(d: Diagnostic) -> str:
+        return f"{d.code} {d.pos}: {d.message}" if d.pos else f"{d.code}: {d.message}"
+    return "".join(f'<TR><TD ALIGN="LEFT"><FONT COLOR="{RED}">{wrap(text(d), 70)}</FONT></TD></TR>' for d in diags)
+
+
+def note(g: Graph, name: str, diags: list[Diagnostic], near: Optional[str] = None) -> None:
+    """The diagnostics at fault, in red, beside the icon (near) or alone."""
+    if not diags:
+        return
+    g.node(name, label=f'<<TABLE BORDER="1" COLOR="{RED}" CELLBORDER="0" CELLPADDING="3">'
+                       f"{problem_lines(diags)}</TABLE>>")
+    if near:
+        g.edge(q(near), q(name), style="dotted", color=RED, arrowhead="none", constraint="false")
+
+
+# --- icons ------------------------------------------------------------------------
+
+def pin_cell(p: Port, side: str, var: Optional[str] = None, dim: bool = False, red: bool = False) -> str:
+    k = kind_of(p.mode)
+    name = p.var if not var or var == p.var else f"{p.var} \u2192 {var}"  # a rename: port → variable
+    text = f"{MARK[k]} {name}" if side == "in" else f"{name} {MARK[k]}"
+    color = RED if red else (DIM if dim else "black")
+    al = "LEFT" if side == "in" else "RIGHT"
+    return (f'<TD PORT="{pid(p.var)}" BORDER="1" COLOR="{color}" BGCOLOR="{FILL[k]}" '
+            f'ALIGN="{"LEFT" if side == "in" else "RIGHT"}" TOOLTIP="{esc(p.mode)}">'
+            f'<FONT COLOR="{color}">{esc(text)}<BR ALIGN="{al}"/><FONT POINT-SIZE="8">{esc(port_text(p))}</FONT>'
+            f'<BR ALIGN="{al}"/></FONT></TD>')
+
+
+def module_table(m: Module, *, title: Optional[str] = None, lines: tuple = (), renames: Optional[dict] = None,
+                 modifiers: bool = True, dim: bool = False, red: bool = False, critical_mark: bool = True,
+                 extra: str = "") -> str:
+    """A module's block icon: a title bar, its summary, its pins (inputs on the
+    left, outputs on the right), then lines (rate, set:) and its modifiers."""
+    renames = renames or {}
+    border = RED if red else (DIM if dim else (CRITICAL if (m.critical and critical_mark) else "black"))
+    head = DIM if dim else (RED if red else HEAD)
+    txt = DIM if dim else "black"
+    ins = [p for p in m.ports if p.mode in INPUTS]
+    outs = [p for p in m.ports if p.mode in OUTPUTS]
+    rows = [f'<TR><TD COLSPAN="3" BGCOLOR="{head}"><FONT COLOR="white"><B>{esc(title or m.name)}</B>'
+            + (f" ({esc(m.name)})" if title and title != m.name else "")
+            + ("  \u2605 critical" if m.critical and critical_mark else "") + "</FONT></TD></TR>"]
+    if m.summary.strip():
+        rows.append(f'<TR><TD COLSPAN="3" ALIGN="LEFT"><FONT COLOR="{txt}" POINT-SIZE="9">'
+                    f"{wrap(m.summary, 52)}</FONT></TD></TR>")
+    for i in range(max(len(ins), len(outs))):
+        left = pin_cell(ins[i], "in", renames.get(ins[i].var), dim) if i < len(ins) else "<TD></TD>"
+        right = pin_cell(outs[i], "out", renames.get(outs[i].var), dim) if i < len(outs) else "<TD></TD>"
+        rows.append(f"<TR>{left}<TD WIDTH=\"16\"></TD>{right}</TR>")
+    for line in lines:
+        rows.append(f'<TR><TD COLSPAN="3" ALIGN="LEFT"><FONT COLOR="{txt}">{esc(line)}</FONT></TD></TR>')
+    if modifiers and m.modifiers:
+        rows.append(f'<TR><TD COLSPAN="3" ALIGN="LEFT" SIDES="T"><FONT COLOR="{txt}" POINT-SIZE="9">'
+                    "<I>modifiers</I></FONT></TD></TR>")
+        for mod in m.modifiers:
+            shape = "" if mod.shape.kind == "scalar" else str(mod.shape)
+            t = f"{mod.name} : {mod.object_type + ' object' if mod.object_type else mod.type + shape}"
+            if mod.default is not None:
+                t += f" = {fmt_value(mod.default.data)}"
+            if mod.unit:
+                t += f" {mod.unit}"
+            if mod.live:
+                t += "  [live]"
+            rows.append(f'<TR><TD COLSPAN="3" ALIGN="LEFT"><FONT COLOR="{txt}" POINT-SIZE="9">{esc(t)}'
+                        "</FONT></TD></TR>")
+    bg = "#f4f4f4" if dim else "white"
+    return (f'<<TABLE BORDER="{3 if m.critical and critical_mark and not dim else 2}" CELLBORDER="0" '
+            f'CELLSPACING="2" CELLPADDING="3" COLOR="{border}" BGCOLOR="{bg}">{"".join(rows)}{extra}</TABLE>>')
+
+
+def legend(g: Graph) -> None:
+    rows = "".join(f'<TR><TD BORDER="1" BGCOLOR="{FILL[kind_of(m)]}" ALIGN="LEFT">'
+                   f'{esc(MARK[kind_of(m)] + " " + m)}</TD><TD ALIGN="LEFT">'
+                   f'{esc(("input, left: " if m in INPUTS else "output, right: ") + MODE_WORDS[kind_of(m)])}'
+                   f"</TD></TR>" for m in ("in-const", "out-const", "in-var", "out-var", "in-both", "out-both"))
+    g.node("legend", label=f'<<TABLE BORDER="0" CELLSPACING="2" CELLPADDING="2"><TR><TD COLSPAN="2" ALIGN="LEFT">'
+                           f"<B>pins</B></TD></TR>{rows}</TABLE>>")
+
+
+def broken_icon(name: str, what: str) -> str:
+    return (f'<<TABLE BORDER="2" COLOR="{RED}" CELLBORDER="0" CELLPADDING="4"><TR><TD BGCOLOR="{RED}">'
+            f'<FONT COLOR="white"><B>{esc(name)}</B></FONT></TD></TR><TR><TD>'
+            f'<FONT COLOR="{RED}">{esc(what)}</FONT></TD></TR></TABLE>>')
+
+
+# --- the drawings -----------------------------------------------------------------
+
+class Drawer:
+    def __init__(self, ws, diags: list[Diagnostic]):
+        self.ws = ws
+        self.errors = [d for d in diags if d.severity == "error"]
+        self.used: set[int] = set()
+
+    def take(self, pred) -> list[Diagnostic]:
+        out = []
+        for i, d in enumerate(self.errors):
+            if i not in self.used and pred(d):
+                self.used.add(i)
+                out.append(d)
+        return out
+
+    def rest(self, g: Graph) -> None:
+        left = [d for i, d in enumerate(self.errors) if i not in self.used]
+        note(g, "problems", left)
+
+    def module_file(self, name: str) -> Optional[Path]:
+        return self.ws._only_file("module", name)
+
+    def module(self, name: str) -> Optional[Module]:
+        """The checked module, else the module as written (drawn red), else None."""
+        p = self.module_file(name)
+        if p is None:
+            return None
+        m = self.ws.module_at(p)
+        if m is None:
+            loaded = self.ws.load(p)
+            m = loaded.decl if loaded.kind == "module" else None
+        return m
+
+    # a module document ------------------------------------------------------
+
+    def draw_module(self, m: Optional[Module], name: str) -> str:
+        g = Graph()
+        if m is None:
+            g.node("module", label=broken_icon(name, "this module could not be read"))
+        else:
+            g.node("module", label=module_table(m, lines=self.rate_lines(m, None), red=bool(self.errors)))
+        legend(g)
+        note(g, "problems", self.take(lambda d: True), "module")
+        return g.source(name, rankdir="LR", label=f"module {name}", labelloc="t")
+
+    @staticmethod
+    def rate_lines(m: Module, freq: Optional[float]) -> list[str]:
+        if m.timing == "aperiodic":
+            return [f"aperiodic: runs when '{m.event}' changes"]
+        f = freq if freq is not None else m.frequency
+        return [f"rate {fmt_value(float(f))} Hz" + ("" if freq is not None else " (default)")] if f else []
+
+    # a job -------------------------------------------------------------------
+
+    def job_graph(self, job: JobDecl, g: Graph, prefix: str = "") -> None:
+        """The job's canvas into g: tasks, wires, externals, notes."""
+        lines_of = sorted(t.pos.line for t in job.tasks)
+
+        def task_of(d: Diagnostic):
+            if d.pos is None or d.pos.file != job.path:
+                return None
+            best = None
+            for t in job.tasks:
+                if t.pos.line <= d.pos.line and (job.until_pos is None or d.pos.line < job.until_pos.line
+                                                 or job.until_pos.line < lines_of[0]):
+                    best = t
+            return best
+
+        writers: dict[str, tuple[str, Port]] = {}
+        readers: dict[str, list[tuple[str, Port]]] = {}
+        bad_vars: set[str] = set()
+        for t in job.tasks:
+            node = prefix + t.name
+            m = self.module(t.module)
+            mfile = self.module_file(t.module)
+            shown = self.ws.shown(mfile.resolve()) if mfile else None
+            mine = self.take(lambda d, t=t: task_of(d) is t or (shown is not None and d.pos is not None
+                                                                  and d.pos.file == shown))
+            for d in mine:
+                bad_vars.update(re.findall(r"'([^']+)'", d.message))
+            if m is None:
+                g.node(node, label=broken_icon(t.name, f"module '{t.module}' could not be read"))
+                note(g, node + "/problems", mine, node)
+                continue
+            renames = {r.port: r.var for r in t.renames}
+            lines = self.rate_lines(m, t.frequency)
+            lines += [f"set {s.modifier} = {fmt_value(s.value.data)}" for s in t.settings]
+            g.node(node, label=module_table(m, title=t.name, lines=tuple(lines), renames=renames,
+                                            modifiers=False, red=bool(mine)))
+            note(g, node + "/problems", mine, node)
+            for p in m.ports:
+                var = renames.get(p.var, p.var)
+                if p.mode in OUTPUTS:
+                    writers.setdefault(var, (node, p))
+                else:
+                    readers.setdefault(var, []).append((node, p))
+        external = {name for name, _ in job.external}
+        ext_used = sorted(v for v in readers if v not in writers and v in external)
+        unwritten = sorted(v for v in readers if v not in writers and v not in external)
+        if ext_used:
+            rows = "".join(f'<TR><TD PORT="{pid(v)}" BORDER="1" STYLE="dashed" ALIGN="RIGHT">{esc(v)}</TD></TR>'
+                           for v in ext_used)
+            g.node(prefix + "/external", label=f'<<TABLE BORDER="0" CELLSPACING="4"><TR><TD><I>external</I><BR/>'
+                                              f'<FONT POINT-SIZE="8">from another subsystem</FONT></TD></TR>'
+                                              f"{rows}</TABLE>>")
+            g.add(f"{{rank=min; {q(prefix + '/external')}}}")
+        if unwritten:
+            rows = "".join(f'<TR><TD PORT="{pid(v)}" BORDER="1" COLOR="{RED}" ALIGN="RIGHT">'
+                           f'<FONT COLOR="{RED}">{esc(v)}</FONT></TD></TR>' for v in unwritten)
+            g.node(prefix + "/unwritten", label=f'<<TABLE BORDER="0" CELLSPACING="4"><TR><TD>'
+                                               f'<FONT COLOR="{RED}">no writer</FONT></TD></TR>{rows}</TABLE>>')
+        for var in sorted(readers):
+            for node, p in readers[var]:
+                if var in writers:
+                    wnode, wp = writers[var]
+                    src = end(wnode, pid(wp.var), "e")
+                    const = wp.mode == "out-const"
+                elif var in external:
+                    src, const = end(prefix + "/external", pid(var), "e"), False
+                else:
+                    src, const = end(prefix + "/unwritten", pid(var), "e"), False
+                red = var in bad_vars or var in unwritten
+                g.edge(src, end(node, pid(p.var), "w"), label=var, style="dashed" if const else "solid",
+                       color=RED if red else ("#707070" if const else "black"),
+                       fontcolor=RED if red else ("#505050" if const else "black"),
+                       arrowhead="normal" if not const else "empty")
+
+    def job_label(self, job: JobDecl) -> str:
+        until = "?" if job.until is None else ("never" if job.until.never else job.until.text)
+        sub = f"until: {until}   \u00b7   timeout: {fmt_value(float(job.timeout))} s"
+        if job.on_error != "fail":
+            sub += f"   \u00b7   on error: {job.on_error}"
+        return (f'<<TABLE BORDER="0" CELLPADDING="2"><TR><TD><B>job {esc(job.name)}</B></TD></TR>'
+                f'<TR><TD><FONT POINT-SIZE="10">{esc(job.summary.strip())}</FONT></TD></TR>'
+                f"<TR><TD>{esc(sub)}</TD></TR>"
+                '<TR><TD><FONT POINT-SIZE="8">solid wires: var connections; dashed: const (read at Init)'
+                "</FONT></TD></TR></TABLE>>")
+
+    def draw_job(self, job: JobDecl) -> str:
+        g = Graph()
+        self.job_graph(job, g)
+        self.rest(g)
+        return g.source(job.name, rankdir="LR", label=self.job_label(job), labelloc="t", nodesep="0.3",
+                        ranksep="1.0")
+
+    # an application ------------------------------------------------------------
+
+    def obj_type(self, name: str):
+        found = self.ws.types().get(name, [])
+        return found[0][0] if len(found) == 1 else None
+
+    def draw_app(self, app: AppDecl, expand: bool = False) -> str:
+        g = Graph()
+
+        def here(d: Diagnostic) -> bool:
+            return d.pos is not None and d.pos.file == app.path
+
+        chunks: list[list[str]] = []
+        for si, sub in enumerate(app.subsystems):
+            start = len(g.lines)
+            g.add(f"subgraph {q(f'cluster_{si}')} {{")
+            title = f"subsystem {sub.name}" + ("  (service)" if sub.service else "")
+            extra = [f"set {s.modifier} = {fmt_value(s.value.data)}" for s in sub.settings]
+            if sub.renames:
+                extra.append("rename " + ", ".join(f"{r.port} \u2192 {r.var}" for r in sub.renames))
+            label = f"<B>{esc(title)}</B>" + "".join(f'<BR/><FONT POINT-SIZE="8">{esc(x)}</FONT>' for x in extra)
+            g.add(f"graph {attrs(label='<' + label + '>', labeljust='l', style='rounded,dashed' if sub.service else 'rounded', color='#7f8c8d', bgcolor='#eef5ee' if sub.service else '#f7f7f7')}")
+            prev = None
+            icons = sub.icons
+            i = 0
+            while i < len(icons):
+                icon = icons[i]
+                node = f"s{si}/{i}"
+                nxt = icons[i + 1] if i + 1 < len(icons) else None
+                if icon.kind == "object":  # an object with no action before it
+                    self.object_node(g, node, icon, [])
+                    prev, i = node, i + 1
+                    continue
+                line_diags = self.take(lambda d, icon=icon: here(d) and d.pos.line == icon.pos.line)
+                needs = self.needs(icon)
+                filled = nxt if nxt is not None and nxt.kind == "object" else None
+                g.node(node, label=self.action_icon(icon, needs, filled, bool(line_diags)))
+                note(g, node + "/problems", line_diags, node)
+                if prev is not None:
+                    g.edge(q(prev), q(node), arrowhead="vee", color="#505050", weight="10")
+                prev = node
+                if filled is not None:
+                    on = node + "/obj"
+                    od = self.take(lambda d, o=filled: here(d) and d.pos.line == o.pos.line)
+                    self.object_node(g, on, filled, od)
+                    g.edge(end(node, "notch", "e"), q(on), arrowhead="none", penwidth="4",
+                           color=RED if od else type_color(filled.name), weight="10")
+                    prev = on
+                    i += 2
+                    continue
+                if needs:
+                    gn = node + "/gap"
+                    g.node(gn, shape="box", style="dashed,rounded", color=RED, fontcolor=RED,
+                           label=f"gap: needs a\n{needs} object")
+                    g.edge(end(node, "notch", "e"), q(gn), arrowhead="none", style="dashed", color=RED,
+                           weight="10")
+                    prev = gn
+                i += 1
+            g.add("}")
+            chunks.append(g.lines[start:])
+        # The rows are separate components, which dot stacks from the last
+        # laid out at the top: write the subsystems last first, so that the
+        # rows read top to bottom in the document's order.
+        g.lines = [line for chunk in reversed(chunks) for line in chunk] + g.lines[sum(map(len, chunks)):]
+        self.rest(g)
+        label = (f'<<B>application {esc(app.name)}</B><BR/><FONT POINT-SIZE="10">{esc(app.summary.strip())}'
+                 "</FONT>>")
+        return g.source(app.name, rankdir="LR", label=label, labelloc="t", nodesep="0.4", ranksep="0.35",
+                        compound="true")
+
+    def needs(self, icon) -> Optional[str]:
+        """The object type an action icon needs after it, or None."""
+        if icon.kind == "job":
+            p = self.ws._only_file("job", icon.name)
+            job = self.ws.job_at(p) if p else None
+            return job.object_type if job else None
+        p = self.ws._only_file("application", icon.name)
+        app = self.ws.app_at(p) if p else None
+        if app is not None and app.gaps:
+            return app.gaps[-1].type
+        return None
+
+    def action_icon(self, icon, needs: Optional[str], filled, red: bool) -> str:
+        if icon.kind == "job":
+            p = self.ws._only_file("job", icon.name)
+            loaded = self.ws.load(p) if p else None
+            decl = loaded.decl if loaded is not None and loaded.kind == "job" else None
+            ok = decl is not None and self.ws.job_at(p) is not None
+            lines = [decl.summary.strip()] if decl else []
+            if decl:
+                lines.append(f"{len(decl.tasks)} task{'s' if len(decl.tasks) != 1 else ''}: " + ", ".join(t.name for t in decl.tasks))
+                until = "?" if decl.until is None else ("never" if decl.until.never else decl.until.text)
+                lines.append(f"until {until}, timeout {fmt_value(float(decl.timeout))} s")
+            kind, border = "job", 2
+        else:
+            p = self.ws._only_file("application", icon.name)
+            loaded = self.ws.load(p) if p else None
+            decl = loaded.decl if loaded is not None and loaded.kind == "application" else None
+            ok = decl is not None and self.ws.app_at(p) is not None
+            lines = [decl.summary.strip()] if decl else []
+            if decl:
+                lines.append("subsystems: " + ", ".join(s.name for s in decl.subsystems))
+            kind, border = "application", 4
+        if not ok:
+            red = True
+            if decl is None:
+                lines.append(f"no {kind} '{icon.name}' could be read")
+        color = RED if red else "black"
+        head = RED if red else (HEAD if kind == "job" else "#5b3a6a")
+        body = "".join(f'<TR><TD ALIGN="LEFT"><FONT POINT-SIZE="9" COLOR="{color}">{wrap(l, 34)}</FONT></TD></TR>'
+                       for l in lines)
+        notch = ""
+        if needs:
+            c = type_color(needs)
+            notch = (f'<TD ROWSPAN="{1 + len(lines)}" PORT="notch" BORDER="1" STYLE="{"solid" if filled else "dashed"}" '
+                     f'BGCOLOR="{c if filled else "white"}" COLOR="{c if filled else RED}">'
+                     f'<FONT POINT-SIZE="8">\u25d6<BR/>{esc(needs)}</FONT></TD>')
+        return (f'<<TABLE BORDER="{border}" CELLBORDER="0" CELLSPACING="0" CELLPADDING="4" COLOR="{color}" '
+                f'BGCOLOR="white" STYLE="rounded"><TR><TD BGCOLOR="{head}"><FONT COLOR="white"><B>'
+                f"{esc(kind + ' ' + icon.name)}</B></FONT></TD>{notch}</TR>{body}</TABLE>>")
+
+    def object_node(self, g: Graph, node: str, icon, diags: list[Diagnostic]) -> None:
+        t = self.obj_type(icon.name)
+        value = fmt_value(icon.value.data) if icon.value is not None else "?"
+        unit = f" {t.unit}" if t is not None and t.unit else ""
+        red = bool(diags) or t is None
+        g.node(node, shape="cds", style="filled", fillcolor=type_color(icon.name), color=RED if red else "black",
+               fontcolor=RED if red else "black", margin="0.12,0.05",
+               label=f"object {icon.name}\n{value}{unit}")
+        note(g, node + "/problems", diags, node)
+
+    # the lexicon -------------------------------------------------------------------
+
+    def draw_lexicon(self, job: JobDecl, entries, columns: int = 4) -> str:
+        g = Graph()
+        names = []
+        for e in entries:
+            node = "m/" + e.module.name
+            names.append(node)
+            extra = ""
+            if e.reasons:
+                extra = "".join(f'<TR><TD COLSPAN="3" ALIGN="LEFT"><FONT COLOR="{RED}" POINT-SIZE="9">'
+                                f"{wrap('dimmed: ' + r, 52)}</FONT></TD></TR>" for r in e.reasons)
+            elif e.needs:
+                extra = (f'<TR><TD COLSPAN="3" ALIGN="LEFT"><FONT POINT-SIZE="9">'
+                         f"{wrap('needs a writer for: ' + ', '.join(e.needs), 52)}</FONT></TD></TR>")
+            g.node(node, label=module_table(e.module, modifiers=False, dim=bool(e.reasons), extra=extra))
+        for i in range(0, len(names), columns):
+            g.add("{rank=same; " + " ".join(q(n) for n in names[i:i + columns]) + "}")
+            if i + columns < len(names):
+                g.edge(q(names[i]), q(names[i + columns]), style="invis")
+        self.rest(g)
+        can = sum(1 for e in entries if not e.reasons)
+        return g.source(f"lexicon {job.name}", rankdir="TB", labelloc="t", nodesep="0.3",
+                        label=f"modules for job '{job.name}': {can} of {len(entries)} can be added "
+                              "(dimmed: cannot join, with the reason)")
+
+
+def type_color(name: str) -> str:
+    """A pale colour per object type, the same on every run (no hash())."""
+    palette = ("#f9e79f", "#aed6f1", "#f5cba7", "#d2b4de", "#a9dfbf", "#f5b7b1")
+    return palette[sum(name.encode()) % len(palette)]
+
+
+# --- rendering --------------------------------------------------------------------
+
+_COMMENT = re.compile(r"<!--.*?-->\n?", re.S)
+
+
+def render(source: str, fmt: str) -> bytes:
+    """dot's output in fmt; SVG without its comments (the version of dot, the
+    graph's name), so that the same documents give the same bytes."""
+    import graphviz
+    out = graphviz.Source(source).pipe(format=fmt)
+    if fmt == "svg":
+        out = _COMMENT.sub("", out.decode("utf-8")).encode("utf-8")
+    return out
+
+
+def draw_document(ws, path: Path, *, lexicon_of: bool = False, expand: bool = False) -> tuple[Optional[str], str]:
+    """(dot source, what) for the document at path, checking it into ws.rep
+    first; (None, why) when it cannot be drawn at all."""
+    loaded = ws.load(path)
+    if loaded.decl is None:
+        return None, "the document could not be read"
+    if lexicon_of:
+        if loaded.kind != "job":
+            return None, f"--lexicon needs a job, and this is a {loaded.kind}"
+        from .lexicon import lexicon
+        ws.check_file(path)
+        modules = []
+        for (kind, name), paths in sorted(ws.index().items()):
+            if kind == "module" and len(paths) == 1:
+                m = ws.module_at(paths[0])
+                if m is not None:
+                    modules.append(m)
+        entries = lexicon(loaded.decl, modules, ws.module)
+        return Drawer(ws, ws.rep.sorted()).draw_lexicon(loaded.decl, entries), "lexicon"
+    ws.check_file(path)
+    d = Drawer(ws, ws.rep.sorted())
+    if loaded.kind == "module":
+        return d.draw_module(ws.module_at(ws.real_path(path)) or loaded.decl, loaded.decl.name), "module"
+    if loaded.kind == "job":
+        return d.draw_job(loaded.decl), "job"
+    if loaded.kind == "application":
+        return d.draw_app(loaded.decl, expand), "application"
+    return None, f"a {loaded.kind} document has no picture (draw a module, a job or an application)"
