@@ -344,9 +344,9 @@ class Drawer:
 
     def job_label(self, job: JobDecl) -> str:
         until = "?" if job.until is None else ("never" if job.until.never else job.until.text)
-        sub = f"until: {until}   \u00b7   timeout: {fmt_value(float(job.timeout))} s"
+        sub = f"until: {until}  \u00b7  timeout: {fmt_value(float(job.timeout))} s"
         if job.on_error != "fail":
-            sub += f"   \u00b7   on error: {job.on_error}"
+            sub += f"  \u00b7  on error: {job.on_error}"
         return (f'<<TABLE BORDER="0" CELLPADDING="2"><TR><TD><B>job {esc(job.name)}</B></TD></TR>'
                 f'<TR><TD><FONT POINT-SIZE="10">{esc(job.summary.strip())}</FONT></TD></TR>'
                 f"<TR><TD>{esc(sub)}</TD></TR>"
@@ -376,7 +376,7 @@ class Drawer:
         for si, sub in enumerate(app.subsystems):
             start = len(g.lines)
             g.add(f"subgraph {q(f'cluster_{si}')} {{")
-            title = f"subsystem {sub.name}" + ("  (service)" if sub.service else "")
+            title = f"subsystem {sub.name}" + (" (service)" if sub.service else "")
             extra = [f"set {s.modifier} = {fmt_value(s.value.data)}" for s in sub.settings]
             if sub.renames:
                 extra.append("rename " + ", ".join(f"{r.port} \u2192 {r.var}" for r in sub.renames))
