@@ -110,7 +110,7 @@ class Graph:
 
     def source(self, name: str, **kw) -> str:
         head = [f"digraph {q(name)} {{",
-                f"graph {attrs(fontname=FONT, fontsize=12, **kw)}",
+                f"graph {attrs(fontname=FONT, fontsize=12, pad='0.25', **kw)}",
                 f"node [fontname={q(FONT)}, fontsize=10, shape=plaintext, margin=0]",
                 f"edge [fontname={q(FONT)}, fontsize=9]"]
         return "\n".join(head + self.lines + ["}"]) + "\n"
@@ -168,9 +168,12 @@ def module_table(m: Module, *, title: Optional[str] = None, lines: tuple = (), r
     txt = DIM if dim else "black"
     ins = [p for p in m.ports if p.mode in INPUTS]
     outs = [p for p in m.ports if p.mode in OUTPUTS]
+    under = ([f"module {m.name}"] if title and title != m.name else []) + \
+        (["\u2605 critical"] if m.critical and critical_mark else [])
+    sep = "  \u00b7  "
+    sub_title = f'<BR/><FONT POINT-SIZE="8">{esc(sep.join(under))}</FONT>' if under else ""
     rows = [f'<TR><TD COLSPAN="3" BGCOLOR="{head}"><FONT COLOR="white"><B>{esc(title or m.name)}</B>'
-            + (f" ({esc(m.name)})" if title and title != m.name else "")
-            + ("  \u2605 critical" if m.critical and critical_mark else "") + "</FONT></TD></TR>"]
+            + sub_title + "</FONT></TD></TR>"]
     if m.summary.strip():
         rows.append(f'<TR><TD COLSPAN="3" ALIGN="LEFT"><FONT COLOR="{txt}" POINT-SIZE="9">'
                     f"{wrap(m.summary, 52)}</FONT></TD></TR>")
@@ -200,8 +203,8 @@ def module_table(m: Module, *, title: Optional[str] = None, lines: tuple = (), r
 
 
 def legend(g: Graph) -> None:
-    rows = "".join(f'<TR><TD BORDER="1" BGCOLOR="{FILL[kind_of(m)]}" ALIGN="LEFT">'
-                   f'{esc(MARK[kind_of(m)] + " " + m)}</TD><TD ALIGN="LEFT">'
+    rows = "".join(f'<TR><TD BORDER="1" BGCOLOR="{FILL[kind_of(m)]}" ALIGN="{"LEFT" if m in INPUTS else "RIGHT"}">'
+                   f'{esc(MARK[kind_of(m)] + " " + m if m in INPUTS else m + " " + MARK[kind_of(m)])}</TD><TD ALIGN="LEFT">'
                    f'{esc(("input, left: " if m in INPUTS else "output, right: ") + MODE_WORDS[kind_of(m)])}'
                    f"</TD></TR>" for m in ("in-const", "out-const", "in-var", "out-var", "in-both", "out-both"))
     g.node("legend", label=f'<<TABLE BORDER="0" CELLSPACING="2" CELLPADDING="2"><TR><TD COLSPAN="2" ALIGN="LEFT">'
@@ -252,11 +255,11 @@ class Drawer:
 
     def draw_module(self, m: Optional[Module], name: str) -> str:
         g = Graph()
+        legend(g)  # written first, drawn below the icon
         if m is None:
             g.node("module", label=broken_icon(name, "this module could not be read"))
         else:
             g.node("module", label=module_table(m, lines=self.rate_lines(m, None), red=bool(self.errors)))
-        legend(g)
         note(g, "problems", self.take(lambda d: True), "module")
         return g.source(name, rankdir="LR", label=f"module {name}", labelloc="t")
 
@@ -350,8 +353,9 @@ class Drawer:
         return (f'<<TABLE BORDER="0" CELLPADDING="2"><TR><TD><B>job {esc(job.name)}</B></TD></TR>'
                 f'<TR><TD><FONT POINT-SIZE="10">{esc(job.summary.strip())}</FONT></TD></TR>'
                 f"<TR><TD>{esc(sub)}</TD></TR>"
-                '<TR><TD><FONT POINT-SIZE="8">solid wires: var connections; dashed: const (read at Init)'
-                "</FONT></TD></TR></TABLE>>")
+                '<TR><TD><FONT POINT-SIZE="8">pins: inputs left, outputs right; \u25a0 const (at Init), '
+                "\u25b6 var (every cycle), \u25c6 both. Wires: solid var, dashed const; "
+                "red: at fault</FONT></TD></TR></TABLE>>")
 
     def draw_job(self, job: JobDecl) -> str:
         g = Graph()
