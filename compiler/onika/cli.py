@@ -62,6 +62,8 @@ def _parser() -> argparse.ArgumentParser:
     dr.add_argument("-o", "--output", required=True, metavar="FILE", help="the picture: FILE.svg, FILE.png or FILE.pdf")
     dr.add_argument("--lexicon", action="store_true",
                     help="DOC is a job: draw every module on the search path, those that cannot join it dimmed")
+    dr.add_argument("--expand", action="store_true",
+                    help="open each nested application in place, its gaps filled by the object after it")
     b = sub.add_parser("build", help="generate C for a complete application and build the program")
     b.add_argument("app", metavar="APP", help="an application file, or an application name on the search path")
     b.add_argument("-o", "--output", required=True, metavar="DIR", help="folder for the sources and the executable")
@@ -219,7 +221,7 @@ def cmd_draw(args) -> int:
     if not what:
         kinds = [k for k in ("job", "application", "module") if ws._only_file(k, args.doc)]
         path = ws.resolve(kinds[0] if kinds else ("job" if args.lexicon else "application"), args.doc, None)
-    source, said = draw_document(ws, path, lexicon_of=args.lexicon) if path else (None, "")
+    source, said = draw_document(ws, path, lexicon_of=args.lexicon, expand=args.expand) if path else (None, "")
     if source is None:
         status = _print_diagnostics(ws, "text")
         if said and not ws.rep.error_count:

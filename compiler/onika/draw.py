@@ -286,7 +286,7 @@ class Drawer:
                     best = t
             return best
 
-        writers: dict[str, tuple[str, Port]] = {}
+        writers: dict[str, list[tuple[str, Port]]] = {}
         readers: dict[str, list[tuple[str, Port]]] = {}
         bad_vars: set[str] = set()
         for t in job.tasks:
@@ -311,7 +311,7 @@ class Drawer:
             for p in m.ports:
                 var = renames.get(p.var, p.var)
                 if p.mode in OUTPUTS:
-                    writers.setdefault(var, (node, p))
+                    writers.setdefault(var, []).append((node, p))
                 else:
                     readers.setdefault(var, []).append((node, p))
         external = {name for name, _ in job.external}
@@ -332,18 +332,17 @@ class Drawer:
         for var in sorted(readers):
             for node, p in readers[var]:
                 if var in writers:
-                    wnode, wp = writers[var]
-                    src = end(wnode, pid(wp.var), "e")
-                    const = wp.mode == "out-const"
+                    srcs = [(end(wn, pid(wp.var), "e"), wp.mode == "out-const") for wn, wp in writers[var]]
                 elif var in external:
-                    src, const = end(prefix + "/external", pid(var), "e"), False
+                    srcs = [(end(prefix + "/external", pid(var), "e"), False)]
                 else:
-                    src, const = end(prefix + "/unwritten", pid(var), "e"), False
-                red = var in bad_vars or var in unwritten
-                g.edge(src, end(node, pid(p.var), "w"), label=var, style="dashed" if const else "solid",
-                       color=RED if red else ("#707070" if const else "black"),
-                       fontcolor=RED if red else ("#505050" if const else "black"),
-                       arrowhead="normal" if not const else "empty")
+                    srcs = [(end(prefix + "/unwritten", pid(var), "e"), False)]
+                red = var in bad_vars or var in unwritten or len(srcs) > 1  # several writers: E030
+                for src, const in srcs:
+                    g.edge(src, end(node, pid(p.var), "w"), label=var, style="dashed" if const else "solid",
+                           color=RED if red else ("#707070" if const else "black"),
+                           fontcolor=RED if red else ("#505050" if const else "black"),
+                           arrowhead="normal" if not const else "empty")
 
     def job_label(self, job: JobDecl) -> str:
         until = "?" if job.until is None else ("never" if job.until.never else job.until.text)
@@ -372,56 +371,12 @@ class Drawer:
 
     def draw_app(self, app: AppDecl, expand: bool = False) -> str:
         g = Graph()
-
-        def here(d: Diagnostic) -> bool:
-            return d.pos is not None and d.pos.file == app.path
-
         chunks: list[list[str]] = []
         for si, sub in enumerate(app.subsystems):
             start = len(g.lines)
             g.add(f"subgraph {q(f'cluster_{si}')} {{")
-            title = f"subsystem {sub.name}" + (" (service)" if sub.service else "")
-            extra = [f"set {s.modifier} = {fmt_value(s.value.data)}" for s in sub.settings]
-            if sub.renames:
-                extra.append("rename " + ", ".join(f"{r.port} \u2192 {r.var}" for r in sub.renames))
-            label = f"<B>{esc(title)}</B>" + "".join(f'<BR/><FONT POINT-SIZE="8">{esc(x)}</FONT>' for x in extra)
-            g.add(f"graph {attrs(label='<' + label + '>', labeljust='l', style='rounded,dashed' if sub.service else 'rounded', color='#7f8c8d', bgcolor='#eef5ee' if sub.service else '#f7f7f7')}")
-            prev = None
-            icons = sub.icons
-            i = 0
-            while i < len(icons):
-                icon = icons[i]
-                node = f"s{si}/{i}"
-                nxt = icons[i + 1] if i + 1 < len(icons) else None
-                if icon.kind == "object":  # an object with no action before it
-                    self.object_node(g, node, icon, [])
-                    prev, i = node, i + 1
-                    continue
-                line_diags = self.take(lambda d, icon=icon: here(d) and d.pos.line == icon.pos.line)
-                needs = self.needs(icon)
-                filled = nxt if nxt is not None and nxt.kind == "object" else None
-                g.node(node, label=self.action_icon(icon, needs, filled, bool(line_diags)))
-                note(g, node + "/problems", line_diags, node)
-                if prev is not None:
-                    g.edge(q(prev), q(node), arrowhead="vee", color="#505050", weight="10")
-                prev = node
-                if filled is not None:
-                    on = node + "/obj"
-                    od = self.take(lambda d, o=filled: here(d) and d.pos.line == o.pos.line)
-                    self.object_node(g, on, filled, od)
-                    g.edge(end(node, "notch", "e"), q(on), arrowhead="none", penwidth="4",
-                           color=RED if od else type_color(filled.name), weight="10")
-                    prev = on
-                    i += 2
-                    continue
-                if needs:
-                    gn = node + "/gap"
-                    g.node(gn, shape="box", style="dashed,rounded", color=RED, fontcolor=RED,
-                           label=f"gap: needs a\n{needs} object")
-                    g.edge(end(node, "notch", "e"), q(gn), arrowhead="none", style="dashed", color=RED,
-                           weight="10")
-                    prev = gn
-                i += 1
+            self.sub_label(g, sub, "#f7f7f7")
+            self.row(g, app, sub.icons, f"s{si}", expand, None, (app.name,))
             g.add("}")
             chunks.append(g.lines[start:])
         # The rows are separate components, which dot stacks from the last
@@ -431,8 +386,98 @@ class Drawer:
         self.rest(g)
         label = (f'<<B>application {esc(app.name)}</B><BR/><FONT POINT-SIZE="10">{esc(app.summary.strip())}'
                  "</FONT>>")
-        return g.source(app.name, rankdir="LR", label=label, labelloc="t", nodesep="0.4", ranksep="0.35",
-                        compound="true")
+        return g.source(app.name, rankdir="LR", label=label, labelloc="t", nodesep="0.4", ranksep="0.35")
+
+    @staticmethod
+    def sub_label(g: Graph, sub, bg: str, title: Optional[str] = None) -> None:
+        title = title or f"subsystem {sub.name}" + (" (service)" if sub.service else "")
+        extra = [f"set {s.modifier} = {fmt_value(s.value.data)}" for s in sub.settings]
+        if sub.renames:
+            extra.append("rename " + ", ".join(f"{r.port} \u2192 {r.var}" for r in sub.renames))
+        label = f"<B>{esc(title)}</B>" + "".join(f'<BR/><FONT POINT-SIZE="8">{esc(x)}</FONT>' for x in extra)
+        g.add(f"graph {attrs(label='<' + label + '>', labeljust='l', style='rounded,dashed' if sub.service else 'rounded', color='#7f8c8d', bgcolor='#eef5ee' if sub.service else bg)}")
+
+    def row(self, g: Graph, app: AppDecl, icons, prefix: str, expand: bool, fill, seen: tuple):
+        """One subsystem's icons as a row, left to right; (first, last) node.
+        fill: inside an expanded application, the object that fills its gaps."""
+        def here(d: Diagnostic) -> bool:
+            return d.pos is not None and d.pos.file == app.path
+
+        first = prev = None
+
+        def link(node: str, tail: Optional[str] = None) -> None:
+            nonlocal first, prev
+            if prev is not None:
+                g.edge(q(prev), q(node), arrowhead="vee", color="#505050", weight="10")
+            else:
+                first = node
+            prev = tail or node
+
+        i = 0
+        while i < len(icons):
+            icon = icons[i]
+            node = f"{prefix}/{i}"
+            nxt = icons[i + 1] if i + 1 < len(icons) else None
+            if icon.kind == "object":  # an object with no action before it
+                self.object_node(g, node, icon, self.take(lambda d, o=icon: here(d) and d.pos.line == o.pos.line))
+                link(node)
+                i += 1
+                continue
+            diags = self.take(lambda d, icon=icon: here(d) and d.pos.line == icon.pos.line)
+            kind = "job" if icon.kind == "job" else "application"
+            p = self.ws._only_file(kind, icon.name)
+            if p is not None:  # the icon's own document's errors, beside its (first) icon
+                shown = self.ws.shown(p.resolve())
+                diags += self.take(lambda d: d.pos is not None and d.pos.file == shown)
+            needs = self.needs(icon)
+            filled = nxt if nxt is not None and nxt.kind == "object" else None
+            loaded = self.ws.load(p) if p is not None and icon.kind == "app" else None
+            if expand and loaded is not None and loaded.kind == "application" and loaded.decl is not None \
+                    and icon.name not in seen:
+                nested = loaded.decl
+                g.add(f"subgraph {q('cluster_' + node)} {{")
+                g.add(f"graph {attrs(label=f'application {icon.name} (expanded)', labeljust='l', style='rounded,bold', color='#5b3a6a', bgcolor='#f3eef6')}")
+                ends = []
+                for sj, s2 in enumerate(nested.subsystems):
+                    g.add(f"subgraph {q(f'cluster_{node}/{sj}')} {{")
+                    self.sub_label(g, s2, "#ffffff")
+                    ends.append(self.row(g, nested, s2.icons, f"{node}/{sj}", expand,
+                                         (filled if needs else None) or fill, seen + (icon.name,)))
+                    g.add("}")
+                g.add("}")
+                note(g, node + "/problems", diags, ends[0][0] if ends and ends[0][0] else None)
+                if ends and ends[0][0]:
+                    link(ends[0][0], ends[0][1])
+                i += 2 if filled is not None and needs else 1
+                continue
+            given = filled if filled is not None else (fill if needs else None)
+            notch = needs or (filled.name if filled is not None else None)  # unchecked: the object's type
+            g.node(node, label=self.action_icon(icon, notch, given, bool(diags)))
+            note(g, node + "/problems", diags, node)
+            link(node)
+            if filled is not None:
+                on = node + "/obj"
+                od = self.take(lambda d, o=filled: here(d) and d.pos.line == o.pos.line)
+                self.object_node(g, on, filled, od)
+                g.edge(end(node, "notch", "e"), q(on), arrowhead="none", penwidth="4",
+                       color=RED if od else type_color(filled.name), weight="10")
+                prev = on
+                i += 2
+                continue
+            if needs and fill is not None:  # the object after the expanded application fills this gap
+                on = node + "/obj"
+                self.object_node(g, on, fill, [], note_text="(given to the application)")
+                g.edge(end(node, "notch", "e"), q(on), arrowhead="none", penwidth="4", color=type_color(fill.name),
+                       weight="10")
+                prev = on
+            elif needs:
+                gn = node + "/gap"
+                g.node(gn, shape="box", style="dashed,rounded", color=RED, fontcolor=RED, margin="0.2,0.1",
+                       label=f"gap: needs a\n{needs} object")
+                g.edge(end(node, "notch", "e"), q(gn), arrowhead="none", style="dashed", color=RED, weight="10")
+                prev = gn
+            i += 1
+        return first, prev
 
     def needs(self, icon) -> Optional[str]:
         """The object type an action icon needs after it, or None."""
@@ -485,14 +530,14 @@ class Drawer:
                 f'BGCOLOR="white" STYLE="rounded"><TR><TD BGCOLOR="{head}"><FONT COLOR="white"><B>'
                 f"{esc(kind + ' ' + icon.name)}</B></FONT></TD>{notch}</TR>{body}</TABLE>>")
 
-    def object_node(self, g: Graph, node: str, icon, diags: list[Diagnostic]) -> None:
+    def object_node(self, g: Graph, node: str, icon, diags: list[Diagnostic], note_text: str = "") -> None:
         t = self.obj_type(icon.name)
         value = fmt_value(icon.value.data) if icon.value is not None else "?"
         unit = f" {t.unit}" if t is not None and t.unit else ""
         red = bool(diags) or t is None
         g.node(node, shape="cds", style="filled", fillcolor=type_color(icon.name), color=RED if red else "black",
-               fontcolor=RED if red else "black", margin="0.12,0.05",
-               label=f"object {icon.name}\n{value}{unit}")
+               fontcolor=RED if red else "black", margin="0.2,0.05",
+               label=f"object {icon.name}\n{value}{unit}" + (f"\n{note_text}" if note_text else ""))
         note(g, node + "/problems", diags, node)
 
     # the lexicon -------------------------------------------------------------------

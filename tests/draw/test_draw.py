@@ -157,3 +157,35 @@ def test_cli_formats_and_errors(tmp_path):
     r = run_onika(["draw", bad, "-o", tmp_path / "bad.svg"], env_extra=SEARCH)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert "bad.job.yaml:6:13" in r.stderr and (tmp_path / "bad.svg").is_file()
+
+
+def test_nested_application_is_one_icon_and_expand_opens_it():
+    path = ROOT / "examples/apps/patrol.app.yaml"
+    svg, _ = draw(path)
+    t = texts(svg)
+    assert t.count("application visit") == 2 and "job move_to" not in t
+    svg, ws = draw(path, expand=True)
+    assert ws.rep.error_count == 0
+    t = texts(svg)
+    assert t.count("application visit (expanded)") == 2 and t.count("job move_to") == 2
+    assert "[0.5, 0.2, 0.5] rad" in t and "gap: needs a" not in t   # the object fills visit's gap
+
+
+def test_errors_of_a_used_job_are_beside_its_icon(tmp_path):
+    (tmp_path / "clash.job.yaml").write_text(
+        "kind: job\nname: clash\nsummary: two writers.\ntasks:\n"
+        "  - task: hold\n    module: joint_hold\n  - task: traj\n    module: joint_traj\n"
+        "  - task: pid\n    module: joint_pid\n"
+        "post:\n  until: traj_done\n  timeout: 1\n")
+    app = tmp_path / "uses.app.yaml"
+    app.write_text("kind: application\nname: uses\nsummary: x.\nsubsystems:\n"
+                   "  - name: arm\n    icons:\n      - job: clash\n      - {object: joint_position, value: [0, 0, 0]}\n")
+    svg, ws = draw(app, cwd=tmp_path, env=SEARCH)
+    t = joined(svg)
+    assert "E030" in t and "job clash" in t
+    svg, ws = draw(tmp_path / "clash.job.yaml", cwd=tmp_path, env=SEARCH)
+    red_wires = set()
+    for g in ET.fromstring(svg).iter(SVG + "g"):
+        if g.get("class") == "edge" and next(g.iter(SVG + "path")).get("stroke") == "#c00000":
+            red_wires.update(x.text for x in g.iter(SVG + "text"))
+    assert "q_ref" in red_wires, "the wire at fault (two writers) is red"
