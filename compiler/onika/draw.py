@@ -19,6 +19,7 @@ comments dot writes (its version, the graph's name).
 from __future__ import annotations
 
 import re
+import textwrap
 from pathlib import Path
 from typing import Optional
 
@@ -352,6 +353,21 @@ class Drawer:
                label=f"object {icon.name}\n{value}{unit}" + (f"\n{note_text}" if note_text else ""))
         note(g, node + "/problems", diags, node)
 
+    # a types document: its object types, as the icons that fill notches ---------
+
+    def draw_types(self, types: tuple, shown: str) -> str:
+        g = Graph()
+        for t in types:
+            shape = "" if t.shape.kind == "scalar" else str(t.shape)
+            rng = "" if t.min is None and t.max is None else \
+                f"\n{fmt_value(t.min) if t.min is not None else '...'} to {fmt_value(t.max) if t.max is not None else '...'}"
+            summary = "\n".join(textwrap.wrap(" ".join(t.summary.split()), 40))
+            g.node("t/" + t.name, shape="cds", style="filled", fillcolor=type_color(t.name), margin="0.3,0.12",
+                   label=f"object {t.name}\n{t.element}{shape}{' ' + t.unit if t.unit else ''}{rng}"
+                         + (f"\n{summary}" if summary else ""))
+        self.rest(g)
+        return g.source(shown, rankdir="TB", label=f"object types of {shown}", labelloc="t")
+
     # the lexicon -------------------------------------------------------------------
 
     def draw_lexicon(self, job: JobDecl, entries, columns: int = 4) -> str:
@@ -421,4 +437,6 @@ def draw_document(ws, path: Path, *, lexicon_of: bool = False, expand: bool = Fa
         return d.draw_job(loaded.decl), "job"
     if loaded.kind == "application":
         return d.draw_app(loaded.decl, expand), "application"
+    if loaded.kind == "types":
+        return d.draw_types(loaded.decl, ws.shown(ws.real_path(path))), "object types"
     return None, f"a {loaded.kind} document has no picture (draw a module, a job or an application)"

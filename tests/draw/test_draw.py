@@ -15,7 +15,7 @@ from onika.draw import draw_document, render
 
 SVG = "{http://www.w3.org/2000/svg}"
 EXAMPLES = sorted(p for d in ("examples", "modules") for p in (ROOT / d).rglob("*.yaml")
-                  if p.name.endswith((".module.yaml", ".job.yaml", ".app.yaml")))
+                  if p.name.endswith((".module.yaml", ".types.yaml", ".job.yaml", ".app.yaml")))
 SEARCH = {"ONIKA_PATH": os.pathsep.join([str(ROOT / "examples"), str(ROOT / "modules")])}
 
 
@@ -189,3 +189,9 @@ def test_errors_of_a_used_job_are_beside_its_icon(tmp_path):
         if g.get("class") == "edge" and next(g.iter(SVG + "path")).get("stroke") == "#c00000":
             red_wires.update(x.text for x in g.iter(SVG + "text"))
     assert "q_ref" in red_wires, "the wire at fault (two writers) is red"
+
+
+def test_object_types_draw_with_element_unit_and_range():
+    svg, _ = draw(ROOT / "modules/core.types.yaml")
+    t = texts(svg)
+    assert "object joint_position" in t and "double[NDOF] rad" in t and "0 to 86400" in t
