@@ -113,9 +113,13 @@ def test_application_rows_objects_and_gaps(tmp_path):
 def test_lexicon_dims_with_the_reason():
     path = ROOT / "examples/jobs/move_to.job.yaml"
     svg, _ = draw(path, lexicon_of=True)
-    t = joined(svg)
-    assert "dimmed: module 'joint_pid' appears twice in job" in t
-    assert "9 of 18 can be added" in t or "can be added" in t
+    nodes = {}
+    for g in ET.fromstring(svg).iter(SVG + "g"):
+        if g.get("class") == "node":
+            nodes[g.findtext(SVG + "title")] = " ".join(" ".join(x.text or "" for x in g.iter(SVG + "text")).split())
+    assert "dimmed: module 'joint_pid' appears twice in job" in nodes["m/joint_pid"]   # the reason, on its icon
+    assert "dimmed" not in nodes["m/timer"]                                            # timer can join
+    assert "can be added" in joined(svg)
 
 
 def test_errors_are_drawn_in_red_with_code_and_message(tmp_path):
