@@ -415,10 +415,12 @@ def draw_document(ws, path: Path, *, lexicon_of: bool = False, expand: bool = Fa
     first; (None, why) when it cannot be drawn at all."""
     loaded = ws.load(path)
     if loaded.decl is None:
+        if loaded.kind == "project":
+            return None, "a project file (onika.yaml) has no picture; draw a module, a job or an application"
         return None, "the document could not be read"
     if lexicon_of:
         if loaded.kind != "job":
-            return None, f"--lexicon needs a job, and this is a {loaded.kind}"
+            return None, f"--lexicon needs a job, and this is {'an' if loaded.kind[0] in 'aeiou' else 'a'} {loaded.kind}"
         from .lexicon import lexicon
         ws.check_file(path)
         modules = []
@@ -439,4 +441,4 @@ def draw_document(ws, path: Path, *, lexicon_of: bool = False, expand: bool = Fa
         return d.draw_app(loaded.decl, expand), "application"
     if loaded.kind == "types":
         return d.draw_types(loaded.decl, ws.shown(ws.real_path(path))), "object types"
-    return None, f"a {loaded.kind} document has no picture (draw a module, a job or an application)"
+    return None, f"{'an' if loaded.kind[0] in 'aeiou' else 'a'} {loaded.kind} document has no picture (draw a module, a job or an application)"
