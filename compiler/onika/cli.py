@@ -64,6 +64,9 @@ def _parser() -> argparse.ArgumentParser:
     dr.add_argument("-o", "--output", required=True, metavar="FILE", help="the picture: FILE.svg, FILE.png or FILE.pdf")
     dr.add_argument("--lexicon", action="store_true",
                     help="DOC is a job: draw every module on the search path, those that cannot join it dimmed")
+    dr.add_argument("--with-stills", metavar="DIR",
+                    help="DOC is an application: under each action icon, the still of that job from a run's "
+                         "--render DIR --render-at-transitions")
     dr.add_argument("--expand", action="store_true",
                     help="open each nested application in place, its gaps filled by the object after it")
     b = sub.add_parser("build", help="generate C for a complete application and build the program")
@@ -268,7 +271,17 @@ def cmd_draw(args) -> int:
     if not what:
         kinds = [k for k in ("job", "application", "module") if ws._only_file(k, args.doc)]
         path = ws.resolve(kinds[0] if kinds else ("job" if args.lexicon else "application"), args.doc, None)
-    source, said = draw_document(ws, path, lexicon_of=args.lexicon, expand=args.expand) if path else (None, "")
+    stills = None
+    if args.with_stills:
+        from .draw import stills_in
+        folder = Path(args.with_stills)
+        stills = stills_in(folder) if folder.is_dir() else []
+        if not stills:
+            sys.stderr.write(f"onika: error: --with-stills {args.with_stills}: no stills (still_NNN_JOB.png) there; "
+                             "make them with PROGRAM --render DIR --render-at-transitions\n")
+            return EXIT_USAGE
+    source, said = (draw_document(ws, path, lexicon_of=args.lexicon, expand=args.expand, stills=stills)
+                    if path else (None, ""))
     if source is None:
         status = _print_diagnostics(ws, "text")
         if said and not ws.rep.error_count:
@@ -277,6 +290,9 @@ def cmd_draw(args) -> int:
         return status or EXIT_ERRORS
     try:
         data = render(source, fmt)
+        if stills and fmt == "svg":
+            from .draw import relative_images
+            data = relative_images(data, stills, out.parent)
     except Exception as e:  # dot missing, or failing: say so in one line
         sys.stderr.write(f"onika: error: Graphviz could not draw the picture: {str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__} "
                          "(is Debian's graphviz installed? make setup installs it)\n")

@@ -18,6 +18,7 @@ comments dot writes (its version, the graph's name).
 
 from __future__ import annotations
 
+import os
 import re
 import textwrap
 from pathlib import Path
@@ -33,10 +34,13 @@ __all__ = ["FORMATS", "Drawer", "draw_document", "render"]
 # --- the drawings -----------------------------------------------------------------
 
 class Drawer:
-    def __init__(self, ws, diags: list[Diagnostic]):
+    def __init__(self, ws, diags: list[Diagnostic], stills: Optional[list[tuple[str, str]]] = None):
         self.ws = ws
         self.errors = [d for d in diags if d.severity == "error"]
         self.used: set[int] = set()
+        # --with-stills: (job, image path) of a run's transitions, in order; each
+        # action icon of the strip takes the next one of its job
+        self.stills = list(stills or [])
 
     def take(self, pred) -> list[Diagnostic]:
         out = []
@@ -265,7 +269,8 @@ class Drawer:
                 continue
             given = filled if filled is not None else (fill if needs else None)
             notch = needs or (filled.name if filled is not None else None)  # unchecked: the object's type
-            g.node(node, label=self.action_icon(icon, notch, given, bool(diags)))
+            still = self.next_still(icon.name) if icon.kind == "job" and self.stills else None
+            g.node(node, label=self.action_icon(icon, notch, given, bool(diags), still))
             note(g, node + "/problems", diags, node)
             link(node)
             if filled is not None:
@@ -304,7 +309,15 @@ class Drawer:
             return app.gaps[-1].type
         return None
 
-    def action_icon(self, icon, needs: Optional[str], filled, red: bool) -> str:
+    def next_still(self, job: str) -> Optional[str]:
+        """The image of the next still of job (a run's --render-at-transitions), or None."""
+        for k, (name, path) in enumerate(self.stills):
+            if name == job:
+                del self.stills[:k + 1]
+                return path
+        return None
+
+    def action_icon(self, icon, needs: Optional[str], filled, red: bool, still: Optional[str] = None) -> str:
         if icon.kind == "job":
             p = self.ws._only_file("job", icon.name)
             loaded = self.ws.load(p) if p else None
@@ -339,6 +352,9 @@ class Drawer:
             notch = (f'<TD ROWSPAN="{1 + len(lines)}" PORT="notch" BORDER="1" STYLE="{"solid" if filled else "dashed"}" '
                      f'BGCOLOR="{c if filled else "white"}" COLOR="{c if filled else RED}">'
                      f'<FONT POINT-SIZE="8">\u25d6<BR/>{esc(needs)}</FONT></TD>')
+        if still:  # the run's still as this job began, under the icon (the strip illustrated by the run)
+            body += (f'<TR><TD FIXEDSIZE="TRUE" WIDTH="192" HEIGHT="144"><IMG SRC="{esc(still)}" SCALE="TRUE"/></TD></TR>'
+                     f'<TR><TD><FONT POINT-SIZE="8">as it began: {esc(Path(still).name)}</FONT></TD></TR>')
         return (f'<<TABLE BORDER="{border}" CELLBORDER="0" CELLSPACING="0" CELLPADDING="4" COLOR="{color}" '
                 f'BGCOLOR="white" STYLE="rounded"><TR><TD BGCOLOR="{head}"><FONT COLOR="white"><B>'
                 f"{esc(kind + ' ' + icon.name)}</B></FONT></TD>{notch}</TR>{body}</TABLE>>")
@@ -410,7 +426,29 @@ def render(source: str, fmt: str) -> bytes:
     return out
 
 
-def draw_document(ws, path: Path, *, lexicon_of: bool = False, expand: bool = False) -> tuple[Optional[str], str]:
+def stills_in(folder: Path) -> list[tuple[str, str]]:
+    """A run's stills (--render DIR --render-at-transitions: still_NNN_JOB.png),
+    in order, as (job, absolute path: dot reads the images)."""
+    out = []
+    for f in sorted(folder.glob("still_*.png")):
+        m = re.match(r"still_(\d+)_(.+)\.png$", f.name)
+        if m:
+            out.append((int(m.group(1)), m.group(2), str(f.resolve())))
+    return [(job, path) for _, job, path in sorted(out)]
+
+
+def relative_images(svg: bytes, stills: list[tuple[str, str]], folder: Path) -> bytes:
+    """An SVG's references to the stills, made relative to its own folder
+    (so that it can be moved with them, and its bytes do not name the
+    machine's folders)."""
+    text = svg.decode("utf-8")
+    for _, path in stills:
+        text = text.replace(f'"{esc(path)}"', f'"{esc(os.path.relpath(path, folder.resolve()))}"')
+    return text.encode("utf-8")
+
+
+def draw_document(ws, path: Path, *, lexicon_of: bool = False, expand: bool = False,
+                  stills: Optional[list[tuple[str, str]]] = None) -> tuple[Optional[str], str]:
     """(dot source, what) for the document at path, checking it into ws.rep
     first; (None, why) when it cannot be drawn at all."""
     loaded = ws.load(path)
@@ -432,7 +470,9 @@ def draw_document(ws, path: Path, *, lexicon_of: bool = False, expand: bool = Fa
         entries = lexicon(loaded.decl, modules, ws.module)
         return Drawer(ws, ws.rep.sorted()).draw_lexicon(loaded.decl, entries), "lexicon"
     ws.check_file(path)
-    d = Drawer(ws, ws.rep.sorted())
+    d = Drawer(ws, ws.rep.sorted(), stills)
+    if stills is not None and loaded.kind != "application":
+        return None, "--with-stills goes with an application (its strip of icons)"
     if loaded.kind == "module":
         return d.draw_module(ws.module_at(ws.real_path(path)) or loaded.decl, loaded.decl.name), "module"
     if loaded.kind == "job":

@@ -236,7 +236,7 @@ static void *onika_render_thread(void *arg)
     }
     cam.type = mjCAMERA_FREE;
     for (int i = 0; i < 3; i++) cam.lookat[i] = m->stat.center[i];
-    cam.distance = 2.2 * m->stat.extent;
+    cam.distance = 1.6 * m->stat.extent;
     cam.azimuth = 135;
     cam.elevation = -20;
     onika_render_started(r, 1, NULL);

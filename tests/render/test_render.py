@@ -128,3 +128,21 @@ def test_rendering_beside_the_control_thread_is_race_free(tmp_path):
     assert r.returncode == 5, r.stderr
     assert len(list((tmp_path / "fr").glob("frame_*.png"))) >= 8
     assert (tmp_path / "fr" / "still_002_hold.png").is_file()
+
+
+def test_the_strip_illustrated_by_the_run(tour, tmp_path):
+    """onika draw APP --with-stills DIR: under each action icon of the tour's
+    strip, the still of that job as it began, in the run's order."""
+    r = render(tour, tmp_path, "--render", "shots", "--render-at-transitions")
+    assert r.returncode == 0, r.stderr
+    d = run_onika(["draw", ROOT / "examples" / "apps" / "tour.app.yaml", "--with-stills", tmp_path / "shots",
+                   "-o", tmp_path / "strip.svg"])
+    assert d.returncode == 0, d.stderr
+    import xml.etree.ElementTree as ET
+    svg = ET.parse(tmp_path / "strip.svg").getroot()
+    hrefs = [e.get("{http://www.w3.org/1999/xlink}href") for e in svg.iter("{http://www.w3.org/2000/svg}image")]
+    assert hrefs == [f"shots/still_{k:03d}_{j}.png" for k, j in
+                     enumerate(["move_to", "hold", "move_to", "hold", "move_to", "home"], 1)], hrefs
+    none = run_onika(["draw", ROOT / "examples" / "apps" / "tour.app.yaml", "--with-stills", tmp_path,
+                      "-o", tmp_path / "x.svg"])
+    assert none.returncode == 2 and "no stills (still_NNN_JOB.png) there" in none.stderr
