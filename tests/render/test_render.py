@@ -146,3 +146,47 @@ def test_the_strip_illustrated_by_the_run(tour, tmp_path):
     none = run_onika(["draw", ROOT / "examples" / "apps" / "tour.app.yaml", "--with-stills", tmp_path,
                       "-o", tmp_path / "x.svg"])
     assert none.returncode == 2 and "no stills (still_NNN_JOB.png) there" in none.stderr
+
+
+def _stl_block(path: Path, s: float = 0.05) -> None:
+    """A cube of side 2s as a binary STL file."""
+    v = [(-s, -s, -s), (s, -s, -s), (s, s, -s), (-s, s, -s), (-s, -s, s), (s, -s, s), (s, s, s), (-s, s, s)]
+    f = [(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4), (2, 3, 7), (2, 7, 6), (1, 2, 6),
+         (1, 6, 5), (0, 4, 7), (0, 7, 3)]
+    data = b"\0" * 80 + struct.pack("<I", len(f))
+    for tri in f:
+        data += struct.pack("<3f", 0, 0, 0) + b"".join(struct.pack("<3f", *v[i]) for i in tri) + b"\0\0"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(data)
+
+
+@pytest.mark.parametrize("mesh", ["meshes/block.stl", "package://arm3_description/meshes/block.stl", "nowhere.stl"])
+def test_a_urdf_mesh_is_found_relative_to_the_urdf(tmp_path, mesh):
+    """A URDF's <mesh filename> is found as ROS users expect: relative to the
+    URDF's folder (MuJoCo 2.2 alone keeps only the file's name), or, for a
+    package:// path, in the package around it (urdf/ and meshes/ side by
+    side).  A mesh that is nowhere is a clear start-up error."""
+    pkg = tmp_path / "arm3_description"
+    urdf_dir = pkg / "urdf" if mesh.startswith("package://") else pkg
+    _stl_block(pkg / "meshes" / "block.stl")
+    text = (ROOT / "examples" / "robots" / "arm3.urdf").read_text()
+    old = '<geometry><cylinder radius="0.09" length="0.1"/></geometry>'
+    assert old in text
+    urdf_dir.mkdir(parents=True, exist_ok=True)
+    (urdf_dir / "arm3_mesh.urdf").write_text(text.replace(old, f'<geometry><mesh filename="{mesh}" scale="1.8 1.8 1"/>'
+                                                             "</geometry>", 1))
+    model = (urdf_dir / "arm3_mesh.urdf").relative_to(tmp_path)
+    job = (ROOT / "examples" / "jobs" / "hold.job.yaml").read_text().replace("../robots/arm3.urdf", str(model))
+    (tmp_path / "hold_mesh.job.yaml").write_text(job.replace("name: hold\n", "name: hold_mesh\n"))
+    (tmp_path / "mesh.app.yaml").write_text("kind: application\nname: mesh\nsummary: Hold a mesh-based arm.\n"
+                                            "subsystems:\n  - name: arm\n    icons:\n      - job: hold_mesh\n"
+                                            "      - {object: duration, value: 0.2}\n")
+    b = run_onika(["build", tmp_path / "mesh.app.yaml", "-o", tmp_path / "out"], timeout=600)
+    assert b.returncode == 0, b.stderr
+    r = render(tmp_path / "out" / "mesh", tmp_path, "--render", "fr", "--render-at-transitions")
+    if mesh == "nowhere.stl":
+        assert r.returncode == 4, r.stderr
+        assert "mesh 'nowhere.stl' not found (looked for it relative to the URDF's folder)" in r.stderr
+        return
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "fr" / "still_001_hold_mesh.png").is_file()
