@@ -220,7 +220,7 @@ def _what_is(arg: str) -> tuple[Optional[str], Optional[str]]:
 
 
 def cmd_lexicon(args) -> int:
-    from .lexicon import lexicon, render
+    from .lexicon import lexicon, render, search_modules
     p = Path(args.job)
     what, why = _what_is(args.job)
     if why:
@@ -240,12 +240,7 @@ def cmd_lexicon(args) -> int:
             sys.stderr.write(f"onika: error: {args.job} is a {loaded.kind}, not a job\n")
             return EXIT_USAGE
         return _print_diagnostics(ws, "text") or EXIT_ERRORS
-    modules = []
-    for (kind, name), paths in sorted(ws.index().items()):
-        if kind == "module" and len(paths) == 1:
-            m = ws.module_at(paths[0])
-            if m is not None:
-                modules.append(m)
+    modules = search_modules(ws)
     entries = lexicon(loaded.decl, modules, ws.module)
     sys.stdout.write(render(loaded.decl.name, entries))
     return EXIT_OK

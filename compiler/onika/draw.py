@@ -459,14 +459,9 @@ def draw_document(ws, path: Path, *, lexicon_of: bool = False, expand: bool = Fa
     if lexicon_of:
         if loaded.kind != "job":
             return None, f"--lexicon needs a job, and this is {'an' if loaded.kind[0] in 'aeiou' else 'a'} {loaded.kind}"
-        from .lexicon import lexicon
+        from .lexicon import lexicon, search_modules
         ws.check_file(path)
-        modules = []
-        for (kind, name), paths in sorted(ws.index().items()):
-            if kind == "module" and len(paths) == 1:
-                m = ws.module_at(paths[0])
-                if m is not None:
-                    modules.append(m)
+        modules = search_modules(ws)
         entries = lexicon(loaded.decl, modules, ws.module)
         return Drawer(ws, ws.rep.sorted()).draw_lexicon(loaded.decl, entries), "lexicon"
     ws.check_file(path)

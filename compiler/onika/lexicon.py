@@ -64,3 +64,15 @@ def render(job_name: str, entries: list[Entry]) -> str:
         if not e.reasons and e.needs:
             lines.append(f"{' ' * (width + 4)}needs a writer for: {', '.join(e.needs)}")
     return "\n".join(lines) + "\n"
+
+
+def search_modules(ws) -> list[Module]:
+    """Every module on the workspace's search path that is found once and
+    reads, in name order: the lexicon's candidates."""
+    modules = []
+    for (kind, name), paths in sorted(ws.index().items()):
+        if kind == "module" and len(paths) == 1:
+            m = ws.module_at(paths[0])
+            if m is not None:
+                modules.append(m)
+    return modules
