@@ -114,17 +114,19 @@ def test_a_video_of_the_frames(tour, tmp_path):
 def test_rendering_beside_the_control_thread_is_race_free(tmp_path):
     """The tour built with ThreadSanitizer, rendering in real time: the
     control thread and the render thread share only the triple buffer and
-    the stills' queue (atomics), and TSan finds no race."""
+    the stills' queue (atomics), and TSan finds no race (Mesa's own threads,
+    not built for TSan, are left out: tsan-mesa.supp)."""
     out = tmp_path / "tsan"
     b = run_onika(["build", ROOT / "examples" / "apps" / "tour.app.yaml", "-o", out, "--sanitize", "thread"],
                   timeout=900)
     assert b.returncode == 0, b.stderr
     r = subprocess.run([str(out / "tour"), "--realtime", "--render", "fr", "--render-rate", "10",
                         "--render-at-transitions", "--duration", "1.6"], cwd=tmp_path, capture_output=True, text=True,
-                       timeout=300, env={**__import__("os").environ, "TSAN_OPTIONS": "halt_on_error=1"})
+                       timeout=300, env={**__import__("os").environ, "TSAN_OPTIONS":
+                                         f"halt_on_error=1 suppressions={Path(__file__).parent / 'tsan-mesa.supp'}"})
     if "--render: " in r.stderr and "EGL" in r.stderr:
         pytest.skip("no offscreen OpenGL here")
-    assert "ThreadSanitizer" not in r.stderr, r.stderr
+    assert "WARNING: ThreadSanitizer" not in r.stderr, r.stderr
     assert r.returncode == 5, r.stderr
     assert len(list((tmp_path / "fr").glob("frame_*.png"))) >= 8
     assert (tmp_path / "fr" / "still_002_hold.png").is_file()
