@@ -59,4 +59,28 @@ static __attribute__((unused)) void check_has_(const char *hay, const char *need
 #define CHECK_HAS(hay, s) check_has_((hay), (s), 1, #hay, __FILE__, __LINE__)
 #define CHECK_LACKS(hay, s) check_has_((hay), (s), 0, #hay, __FILE__, __LINE__)
 
+
+/* One test of a test program. */
+typedef struct { const char *name; void (*fn)(void); } onk_test;
+
+/* Run every test (reset, if not NULL, before each), one line each, then
+ * "N passed, M failed"; the exit status. */
+static __attribute__((unused)) int run_tests(const onk_test *tests, size_t n, void (*reset)(void))
+{
+    int passed = 0, failed = 0;
+    for (size_t i = 0; i < n; i++) {
+        t_checks = t_failed = 0;
+        if (reset) reset();
+        tests[i].fn();
+        if (t_checks == 0) {
+            t_failed++;
+            fprintf(stderr, "  test asserts nothing\n");
+        }
+        if (t_failed) failed++; else passed++;
+        printf("%s - %s (%d checks)\n", t_failed ? "FAIL" : "ok", tests[i].name, t_checks);
+    }
+    printf("%d passed, %d failed\n", passed, failed);
+    return failed ? 1 : 0;
+}
+
 #endif

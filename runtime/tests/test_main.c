@@ -1492,7 +1492,7 @@ static void test_trace_shows_off_then_kill(void)
 
 #include "test_op.inc" /* the operator's commands (OPERATOR) */
 
-static const struct { const char *name; void (*fn)(void); } tests[] = {
+static const onk_test tests[] = {
     { "init order respected, reverse-order shutdown", test_init_order_and_reverse_shutdown },
     { "in-const sees the producer's value", test_in_const_sees_producer },
     { "--set changes an out-const and a symbolic length", test_set_changes_const_and_length },
@@ -1551,21 +1551,13 @@ static const struct { const char *name; void (*fn)(void); } tests[] = {
     { "operator: commands from another thread during a lockstep run", test_op_commands_while_running },
 };
 
+static void reset_between_tests(void)
+{
+    probes_reset();
+    atomic_store(&onk_signal_received, 0); /* a signal test leaves it set; onk_main clears it, the step API does not */
+}
+
 int main(void)
 {
-    int passed = 0, failed = 0;
-    for (size_t i = 0; i < sizeof tests / sizeof tests[0]; i++) {
-        t_checks = t_failed = 0;
-        probes_reset();
-        atomic_store(&onk_signal_received, 0); /* a signal test leaves it set; onk_main clears it, the step API does not */
-        tests[i].fn();
-        if (t_checks == 0) {
-            t_failed++;
-            fprintf(stderr, "  test asserts nothing\n");
-        }
-        if (t_failed) failed++; else passed++;
-        printf("%s - %s (%d checks)\n", t_failed ? "FAIL" : "ok", tests[i].name, t_checks);
-    }
-    printf("%d passed, %d failed\n", passed, failed);
-    return failed ? 1 : 0;
+    return run_tests(tests, sizeof tests / sizeof tests[0], reset_between_tests);
 }

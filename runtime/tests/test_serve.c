@@ -851,10 +851,7 @@ static void test_start_up_errors(void)
     }
 }
 
-static const struct {
-    const char *name;
-    void (*fn)(void);
-} tests[] = {
+static const onk_test tests[] = {
     { "serve: lines cut at \\n, at most 1 MiB, a longer one reported once and skipped", test_line_framing },
     { "serve: a client's output is bounded, samples dropped first, never waits", test_output_is_bounded },
     { "serve: the tap takes rows at a period, counts drops, keeps the latest", test_tap_rows_at_a_period },
@@ -868,17 +865,5 @@ static const struct {
 int main(void)
 {
     signal(SIGPIPE, SIG_IGN); /* the test's own clients */
-    int passed = 0, failed = 0;
-    for (size_t i = 0; i < sizeof tests / sizeof tests[0]; i++) {
-        t_checks = t_failed = 0;
-        tests[i].fn();
-        if (t_checks == 0) {
-            t_failed++;
-            fprintf(stderr, "  test asserts nothing\n");
-        }
-        if (t_failed) failed++; else passed++;
-        printf("%s - %s (%d checks)\n", t_failed ? "FAIL" : "ok", tests[i].name, t_checks);
-    }
-    printf("%d passed, %d failed\n", passed, failed);
-    return failed ? 1 : 0;
+    return run_tests(tests, sizeof tests / sizeof tests[0], NULL);
 }
