@@ -117,6 +117,19 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("args", nargs="+", metavar="RUN.csv|VAR",
                     help="run logs (ending in .csv) and the variables or columns to draw")
     pl.add_argument("-o", "--output", required=True, metavar="FILE", help="the figure: .png, .svg or .pdf")
+    vw = sub.add_parser("view", help="the workbench: documents, a running program or a run log, in a browser",
+                        description="Serve the workbench on 127.0.0.1 and print its address. FOLDER (default: "
+                                    "the current one) or APP: the project's modules, jobs and applications as "
+                                    "pictures, with their diagnostics, redrawn when a file changes. --attach: "
+                                    "also a running program (started with --serve): its current jobs, task "
+                                    "states, plots and commands. RUN.csv: a finished run's plots, transitions "
+                                    "and operator actions (with --frames, its rendered frames).")
+    vw.add_argument("target", nargs="?", default=".", metavar="FOLDER|APP|RUN.csv",
+                    help="a project folder, an application, or a run log (default: the current folder)")
+    vw.add_argument("--attach", metavar="PROGRAM|SOCKET", help="attach to a program's operator endpoint at start")
+    vw.add_argument("--token", metavar="FILE", help="the token file given to the program's --serve-token")
+    vw.add_argument("--frames", metavar="DIR", help="with RUN.csv: the folder of the run's --render frames")
+    vw.add_argument("--port", type=int, default=0, metavar="N", help="the port on 127.0.0.1 (default: any free one)")
     return p
 
 
@@ -468,6 +481,55 @@ def cmd_attach(args) -> int:
         return console.run_lines(sys.stdin)
 
 
+def cmd_view(args) -> int:
+    try:
+        from .view.server import Workbench, serve
+        from .view.project import Project
+    except ImportError as e:
+        sys.stderr.write(f"onika: error: the workbench needs {e.name}, which is not installed: "
+                         "run 'make setup' (or pip install the project again)\n")
+        return EXIT_USAGE
+    what, why = _what_is(args.target)
+    if why or what is None:
+        sys.stderr.write(f"onika: error: {why or f'no such file or folder: {args.target}'}\n")
+        return EXIT_USAGE
+    if not 0 <= args.port <= 65535:
+        sys.stderr.write(f"onika: error: --port {args.port}: give 0 to 65535\n")
+        return EXIT_USAGE
+    run = frames = None
+    target = Path(args.target)
+    if what == "file" and target.suffix == ".csv":
+        from .plot import PlotError, load_run
+        try:
+            load_run(target)
+        except PlotError as e:
+            sys.stderr.write(f"onika: error: {e}\n")
+            return EXIT_USAGE
+        run, target = target.resolve(), Path(".")
+    if args.frames:
+        if run is None:
+            sys.stderr.write("onika: error: --frames goes with a run log: onika view RUN.csv --frames DIR\n")
+            return EXIT_USAGE
+        frames = Path(args.frames)
+        if not frames.is_dir():
+            sys.stderr.write(f"onika: error: --frames {args.frames}: not a folder (give the program's --render DIR)\n")
+            return EXIT_USAGE
+    address = token = None
+    if args.attach:
+        from .client import find_socket, read_token
+        try:
+            token = read_token(args.token) if args.token else None
+            address = find_socket(args.attach)
+        except OSError as e:
+            sys.stderr.write(f"onika: error: cannot read the token file {args.token}: {e.strerror}\n")
+            return EXIT_USAGE
+        except ValueError as e:
+            sys.stderr.write(f"onika: error: {e}\n")
+            return EXIT_USAGE
+    bench = Workbench(Project(target), attach=address, attach_token=token, run=run, frames=frames)
+    return serve(bench, args.port)
+
+
 def tune_gc() -> None:
     """A run is short and builds many objects without cycles (a node per YAML
     value): collect cycles less often. On a 1000-task job this saves about
@@ -491,7 +553,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     try:
         return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "draw": cmd_draw,
                 "build": cmd_build, "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach, "plot": cmd_plot,
-                "video": cmd_video}[args.command](args)
+                "video": cmd_video, "view": cmd_view}[args.command](args)
     except BrokenPipeError:
         return EXIT_OK
     except KeyboardInterrupt:
