@@ -19,7 +19,7 @@ import pytest
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 
-from conftest import ROOT, wait_for
+from view_harness import ROOT, browser, chrome, wait_for, workbench  # noqa: F401 (fixtures)
 
 FAULTS = ROOT / "tests" / "faults" / "apps"
 TOUR = ROOT / "examples" / "apps" / "tour.app.yaml"

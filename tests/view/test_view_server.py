@@ -14,7 +14,7 @@ import urllib.request
 import pytest
 from websockets.sync.client import connect
 
-from conftest import ROOT
+from view_harness import ROOT, workbench  # noqa: F401 (a fixture)
 
 
 def get(w, path, token=True, host=None):

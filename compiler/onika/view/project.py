@@ -59,12 +59,16 @@ class Project:
         return Workspace(self.inputs, cwd=self.root)
 
     def watched(self) -> list[Path]:
-        """The folders whose changes redraw the page: the search path."""
+        """What is watched for changes that redraw the page: the folders of
+        the search path (not the whole project folder, which may hold a
+        virtual environment and build folders), and the project file."""
         ws = self.workspace()
-        out = [self.root]
-        for d in ws.search_dirs:
-            if not any(d.path == o or o in d.path.parents for o in out):
-                out.append(d.path)
+        out: list[Path] = []
+        for d in sorted((d.path for d in ws.search_dirs), key=lambda p: len(p.parts)):
+            if not any(d == o or o in d.parents for o in out):
+                out.append(d)
+        if ws.project_file is not None:
+            out.append(ws.project_file)
         return out
 
     # --- the listing -----------------------------------------------------------

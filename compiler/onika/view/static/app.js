@@ -222,6 +222,7 @@ async function drawCanvas() {
   catch (e) { if (n === asked.canvas) $("canvas").replaceChildren(el("p", { class: "bad", text: e.message })); return; }
   if (n !== asked.canvas) return;
   S.doc = data;
+  if (S.task && !data.tasks.some((t) => t.task === S.task.task)) S.task = null;   // not a task of this job
   $("canvas-title").textContent = `${data.kind === "types" ? "object types" : data.kind} ${data.name}`;
   $("why").textContent = data.svg ? "" : (data.why || "");
   const svg = showPicture($("canvas"), data);

@@ -4,7 +4,11 @@ headless by Selenium through Debian's chromedriver (never a downloaded one).
 Where Chromium cannot start, the browser tests are skipped with the reason;
 under CI (CI=true) that is a failure instead, so the CI machine runs them.
 Each browser test saves a screenshot into its output folder (tmp_path), and
-also into $ONIKA_VIEW_SHOTS when that is set, to be looked at."""
+also into $ONIKA_VIEW_SHOTS when that is set, to be looked at.
+
+A module of its own, not a conftest.py: the suite's other tests import
+tests/conftest.py as `conftest`, which a second conftest.py would shadow.
+The test files import the fixtures from here."""
 
 from __future__ import annotations
 
