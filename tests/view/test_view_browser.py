@@ -23,6 +23,7 @@ from view_harness import ROOT, browser, chrome, wait_for, workbench  # noqa: F40
 
 FAULTS = ROOT / "tests" / "faults" / "apps"
 TOUR = ROOT / "examples" / "apps" / "tour.app.yaml"
+TWO_ARMS = ROOT / "examples" / "apps" / "two_arms.app.yaml"
 FAULT_ARGS = ["--set", "fault.kind=clear", "--set", "fault.clear_after=0", "--set", "fault.at_cycle=100"]
 
 
@@ -88,7 +89,7 @@ def open_page(b, w):
 @pytest.fixture(scope="module")
 def exes(tmp_path_factory) -> dict:
     out = tmp_path_factory.mktemp("view-build")
-    apps = {"tour": TOUR, "faulty_wait": FAULTS / "faulty_wait.app.yaml"}
+    apps = {"tour": TOUR, "faulty_wait": FAULTS / "faulty_wait.app.yaml", "two_arms": TWO_ARMS}
 
     def build(name):
         r = subprocess.run([os.sys.executable, "-m", "onika.cli", "build", str(apps[name]), "-o", str(out / name)],
@@ -157,6 +158,9 @@ def test_documents_lexicon_and_edits_on_disk(workbench, browser, project):
     # its place in the file
     where = text(b, "#diags a.where")
     click(b, "#diags a.where")
+    flashed = wait_for("the note on the canvas", lambda: js(b, "const g = document.querySelector('#canvas g.node.flash'); "
+                                                               "return g ? g.textContent : null"))
+    assert where in flashed and "E03" in flashed, flashed
     hit = wait_for("the source line", lambda: text(b, "#source .hit"))
     assert where.startswith("jobs/move_to.job.yaml:") and hit.split(None, 1)[0] == where.split(":")[1], (where, hit)
     b.save_screenshot(str(project / "broken.png"))
@@ -278,6 +282,33 @@ def test_attached_to_the_running_tour(workbench, browser, exes, tmp_path):
             prog.kill()
             prog.wait()
         print("tour:", prog.returncode, prog.stdout.read()[-2000:], prog.stderr.read()[-2000:])
+
+
+def test_two_subsystems(workbench, browser, exes, tmp_path):
+    """two_arms: a running icon in every row of the strip, and the canvas of
+    the subsystem chosen (right's tasks are split by its settings: pid@right)."""
+    prog, sock = start(exes["two_arms"], tmp_path, "--realtime", "--set", "traj.duration=8",
+                       "--set", "traj@right.duration=8")
+    try:
+        w = workbench([TWO_ARMS, "--attach", sock])
+        b = browser
+        open_page(b, w)
+        wait_for("a running icon in each row", lambda: js(b, "return document.querySelectorAll("
+                                                             "'#strip g.node.current').length") == 3)
+        assert js(b, "return [...document.querySelectorAll('#strip g.node.current')].map("
+                     "g => g.querySelector('title').textContent).sort()") == ["s0/0", "s1/0", "s2/0"]
+        wait_for("the canvas of left's job", lambda: text(b, "#canvas-title") == "job arm_move_to"
+                 and state_of(b, "pid") == "on")
+        assert js(b, "return !document.getElementById('subsystem').hidden")
+        js(b, "const s = document.getElementById('subsystem'); s.value = 'right'; "
+              "s.dispatchEvent(new Event('change'))")
+        click_node(b, "#canvas", "pid")
+        wait_for("right's pid", lambda: text(b, "#task-name") == "pid@right" and text(b, "#now-kp") == "300, 300, 300 N*m/rad")
+        assert state_of(b, "pid") == "on" and state_of(b, "traj") == "on"
+    finally:
+        if prog.poll() is None:
+            prog.kill()
+            prog.wait()
 
 
 # --- the faulty application ---------------------------------------------------------------

@@ -71,6 +71,10 @@ class Project:
             out.append(ws.project_file)
         return out
 
+    def opened(self) -> Optional[str]:
+        """The id of the document the workbench was opened on, if any."""
+        return self.workspace().shown(self.target) if self.target.is_file() else None
+
     # --- the listing -----------------------------------------------------------
 
     def _refs(self, ws: Workspace) -> list[DocRef]:

@@ -158,7 +158,8 @@ class Workbench:
     async def api_project(self, request: Request) -> Response:
         def info() -> dict:
             out = self.project.documents()
-            out.update(run=self.run.name if self.run else None, attach=self.attach_to, watch_error=self.watch_error)
+            out.update(run=self.run.name if self.run else None, attach=self.attach_to, watch_error=self.watch_error,
+                       open=self.project.opened())
             return out
         return await self._answer(request, info)
 

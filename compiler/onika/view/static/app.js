@@ -150,7 +150,7 @@ async function loadProject() {
   if (p.run) await loadRun();
   if (S.live) showLiveApp();
   if (!S.docId && !S.stripId && !p.run) {
-    const first = S.docs.find((d) => d.kind === "application") || S.docs[0];
+    const first = S.docs.find((d) => d.id === p.open) || S.docs.find((d) => d.kind === "application") || S.docs[0];
     if (first) openDoc(first.id);
   }
 }
@@ -256,7 +256,7 @@ function showDiagnostics(data) {
     const li = el("li", { class: d.severity },
       el("span", { class: "sev", text: `${d.severity}[${d.code}]` }), " ",
       where ? el("a", { href: "#", class: "where", text: where,
-                         onclick: (e) => { e.preventDefault(); showSource(d.file, d.line, d.col); } }) : null,
+                         onclick: (e) => { e.preventDefault(); showSource(d.file, d.line, d.col); pointAt(d, where); } }) : null,
       " ", el("span", { class: "msg", text: d.message }));
     for (const n of d.notes) {
       li.append(el("div", { class: "note" }, "note: ",
@@ -267,6 +267,24 @@ function showDiagnostics(data) {
     if (d.help) li.append(el("div", { class: "help", text: "help: " + d.help }));
     ul.append(li);
   }
+}
+
+// The note of a diagnostic on the pictures (draw.py writes "CODE FILE:LINE:COL ..."
+// beside the icon at fault), framed for a moment and scrolled into view.
+function pointAt(d, where) {
+  const want = `${d.code} ${where}`;
+  for (const box of ["#canvas", "#strip"]) {
+    for (const g of document.querySelectorAll(`${box} g.node`)) {
+      if (!g.textContent.includes(want)) continue;
+      g.classList.remove("flash");
+      void g.getBBox();
+      g.classList.add("flash");
+      g.scrollIntoView({ block: "nearest", inline: "nearest" });
+      setTimeout(() => g.classList.remove("flash"), 2500);
+      return g;
+    }
+  }
+  return null;
 }
 
 async function showSource(file, line) {
@@ -444,10 +462,15 @@ function scrollToNode(box, g) {
   if (b.left < c.left || b.right > c.right) box.scrollLeft += (b.left + b.right) / 2 - (c.left + c.right) / 2;
 }
 
+// The running task that is this job's task: TASK@JOB (the job's own), else
+// TASK, else TASK@SUBSYSTEM (split by a subsystem's settings), never the
+// task of another job.
 function liveTask(taskName, jobName, subName) {
   if (!S.live || !S.live.status) return null;
   const tasks = S.live.status.tasks.filter((t) => !subName || t.subsystem === subName);
-  return tasks.find((t) => t.name === `${taskName}@${jobName}`) || tasks.find((t) => t.name === taskName) || null;
+  const jobs = ((S.live.describe.subsystems.find((s) => s.name === subName) || {}).jobs) || [];
+  return tasks.find((t) => t.name === `${taskName}@${jobName}`) || tasks.find((t) => t.name === taskName)
+    || tasks.find((t) => t.name.startsWith(taskName + "@") && !jobs.includes(t.name.slice(taskName.length + 1))) || null;
 }
 
 function subsystemOfJob(jobName) {
