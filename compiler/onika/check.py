@@ -384,13 +384,15 @@ class Workspace:
             app = self.app_at(path)
             if app is not None:
                 self.report_gaps(app)
+                from .plan import check_program   # the program-level rules (plan.py): build never finds more
+                check_program(app, self.rep)
             return app
         return None
 
     def report_gaps(self, app: Application) -> None:
         """W001 for each gap of an application the user named; W002 for each
         variable one of its subsystems reads from others that none writes."""
-        for sub, var, job, x in app_rules.external_writers(app):
+        for sub, var, job, x in app_rules.external_writers(app) if len(app.subsystems) == 1 else ():
             self.rep.warning("W002", sub.pos, f"subsystem '{sub.name}' reads '{var}' from another subsystem "
                              f"(external in job '{job.name}'), but no other subsystem of '{app.name}' writes it",
                              notes=[Note(x.readers[0].pos, f"read by task '{x.readers[0].task}'")],

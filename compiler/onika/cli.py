@@ -51,6 +51,8 @@ def _parser() -> argparse.ArgumentParser:
     c = sub.add_parser("check", help="check documents and everything they use")
     c.add_argument("files", nargs="+", metavar="FILE", help="documents, or folders of documents")
     c.add_argument("--format", choices=("text", "json"), default="text", help="output format (default: text)")
+    c.add_argument("--explain-transitions", action="store_true",
+                   help="for each application, print each job switch: the tasks that go off, come on and carry on")
     e = sub.add_parser("explain", help="explain a diagnostic code")
     e.add_argument("code", nargs="?", metavar="CODE", help="for example E030; without it, list every code")
     lx = sub.add_parser("lexicon", help="list the modules that can be added to a job")
@@ -191,6 +193,18 @@ def cmd_check(args) -> int:
     status = _print_diagnostics(ws, args.format)
     if status == EXIT_OK and args.format == "text":
         sys.stderr.write(f"onika: {len(files)} document{'s' if len(files) != 1 else ''} checked, no errors\n")
+    if status == EXIT_OK and args.explain_transitions:
+        from .plan import check_program, transitions_text
+        from .diagnostics import Reporter
+        apps = [f for f in files if ws.load(f).kind == "application"]
+        if not apps:
+            sys.stderr.write("onika: error: --explain-transitions needs an application (APP.app.yaml)\n")
+            return EXIT_USAGE
+        for f in apps:
+            app = ws.app_at(f)
+            plan = check_program(app, Reporter()) if app is not None else None
+            if plan is not None:
+                sys.stdout.write(transitions_text(plan))
     return status
 
 

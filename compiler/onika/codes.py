@@ -327,17 +327,23 @@ gap. Add the objects, or use the application as an icon in another one,
 followed by the object that fills its gaps.""", "build"),
     Code("E081", "one variable, two types across jobs", """
 A program has one state variable table for all its jobs, so a variable must
-have the same element type and shape in every job the program may run.
-Rename the variable in one of the jobs.""", "build"),
+have the same element type and shape in every job the program may run, in
+every subsystem. onika check reports it at the icon of the job that brings
+the second type, with notes at the place in each job where the variable is
+made and at the icon of the first job. Rename the variable in one of the
+jobs, or in the application with 'rename:' on a subsystem."""),
     Code("E082", "no init order for all the jobs", """
 In dynamic mode every task of every job is created at start-up, so the const
-dependencies of all the jobs together must admit one order. Each job alone
-may be fine while their union has a cycle: rename a task in one job so that
-it becomes a task of its own.""", "build"),
+dependencies of all the jobs together must admit one order (and a const read
+from another subsystem is given before it is read). Each job alone may be
+fine while their union has a cycle. The message names the cycle, each step
+with the job that needs it and why (the const that the later task reads),
+and a note marks each job's icon. Rename a task in one job so that it
+becomes a task of its own, or read the value as in-var."""),
     Code("E083", "application with parallel subsystems used as an icon", """
 An application used as an icon is expanded into the subsystem that uses it;
 one with several parallel subsystems cannot be expanded into one sequence.
-Use an application with one subsystem there.""", "build"),
+Use an application with one subsystem there. Reported at the icon."""),
     Code("E084", "the C compiler failed", """
 Compiling a module, the generated program or linking failed; the message
 shows the compiler's output and the command. A module source with a warning
@@ -347,12 +353,77 @@ needs.""", "build"),
     Code("E085", "one job, two configurations in a subsystem", """
 A subsystem runs each job with one set of tasks. If nested applications give
 the same job different settings or renames in different places of one
-subsystem, copy the job under another name.""", "build"),
+subsystem, copy the job under another name. Reported at the second icon,
+with a note at the first."""),
     Code("E092", "external variable without a writer", """
 A job lists a variable under 'external:' (another subsystem writes it), but
-no other subsystem of the application writes it. When checked, such an
-application gets warning W002 (it may be used inside another application
-whose subsystems write it); it cannot be built.""", "build"),
+no other subsystem of the application writes it. An application of several
+subsystems cannot be an icon, so onika check refuses it. An application of
+one subsystem gets warning W002 instead: it may be used inside another
+application whose other subsystems write the variable, but it cannot be
+built on its own (onika build reports E092), as an application with gaps."""),
+    Code("E086", "in-const read across subsystems from an out-var", """
+A task reads a variable of another subsystem (listed under 'external:') as
+in-const or in-both, so it takes its value once, at its Init; but the other
+subsystem writes it as out-var, which gives no value until its first Cycle.
+The paper forbids this connection (section 4.3.2) wherever it is made, as
+within one job (E031). Reported at the reader, with a note at the writer.
+Make the writer out-const or out-both, or the reader in-var."""),
+    Code("E087", "a value read at Init with two writers in a subsystem", """
+A variable that some task reads at its Init (in-const or in-both) is written
+by one task in one job of a subsystem and by another task in another job.
+Every task reads its consts once, at Init. In dynamic mode every task is
+created at start-up, so whichever writer's Init comes last gives its value
+to all the jobs; and a reader that both jobs share keeps one job's value in
+the other in static mode too, since it carries on through the switch. Onika
+does not deliver a value that may be the wrong job's: the application is
+refused, in either mode (the mode is chosen when the program starts). The
+error is at the second writer, with notes at the first writer, at a reader
+(a shared one when there is one) and at the icon. Give the value one writer
+in the subsystem (a task that both jobs share), read it as in-var, or give
+each job its value through a modifier (set in the job, or by an object)."""),
+    Code("E088", "a critical task configured two ways in a subsystem", """
+A critical task (a robot interface, or a world) holds the robot through
+every reconfiguration, so a subsystem has one of it. Two jobs of the
+subsystem give it different configurations (another model file, other
+gains, other connections): that would be a second task, a second simulation
+of the same arm, with the state of the first lost at the switch. The error
+is at the second job's task and lists what differs; notes show the first
+job's task and both icons. Two spellings of one path (../robots/arm3.urdf
+and ../robots/./arm3.urdf) are the same setting. Give the task one
+configuration in every job (setting it on the subsystem in the application
+sets it for all its jobs), or run the other robot in a subsystem of its
+own."""),
+    Code("E089", "a critical task does not carry on into the next job", """
+At a switch from one job to the next in a subsystem (nested applications
+expanded), every critical task of the first job must carry on into the
+second: it is what holds the robot still while the tasks change, so without
+it the arm would be let go. Reported at the icon of the second job, with
+notes at the task in the first job and its icon. Add the task to the second
+job, with the same configuration."""),
+    Code("E090", "a resource closed and opened again at a switch", """
+At a switch from one job to the next, a task that holds a resource (its
+module's 'resources:', for example a log file or a simulation) goes off and
+another task of the same module, on the same files, comes on: the resource
+would be closed and opened again (a log file started anew, its first job's
+rows lost; a model loaded twice). Reported at the task of the second job,
+with notes at the first job's task and the icon. Configure the task alike
+in both jobs, so that it is one task that carries on and keeps its resource
+open, or give the second one another file."""),
+]
+
+# Notes: what the user should see, not faults.
+_CODES += [
+    Code("N001", "a task split between jobs", """
+A task of a job is named like a task of an earlier job of the same
+subsystem but is configured otherwise (other modifier values, frequency or
+connections), so it is a task of its own, named TASK@JOB in the program: in
+dynamic mode both are created at start-up, and the state of one (a PID's
+integral, say) is not carried into the other. That is what you want when
+the jobs need different settings (the tour's 'home' moves with its own
+duration); the note lists what differs. Give the task the same settings in
+both jobs, or set them on the subsystem, to make it one task that carries
+on. A critical task split this way is an error (E088)."""),
 ]
 
 # Limits on what the checker reads and expands (issue 13).

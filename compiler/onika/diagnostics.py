@@ -34,7 +34,7 @@ class Note:
 
 @dataclass(frozen=True)
 class Diagnostic:
-    severity: str  # "error" or "warning"
+    severity: str  # "error", "warning" or "note" (something the user should see, not a fault)
     code: str
     message: str
     pos: Optional[Pos]
@@ -71,6 +71,10 @@ class Reporter:
     def warning(self, code: str, pos: Optional[Pos], message: str, *,
                 notes: Iterable[Note] = (), help: Optional[str] = None) -> None:
         self.add(Diagnostic("warning", code, message, pos, tuple(notes), help))
+
+    def note(self, code: str, pos: Optional[Pos], message: str, *,
+             notes: Iterable[Note] = (), help: Optional[str] = None) -> None:
+        self.add(Diagnostic("note", code, message, pos, tuple(notes), help))
 
     def full(self, file: Optional[str]) -> bool:
         """True once a file has all the diagnostics it will show: callers
@@ -163,6 +167,7 @@ def to_json(diags: Iterable[Diagnostic]) -> str:
 def summary(diags: list[Diagnostic], dropped: int = 0) -> str:
     e = sum(1 for d in diags if d.severity == "error")
     w = sum(1 for d in diags if d.severity == "warning")
+    n = sum(1 for d in diags if d.severity == "note")
     parts = []
     if dropped:
         parts.append(f"{dropped} more not shown (at most {MAX_PER_FILE} per file)")
@@ -170,6 +175,8 @@ def summary(diags: list[Diagnostic], dropped: int = 0) -> str:
         parts.append(f"{e} error{'s' if e != 1 else ''}")
     if w:
         parts.append(f"{w} warning{'s' if w != 1 else ''}")
+    if n:
+        parts.append(f"{n} note{'s' if n != 1 else ''}")
     return ", ".join(parts[1:] + parts[:1]) if dropped else ", ".join(parts)
 
 

@@ -166,18 +166,21 @@ class PlanError(Exception):
 
 
 def _flatten(app: Application, sub: Subsystem, rep: Reporter) -> list[tuple[Job, Optional[ObjectValue], Pos,
-                                                                        tuple[str, ...], dict]]:
-    """The (job, object, icon position, nesting, settings) sequence of a
+                                                                        tuple[str, ...], dict, Pos]]:
+    """The (job, object, icon position, nesting, settings, top icon) sequence of a
     subsystem, with nested applications expanded, their gaps filled by the
     object after their icon, and the subsystem settings that apply (an
     outer application's win over an inner one's). One settings dict per
-    expanded application, shared by its steps. The nesting is walked with
+    expanded application, shared by its steps. The top icon is the icon of
+    the subsystem itself that the step comes from (the application icon that
+    holds it, for a nested one): where the user who composes this
+    application makes a change. The nesting is walked with
     a stack of our own: it is as deep as the author made it (at most
     MAX_NESTING, and at most MAX_STEPS steps, checked with the application)."""
     out = []
-    stack = [(iter(sub.steps), None, (), {(task, mv.modifier.name): mv for task, mv in sub.settings})]
+    stack = [(iter(sub.steps), None, (), {(task, mv.modifier.name): mv for task, mv in sub.settings}, None)]
     while stack:
-        steps, filler, via, settings = stack[-1]
+        steps, filler, via, settings, top = stack[-1]
         st = next(steps, None)
         if st is None:
             stack.pop()
@@ -186,7 +189,7 @@ def _flatten(app: Application, sub: Subsystem, rep: Reporter) -> list[tuple[Job,
         if st.kind == "job":
             if obj is None and st.job.object_type is not None:
                 obj = filler  # a gap of a nested application, filled from outside
-            out.append((st.job, obj, st.pos, via, settings))
+            out.append((st.job, obj, st.pos, via, settings, top or st.pos))
             continue
         nested = st.app
         if len(nested.subsystems) != 1:
@@ -197,13 +200,13 @@ def _flatten(app: Application, sub: Subsystem, rep: Reporter) -> list[tuple[Job,
         inner = {(task, mv.modifier.name): mv for task, mv in nested.subsystems[0].settings}
         inner.update(settings)
         stack.append((iter(nested.subsystems[0].steps), obj if obj is not None else filler, via + (nested.name,),
-                      inner))
+                      inner, top or st.pos))
     return out
 
 
 def _jobs_in(seq: list) -> list[Job]:
     """The jobs of a flattened sequence, once each, in the order first met."""
-    return list({id(job): job for job, _, _, _, _ in seq}.values())
+    return list({id(job): job for job, *_ in seq}.values())
 
 
 def _with_settings(t: Task, settings: dict, rn: dict[str, str]) -> Task:
@@ -239,8 +242,42 @@ def _task_name(name: str, si: int, sub: str, job: str, taken: dict[str, int]) ->
 
 
 def _config_key(t: Task) -> tuple:
-    mods = tuple((mv.modifier.name, mv.origin, mv.value.data if mv.value else None, mv.path) for mv in t.modifiers)
+    """What makes two same-named tasks of a subsystem one task. A path
+    modifier is its file (its real path), however the documents spell it."""
+    mods = tuple((mv.modifier.name, mv.origin, None, os.path.realpath(mv.path)) if mv.modifier.type == "path" and mv.path
+                 else (mv.modifier.name, mv.origin, mv.value.data if mv.value else None, mv.path) for mv in t.modifiers)
     return (t.module.name, t.frequency, mods, tuple((p.var, v) for p, v in t.ports))
+
+
+def _differences(a: Task, b: Task) -> list[str]:
+    """What differs between two configurations of a task, as short phrases."""
+    ka, kb = _config_key(a), _config_key(b)
+    out = []
+    if ka[0] != kb[0]:
+        out.append(f"module {ka[0]} / {kb[0]}")
+    if ka[1] != kb[1]:
+        out.append(f"frequency {ka[1]} / {kb[1]} Hz")
+    ma = {m[0]: m for m in ka[2]}
+    mb = {m[0]: m for m in kb[2]}
+    va = {mv.modifier.name: mv for mv in a.modifiers}
+    vb = {mv.modifier.name: mv for mv in b.modifiers}
+    for name in sorted(set(ma) & set(mb)):
+        if ma[name] != mb[name]:
+            out.append(f"{name} = {_shown_value(va[name])} / {_shown_value(vb[name])}")
+    if ka[3] != kb[3]:
+        ca, cb = dict(ka[3]), dict(kb[3])
+        out.append("connections " + ", ".join(f"{p} -> {ca.get(p, '-')} / {cb.get(p, '-')}"
+                                              for p in sorted(set(ca) | set(cb)) if ca.get(p) != cb.get(p)))
+    return out
+
+
+def _shown_value(mv: ModifierValue) -> str:
+    if mv.modifier.type == "path" and mv.path:
+        return os.path.relpath(os.path.realpath(mv.path))
+    if mv.value is None:
+        return "(from an object)"
+    d = mv.value.data
+    return "[" + ", ".join(str(x) for x in d) + "]" if isinstance(d, tuple) else str(d)
 
 
 def _modifier(mv: ModifierValue, var_index: dict[str, int], out_dir: str) -> PModifier:
@@ -279,8 +316,20 @@ def make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Opt
         return None
 
 
-def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Plan:
-    if app.gaps:
+def check_program(app: Application, rep: Reporter) -> Optional[Plan]:
+    """The program-level rules, for `onika check`: everything make_plan
+    would refuse, but for the gaps (W001) and, in an application of one
+    subsystem, the variables another subsystem must write (W002), since such
+    an application can still be used as an icon. The plan it returns has no
+    sources and no output folder; --explain-transitions prints from it."""
+    try:
+        return _make_plan(app, "", "", rep, check=True)
+    except PlanError:
+        return None
+
+
+def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter, check: bool = False) -> Plan:
+    if app.gaps and not check:
         rep.error("E080", app.decl.pos, f"application '{app.name}' is incomplete ({len(app.gaps)} "
                   f"gap{'s' if len(app.gaps) != 1 else ''}), so it cannot be built",
                   notes=[Note(g.pos, f"gap: '{g.action}' needs a '{g.type}' object after it") for g in app.gaps],
@@ -295,19 +344,21 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
         for j, m in subsystem_jobs(s):
             job_renames.setdefault(id(j), []).append(tuple(sorted(m.items())))
         keys: dict[int, tuple] = {}  # id(settings dict) -> its key: one per expanded application, not per step
-        for job, _, pos, _, settings in seq:
+        for job, _, pos, _, settings, top in seq:
             key = keys.get(id(settings))
             if key is None:
                 key = keys[id(settings)] = (tuple(sorted((k, repr(v)) for k, v in settings.items())),)
             rn = tuple(sorted(job_renames.get(id(job), ())))
             if job.name in seen and seen[job.name][0] != (key, rn):
-                rep.error("E085", pos, f"job '{job.name}' is used in subsystem '{s.name}' with different settings "
-                          "or renames in different places", notes=[Note(seen[job.name][1], "first used here")],
+                rep.error("E085", top, f"job '{job.name}' is used in subsystem '{s.name}' with different settings "
+                          "or renames in different places",
+                          notes=([Note(pos, "the job's icon, inside this one")] if pos != top else [])
+                                + [Note(seen[job.name][1], "first used here")],
                           help="one job has one configuration in a subsystem; copy the job under another name")
                 raise PlanError
-            seen.setdefault(job.name, ((key, rn), pos))
+            seen.setdefault(job.name, ((key, rn), top))
     missing = external_writers(app)
-    if missing:
+    if missing and not (check and len(app.subsystems) == 1):
         sub, var, job, x = missing[0]
         rep.error("E092", sub.pos, f"subsystem '{sub.name}' reads '{var}' from another subsystem (external in job "
                   f"'{job.name}'), but no other subsystem of '{app.name}' writes it, so it cannot be built",
@@ -321,6 +372,10 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     capacity: dict[str, int] = {}  # symbolic lengths: the largest capacity any port declares
     writer_unit: dict[str, str] = {}  # units: the first writer's that gives one ...
     port_unit: dict[str, str] = {}    # ... else the first port's that gives one
+    first_icon: dict[tuple[int, str], Pos] = {}  # (subsystem, job) -> the icon that first runs it
+    for si, seq in enumerate(sequences):
+        for job, _, _, _, _, top in seq:
+            first_icon.setdefault((si, job.name), top)
     for si, seq in enumerate(sequences):
         for job in _jobs_in(seq):  # a job's variables are the same at each of its steps
             rn = renames[si][job.name]
@@ -335,15 +390,23 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
             for v0 in job.variables:
                 v = dataclasses.replace(v0, name=rn.get(v0.name, v0.name), shape=_rs(v0.shape, rn))
                 if v.name not in seen_var:
-                    seen_var[v.name] = (v, job)
+                    seen_var[v.name] = (v, job, v0, si)
                 else:
-                    first, fjob = seen_var[v.name]
+                    first, fjob, f0, fsi = seen_var[v.name]
                     if (first.type, first.shape) != (v.type, v.shape):
-                        rep.error("E081", job.decl.pos, f"state variable '{v.name}' is {v.type} {v.shape} in job "
-                                  f"'{job.name}' but {first.type} {first.shape} in job '{fjob.name}'; "
-                                  "one program has one table", notes=[Note(fjob.decl.pos, f"job '{fjob.name}'")],
-                                  help="rename the variable in one of the jobs")
+                        rep.error("E081", first_icon[(si, job.name)], f"state variable '{v.name}' is {v.type} "
+                                  f"{v.shape} in job '{job.name}' but {first.type} {first.shape} in job "
+                                  f"'{fjob.name}'; one program has one table",
+                                  notes=[Note(_var_pos(v0), f"'{v0.name}' is {v.type} {v.shape} here, in job "
+                                                            f"'{job.name}'"),
+                                         Note(_var_pos(f0), f"'{f0.name}' is {first.type} {first.shape} here, in job "
+                                                            f"'{fjob.name}'"),
+                                         Note(first_icon[(fsi, fjob.name)], f"job '{fjob.name}' is used here")],
+                                  help="rename the variable in one of the jobs (or, in the application, with "
+                                       "'rename:' on the subsystem)")
                         raise PlanError
+    for sub, var, job, x in missing:   # check mode: another subsystem would write it, where this is an icon
+        seen_var.setdefault(var, (dataclasses.replace(x, name=var), job, x, app.subsystems.index(sub)))
     names = sorted(seen_var)
     var_index = {n: i for i, n in enumerate(names)}
     pvars = []
@@ -359,16 +422,18 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     table_size = (offset + 7) // 8 * 8 or 8
 
     # --- tasks: shared across a subsystem's jobs when configured alike --------
+    errors_before = rep.error_count
     tasks: list[dict] = []
     taken_names: dict[str, int] = {}
     by_key: dict[tuple, int] = {}
+    same_name: dict[tuple[int, str], int] = {}  # (subsystem, task name) -> its first program task
     objects: list[PObject] = []
     psubs = []
     for si, (sub, seq) in enumerate(zip(app.subsystems, sequences)):
         jobs: list[PJob] = []
         job_index: dict[str, int] = {}
         steps = []
-        for job, obj, pos, via, settings in seq:
+        for job, obj, pos, via, settings, _ in seq:
             if job.name not in job_index:
                 idx = []
                 rn = renames[si][job.name]
@@ -379,10 +444,15 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                     t = _with_settings(by_name.get(tname), settings, rn)
                     key = (si, t.name, _config_key(t))
                     if key not in by_key:
+                        other = same_name.get((si, t.name))
+                        if other is not None:
+                            _split(tasks[other], t, job, pos, rep)
                         name = _task_name(t.name, si, sub.name, job.name, taken_names)
+                        same_name.setdefault((si, t.name), len(tasks))
                         taken_names[name] = si
                         by_key[key] = len(tasks)
-                        tasks.append({"name": name, "task": t, "sub": si, "jobs": [], "first": len(tasks)})
+                        tasks.append({"name": name, "task": t, "sub": si, "jobs": [], "first": len(tasks),
+                                      "icon": pos, "job": job.name})
                     tasks[by_key[key]]["jobs"].append(job.name)
                     idx.append(by_key[key])
                 task_of = {job.init_order[i]: idx[i] for i in range(len(idx))}
@@ -416,13 +486,22 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
         tick = base_tick(freqs) if freqs else Fraction(1000)
         psubs.append((sub.name, tick, jobs, steps, sub.service))
 
+    where = {(x["sub"], job, x["task"].name): i for i, x in enumerate(tasks) for job in x["jobs"]}
+    if rep.error_count == errors_before:
+        _consts_across_jobs(app, sequences, renames, where, tasks, first_icon, rep)
+        _transitions(app, sequences, where, tasks, rep)
+    if rep.error_count != errors_before:
+        raise PlanError
+
     # --- one init order: the union of every job's dependencies ---------------
     edges: dict[int, set[int]] = {i: set() for i in range(len(tasks))}
-    where = {(x["sub"], job, x["task"].name): i for i, x in enumerate(tasks) for job in x["jobs"]}
+    why_edge: dict[tuple[int, int], tuple[str, str]] = {}  # (before, after) -> (job, why), the first
     for si, seq in enumerate(sequences):
         for job in _jobs_in(seq):
-            for before, after, _ in job.init_deps:
-                edges[where[(si, job.name, before)]].add(where[(si, job.name, after)])
+            for before, after, why in job.init_deps:
+                a, b = where[(si, job.name, before)], where[(si, job.name, after)]
+                edges[a].add(b)
+                why_edge.setdefault((a, b), (job.name, why))
     # across subsystems: a const (or a length) read from another subsystem is given first
     givers = {}
     for i, x in enumerate(tasks):
@@ -437,6 +516,8 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
                 g = givers.get(n)
                 if g is not None and g != i and tasks[g]["sub"] != x["sub"]:
                     edges[g].add(i)
+                    why_edge.setdefault((g, i), ("", f"'{n}' comes from subsystem "
+                                                     f"'{app.subsystems[tasks[g]['sub']].name}'"))
     indeg = {i: 0 for i in edges}
     for a in edges:
         for b in edges[a]:
@@ -452,9 +533,17 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
             if indeg[b] == 0:
                 heapq.heappush(ready, b)
     if len(order) != len(tasks):
-        stuck = [tasks[i]["name"] for i in edges if indeg[i] > 0]
-        rep.error("E082", app.decl.pos, f"the jobs of '{app.name}' need init orders that cannot all hold at once "
-                  f"(tasks {', '.join(stuck)})",
+        stuck = {i for i in edges if indeg[i] > 0}
+        cycle = _cycle(edges, stuck)
+        steps = [(a, b) + why_edge[(a, b)] for a, b in zip(cycle, cycle[1:] + cycle[:1])]
+        path = "; ".join(f"{tasks[a]['name']} before {tasks[b]['name']}" + (f" in job '{j}'" if j else "")
+                         + f" ({why})" for a, b, j, why in steps)
+        last_job = next((j for _, _, j, _ in reversed(steps) if j), None)
+        at = next((first_icon[(tasks[b]["sub"], last_job)] for _, b, j, _ in reversed(steps) if j), app.decl.pos)
+        rep.error("E082", at, f"the jobs of '{app.name}' need init orders that cannot all hold at once: {path}",
+                  notes=[Note(first_icon[(tasks[b]["sub"], j)], f"job '{j}' needs {tasks[a]['name']} before "
+                                                                 f"{tasks[b]['name']}")
+                         for a, b, j, _ in steps if j],
                   help="every task of a subsystem is created at start-up in dynamic mode, so the consts of all "
                        "its jobs must admit one order; rename a task in one job so that it is a task of its own")
         raise PlanError
@@ -480,7 +569,180 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter) -> Pl
     return Plan(name=app.name, source=source, vars=tuple(pvars), table_size=table_size, tasks=tuple(ptasks),
                 init_order=tuple(order), subsystems=subsystems, objects=tuple(objects),
                 modules=used_modules,
-                sources=_sources(app, sequences, [x["task"] for x in tasks], used_modules, rep))
+                sources=() if check else _sources(app, sequences, [x["task"] for x in tasks], used_modules, rep))
+
+
+def transitions_text(plan: Plan) -> str:
+    """`onika check --explain-transitions`: each subsystem's switches, in
+    order, with the tasks that go off, come on and carry on (program names:
+    TASK@JOB is a task of its own)."""
+    lines = [f"application {plan.name}"]
+    for sub in plan.subsystems:
+        lines.append(f"  subsystem {sub.name}{' (service)' if sub.service else ''}:")
+        prev = None
+        for k, st in enumerate(sub.steps):
+            job = sub.jobs[st.job]
+            now = set(job.tasks)
+            names = lambda ids: ", ".join(plan.tasks[i].name for i in sorted(ids, key=lambda i: plan.tasks[i].name)) or "-"
+            if prev is None:
+                lines.append(f"    start -> {job.name} ({st.origin}): on {names(now)}")
+            else:
+                pj, before = prev
+                lines.append(f"    {pj} -> {job.name} ({st.origin}): off {names(before - now)}; on {names(now - before)};"
+                             f" carry on {names(before & now)}")
+            prev = (job.name, now)
+        if prev is not None:
+            lines.append(f"    {prev[0]} -> done: off {names(prev[1])}")
+    return "\n".join(lines) + "\n"
+
+
+def _var_pos(v) -> Pos:
+    """Where a job makes a state variable: its writer's connection, else its first reader's."""
+    return v.writer.pos if v.writer is not None else v.readers[0].pos
+
+
+def _cycle(edges: dict[int, set[int]], stuck: set[int]) -> list[int]:
+    """One cycle among the tasks a topological sort could not place, in order."""
+    start = min(stuck)
+    seen: dict[int, int] = {}
+    path = [start]
+    while path[-1] not in seen:
+        seen[path[-1]] = len(path) - 1
+        path.append(min(b for b in edges[path[-1]] if b in stuck))
+    return path[seen[path[-1]]:-1]
+
+
+def _split(first: dict, t: Task, job: Job, pos: Pos, rep: Reporter) -> None:
+    """A task named like one of an earlier job of the subsystem but configured
+    otherwise: a task of its own (TASK@JOB). For a critical task that is an
+    error (E088): it holds the one physical robot (or world) through every
+    switch, so a second configuration would be a second robot. Otherwise a
+    note (N001), so that the user sees the split."""
+    what = _differences(first["task"], t) or ["its configuration"]
+    if t.module.critical:
+        rep.error("E088", t.pos, f"critical task '{t.name}' (module {t.module.name}) is configured one way in job "
+                  f"'{first['job']}' and another in job '{job.name}': {'; '.join(what)}",
+                  notes=[Note(first["task"].pos, f"in job '{first['job']}'"),
+                         Note(pos, f"job '{job.name}' is used here"), Note(first["icon"], f"job '{first['job']}' is used here")],
+                  help="a critical task holds the robot through every reconfiguration, so a subsystem has one of "
+                       "it: give it one configuration in every job (the application's 'set:' on the subsystem "
+                       "sets it for all of them), or run the other robot in a subsystem of its own")
+        return
+    rep.note("N001", t.pos, f"task '{t.name}' of job '{job.name}' is configured otherwise than in job "
+             f"'{first['job']}' ({'; '.join(what)}), so it is a task of its own, '{t.name}@{job.name}'",
+             notes=[Note(first["task"].pos, f"in job '{first['job']}'")],
+             help="that is what you want when the jobs need different settings; give the task the same settings "
+                  "in both jobs (or set them on the subsystem) to make it one task that carries on")
+
+
+def _consts_across_jobs(app: Application, sequences: list, renames: list, where: dict, tasks: list,
+                        first_icon: dict, rep: Reporter) -> None:
+    """E087: a variable read at Init (in-const, in-both) has one writer task
+    in a subsystem, whatever job it runs. Every task reads its consts once, at
+    its Init: in dynamic mode all of them at start-up, so with two writers the
+    one whose Init came last gives its value to every reader, and a reader
+    that both jobs share keeps one job's value in the other (in static mode
+    too, since it carries on). E086: a variable read at Init through
+    'external' is written by another subsystem as out-var (no value at
+    Init; the paper forbids the connection wherever it is made)."""
+    writers_any: dict[str, tuple] = {}  # variable (in the table) -> (endpoint, job, subsystem) of a writer
+    for si, seq in enumerate(sequences):
+        for job in _jobs_in(seq):
+            rn = renames[si][job.name]
+            for v in job.variables:
+                if v.writer is not None:
+                    writers_any.setdefault(rn.get(v.name, v.name), (v.writer, job, si))
+    for si, seq in enumerate(sequences):
+        sub = app.subsystems[si]
+        writers: dict[str, dict[int, tuple]] = {}   # variable -> writer task -> (job, endpoint)
+        readers: dict[str, dict[int, list]] = {}    # variable -> reader task -> [(job, endpoint)]
+        for job in _jobs_in(seq):
+            rn = renames[si][job.name]
+            for v in job.variables:
+                name = rn.get(v.name, v.name)
+                at_init = [r for r in v.readers if r.port.mode in ("in-const", "in-both")]
+                if v.writer is None or not at_init:
+                    continue
+                w = where[(si, job.name, v.writer.task)]
+                writers.setdefault(name, {}).setdefault(w, (job, v.writer))
+                for r in at_init:
+                    readers.setdefault(name, {}).setdefault(where[(si, job.name, r.task)], []).append((job, r))
+            for x in job.external:
+                name = rn.get(x.name, x.name)
+                w = writers_any.get(name)
+                if w is None or w[2] == si or w[0].port.mode != "out-var":
+                    continue
+                for r in x.readers:
+                    if r.port.mode in ("in-const", "in-both"):
+                        rep.error("E086", r.pos, f"task '{r.task}' reads '{x.name}' as {r.port.mode} (at Init), "
+                                  f"from subsystem '{app.subsystems[w[2]].name}', where task '{w[0].task}' of job "
+                                  f"'{w[1].name}' writes it as out-var, which gives no value until its first "
+                                  "Cycle", notes=[Note(w[0].pos, f"written here, as out-var ('{name}')")],
+                                  help="make the writer out-const or out-both, or the reader in-var "
+                                       "(the paper's rule for in-const, across subsystems as within a job)")
+        for name, ws in sorted(writers.items()):
+            if len(ws) < 2:
+                continue
+            (w1, (j1, e1)), (w2, (j2, e2)) = sorted(ws.items())[:2]
+            shared = [r for r, uses in sorted(readers[name].items()) if len({j.name for j, _ in uses}) > 1]
+            r = shared[0] if shared else min(readers[name])
+            rjob, rend = readers[name][r][0]
+            how = (f"task '{tasks[r]['name']}' reads it in both jobs, once, at its Init, so it would keep one "
+                   "job's value in the other" if shared else
+                   f"it is read at Init (by task '{tasks[r]['name']}'), and in dynamic mode every task is created "
+                   "at start-up, so whichever writer's Init came last would give its value to every job")
+            rep.error("E087", e2.pos, f"'{name}' is read at Init in subsystem '{sub.name}' and has two writers: "
+                      f"task '{tasks[w1]['name']}' in job '{j1.name}' and task '{tasks[w2]['name']}' in job "
+                      f"'{j2.name}'; {how}",
+                      notes=[Note(e1.pos, f"the other writer, in job '{j1.name}'"),
+                             Note(rend.pos, f"read at Init by task '{rend.task}' in job '{rjob.name}'"),
+                             Note(first_icon[(si, j2.name)], f"job '{j2.name}' is used here")],
+                      help="give the value one writer in the subsystem (a task both jobs share), or read it as "
+                           "in-var; to give each job its own value, use a modifier (set in each job, or an object)")
+
+
+def _transitions(app: Application, sequences: list, where: dict, tasks: list, rep: Reporter) -> None:
+    """At each switch of a subsystem, from one job to the next (nested
+    applications expanded): E089, a critical task of the first job carries
+    on into the second; E090, no resource is closed and opened again (a task
+    going off and another of the same module, on the same files, coming on)."""
+    for si, seq in enumerate(sequences):
+        for (ja, _, _, _, _, pa), (jb, _, _, _, _, pb) in zip(seq, seq[1:]):
+            if ja.name == jb.name:
+                continue
+            a = {where[(si, ja.name, t.name)] for t in ja.tasks}
+            b = {where[(si, jb.name, t.name)] for t in jb.tasks}
+            for i in sorted(a - b):
+                t = tasks[i]["task"]
+                if t.module.critical and not any(tasks[k]["task"].name == t.name for k in b):
+                    rep.error("E089", pb, f"critical task '{tasks[i]['name']}' (module {t.module.name}) of job "
+                              f"'{ja.name}' does not carry on into job '{jb.name}': nothing would hold the robot "
+                              "during the switch, and it would be let go",
+                              notes=[Note(t.pos, f"in job '{ja.name}'"), Note(pa, f"job '{ja.name}' runs here")],
+                              help=f"add task '{t.name}' to job '{jb.name}' with the same configuration")
+            gone = {(tasks[i]["task"].module.name, _files(tasks[i]["task"])): i for i in sorted(a - b)
+                    if tasks[i]["task"].module.resources and not tasks[i]["task"].module.critical}
+            for k in sorted(b - a):
+                t = tasks[k]["task"]
+                i = gone.get((t.module.name, _files(t)))
+                if i is None:
+                    continue
+                res = ", ".join(n for n, _ in t.module.resources)
+                rep.error("E090", t.pos, f"at the switch from job '{ja.name}' to job '{jb.name}', task "
+                          f"'{tasks[i]['name']}' would close its {res} and task '{tasks[k]['name']}' open "
+                          f"{'it' if len(t.module.resources) == 1 else 'them'} again (module {t.module.name}"
+                          + (f", {', '.join(_files(t))}" if _files(t) else "") + ")",
+                          notes=[Note(tasks[i]["task"].pos, f"in job '{ja.name}'"), Note(pb, f"job '{jb.name}' runs here")],
+                          help="configure the task alike in both jobs, so that it is one task that carries on "
+                               "(and keeps its resource open), or give the second one another file")
+
+
+def _files(t: Task) -> tuple:
+    """What a task's resources are opened on: the files its path modifiers
+    name (real paths) and its string modifiers (a log's file name, say)."""
+    return tuple(sorted(os.path.realpath(mv.path) if mv.modifier.type == "path" else str(mv.value.data)
+                        for mv in t.modifiers if mv.modifier.type in ("path", "string")
+                        and (mv.path if mv.modifier.type == "path" else mv.value is not None)))
 
 
 def _document(decl) -> str:
@@ -505,7 +767,7 @@ def _sources(app: Application, sequences: list, tasks: list[Task], modules: tupl
                     files.append(_document(st.app.decl))
                     pending.append(st.app)
     for seq in sequences:
-        for job, obj, _, _, _ in seq:
+        for job, obj, *_ in seq:
             files.append(_document(job.decl))
             if obj is not None and obj.type.file:
                 files.append(obj.type.file)

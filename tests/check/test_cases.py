@@ -9,7 +9,13 @@ may also say
 
     # onika-path: DIR [DIR...]
 
-(folders relative to the case) to put on ONIKA_PATH.
+(folders relative to the case) to put on ONIKA_PATH, and
+
+    # check: FILE
+
+to check another document of the case (an application, for the rules of
+the whole program that a job's own check cannot see) while the diagnostic
+is expected in this one.
 """
 
 from __future__ import annotations
@@ -24,8 +30,9 @@ from onika.check import Workspace
 from onika.codes import CODES
 
 CASES = Path(__file__).parent / "cases"
-EXPECT = re.compile(r"#\s*expect:\s*([EW]\d{3})\s+at\s+(\d+):(\d+)")
+EXPECT = re.compile(r"#\s*expect:\s*([EWN]\d{3})\s+at\s+(\d+):(\d+)")
 PATHS = re.compile(r"#\s*onika-path:\s*(.+)")
+CHECK = re.compile(r"#\s*check:\s*(\S+)")
 
 
 def _targets():
@@ -60,9 +67,11 @@ def test_case(path: Path, code: str, line: int, col: int, monkeypatch):
     text = path.read_bytes().decode("utf-8", errors="replace")  # some cases are not UTF-8 on purpose
     m = PATHS.search(text)
     env = {"ONIKA_PATH": os.pathsep.join(str(case_dir / d) for d in m.group(1).split()) if m else ""}
-    ws = Workspace([path], env=env)
-    ws.check_file(path)
-    severity = "error" if code.startswith("E") else "warning"
+    other = CHECK.search(text)
+    target = case_dir / other.group(1) if other else path
+    ws = Workspace([target], env=env)
+    ws.check_file(target)
+    severity = {"E": "error", "W": "warning", "N": "note"}[code[0]]
     got = [(d.code, d.pos.file if d.pos else None, d.pos.line if d.pos else None, d.pos.col if d.pos else None)
            for d in ws.rep.sorted() if d.severity == severity]
     assert got == [(code, path.name, line, col)], "\n".join(f"{d.pos}: {d.code}: {d.message}" for d in ws.rep.sorted())
