@@ -89,6 +89,15 @@ def ring_job(name: str, n: int, prefix: str) -> str:
     return "\n".join(lines)
 
 
+def idle_job(name: str, plant: str, robot_set: str, n: int) -> str:
+    """The move job with a ring of n more tasks: in the application they come
+    after the move, so during it they are created and off (the robot, traj and
+    pid carry on into this job, as a critical robot interface must)."""
+    head, post = MOVE_JOB.format(name=name, plant=plant, never=NEVER, robot_set=robot_set).split("post:\n")
+    ring = ring_job(name, n, "w").split("tasks:\n")[1].split("post:\n")[0]
+    return head + ring + "post:\n" + post
+
+
 def switch_job(name: str, n_ring: int, count: int) -> str:
     """A ring shared by both switch jobs plus a counter that ends the job after `count` cycles."""
     text = ring_job(name, n_ring, "x")
@@ -122,7 +131,8 @@ def write_documents(folder: Path, n_switches: int = 1000, compiler_sizes=(100, 1
     w("bmove_mj.job.yaml", MOVE_JOB.format(name="bmove_mj", plant="robot_mujoco", never=NEVER,
                                             robot_set=f"    set: {{model: {ROBOTS['arm3']}}}\n"))
     w("bmove_cheap.job.yaml", MOVE_JOB.format(name="bmove_cheap", plant="bench_plant", never=NEVER, robot_set=""))
-    w("bidle32.job.yaml", ring_job("bidle32", 32, "w"))
+    w("bidle32_cheap.job.yaml", idle_job("bidle32_cheap", "bench_plant", "", 32))
+    w("bidle32_mj.job.yaml", idle_job("bidle32_mj", "robot_mujoco", f"    set: {{model: {ROBOTS['arm3']}}}\n", 32))
     w("bring4.job.yaml", ring_job("bring4", 4, "r"))
     w("bring64.job.yaml", ring_job("bring64", 64, "r"))
     w("bsw_a.job.yaml", switch_job("bsw_a", 4, 5))
@@ -136,8 +146,8 @@ def write_documents(folder: Path, n_switches: int = 1000, compiler_sizes=(100, 1
     a("p_cheap", ["job: bmove_cheap", goal(3)])
     for robot in ("arm3", "arm6", "arm7"):
         a(f"p_{robot}", ["job: bmove_mj", goal(NDOF[robot])], f"robot.model: {ROBOTS[robot]}")
-    a("p_cheap_idle32", ["job: bmove_cheap", goal(3), "job: bidle32"])
-    a("p_arm3_idle32", ["job: bmove_mj", goal(3), "job: bidle32"], f"robot.model: {ROBOTS['arm3']}")
+    a("p_cheap_idle32", ["job: bmove_cheap", goal(3), "job: bidle32_cheap", goal(3)])
+    a("p_arm3_idle32", ["job: bmove_mj", goal(3), "job: bidle32_mj", goal(3)], f"robot.model: {ROBOTS['arm3']}")
     a("p_ring4", ["job: bring4"])
     a("p_ring64", ["job: bring64"])
     a("p_switch", [f"job: {'bsw_a' if i % 2 == 0 else 'bsw_b'}" for i in range(n_switches + 1)])
