@@ -17,6 +17,10 @@ tasks:
   - task: robot
     module: robot_mujoco
     set: {{model: {model}{extra}}}
+  - task: hold
+    module: joint_hold
+  - task: pid
+    module: joint_pid
   - task: timer
     module: timer
     set: {{duration: 0.1}}
@@ -38,6 +42,7 @@ def project(tmp_path: Path, second_model: str, extra: str = "") -> Path:
     (tmp_path / "jobs" / "first.job.yaml").write_text(JOB.format(name="first", model="../robots/arm3.urdf", extra=""))
     (tmp_path / "jobs" / "second.job.yaml").write_text(JOB.format(name="second", model=second_model, extra=extra))
     (tmp_path / "pair.app.yaml").write_text(APP)
+    (tmp_path / "onika.yaml").write_text("kind: project\nsearch: [jobs]\n")
     return tmp_path / "pair.app.yaml"
 
 
@@ -46,7 +51,7 @@ def test_two_spellings_of_one_model_are_one_robot(tmp_path):
     r = run_onika(["check", "--explain-transitions", app], cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert "E088" not in r.stderr and "N001" not in r.stderr, r.stderr
-    assert "first -> second (pair.app.yaml:7): off -; on -; carry on robot, timer" in r.stdout, r.stdout
+    assert "first -> second (pair.app.yaml:7): off -; on -; carry on hold, pid, robot, timer" in r.stdout, r.stdout
 
 
 def test_a_second_configuration_of_the_robot_is_an_error(tmp_path):

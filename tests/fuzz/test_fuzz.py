@@ -341,7 +341,7 @@ def test_mutated_documents_get_diagnostics_never_an_exception(tree, case):
         ws = Workspace(targets, env={"ONIKA_PATH": onika_path}, cwd=tree)
         results = [(t, ws.check_file(t)) for t in targets]  # must not raise
         for d in ws.rep.items:
-            assert d.code and d.message and d.severity in ("error", "warning")
+            assert d.code and d.message and d.severity in ("error", "warning", "note")
         for t, result in results:
             if isinstance(result, Application) and result.complete:  # its documents are valid: it plans
                 _build_sources(tree, ws, result, ws.shown(t), out_choice)
