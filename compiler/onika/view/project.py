@@ -94,7 +94,7 @@ class Project:
             ws.check_file(r.path)
         counts: dict[str, list[int]] = {}
         for d in ws.rep.items:
-            if d.pos is not None:
+            if d.pos is not None and d.severity != "note":
                 c = counts.setdefault(d.pos.file, [0, 0])
                 c[0 if d.severity == "error" else 1] += 1
         return {"root": str(self.root),

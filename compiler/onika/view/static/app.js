@@ -248,9 +248,10 @@ function showDiagnostics(data) {
   const ul = $("diags");
   ul.replaceChildren();
   const diags = data ? data.diagnostics : [];
-  const errors = diags.filter((d) => d.severity === "error").length;
-  $("diag-count").textContent = diags.length ? `${errors} error(s), ${diags.length - errors} warning(s) in ${data.id}`
-    : (data ? `none in ${data.id}` : "");
+  const count = (sev) => diags.filter((d) => d.severity === sev).length;
+  const parts = [["error", count("error")], ["warning", count("warning")], ["note", count("note")]]
+    .filter(([, n]) => n).map(([w, n]) => `${n} ${w}${n === 1 ? "" : "s"}`);
+  $("diag-count").textContent = diags.length ? `${parts.join(", ")} in ${data.id}` : (data ? `none in ${data.id}` : "");
   for (const d of diags) {
     const where = d.file ? `${d.file}:${d.line}:${d.col}` : "";
     const li = el("li", { class: d.severity },
