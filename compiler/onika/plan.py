@@ -488,7 +488,6 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter, check
 
     where = {(x["sub"], job, x["task"].name): i for i, x in enumerate(tasks) for job in x["jobs"]}
     if rep.error_count == errors_before:
-        _consts_across_jobs(app, sequences, renames, where, tasks, first_icon, rep)
         _transitions(app, sequences, where, tasks, rep)
     if rep.error_count != errors_before:
         raise PlanError
@@ -546,6 +545,9 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter, check
                          for a, b, j, _ in steps if j],
                   help="every task of a subsystem is created at start-up in dynamic mode, so the consts of all "
                        "its jobs must admit one order; rename a task in one job so that it is a task of its own")
+        raise PlanError
+    _consts_across_jobs(app, sequences, renames, where, tasks, first_icon, order, rep)
+    if rep.error_count != errors_before:
         raise PlanError
 
     # --- emit-ready rows ----------------------------------------------------------
@@ -636,13 +638,16 @@ def _split(first: dict, t: Task, job: Job, pos: Pos, rep: Reporter) -> None:
 
 
 def _consts_across_jobs(app: Application, sequences: list, renames: list, where: dict, tasks: list,
-                        first_icon: dict, rep: Reporter) -> None:
-    """E087: a variable read at Init (in-const, in-both) has one writer task
-    in a subsystem, whatever job it runs. Every task reads its consts once, at
-    its Init: in dynamic mode all of them at start-up, so with two writers the
-    one whose Init came last gives its value to every reader, and a reader
-    that both jobs share keeps one job's value in the other (in static mode
-    too, since it carries on). E086: a variable read at Init through
+                        first_icon: dict, order: list, rep: Reporter) -> None:
+    """E087: a task reads its consts (in-const, in-both) once, at its Init,
+    and must read its own job's value. A reader that two jobs with two
+    writers share cannot (in either mode: it carries on through the switch).
+    A reader of one job reads, in dynamic mode, where every task is created
+    at start-up in the program's one init order, the value of the last
+    writer before it: another job's writer created between its own job's
+    writer and it would give it the wrong value. (In static mode only the
+    job's own tasks exist, so a reader of one job is always right.)
+    E086: a variable read at Init through
     'external' is written by another subsystem as out-var (no value at
     Init; the paper forbids the connection wherever it is made)."""
     writers_any: dict[str, tuple] = {}  # variable (in the table) -> (endpoint, job, subsystem) of a writer
@@ -680,25 +685,44 @@ def _consts_across_jobs(app: Application, sequences: list, renames: list, where:
                                   "Cycle", notes=[Note(w[0].pos, f"written here, as out-var ('{name}')")],
                                   help="make the writer out-const or out-both, or the reader in-var "
                                        "(the paper's rule for in-const, across subsystems as within a job)")
+        rank = {t: k for k, t in enumerate(order)}
         for name, ws in sorted(writers.items()):
             if len(ws) < 2:
                 continue
-            (w1, (j1, e1)), (w2, (j2, e2)) = sorted(ws.items())[:2]
-            shared = [r for r, uses in sorted(readers[name].items()) if len({j.name for j, _ in uses}) > 1]
-            r = shared[0] if shared else min(readers[name])
-            rjob, rend = readers[name][r][0]
-            how = (f"task '{tasks[r]['name']}' reads it in both jobs, once, at its Init, so it would keep one "
-                   "job's value in the other" if shared else
-                   f"it is read at Init (by task '{tasks[r]['name']}'), and in dynamic mode every task is created "
-                   "at start-up, so whichever writer's Init came last would give its value to every job")
-            rep.error("E087", e2.pos, f"'{name}' is read at Init in subsystem '{sub.name}' and has two writers: "
-                      f"task '{tasks[w1]['name']}' in job '{j1.name}' and task '{tasks[w2]['name']}' in job "
-                      f"'{j2.name}'; {how}",
-                      notes=[Note(e1.pos, f"the other writer, in job '{j1.name}'"),
-                             Note(rend.pos, f"read at Init by task '{rend.task}' in job '{rjob.name}'"),
-                             Note(first_icon[(si, j2.name)], f"job '{j2.name}' is used here")],
-                      help="give the value one writer in the subsystem (a task both jobs share), or read it as "
-                           "in-var; to give each job its own value, use a modifier (set in each job, or an object)")
+            writer_of = {}   # job -> its writer task of this variable
+            for w, (j, e) in ws.items():
+                writer_of[j.name] = (w, j, e)
+            for jb in _jobs_in(seq):
+                v = jb.var(next((k for k, n in renames[si][jb.name].items() if n == name), name))
+                if v is not None and v.writer is not None and jb.name not in writer_of:
+                    writer_of[jb.name] = (where[(si, jb.name, v.writer.task)], jb, v.writer)
+            for r, uses in sorted(readers[name].items()):
+                mine = {writer_of[j.name][0]: writer_of[j.name] for j, _ in uses}
+                rjob, rend = uses[0]
+                if len(mine) > 1:
+                    (w1, j1, e1), (w2, j2, e2) = sorted(mine.values(), key=lambda x: x[0])[:2]
+                    how = (f"task '{tasks[r]['name']}' reads it in both jobs, once, at its Init, so it would keep "
+                           "one job's value in the other (in either mode: it carries on through the switch)")
+                else:
+                    (w1, j1, e1), = mine.values()
+                    between = [x for x in ws if x != w1 and rank[w1] < rank[x] < rank[r]]
+                    if not between:
+                        continue
+                    w2, (j2, e2) = between[0], ws[between[0]]
+                    how = (f"task '{tasks[r]['name']}' of job '{rjob.name}' reads it at its Init, and in dynamic "
+                           f"mode every task is created at start-up, '{tasks[w2]['name']}' after "
+                           f"'{tasks[w1]['name']}' and before it, so it would read job '{j2.name}''s value")
+                first, second = sorted(((w1, j1, e1), (w2, j2, e2)), key=lambda x: x[0])
+                rep.error("E087", second[2].pos, f"'{name}' is read at Init in subsystem '{sub.name}' and has two "
+                          f"writers: task '{tasks[first[0]]['name']}' in job '{first[1].name}' and task "
+                          f"'{tasks[second[0]]['name']}' in job '{second[1].name}'; {how}",
+                          notes=[Note(first[2].pos, f"the other writer, in job '{first[1].name}'"),
+                                 Note(rend.pos, f"read at Init by task '{rend.task}' in job '{rjob.name}'"),
+                                 Note(first_icon[(si, second[1].name)], f"job '{second[1].name}' is used here")],
+                          help="give the value one writer in the subsystem (a task both jobs share), or read it "
+                               "as in-var; to give each job its own value, use a modifier (set in each job, or "
+                               "an object)")
+                break
 
 
 def _transitions(app: Application, sequences: list, where: dict, tasks: list, rep: Reporter) -> None:
