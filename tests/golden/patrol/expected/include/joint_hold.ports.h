@@ -24,6 +24,20 @@ enum {
 #define joint_hold_error onkm_joint_hold_error
 #define joint_hold_clear onkm_joint_hold_clear
 ONK_MODULE_DECLARE(joint_hold);
+/* the ports, typed: a pointer to the port's elements in the task's local table (to const
+ * for an input), a scalar's being element [0]; _len is the element count, fixed at creation */
+/* NDOF: in-const int32 scalar */
+static inline const int32_t *joint_hold_NDOF(const onk_ctx *ctx) { return (const int32_t *)ctx->port[joint_hold_PORT_NDOF]; }
+static inline uint32_t joint_hold_NDOF_len(const onk_ctx *ctx) { return ctx->port_len[joint_hold_PORT_NDOF]; }
+/* q: in-var double [NDOF] rad */
+static inline const double *joint_hold_q(const onk_ctx *ctx) { return (const double *)ctx->port[joint_hold_PORT_q]; }
+static inline uint32_t joint_hold_q_len(const onk_ctx *ctx) { return ctx->port_len[joint_hold_PORT_q]; }
+/* q_ref: out-var double [NDOF] rad */
+static inline double *joint_hold_q_ref(onk_ctx *ctx) { return (double *)ctx->port[joint_hold_PORT_q_ref]; }
+static inline uint32_t joint_hold_q_ref_len(const onk_ctx *ctx) { return ctx->port_len[joint_hold_PORT_q_ref]; }
+/* qd_ref: out-var double [NDOF] rad/s */
+static inline double *joint_hold_qd_ref(onk_ctx *ctx) { return (double *)ctx->port[joint_hold_PORT_qd_ref]; }
+static inline uint32_t joint_hold_qd_ref_len(const onk_ctx *ctx) { return ctx->port_len[joint_hold_PORT_qd_ref]; }
 #ifdef __cplusplus
 }
 #endif

@@ -29,6 +29,29 @@ enum {
 #define joint_traj_error onkm_joint_traj_error
 #define joint_traj_clear onkm_joint_traj_clear
 ONK_MODULE_DECLARE(joint_traj);
+/* the ports, typed: a pointer to the port's elements in the task's local table (to const
+ * for an input), a scalar's being element [0]; _len is the element count, fixed at creation */
+/* NDOF: in-const int32 scalar */
+static inline const int32_t *joint_traj_NDOF(const onk_ctx *ctx) { return (const int32_t *)ctx->port[joint_traj_PORT_NDOF]; }
+static inline uint32_t joint_traj_NDOF_len(const onk_ctx *ctx) { return ctx->port_len[joint_traj_PORT_NDOF]; }
+/* q_min: in-const double [NDOF] rad */
+static inline const double *joint_traj_q_min(const onk_ctx *ctx) { return (const double *)ctx->port[joint_traj_PORT_q_min]; }
+static inline uint32_t joint_traj_q_min_len(const onk_ctx *ctx) { return ctx->port_len[joint_traj_PORT_q_min]; }
+/* q_max: in-const double [NDOF] rad */
+static inline const double *joint_traj_q_max(const onk_ctx *ctx) { return (const double *)ctx->port[joint_traj_PORT_q_max]; }
+static inline uint32_t joint_traj_q_max_len(const onk_ctx *ctx) { return ctx->port_len[joint_traj_PORT_q_max]; }
+/* q: in-var double [NDOF] rad */
+static inline const double *joint_traj_q(const onk_ctx *ctx) { return (const double *)ctx->port[joint_traj_PORT_q]; }
+static inline uint32_t joint_traj_q_len(const onk_ctx *ctx) { return ctx->port_len[joint_traj_PORT_q]; }
+/* q_ref: out-var double [NDOF] rad */
+static inline double *joint_traj_q_ref(onk_ctx *ctx) { return (double *)ctx->port[joint_traj_PORT_q_ref]; }
+static inline uint32_t joint_traj_q_ref_len(const onk_ctx *ctx) { return ctx->port_len[joint_traj_PORT_q_ref]; }
+/* qd_ref: out-var double [NDOF] rad/s */
+static inline double *joint_traj_qd_ref(onk_ctx *ctx) { return (double *)ctx->port[joint_traj_PORT_qd_ref]; }
+static inline uint32_t joint_traj_qd_ref_len(const onk_ctx *ctx) { return ctx->port_len[joint_traj_PORT_qd_ref]; }
+/* traj_done: out-var bool scalar */
+static inline uint8_t *joint_traj_traj_done(onk_ctx *ctx) { return (uint8_t *)ctx->port[joint_traj_PORT_traj_done]; }
+static inline uint32_t joint_traj_traj_done_len(const onk_ctx *ctx) { return ctx->port_len[joint_traj_PORT_traj_done]; }
 #ifdef __cplusplus
 }
 #endif

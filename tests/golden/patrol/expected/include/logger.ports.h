@@ -25,6 +25,20 @@ enum {
 #define logger_error onkm_logger_error
 #define logger_clear onkm_logger_clear
 ONK_MODULE_DECLARE(logger);
+/* the ports, typed: a pointer to the port's elements in the task's local table (to const
+ * for an input), a scalar's being element [0]; _len is the element count, fixed at creation */
+/* NDOF: in-const int32 scalar */
+static inline const int32_t *logger_NDOF(const onk_ctx *ctx) { return (const int32_t *)ctx->port[logger_PORT_NDOF]; }
+static inline uint32_t logger_NDOF_len(const onk_ctx *ctx) { return ctx->port_len[logger_PORT_NDOF]; }
+/* q: in-var double [NDOF] rad */
+static inline const double *logger_q(const onk_ctx *ctx) { return (const double *)ctx->port[logger_PORT_q]; }
+static inline uint32_t logger_q_len(const onk_ctx *ctx) { return ctx->port_len[logger_PORT_q]; }
+/* q_ref: in-var double [NDOF] rad */
+static inline const double *logger_q_ref(const onk_ctx *ctx) { return (const double *)ctx->port[logger_PORT_q_ref]; }
+static inline uint32_t logger_q_ref_len(const onk_ctx *ctx) { return ctx->port_len[logger_PORT_q_ref]; }
+/* tau: in-var double [NDOF] N*m */
+static inline const double *logger_tau(const onk_ctx *ctx) { return (const double *)ctx->port[logger_PORT_tau]; }
+static inline uint32_t logger_tau_len(const onk_ctx *ctx) { return ctx->port_len[logger_PORT_tau]; }
 #ifdef __cplusplus
 }
 #endif

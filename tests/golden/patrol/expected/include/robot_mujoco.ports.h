@@ -31,6 +31,32 @@ enum {
 #define robot_mujoco_error onkm_robot_mujoco_error
 #define robot_mujoco_clear onkm_robot_mujoco_clear
 ONK_MODULE_DECLARE(robot_mujoco);
+/* the ports, typed: a pointer to the port's elements in the task's local table (to const
+ * for an input), a scalar's being element [0]; _len is the element count, fixed at creation */
+/* NDOF: out-const int32 scalar */
+static inline int32_t *robot_mujoco_NDOF(onk_ctx *ctx) { return (int32_t *)ctx->port[robot_mujoco_PORT_NDOF]; }
+static inline uint32_t robot_mujoco_NDOF_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_NDOF]; }
+/* q_min: out-const double [NDOF] rad */
+static inline double *robot_mujoco_q_min(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q_min]; }
+static inline uint32_t robot_mujoco_q_min_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q_min]; }
+/* q_max: out-const double [NDOF] rad */
+static inline double *robot_mujoco_q_max(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q_max]; }
+static inline uint32_t robot_mujoco_q_max_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q_max]; }
+/* q: out-both double [NDOF] rad */
+static inline double *robot_mujoco_q(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q]; }
+static inline uint32_t robot_mujoco_q_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q]; }
+/* qd: out-var double [NDOF] rad/s */
+static inline double *robot_mujoco_qd(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_qd]; }
+static inline uint32_t robot_mujoco_qd_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_qd]; }
+/* tau: in-var double [NDOF] N*m */
+static inline const double *robot_mujoco_tau(const onk_ctx *ctx) { return (const double *)ctx->port[robot_mujoco_PORT_tau]; }
+static inline uint32_t robot_mujoco_tau_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_tau]; }
+/* NKIN: out-const int32 scalar */
+static inline int32_t *robot_mujoco_NKIN(onk_ctx *ctx) { return (int32_t *)ctx->port[robot_mujoco_PORT_NKIN]; }
+static inline uint32_t robot_mujoco_NKIN_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_NKIN]; }
+/* kin: out-const double [NKIN] */
+static inline double *robot_mujoco_kin(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_kin]; }
+static inline uint32_t robot_mujoco_kin_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_kin]; }
 #ifdef __cplusplus
 }
 #endif

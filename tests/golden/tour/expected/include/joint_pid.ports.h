@@ -31,6 +31,29 @@ enum {
 #define joint_pid_error onkm_joint_pid_error
 #define joint_pid_clear onkm_joint_pid_clear
 ONK_MODULE_DECLARE(joint_pid);
+/* the ports, typed: a pointer to the port's elements in the task's local table (to const
+ * for an input), a scalar's being element [0]; _len is the element count, fixed at creation */
+/* NDOF: in-const int32 scalar */
+static inline const int32_t *joint_pid_NDOF(const onk_ctx *ctx) { return (const int32_t *)ctx->port[joint_pid_PORT_NDOF]; }
+static inline uint32_t joint_pid_NDOF_len(const onk_ctx *ctx) { return ctx->port_len[joint_pid_PORT_NDOF]; }
+/* q: in-var double [NDOF] rad */
+static inline const double *joint_pid_q(const onk_ctx *ctx) { return (const double *)ctx->port[joint_pid_PORT_q]; }
+static inline uint32_t joint_pid_q_len(const onk_ctx *ctx) { return ctx->port_len[joint_pid_PORT_q]; }
+/* qd: in-var double [NDOF] rad/s */
+static inline const double *joint_pid_qd(const onk_ctx *ctx) { return (const double *)ctx->port[joint_pid_PORT_qd]; }
+static inline uint32_t joint_pid_qd_len(const onk_ctx *ctx) { return ctx->port_len[joint_pid_PORT_qd]; }
+/* q_ref: in-var double [NDOF] rad */
+static inline const double *joint_pid_q_ref(const onk_ctx *ctx) { return (const double *)ctx->port[joint_pid_PORT_q_ref]; }
+static inline uint32_t joint_pid_q_ref_len(const onk_ctx *ctx) { return ctx->port_len[joint_pid_PORT_q_ref]; }
+/* qd_ref: in-var double [NDOF] rad/s */
+static inline const double *joint_pid_qd_ref(const onk_ctx *ctx) { return (const double *)ctx->port[joint_pid_PORT_qd_ref]; }
+static inline uint32_t joint_pid_qd_ref_len(const onk_ctx *ctx) { return ctx->port_len[joint_pid_PORT_qd_ref]; }
+/* tau: out-var double [NDOF] N*m */
+static inline double *joint_pid_tau(onk_ctx *ctx) { return (double *)ctx->port[joint_pid_PORT_tau]; }
+static inline uint32_t joint_pid_tau_len(const onk_ctx *ctx) { return ctx->port_len[joint_pid_PORT_tau]; }
+/* q_err: out-var double scalar rad */
+static inline double *joint_pid_q_err(onk_ctx *ctx) { return (double *)ctx->port[joint_pid_PORT_q_err]; }
+static inline uint32_t joint_pid_q_err_len(const onk_ctx *ctx) { return ctx->port_len[joint_pid_PORT_q_err]; }
 #ifdef __cplusplus
 }
 #endif

@@ -22,6 +22,11 @@ enum {
 #define timer_error onkm_timer_error
 #define timer_clear onkm_timer_clear
 ONK_MODULE_DECLARE(timer);
+/* the ports, typed: a pointer to the port's elements in the task's local table (to const
+ * for an input), a scalar's being element [0]; _len is the element count, fixed at creation */
+/* timer_done: out-var bool scalar */
+static inline uint8_t *timer_timer_done(onk_ctx *ctx) { return (uint8_t *)ctx->port[timer_PORT_timer_done]; }
+static inline uint32_t timer_timer_done_len(const onk_ctx *ctx) { return ctx->port_len[timer_PORT_timer_done]; }
 #ifdef __cplusplus
 }
 #endif
