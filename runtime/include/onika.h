@@ -790,7 +790,12 @@ typedef struct onk_ctx {
     char errmsg[ONK_ERRMSG_MAX];    /* set by onk_fail; read by job control  */
 } onk_ctx;
 
-/* Typed pointer to port i in the local table: ONK_PORT(ctx, 0, double)[k]. */
+/* Typed pointer to port i in the local table: ONK_PORT(ctx, 0, double)[k].
+ * The older way, kept for existing modules: the type is the caller's word
+ * and nothing checks it.  Prefer the accessors that NAME.ports.h generates
+ * from the descriptor, NAME_VAR(ctx) (const T * for an input port, T * for
+ * an output) and NAME_VAR_len(ctx), with which a wrong element type or a
+ * write through an input is a compile error. */
 #define ONK_PORT(ctx, i, T) ((T *)(ctx)->port[(i)])
 
 /* Element j of modifier slot i. */

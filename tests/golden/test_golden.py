@@ -73,6 +73,19 @@ def test_golden_c_compiles_with_warnings_as_errors(case: Path, tmp_path):
         assert r.returncode == 0, r.stderr
 
 
+@pytest.mark.parametrize("case", CASES, ids=lambda p: p.name)
+def test_golden_ports_headers_compile_as_c_and_cxx(case: Path, tmp_path):
+    """Every generated NAME.ports.h (its typed accessors included) compiles
+    alone, as C11 and as C++17, with warnings as errors."""
+    expected_dir = case / "expected"
+    for h in sorted((expected_dir / "include").glob("*.ports.h")):
+        for compiler, std, lang in (("cc", "-std=c11", "c"), ("c++", "-std=c++17", "c++")):
+            r = subprocess.run([compiler, std, "-Wall", "-Wextra", "-Werror", "-x", lang, "-c", str(h),
+                                "-I", str(ROOT / "runtime" / "include"), "-o", str(tmp_path / "out.o")],
+                               capture_output=True, text=True)
+            assert r.returncode == 0, f"{h.name} as {lang}:\n{r.stderr}"
+
+
 def test_generation_is_deterministic_across_processes(tmp_path):
     """Same input, same bytes: two processes with different hash seeds."""
     outs = []
