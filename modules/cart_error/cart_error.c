@@ -19,10 +19,9 @@ int cart_error_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
 
 int cart_error_cycle(onk_ctx *ctx)
 {
-    const double *x_ee = ONK_PORT(ctx, cart_error_PORT_x_ee, double);
-    ONK_PORT(ctx, cart_error_PORT_x_err, double)[0] = distance(ONK_PORT(ctx, cart_error_PORT_x_goal, double), x_ee);
-    ONK_PORT(ctx, cart_error_PORT_x_track_err, double)[0] =
-        distance(ONK_PORT(ctx, cart_error_PORT_x_ref, double), x_ee);
+    const double *x_ee = cart_error_x_ee(ctx);
+    cart_error_x_err(ctx)[0] = distance(cart_error_x_goal(ctx), x_ee);
+    cart_error_x_track_err(ctx)[0] = distance(cart_error_x_ref(ctx), x_ee);
     return ONK_OK;
 }
 

@@ -79,9 +79,9 @@ int cart_monitor_on(onk_ctx *ctx)
 int cart_monitor_cycle(onk_ctx *ctx)
 {
     monitor_state *s = ctx->state;
-    double err = ONK_PORT(ctx, cart_monitor_PORT_x_err, double)[0];
-    double track = ONK_PORT(ctx, cart_monitor_PORT_x_track_err, double)[0];
-    const double *goal = ONK_PORT(ctx, cart_monitor_PORT_x_goal, double);
+    double err = cart_monitor_x_err(ctx)[0];
+    double track = cart_monitor_x_track_err(ctx)[0];
+    const double *goal = cart_monitor_x_goal(ctx);
     double tol = onk_mod(ctx, cart_monitor_MOD_tol, 0), window = onk_mod(ctx, cart_monitor_MOD_window, 0);
     if (!s->count || goal[0] != s->goal[0] || goal[1] != s->goal[1] || goal[2] != s->goal[2]) {
         end_move(ctx, s);
@@ -96,8 +96,8 @@ int cart_monitor_cycle(onk_ctx *ctx)
     } else {
         s->in_band = 0; /* NaN is outside, too */
     }
-    uint8_t done = ONK_PORT(ctx, cart_monitor_PORT_cart_done, uint8_t)[0];
-    ONK_PORT(ctx, cart_monitor_PORT_settled, uint8_t)[0] =
+    uint8_t done = cart_monitor_cart_done(ctx)[0];
+    cart_monitor_settled(ctx)[0] =
         done && s->in_band && ctx->time_s - s->t_in + 1e-9 >= window;
     return ONK_OK;
 }
@@ -106,7 +106,7 @@ int cart_monitor_off(onk_ctx *ctx)
 {
     monitor_state *s = ctx->state;
     end_move(ctx, s);
-    ONK_PORT(ctx, cart_monitor_PORT_settled, uint8_t)[0] = 0;
+    cart_monitor_settled(ctx)[0] = 0;
     return ONK_OK;
 }
 

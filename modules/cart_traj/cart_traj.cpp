@@ -27,9 +27,9 @@ struct State {
 
 int cart_traj_init(onk_ctx *ctx)
 {
-    const double *kin = ONK_PORT(ctx, cart_traj_PORT_kin, double);
+    const double *kin = cart_traj_kin(ctx);
     char err[ONK_ERRMSG_MAX];
-    if (onk_kin_check(kin, ctx->port_len[cart_traj_PORT_kin], ONK_PORT(ctx, cart_traj_PORT_NDOF, int32_t)[0], err,
+    if (onk_kin_check(kin, cart_traj_kin_len(ctx), cart_traj_NDOF(ctx)[0], err,
                       sizeof err) < 0)
         return onk_fail(ctx, "%s", err);
     ctx->state = new State();
@@ -45,7 +45,7 @@ int cart_traj_on(onk_ctx *ctx)
     if (!(s->duration > 0)) return onk_fail(ctx, "duration %g s is not positive", s->duration);
     s->t0 = ctx->time_s;
     onk::Pose tool;
-    onk::forward_kinematics(ONK_PORT(ctx, cart_traj_PORT_kin, double), ONK_PORT(ctx, cart_traj_PORT_q, double),
+    onk::forward_kinematics(cart_traj_kin(ctx), cart_traj_q(ctx),
                             nullptr, &tool, nullptr);
     for (int i = 0; i < 3; i++) {
         s->goal[i] = onk_mod(ctx, cart_traj_MOD_goal, i);
@@ -63,20 +63,20 @@ int cart_traj_cycle(onk_ctx *ctx)
     double s2 = sn * sn, s3 = s2 * sn;
     double b = s3 * (10.0 + sn * (-15.0 + 6.0 * sn));
     double db = s2 * (30.0 + sn * (-60.0 + 30.0 * sn)) / s->duration;
-    double *x = ONK_PORT(ctx, cart_traj_PORT_x_ref, double), *xd = ONK_PORT(ctx, cart_traj_PORT_xd_ref, double);
-    double *g = ONK_PORT(ctx, cart_traj_PORT_x_goal, double);
+    double *x = cart_traj_x_ref(ctx), *xd = cart_traj_xd_ref(ctx);
+    double *g = cart_traj_x_goal(ctx);
     for (int i = 0; i < 3; i++) {
         x[i] = s->start[i] + s->delta[i] * b;
         xd[i] = s->delta[i] * db;
         g[i] = s->goal[i];
     }
-    ONK_PORT(ctx, cart_traj_PORT_cart_done, uint8_t)[0] = sn >= 1.0;
+    cart_traj_cart_done(ctx)[0] = sn >= 1.0;
     return ONK_OK;
 }
 
 int cart_traj_off(onk_ctx *ctx)
 {
-    ONK_PORT(ctx, cart_traj_PORT_cart_done, uint8_t)[0] = 0;
+    cart_traj_cart_done(ctx)[0] = 0;
     return ONK_OK;
 }
 

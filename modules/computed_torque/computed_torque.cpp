@@ -34,10 +34,10 @@ struct State {
 
 int computed_torque_init(onk_ctx *ctx)
 {
-    const double *kin = ONK_PORT(ctx, computed_torque_PORT_kin, double);
-    int ndof = ONK_PORT(ctx, computed_torque_PORT_NDOF, int32_t)[0];
+    const double *kin = computed_torque_kin(ctx);
+    int ndof = computed_torque_NDOF(ctx)[0];
     char err[ONK_ERRMSG_MAX];
-    if (onk_kin_check(kin, ctx->port_len[computed_torque_PORT_kin], ndof, err, sizeof err) < 0)
+    if (onk_kin_check(kin, computed_torque_kin_len(ctx), ndof, err, sizeof err) < 0)
         return onk_fail(ctx, "%s", err);
     try {
         ctx->state = new State(kin);
@@ -52,12 +52,12 @@ int computed_torque_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
 int computed_torque_cycle(onk_ctx *ctx)
 {
     State *s = static_cast<State *>(ctx->state);
-    const double *q = ONK_PORT(ctx, computed_torque_PORT_q, double);
-    const double *qd = ONK_PORT(ctx, computed_torque_PORT_qd, double);
-    const double *q_ref = ONK_PORT(ctx, computed_torque_PORT_q_ref, double);
-    const double *qd_ref = ONK_PORT(ctx, computed_torque_PORT_qd_ref, double);
-    const double *qdd_ref = ONK_PORT(ctx, computed_torque_PORT_qdd_ref, double);
-    double *tau = ONK_PORT(ctx, computed_torque_PORT_tau, double);
+    const double *q = computed_torque_q(ctx);
+    const double *qd = computed_torque_qd(ctx);
+    const double *q_ref = computed_torque_q_ref(ctx);
+    const double *qd_ref = computed_torque_qd_ref(ctx);
+    const double *qdd_ref = computed_torque_qdd_ref(ctx);
+    double *tau = computed_torque_tau(ctx);
     double kp = onk_mod(ctx, computed_torque_MOD_kp, 0), kd = onk_mod(ctx, computed_torque_MOD_kd, 0);
     bool with_gravity = onk_mod(ctx, computed_torque_MOD_gravity, 0) != 0;
     int n = s->arm.ndof();
@@ -67,7 +67,7 @@ int computed_torque_cycle(onk_ctx *ctx)
         s->a[j] = qdd_ref[j] + kp * e + kd * (qd_ref[j] - qd[j]);
         if (std::fabs(e) > err_max || std::isnan(e)) err_max = std::fabs(e);
     }
-    ONK_PORT(ctx, computed_torque_PORT_q_err, double)[0] = err_max;
+    computed_torque_q_err(ctx)[0] = err_max;
     /* Simbody throws on a non-finite state; an exception must never cross
      * this C interface, so refuse the input here and catch the rest. */
     for (int j = 0; j < n; j++)
@@ -80,7 +80,7 @@ int computed_torque_cycle(onk_ctx *ctx)
         return onk_fail(ctx, "Simbody: %s", e.what());
     }
     for (int j = 0; j < n; j++) tau[j] += s->damping[j] * qd[j];
-    ONK_PORT(ctx, computed_torque_PORT_q_err, double)[0] = err_max;
+    computed_torque_q_err(ctx)[0] = err_max;
     return ONK_OK;
 }
 

@@ -37,9 +37,9 @@ struct State {
 
 int dls_ik_init(onk_ctx *ctx)
 {
-    const double *kin = ONK_PORT(ctx, dls_ik_PORT_kin, double);
+    const double *kin = dls_ik_kin(ctx);
     char err[ONK_ERRMSG_MAX];
-    int n = onk_kin_check(kin, ctx->port_len[dls_ik_PORT_kin], ONK_PORT(ctx, dls_ik_PORT_NDOF, int32_t)[0], err,
+    int n = onk_kin_check(kin, dls_ik_kin_len(ctx), dls_ik_NDOF(ctx)[0], err,
                           sizeof err);
     if (n < 0) return onk_fail(ctx, "%s", err);
     State *s = new State();
@@ -58,7 +58,7 @@ int dls_ik_init(onk_ctx *ctx)
 int dls_ik_on(onk_ctx *ctx)
 {
     State *s = static_cast<State *>(ctx->state);
-    const double *q = ONK_PORT(ctx, dls_ik_PORT_q, double);
+    const double *q = dls_ik_q(ctx);
     for (int j = 0; j < s->n; j++) s->q_ik[j] = q[j];
     s->qd_prev.setZero();
     s->first = true;
@@ -69,25 +69,25 @@ int dls_ik_cycle(onk_ctx *ctx)
 {
     State *s = static_cast<State *>(ctx->state);
     const int n = s->n;
-    const double *x_ref = ONK_PORT(ctx, dls_ik_PORT_x_ref, double);
-    const double *xd_ref = ONK_PORT(ctx, dls_ik_PORT_xd_ref, double);
-    const double *q_min = ONK_PORT(ctx, dls_ik_PORT_q_min, double);
-    const double *q_max = ONK_PORT(ctx, dls_ik_PORT_q_max, double);
+    const double *x_ref = dls_ik_x_ref(ctx);
+    const double *xd_ref = dls_ik_xd_ref(ctx);
+    const double *q_min = dls_ik_q_min(ctx);
+    const double *q_max = dls_ik_q_max(ctx);
     double lambda = onk_mod(ctx, dls_ik_MOD_damping, 0), gain = onk_mod(ctx, dls_ik_MOD_gain, 0);
     double dt = ctx->dt_s;
 
     Jac J(3, n);
     onk::Pose tool;
-    onk::forward_kinematics(ONK_PORT(ctx, dls_ik_PORT_kin, double), s->q_ik.data(), nullptr, &tool, J.data());
+    onk::forward_kinematics(dls_ik_kin(ctx), s->q_ik.data(), nullptr, &tool, J.data());
     Eigen::Vector3d v;
     for (int i = 0; i < 3; i++) v[i] = xd_ref[i] + gain * (x_ref[i] - tool.p[i]);
     Eigen::Matrix3d A = J * J.transpose();
     A.diagonal().array() += lambda * lambda;
     VecN qd = J.transpose() * A.ldlt().solve(v);
 
-    double *q_ref = ONK_PORT(ctx, dls_ik_PORT_q_ref, double);
-    double *qd_ref = ONK_PORT(ctx, dls_ik_PORT_qd_ref, double);
-    double *qdd_ref = ONK_PORT(ctx, dls_ik_PORT_qdd_ref, double);
+    double *q_ref = dls_ik_q_ref(ctx);
+    double *qd_ref = dls_ik_qd_ref(ctx);
+    double *qdd_ref = dls_ik_qdd_ref(ctx);
     for (int j = 0; j < n; j++) {
         qd[j] = std::fmax(-s->qd_max[j], std::fmin(s->qd_max[j], qd[j]));
         double qn = s->q_ik[j] + qd[j] * dt;

@@ -27,7 +27,8 @@
  * from `at_cycle` on, `times` of them in a row (times = 0: all of them).
  * An unknown kind, or elem outside x_out, is an Init error.
  *
- * Port and modifier indices come from the generated fault.ports.h.
+ * The typed port accessors and the modifier indices come from the
+ * generated fault.ports.h.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "fault.ports.h"
@@ -75,8 +76,7 @@ static int active(const onk_ctx *ctx, uint64_t c)
 
 static void pass_through(onk_ctx *ctx)
 {
-    memcpy(ONK_PORT(ctx, fault_PORT_x_out, double), ONK_PORT(ctx, fault_PORT_x_in, double),
-           ctx->port_len[fault_PORT_x_out] * sizeof(double));
+    memcpy(fault_x_out(ctx), fault_x_in(ctx), fault_x_out_len(ctx) * sizeof(double));
 }
 
 int fault_init(onk_ctx *ctx)
@@ -92,9 +92,9 @@ int fault_init(onk_ctx *ctx)
         return onk_fail(ctx, "fault injected: Init fails (kind init)");
     if (kind == F_HANG_INIT)
         hang_forever();
-    if ((uint32_t)onk_mod(ctx, fault_MOD_elem, 0) >= ctx->port_len[fault_PORT_x_out])
+    if ((uint32_t)onk_mod(ctx, fault_MOD_elem, 0) >= fault_x_out_len(ctx))
         return onk_fail(ctx, "elem %g is outside x_out (%u elements)", onk_mod(ctx, fault_MOD_elem, 0),
-                        ctx->port_len[fault_PORT_x_out]);
+                        fault_x_out_len(ctx));
     fault_state *s = calloc(1, sizeof *s);
     if (!s) return onk_fail(ctx, "out of memory");
     s->kind = kind;
@@ -114,7 +114,7 @@ int fault_cycle(onk_ctx *ctx)
     uint64_t c = s->cycles++;
     pass_through(ctx);
     if (!active(ctx, c)) return ONK_OK;
-    double *x = ONK_PORT(ctx, fault_PORT_x_out, double);
+    double *x = fault_x_out(ctx);
     uint32_t e = (uint32_t)onk_mod(ctx, fault_MOD_elem, 0);
     switch (s->kind) {
     case F_CYCLE:

@@ -13,14 +13,14 @@
 
 int fk_init(onk_ctx *ctx)
 {
-    const double *kin = ONK_PORT(ctx, fk_PORT_kin, double);
-    int ndof = ONK_PORT(ctx, fk_PORT_NDOF, int32_t)[0];
+    const double *kin = fk_kin(ctx);
+    int ndof = fk_NDOF(ctx)[0];
     char err[ONK_ERRMSG_MAX];
-    if (onk_kin_check(kin, ctx->port_len[fk_PORT_kin], ndof, err, sizeof err) < 0)
+    if (onk_kin_check(kin, fk_kin_len(ctx), ndof, err, sizeof err) < 0)
         return onk_fail(ctx, "%s", err);
-    if ((uint32_t)(3 * ndof) > ctx->port_len[fk_PORT_J])
-        return onk_fail(ctx, "J holds %u values, 3 x %d are needed", ctx->port_len[fk_PORT_J], ndof);
-    ONK_PORT(ctx, fk_PORT_NJAC, int32_t)[0] = 3 * ndof;
+    if ((uint32_t)(3 * ndof) > fk_J_len(ctx))
+        return onk_fail(ctx, "J holds %u values, 3 x %d are needed", fk_J_len(ctx), ndof);
+    fk_NJAC(ctx)[0] = 3 * ndof;
     return ONK_OK;
 }
 
@@ -29,9 +29,8 @@ int fk_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
 int fk_cycle(onk_ctx *ctx)
 {
     onk::Pose tool;
-    onk::forward_kinematics(ONK_PORT(ctx, fk_PORT_kin, double), ONK_PORT(ctx, fk_PORT_q, double), nullptr, &tool,
-                            ONK_PORT(ctx, fk_PORT_J, double));
-    double *x = ONK_PORT(ctx, fk_PORT_x_ee, double);
+    onk::forward_kinematics(fk_kin(ctx), fk_q(ctx), nullptr, &tool, fk_J(ctx));
+    double *x = fk_x_ee(ctx);
     for (int i = 0; i < 3; i++) x[i] = tool.p[i];
     return ONK_OK;
 }

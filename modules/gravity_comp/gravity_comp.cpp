@@ -18,10 +18,10 @@
 
 int gravity_comp_init(onk_ctx *ctx)
 {
-    const double *kin = ONK_PORT(ctx, gravity_comp_PORT_kin, double);
-    int ndof = ONK_PORT(ctx, gravity_comp_PORT_NDOF, int32_t)[0];
+    const double *kin = gravity_comp_kin(ctx);
+    int ndof = gravity_comp_NDOF(ctx)[0];
     char err[ONK_ERRMSG_MAX];
-    if (onk_kin_check(kin, ctx->port_len[gravity_comp_PORT_kin], ndof, err, sizeof err) < 0)
+    if (onk_kin_check(kin, gravity_comp_kin_len(ctx), ndof, err, sizeof err) < 0)
         return onk_fail(ctx, "%s", err);
     try {
         ctx->state = new onk::SimbodyArm(kin);
@@ -36,13 +36,13 @@ int gravity_comp_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
 int gravity_comp_cycle(onk_ctx *ctx)
 {
     onk::SimbodyArm *arm = static_cast<onk::SimbodyArm *>(ctx->state);
-    const double *q = ONK_PORT(ctx, gravity_comp_PORT_q, double);
+    const double *q = gravity_comp_q(ctx);
     /* Simbody throws on a non-finite configuration; an exception must never
      * cross this C interface, so refuse the input here and catch the rest. */
     for (int j = 0; j < arm->ndof(); j++)
         if (!std::isfinite(q[j])) return onk_fail(ctx, "q[%d] is not finite (%g): no gravity torque", j, q[j]);
     try {
-        arm->gravity(q, ONK_PORT(ctx, gravity_comp_PORT_tau_g, double));
+        arm->gravity(q, gravity_comp_tau_g(ctx));
     } catch (const std::exception &e) {
         return onk_fail(ctx, "Simbody: %s", e.what());
     }

@@ -5,7 +5,7 @@
  * On     captures the measured q (copied in before On) as the hold pose.
  * Cycle  q_ref = hold pose, qd_ref = 0.
  *
- * Port indices come from the generated joint_hold.ports.h.
+ * The typed port accessors come from the generated joint_hold.ports.h.
  */
 #include "joint_hold.ports.h"
 
@@ -18,9 +18,9 @@ typedef struct {
 
 int joint_hold_init(onk_ctx *ctx)
 {
-    uint32_t n = ctx->port_len[joint_hold_PORT_q];
-    if ((uint32_t)ONK_PORT(ctx, joint_hold_PORT_NDOF, int32_t)[0] != n)
-        return onk_fail(ctx, "NDOF=%d but q has %u elements", ONK_PORT(ctx, joint_hold_PORT_NDOF, int32_t)[0], n);
+    uint32_t n = joint_hold_q_len(ctx);
+    if ((uint32_t)joint_hold_NDOF(ctx)[0] != n)
+        return onk_fail(ctx, "NDOF=%d but q has %u elements", joint_hold_NDOF(ctx)[0], n);
     hold_state *s = calloc(1, sizeof *s);
     if (!s) return onk_fail(ctx, "out of memory");
     ctx->state = s;
@@ -33,7 +33,7 @@ int joint_hold_init(onk_ctx *ctx)
 int joint_hold_on(onk_ctx *ctx)
 {
     hold_state *s = ctx->state;
-    const double *q = ONK_PORT(ctx, joint_hold_PORT_q, double);
+    const double *q = joint_hold_q(ctx);
     for (uint32_t j = 0; j < s->ndof; j++)
         s->pose[j] = q[j];
     return ONK_OK;
@@ -42,8 +42,8 @@ int joint_hold_on(onk_ctx *ctx)
 int joint_hold_cycle(onk_ctx *ctx)
 {
     hold_state *s = ctx->state;
-    double *q_ref = ONK_PORT(ctx, joint_hold_PORT_q_ref, double);
-    double *qd_ref = ONK_PORT(ctx, joint_hold_PORT_qd_ref, double);
+    double *q_ref = joint_hold_q_ref(ctx);
+    double *qd_ref = joint_hold_qd_ref(ctx);
     for (uint32_t j = 0; j < s->ndof; j++) {
         q_ref[j] = s->pose[j];
         qd_ref[j] = 0.0;

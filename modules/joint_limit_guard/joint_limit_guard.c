@@ -12,10 +12,10 @@
 
 int joint_limit_guard_init(onk_ctx *ctx)
 {
-    uint32_t n = ctx->port_len[joint_limit_guard_PORT_q_ref];
-    if ((uint32_t)ONK_PORT(ctx, joint_limit_guard_PORT_NDOF, int32_t)[0] != n)
+    uint32_t n = joint_limit_guard_q_ref_len(ctx);
+    if ((uint32_t)joint_limit_guard_NDOF(ctx)[0] != n)
         return onk_fail(ctx, "NDOF=%d but q_ref has %u elements",
-                        ONK_PORT(ctx, joint_limit_guard_PORT_NDOF, int32_t)[0], n);
+                        joint_limit_guard_NDOF(ctx)[0], n);
     return ONK_OK;
 }
 
@@ -23,15 +23,15 @@ int joint_limit_guard_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
 
 int joint_limit_guard_cycle(onk_ctx *ctx)
 {
-    const double *q_min = ONK_PORT(ctx, joint_limit_guard_PORT_q_min, double);
-    const double *q_max = ONK_PORT(ctx, joint_limit_guard_PORT_q_max, double);
-    const double *q_cmd = ONK_PORT(ctx, joint_limit_guard_PORT_q_cmd, double);
-    const double *qd_cmd = ONK_PORT(ctx, joint_limit_guard_PORT_qd_cmd, double);
-    double *q_ref = ONK_PORT(ctx, joint_limit_guard_PORT_q_ref, double);
-    double *qd_ref = ONK_PORT(ctx, joint_limit_guard_PORT_qd_ref, double);
+    const double *q_min = joint_limit_guard_q_min(ctx);
+    const double *q_max = joint_limit_guard_q_max(ctx);
+    const double *q_cmd = joint_limit_guard_q_cmd(ctx);
+    const double *qd_cmd = joint_limit_guard_qd_cmd(ctx);
+    double *q_ref = joint_limit_guard_q_ref(ctx);
+    double *qd_ref = joint_limit_guard_qd_ref(ctx);
     double margin = onk_mod(ctx, joint_limit_guard_MOD_margin, 0);
     uint8_t active = 0;
-    for (uint32_t j = 0; j < ctx->port_len[joint_limit_guard_PORT_q_ref]; j++) {
+    for (uint32_t j = 0; j < joint_limit_guard_q_ref_len(ctx); j++) {
         double lo = q_min[j] + margin, hi = q_max[j] - margin;
         if (lo > hi) lo = hi = 0.5 * (q_min[j] + q_max[j]);
         q_ref[j] = q_cmd[j];
@@ -46,7 +46,7 @@ int joint_limit_guard_cycle(onk_ctx *ctx)
             active = 1;
         }
     }
-    ONK_PORT(ctx, joint_limit_guard_PORT_limit_active, uint8_t)[0] = active;
+    joint_limit_guard_limit_active(ctx)[0] = active;
     return ONK_OK;
 }
 

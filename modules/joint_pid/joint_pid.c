@@ -16,7 +16,8 @@
  * the torque the integral already gives stays, and only its growth rate
  * changes (ki = 0 holds it; the next On resets it).
  *
- * Port and modifier indices come from the generated joint_pid.ports.h.
+ * The typed port accessors and the modifier indices come from the
+ * generated joint_pid.ports.h.
  */
 #include "joint_pid.ports.h"
 
@@ -37,9 +38,9 @@ static double gain(const onk_ctx *ctx, uint32_t i, uint32_t j)
 
 int joint_pid_init(onk_ctx *ctx)
 {
-    uint32_t n = ctx->port_len[joint_pid_PORT_q];
-    if ((uint32_t)ONK_PORT(ctx, joint_pid_PORT_NDOF, int32_t)[0] != n)
-        return onk_fail(ctx, "NDOF=%d but q has %u elements", ONK_PORT(ctx, joint_pid_PORT_NDOF, int32_t)[0], n);
+    uint32_t n = joint_pid_q_len(ctx);
+    if ((uint32_t)joint_pid_NDOF(ctx)[0] != n)
+        return onk_fail(ctx, "NDOF=%d but q has %u elements", joint_pid_NDOF(ctx)[0], n);
     pid_state *s = calloc(1, sizeof *s);
     if (!s) return onk_fail(ctx, "out of memory");
     ctx->state = s;
@@ -59,11 +60,11 @@ int joint_pid_on(onk_ctx *ctx)
 int joint_pid_cycle(onk_ctx *ctx)
 {
     pid_state *s = ctx->state;
-    const double *q = ONK_PORT(ctx, joint_pid_PORT_q, double);
-    const double *qd = ONK_PORT(ctx, joint_pid_PORT_qd, double);
-    const double *q_ref = ONK_PORT(ctx, joint_pid_PORT_q_ref, double);
-    const double *qd_ref = ONK_PORT(ctx, joint_pid_PORT_qd_ref, double);
-    double *tau = ONK_PORT(ctx, joint_pid_PORT_tau, double);
+    const double *q = joint_pid_q(ctx);
+    const double *qd = joint_pid_qd(ctx);
+    const double *q_ref = joint_pid_q_ref(ctx);
+    const double *qd_ref = joint_pid_qd_ref(ctx);
+    double *tau = joint_pid_tau(ctx);
     double err_max = 0.0, dt = ctx->dt_s;
 
     for (uint32_t j = 0; j < s->ndof; j++) {
@@ -80,7 +81,7 @@ int joint_pid_cycle(onk_ctx *ctx)
         tau[j] = u;
         if (fabs(e) > err_max || isnan(e)) err_max = fabs(e); /* a NaN error shows as NaN */
     }
-    ONK_PORT(ctx, joint_pid_PORT_q_err, double)[0] = err_max;
+    joint_pid_q_err(ctx)[0] = err_max;
     return ONK_OK;
 }
 

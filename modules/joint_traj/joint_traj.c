@@ -14,7 +14,8 @@
  * Off    clears traj_done: the flag describes the running move, and a stale
  *        true must not end the next job before this task has cycled.
  *
- * Port and modifier indices come from the generated joint_traj.ports.h.
+ * The typed port accessors and the modifier indices come from the
+ * generated joint_traj.ports.h.
  */
 #include "joint_traj.ports.h"
 
@@ -32,9 +33,9 @@ typedef struct {
 
 int joint_traj_init(onk_ctx *ctx)
 {
-    uint32_t n = ctx->port_len[joint_traj_PORT_q];
-    if ((uint32_t)ONK_PORT(ctx, joint_traj_PORT_NDOF, int32_t)[0] != n)
-        return onk_fail(ctx, "NDOF=%d but q has %u elements", ONK_PORT(ctx, joint_traj_PORT_NDOF, int32_t)[0], n);
+    uint32_t n = joint_traj_q_len(ctx);
+    if ((uint32_t)joint_traj_NDOF(ctx)[0] != n)
+        return onk_fail(ctx, "NDOF=%d but q has %u elements", joint_traj_NDOF(ctx)[0], n);
     traj_state *s = calloc(1, sizeof *s);
     if (!s) return onk_fail(ctx, "out of memory");
     ctx->state = s;
@@ -48,9 +49,9 @@ int joint_traj_init(onk_ctx *ctx)
 int joint_traj_on(onk_ctx *ctx)
 {
     traj_state *s = ctx->state;
-    const double *q = ONK_PORT(ctx, joint_traj_PORT_q, double);
-    const double *q_min = ONK_PORT(ctx, joint_traj_PORT_q_min, double);
-    const double *q_max = ONK_PORT(ctx, joint_traj_PORT_q_max, double);
+    const double *q = joint_traj_q(ctx);
+    const double *q_min = joint_traj_q_min(ctx);
+    const double *q_max = joint_traj_q_max(ctx);
     uint32_t glen = ctx->mod_len[joint_traj_MOD_goal];
     if (glen != 1 && glen != s->ndof)
         return onk_fail(ctx, "goal has %u values, the arm has %u joints", glen, s->ndof);
@@ -71,8 +72,8 @@ int joint_traj_on(onk_ctx *ctx)
 int joint_traj_cycle(onk_ctx *ctx)
 {
     traj_state *s = ctx->state;
-    double *q_ref = ONK_PORT(ctx, joint_traj_PORT_q_ref, double);
-    double *qd_ref = ONK_PORT(ctx, joint_traj_PORT_qd_ref, double);
+    double *q_ref = joint_traj_q_ref(ctx);
+    double *qd_ref = joint_traj_qd_ref(ctx);
 
     double sn = (ctx->time_s - s->t0 + JOINT_TRAJ_TIME_SLACK) / s->duration;
     sn = sn < 0 ? 0 : sn > 1 ? 1 : sn;
@@ -83,13 +84,13 @@ int joint_traj_cycle(onk_ctx *ctx)
         q_ref[j] = s->start[j] + s->delta[j] * b;
         qd_ref[j] = s->delta[j] * db;
     }
-    ONK_PORT(ctx, joint_traj_PORT_traj_done, uint8_t)[0] = sn >= 1.0;
+    joint_traj_traj_done(ctx)[0] = sn >= 1.0;
     return ONK_OK;
 }
 
 int joint_traj_off(onk_ctx *ctx)
 {
-    ONK_PORT(ctx, joint_traj_PORT_traj_done, uint8_t)[0] = 0;
+    joint_traj_traj_done(ctx)[0] = 0;
     return ONK_OK;
 }
 

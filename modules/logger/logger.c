@@ -12,15 +12,16 @@
  *        (the runtime's log thread writes it).
  * Kill   closes the log: every row written, the metadata completed.
  *
- * Port and modifier indices come from the generated logger.ports.h.
+ * The typed port accessors and the modifier indices come from the
+ * generated logger.ports.h.
  */
 #include "logger.ports.h"
 
 int logger_init(onk_ctx *ctx)
 {
-    uint32_t n = ctx->port_len[logger_PORT_q];
-    if ((uint32_t)ONK_PORT(ctx, logger_PORT_NDOF, int32_t)[0] != n)
-        return onk_fail(ctx, "NDOF=%d but q has %u elements", ONK_PORT(ctx, logger_PORT_NDOF, int32_t)[0], n);
+    uint32_t n = logger_q_len(ctx);
+    if ((uint32_t)logger_NDOF(ctx)[0] != n)
+        return onk_fail(ctx, "NDOF=%d but q has %u elements", logger_NDOF(ctx)[0], n);
     const char *name = onk_mod_str(ctx, logger_MOD_file);
     if (!name[0]) return onk_fail(ctx, "modifier 'file' is empty: give the CSV file name");
     ctx->state = onk_log_open_inputs(ctx, name);

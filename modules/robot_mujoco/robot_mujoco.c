@@ -54,7 +54,8 @@
  * this module must not be initialized concurrently (the runtime is single
  * threaded today).
  *
- * Port and modifier indices come from the generated robot_mujoco.ports.h.
+ * The typed port accessors and the modifier indices come from the
+ * generated robot_mujoco.ports.h.
  */
 #define _POSIX_C_SOURCE 200809L /* nanosleep, for the render thread (onika_mj_render.h) */
 #include "robot_mujoco.ports.h"
@@ -229,8 +230,8 @@ static int is_urdf(const char *file)
  * model's.  Any other model gets a table with no joints. */
 static int write_kin(onk_ctx *ctx, robot_state *s, const char *file, const double *q_min, const double *q_max)
 {
-    double *kin = ONK_PORT(ctx, robot_mujoco_PORT_kin, double);
-    uint32_t cap = ctx->port_len[robot_mujoco_PORT_kin], len = 0;
+    double *kin = robot_mujoco_kin(ctx);
+    uint32_t cap = robot_mujoco_kin_len(ctx), len = 0;
     if (cap < ONK_KIN_SIZE(0))
         return onk_fail(ctx, "kin holds %u values, at least %d are needed", cap, ONK_KIN_SIZE(0));
     if (!is_urdf(file) || s->actuated) {
@@ -261,7 +262,7 @@ static int write_kin(onk_ctx *ctx, robot_state *s, const char *file, const doubl
     }
     for (int i = 0; i < 3; i++)
         kin[2 + i] = s->m->opt.gravity[i];
-    ONK_PORT(ctx, robot_mujoco_PORT_NKIN, int32_t)[0] = (int32_t)len;
+    robot_mujoco_NKIN(ctx)[0] = (int32_t)len;
     return ONK_OK;
 }
 
@@ -327,9 +328,9 @@ int robot_mujoco_init(onk_ctx *ctx)
     mj_forward(s->m, s->d); /* qpos = qpos0; derived quantities (qfrc_bias) */
 
     /* Out-consts and the initial pose (q is out-both: copied out after Init). */
-    ONK_PORT(ctx, robot_mujoco_PORT_NDOF, int32_t)[0] = (int32_t)s->ndof;
-    double *q_min = ONK_PORT(ctx, robot_mujoco_PORT_q_min, double);
-    double *q_max = ONK_PORT(ctx, robot_mujoco_PORT_q_max, double);
+    robot_mujoco_NDOF(ctx)[0] = (int32_t)s->ndof;
+    double *q_min = robot_mujoco_q_min(ctx);
+    double *q_max = robot_mujoco_q_max(ctx);
     for (uint32_t j = 0; j < s->ndof; j++) {
         int jnt = s->jnt[j];
         if (s->m->jnt_limited[jnt]) {
@@ -349,7 +350,7 @@ int robot_mujoco_init(onk_ctx *ctx)
     int named = onk_name_elements(ctx, robot_mujoco_PORT_NDOF, names, s->ndof);
     free(names);
     if (named != ONK_OK) return ONK_ERR;
-    write_state(s, ONK_PORT(ctx, robot_mujoco_PORT_q, double), ONK_PORT(ctx, robot_mujoco_PORT_qd, double));
+    write_state(s, robot_mujoco_q(ctx), robot_mujoco_qd(ctx));
     /* --render: the render thread, its context made before the first Cycle */
     return onika_render_start(ctx, s->m, &s->render);
 }
@@ -374,9 +375,9 @@ int robot_mujoco_cycle(onk_ctx *ctx)
 
 static int cycle(onk_ctx *ctx, robot_state *s)
 {
-    const double *tau = ONK_PORT(ctx, robot_mujoco_PORT_tau, double);
-    double *q = ONK_PORT(ctx, robot_mujoco_PORT_q, double);
-    double *qd = ONK_PORT(ctx, robot_mujoco_PORT_qd, double);
+    const double *tau = robot_mujoco_tau(ctx);
+    double *q = robot_mujoco_q(ctx);
+    double *qd = robot_mujoco_qd(ctx);
 
     /* Reconfiguration in progress: ignore tau, hold still. */
     if (onk_reconfiguring(ctx)) {
@@ -408,8 +409,8 @@ static int cycle(onk_ctx *ctx, robot_state *s)
     write_state(s, q, qd);
     /* what MuJoCo does silently: a reset after a bad state, a joint far beyond its limits */
     if (onika_mj_check_resets(ctx, &s->watch, s->d) != ONK_OK) return ONK_ERR;
-    const double *q_min = ONK_PORT(ctx, robot_mujoco_PORT_q_min, double);
-    const double *q_max = ONK_PORT(ctx, robot_mujoco_PORT_q_max, double);
+    const double *q_min = robot_mujoco_q_min(ctx);
+    const double *q_max = robot_mujoco_q_max(ctx);
     for (uint32_t j = 0; j < s->ndof; j++)
         if (onika_mj_check_limit(ctx, mj_id2name(s->m, mjOBJ_JOINT, s->jnt[j]), j, q[j], q_min[j], q_max[j],
                                  ROBOT_MUJOCO_UNLIMITED) != ONK_OK)

@@ -42,13 +42,13 @@ int timer_cycle(onk_ctx *ctx)
 {
     timer_state *s = ctx->state;
     double duration = onk_mod(ctx, timer_MOD_duration, 0);
-    ONK_PORT(ctx, timer_PORT_timer_done, uint8_t)[0] = ctx->time_s - s->t0 + TIMER_TIME_SLACK >= duration;
+    timer_timer_done(ctx)[0] = ctx->time_s - s->t0 + TIMER_TIME_SLACK >= duration;
     return ONK_OK;
 }
 
 int timer_off(onk_ctx *ctx)
 {
-    ONK_PORT(ctx, timer_PORT_timer_done, uint8_t)[0] = 0;
+    timer_timer_done(ctx)[0] = 0;
     return ONK_OK;
 }
 

@@ -23,10 +23,10 @@ typedef struct {
 
 int torque_limit_guard_init(onk_ctx *ctx)
 {
-    const double *kin = ONK_PORT(ctx, torque_limit_guard_PORT_kin, double);
+    const double *kin = torque_limit_guard_kin(ctx);
     char err[ONK_ERRMSG_MAX];
-    int n = onk_kin_check(kin, ctx->port_len[torque_limit_guard_PORT_kin],
-                          ONK_PORT(ctx, torque_limit_guard_PORT_NDOF, int32_t)[0], err, sizeof err);
+    int n = onk_kin_check(kin, torque_limit_guard_kin_len(ctx),
+                          torque_limit_guard_NDOF(ctx)[0], err, sizeof err);
     if (n < 0) return onk_fail(ctx, "%s", err);
     guard_state *s = calloc(1, sizeof *s);
     if (!s) return onk_fail(ctx, "out of memory");
@@ -42,8 +42,8 @@ int torque_limit_guard_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
 int torque_limit_guard_cycle(onk_ctx *ctx)
 {
     guard_state *s = ctx->state;
-    const double *cmd = ONK_PORT(ctx, torque_limit_guard_PORT_tau_cmd, double);
-    double *tau = ONK_PORT(ctx, torque_limit_guard_PORT_tau, double);
+    const double *cmd = torque_limit_guard_tau_cmd(ctx);
+    double *tau = torque_limit_guard_tau(ctx);
     double scale = onk_mod(ctx, torque_limit_guard_MOD_scale, 0);
     uint8_t sat = 0;
     for (uint32_t j = 0; j < s->ndof; j++) {
@@ -58,7 +58,7 @@ int torque_limit_guard_cycle(onk_ctx *ctx)
         }
         tau[j] = u;
     }
-    ONK_PORT(ctx, torque_limit_guard_PORT_tau_saturated, uint8_t)[0] = sat;
+    torque_limit_guard_tau_saturated(ctx)[0] = sat;
     return ONK_OK;
 }
 

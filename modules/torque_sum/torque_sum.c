@@ -10,9 +10,9 @@
 
 int torque_sum_init(onk_ctx *ctx)
 {
-    uint32_t n = ctx->port_len[torque_sum_PORT_tau];
-    if ((uint32_t)ONK_PORT(ctx, torque_sum_PORT_NDOF, int32_t)[0] != n)
-        return onk_fail(ctx, "NDOF=%d but tau has %u elements", ONK_PORT(ctx, torque_sum_PORT_NDOF, int32_t)[0], n);
+    uint32_t n = torque_sum_tau_len(ctx);
+    if ((uint32_t)torque_sum_NDOF(ctx)[0] != n)
+        return onk_fail(ctx, "NDOF=%d but tau has %u elements", torque_sum_NDOF(ctx)[0], n);
     return ONK_OK;
 }
 
@@ -20,10 +20,10 @@ int torque_sum_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
 
 int torque_sum_cycle(onk_ctx *ctx)
 {
-    const double *a = ONK_PORT(ctx, torque_sum_PORT_tau_a, double);
-    const double *b = ONK_PORT(ctx, torque_sum_PORT_tau_b, double);
-    double *tau = ONK_PORT(ctx, torque_sum_PORT_tau, double);
-    for (uint32_t j = 0; j < ctx->port_len[torque_sum_PORT_tau]; j++)
+    const double *a = torque_sum_tau_a(ctx);
+    const double *b = torque_sum_tau_b(ctx);
+    double *tau = torque_sum_tau(ctx);
+    for (uint32_t j = 0; j < torque_sum_tau_len(ctx); j++)
         tau[j] = a[j] + b[j];
     return ONK_OK;
 }

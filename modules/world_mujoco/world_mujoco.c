@@ -33,7 +33,8 @@
  * loader (which keeps global state) is safe; Cycle touches only this task's
  * mjModel/mjData.
  *
- * Port and modifier indices come from the generated world_mujoco.ports.h.
+ * The typed port accessors and the modifier indices come from the
+ * generated world_mujoco.ports.h.
  */
 #define _POSIX_C_SOURCE 200809L /* nanosleep, for the render thread (onika_mj_render.h) */
 #include "world_mujoco.ports.h"
@@ -58,18 +59,29 @@
 
 enum { ARM_LEFT = 0, ARM_RIGHT = 1, N_ARMS = 2 };
 
-/* The ports and modifier of one arm. */
+/* The ports and modifier of one arm: the typed accessors of its ports, and
+ * the indices where an index is what is asked for (port_len, the joint
+ * names' port, the modifier). */
 typedef struct {
     const char *name;
     int p_ndof, p_qmin, p_qmax, p_q, p_qd, p_tau, m_prefix;
+    int32_t *(*ndof)(onk_ctx *ctx);
+    double *(*q_min)(onk_ctx *ctx);
+    double *(*q_max)(onk_ctx *ctx);
+    double *(*q)(onk_ctx *ctx);
+    double *(*qd)(onk_ctx *ctx);
+    const double *(*tau)(const onk_ctx *ctx);
 } arm_ports;
 
 static const arm_ports ARM_PORTS[N_ARMS] = {
     { "left", world_mujoco_PORT_NDOF_left, world_mujoco_PORT_q_min_left, world_mujoco_PORT_q_max_left,
-      world_mujoco_PORT_q_left, world_mujoco_PORT_qd_left, world_mujoco_PORT_tau_left, world_mujoco_MOD_left_prefix },
+      world_mujoco_PORT_q_left, world_mujoco_PORT_qd_left, world_mujoco_PORT_tau_left, world_mujoco_MOD_left_prefix,
+      world_mujoco_NDOF_left, world_mujoco_q_min_left, world_mujoco_q_max_left, world_mujoco_q_left,
+      world_mujoco_qd_left, world_mujoco_tau_left },
     { "right", world_mujoco_PORT_NDOF_right, world_mujoco_PORT_q_min_right, world_mujoco_PORT_q_max_right,
       world_mujoco_PORT_q_right, world_mujoco_PORT_qd_right, world_mujoco_PORT_tau_right,
-      world_mujoco_MOD_right_prefix },
+      world_mujoco_MOD_right_prefix, world_mujoco_NDOF_right, world_mujoco_q_min_right, world_mujoco_q_max_right,
+      world_mujoco_q_right, world_mujoco_qd_right, world_mujoco_tau_right },
 };
 
 /* One arm: its joints, sized n. */
@@ -146,8 +158,8 @@ static void write_state(const world_state *w, onk_ctx *ctx)
 {
     for (int i = 0; i < N_ARMS; i++) {
         const arm_state *a = &w->arm[i];
-        double *q = ONK_PORT(ctx, ARM_PORTS[i].p_q, double);
-        double *qd = ONK_PORT(ctx, ARM_PORTS[i].p_qd, double);
+        double *q = ARM_PORTS[i].q(ctx);
+        double *qd = ARM_PORTS[i].qd(ctx);
         for (uint32_t k = 0; k < a->n; k++) {
             q[k] = w->d->qpos[a->qadr[k]];
             qd[k] = w->d->qvel[a->vadr[k]];
@@ -218,9 +230,9 @@ static int map_arm(onk_ctx *ctx, world_state *w, int i, const char *file)
         k++;
     }
     /* out-consts */
-    ONK_PORT(ctx, ARM_PORTS[i].p_ndof, int32_t)[0] = (int32_t)n;
-    double *q_min = ONK_PORT(ctx, ARM_PORTS[i].p_qmin, double);
-    double *q_max = ONK_PORT(ctx, ARM_PORTS[i].p_qmax, double);
+    ARM_PORTS[i].ndof(ctx)[0] = (int32_t)n;
+    double *q_min = ARM_PORTS[i].q_min(ctx);
+    double *q_max = ARM_PORTS[i].q_max(ctx);
     for (k = 0; k < n; k++) {
         int j = a->jnt[k];
         q_min[k] = m->jnt_limited[j] ? m->jnt_range[2 * j] : -WORLD_MUJOCO_UNLIMITED;
@@ -295,7 +307,7 @@ static int cycle(onk_ctx *ctx, world_state *w)
     int hold[N_ARMS];
     for (int i = 0; i < N_ARMS; i++) {
         arm_state *a = &w->arm[i];
-        const double *tau = ONK_PORT(ctx, ARM_PORTS[i].p_tau, double);
+        const double *tau = ARM_PORTS[i].tau(ctx);
         hold[i] = reconf;
         for (uint32_t k = 0; !hold[i] && k < a->n; k++)
             if (!isfinite(tau[k])) {
@@ -321,8 +333,8 @@ static int cycle(onk_ctx *ctx, world_state *w)
     if (onika_mj_check_resets(ctx, &w->watch, w->d) != ONK_OK) return ONK_ERR;
     for (int i = 0; i < N_ARMS; i++) {
         const arm_state *a = &w->arm[i];
-        const double *q = ONK_PORT(ctx, ARM_PORTS[i].p_q, double);
-        const double *lo = ONK_PORT(ctx, ARM_PORTS[i].p_qmin, double), *hi = ONK_PORT(ctx, ARM_PORTS[i].p_qmax, double);
+        const double *q = ARM_PORTS[i].q(ctx);
+        const double *lo = ARM_PORTS[i].q_min(ctx), *hi = ARM_PORTS[i].q_max(ctx);
         for (uint32_t k = 0; k < a->n; k++)
             if (onika_mj_check_limit(ctx, mj_id2name(w->m, mjOBJ_JOINT, a->jnt[k]), k, q[k], lo[k], hi[k],
                                      WORLD_MUJOCO_UNLIMITED) != ONK_OK)
