@@ -240,3 +240,12 @@ def test_onika_build_right_types_build_and_run(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     # out[j] = 2 feed[j] + n + flag = 2 j + 10 + 1
     assert "final out = [11, 13, 15]" in run.stdout + run.stderr, run.stdout + run.stderr
+
+
+def test_library_modules_use_the_accessors():
+    """The library shows the way: no module of modules/ reads a port with
+    ONK_PORT (the accessors say the type; ONK_PORT stays for user modules,
+    and the test modules under tests/ keep using it)."""
+    users = [str(p.relative_to(ROOT)) for ext in ("c", "cpp") for p in sorted((ROOT / "modules").glob(f"*/*.{ext}"))
+             if "ONK_PORT(" in p.read_text()]
+    assert not users, f"modules still using ONK_PORT: {users}"
