@@ -249,3 +249,23 @@ def test_library_modules_use_the_accessors():
     users = [str(p.relative_to(ROOT)) for ext in ("c", "cpp") for p in sorted((ROOT / "modules").glob(f"*/*.{ext}"))
              if "ONK_PORT(" in p.read_text()]
     assert not users, f"modules still using ONK_PORT: {users}"
+
+
+HAND_WRITTEN = {"fault": "modules/fault/fault.module.yaml",
+                "stamp_writer": "tests/parallel/modules/stamp_writer/stamp_writer.module.yaml",
+                "stamp_checker": "tests/parallel/modules/stamp_checker/stamp_checker.module.yaml"}
+
+
+@pytest.mark.parametrize("name", sorted(HAND_WRITTEN))
+def test_runtime_tests_hand_written_ports_headers_are_in_the_generated_form(name):
+    """runtime/tests/ports/NAME.ports.h (make -C runtime test builds these
+    modules without the compiler) is, after its own opening comment, what
+    module_header generates: accessors included."""
+    d = (ROOT / HAND_WRITTEN[name]).resolve()
+    ws = Workspace([d], env={}, cwd=ROOT)
+    m = ws.module_at(d)
+    assert m is not None, [x.message for x in ws.rep.items]
+    guard = f"#ifndef {name.upper()}_PORTS_H\n"
+    gen = module_header(m)
+    hand = (ROOT / "runtime" / "tests" / "ports" / f"{name}.ports.h").read_text()
+    assert hand[hand.index(guard):] == gen[gen.index(guard):]

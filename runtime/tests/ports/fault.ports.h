@@ -22,6 +22,7 @@ enum {
     fault_MOD_recover = 6, /* bool scalar */
     fault_N_MODS = 7
 };
+/* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
 #define fault_init onkm_fault_init
 #define fault_on onkm_fault_on
 #define fault_cycle onkm_fault_cycle
@@ -30,6 +31,17 @@ enum {
 #define fault_error onkm_fault_error
 #define fault_clear onkm_fault_clear
 ONK_MODULE_DECLARE(fault);
+/* the ports, typed: a pointer to the port's elements in the task's local table (to const
+ * for an input), a scalar's being element [0]; _len is the element count, fixed at creation */
+/* NDOF: in-const int32 scalar */
+static inline const int32_t *fault_NDOF(const onk_ctx *ctx) { return (const int32_t *)ctx->port[fault_PORT_NDOF]; }
+static inline uint32_t fault_NDOF_len(const onk_ctx *ctx) { return ctx->port_len[fault_PORT_NDOF]; }
+/* x_in: in-var double [NDOF] */
+static inline const double *fault_x_in(const onk_ctx *ctx) { return (const double *)ctx->port[fault_PORT_x_in]; }
+static inline uint32_t fault_x_in_len(const onk_ctx *ctx) { return ctx->port_len[fault_PORT_x_in]; }
+/* x_out: out-var double [NDOF] */
+static inline double *fault_x_out(onk_ctx *ctx) { return (double *)ctx->port[fault_PORT_x_out]; }
+static inline uint32_t fault_x_out_len(const onk_ctx *ctx) { return ctx->port_len[fault_PORT_x_out]; }
 #ifdef __cplusplus
 }
 #endif

@@ -13,6 +13,7 @@ enum {
 enum {
     stamp_writer_N_MODS = 0
 };
+/* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
 #define stamp_writer_init onkm_stamp_writer_init
 #define stamp_writer_on onkm_stamp_writer_on
 #define stamp_writer_cycle onkm_stamp_writer_cycle
@@ -21,6 +22,11 @@ enum {
 #define stamp_writer_error onkm_stamp_writer_error
 #define stamp_writer_clear onkm_stamp_writer_clear
 ONK_MODULE_DECLARE(stamp_writer);
+/* the ports, typed: a pointer to the port's elements in the task's local table (to const
+ * for an input), a scalar's being element [0]; _len is the element count, fixed at creation */
+/* stamp: out-var double [64] */
+static inline double *stamp_writer_stamp(onk_ctx *ctx) { return (double *)ctx->port[stamp_writer_PORT_stamp]; }
+static inline uint32_t stamp_writer_stamp_len(const onk_ctx *ctx) { return ctx->port_len[stamp_writer_PORT_stamp]; }
 #ifdef __cplusplus
 }
 #endif
