@@ -319,6 +319,17 @@ convert), or rename one of them to another variable. If the two are one
 unit spelled two ways (N*m and Nm), spell it alike. A port without a unit
 (a flag, a count, a generic module) agrees with any unit."""))
 
+_CODES.append(Code("W004", "port without a typed accessor", """
+The generated NAME.ports.h gives each port of module NAME two typed
+accessors, NAME_VAR(ctx) (a pointer to its elements, to const for an input)
+and NAME_VAR_len(ctx) (its element count). Where such a name is already
+another name of that header, the port gets none: a port called 'init' (or
+another routine: on, cycle, off, kill, error, clear), 'N_PORTS' or
+'N_MODS', 'PORT_x' or 'MOD_x' while x is a port or a modifier, or 'x_len'
+beside a port 'x'. The module still builds; its source reads that port
+with ONK_PORT(ctx, NAME_PORT_VAR, T), whose type nothing checks. Rename the
+port (its variable can keep its name in a job, with 'rename')."""))
+
 _CODES += [
     Code("E080", "incomplete application", """
 An application with gaps (objects missing after actions that need them) is a

@@ -13,6 +13,7 @@ from pathlib import Path
 import jinja2
 
 from . import __version__
+from .cnames import ROUTINES, port_accessors
 from .model import INPUTS, Module
 from .plan import C_TYPE, Plan
 
@@ -88,31 +89,11 @@ def program_c(plan: Plan) -> str:
         del env.filters["task_name"]
 
 
-ROUTINES = ("init", "on", "cycle", "off", "kill", "error", "clear")   # seed 3.4, in onk_module's order
-
 # The C element type of a port as the module sees it in the local table:
 # the runtime's onk_type (onika.h, "Element type of a state variable"),
 # whose bool is one byte, 0 or 1 (uint8_t, not C's bool).
 C_ELEMENT = {"double": "double", "float": "float", "int32": "int32_t", "int64": "int64_t",
              "uint32": "uint32_t", "bool": "uint8_t"}
-
-
-def port_accessors(m: Module) -> list[tuple[str, str, str]]:
-    """(port var, accessor name, length accessor name) for each port, or
-    None for a name that would collide with another name of NAME.ports.h
-    (a port called 'init' or 'N_PORTS', 'PORT_x' or 'MOD_x' when x is a
-    port or a modifier, 'x_len' beside a port 'x'): that port has no
-    accessor (or no length accessor) and is read with ONK_PORT."""
-    taken = {f"{m.name}_PORT_{p.var}" for p in m.ports} | {f"{m.name}_MOD_{mod.name}" for mod in m.modifiers}
-    taken |= {f"{m.name}_N_PORTS", f"{m.name}_N_MODS"} | {f"{m.name}_{r}" for r in ROUTINES}
-    access = [f"{m.name}_{p.var}" for p in m.ports]
-    length = [f"{m.name}_{p.var}_len" for p in m.ports]
-    out = []
-    for p, a, n in zip(m.ports, access, length):
-        clash_a = a in taken or a in length
-        clash_n = n in taken or n in access
-        out.append((p.var, None if clash_a else a, None if clash_n else n))
-    return out
 
 
 def module_header(m: Module) -> str:

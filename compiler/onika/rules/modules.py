@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 
 from .. import search
+from ..cnames import port_accessors
 from ..diagnostics import Note, Reporter
 from ..model import INPUTS, Module, ObjectType
 from .values import range_problem, type_problem
@@ -164,8 +165,21 @@ def sources_placed(m: Module, rep: Reporter) -> None:
         rep.error(code, pos, message, help=help)
 
 
+def port_accessor_names(m: Module, rep: Reporter) -> None:
+    """W004: each port gets its typed accessors in NAME.ports.h, NAME_VAR(ctx)
+    and NAME_VAR_len(ctx), unless a name is taken there already (a routine,
+    an enum constant, another port's accessor): that port has none."""
+    for p, (var, access, length) in zip(m.ports, port_accessors(m)):
+        missing = [n for n, got in ((f"{m.name}_{var}", access), (f"{m.name}_{var}_len", length)) if got is None]
+        if missing:
+            rep.warning("W004", p.pos, f"port '{var}' of module '{m.name}' gets no typed accessor "
+                        f"{' or '.join(missing)}: the name is taken in {m.name}.ports.h",
+                        help=f"rename the port (a job's 'rename' can keep its variable's name); until then "
+                             f"the source reads it with ONK_PORT(ctx, {m.name}_PORT_{var}, T), unchecked")
+
+
 MODULE_RULES = (module_name, unique_ports, unique_modifiers, modifier_declarations, live_modifiers, timing,
-                sources_placed)
+                sources_placed, port_accessor_names)
 
 
 def object_types(types: tuple[ObjectType, ...], rep: Reporter) -> None:
