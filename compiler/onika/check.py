@@ -14,7 +14,7 @@ import stat
 from pathlib import Path
 from typing import Optional, Union
 
-from . import documents, schema
+from . import documents, robot_model, schema
 from .diagnostics import Note, Pos, Reporter, short_path, suggest
 from .model import AppDecl, Application, Gap, Job, JobDecl, Module, ObjectType
 from .rules import apps as app_rules
@@ -59,6 +59,9 @@ class Workspace:
         self._jobs: dict[Path, Optional[Job]] = {}
         self._apps: dict[Path, Optional[Application]] = {}
         self._real: dict[Path, Path] = {}
+        self._env = env
+        self._models: dict[str, Optional[robot_model.RobotModel]] = {}
+        self._model_lines: dict[str, list[str]] = {}
         self.project_file = find_project_file(inputs[0] if inputs else self.cwd)
         project_dirs = self._project_dirs()
         env_dirs = []
@@ -96,7 +99,32 @@ class Workspace:
 
     def line(self, shown: str, n: int) -> Optional[str]:
         src = self._shown.get(shown)
+        if src is None and shown in self._model_lines:
+            lines = self._model_lines[shown]
+            return lines[n - 1] if 0 < n <= len(lines) else None
         return src.line(n) if src else None
+
+    def model(self, path: str, fmt: str, at: Pos) -> Optional[robot_model.RobotModel]:
+        """The robot model in this file (a path modifier with 'format'), read
+        once per workspace; its problems (E150-E159) are reported at their
+        place in the file, with a note at the setting that names it (the
+        first one met)."""
+        if path in self._models:
+            return self._models[path]
+        model, problems = robot_model.read_model(path, self._env)
+        shown = self.shown(Path(path))
+        if problems:
+            try:
+                with open(path, encoding="utf-8", errors="replace") as f:
+                    self._model_lines[shown] = f.read().splitlines()
+            except OSError:
+                pass
+        for pr in problems:
+            notes = [Note(Pos(shown, line, col), text) for line, col, text in pr.notes]
+            notes.append(Note(at, f"the {fmt.upper()} model is named here"))
+            self.rep.error(pr.code, Pos(shown, pr.line, pr.col), pr.message, notes=notes, help=pr.help)
+        self._models[path] = model
+        return model
 
     def _project_dirs(self) -> list[Path]:
         if self.project_file is None:
@@ -289,7 +317,7 @@ class Workspace:
             if loaded.kind not in (None, "job"):
                 self._wrong_kind(loaded, "job")
             return None
-        self._jobs[path] = job_rules.check_job(loaded.decl, self.module, self.rep)
+        self._jobs[path] = job_rules.check_job(loaded.decl, self.module, self.rep, self.model)
         return self._jobs[path]
 
     def job(self, name: str, pos: Optional[Pos]) -> Optional[Job]:
@@ -348,7 +376,8 @@ class Workspace:
                 if p is not None and self.real_path(p) not in self._apps:
                     enter(self.real_path(p))
                 continue
-            self._apps[f.path] = app_rules.check_app(f.decl, self.job, self.object_type, nested, self.rep)
+            self._apps[f.path] = app_rules.check_app(f.decl, self.job, self.object_type, nested, self.rep,
+                                                           self.model)
             frames.pop()
             if on_stack.get(f.decl.name) == len(frames):
                 del on_stack[f.decl.name]

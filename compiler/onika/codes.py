@@ -445,6 +445,87 @@ onika), one that holds documents or C sources that it did not write, or a
 file it would write that it did not write (or that was changed since, or
 was replaced by a link). So a build never writes over a file that it did
 not generate. Give -o a new or empty folder, or move the file away.""", "build"),
+    # --- the robot model, read at check time (robot_model.py) --------------
+    Code("E150", "robot model file cannot be read", """
+A path modifier with 'format: urdf' (robot_mujoco's 'model') names a file
+that onika check reads as the program will at start-up, and this one cannot
+be read: it is not well-formed XML (the position is where lxml's parser gave
+up), its root element is neither <robot> (a URDF) nor <mujoco> (an MJCF
+model, which is only checked to be well-formed), or yourdfpy cannot read a
+value in it (a number that is not one). urdfdom and MuJoCo would refuse it
+at start-up. Fix the file; the note shows the setting that names it."""),
+    Code("E151", "joint names a link that does not exist", """
+A joint's <parent link> or <child link> names a link the URDF does not
+define (reported at the link name). urdfdom refuses such a file. Fix the
+name, or add the <link>."""),
+    Code("E152", "links and joints do not form a tree", """
+A URDF describes a tree: one root link (the base), every other link the
+child of exactly one joint, each name used once. Reported at the second
+of two links or joints with one name, at a link that is the child of two
+joints, at a second root link, or at a link on a loop of joints. urdfdom
+refuses these. Connect every link to the base (a 'fixed' joint for a rigid
+attachment) and give each element its own name."""),
+    Code("E153", "branch in the kinematic chain", """
+A link has several child joints. robot_mujoco drives the joints of one
+serial chain, in order from the base to the tool: its kinematic table
+(modules/common/onika_kin.h), from which fk, dls_ik, gravity_comp and
+computed_torque build their models, holds one chain, and the program
+refuses a branch at start-up. Reported at the second child joint. Describe
+one arm per URDF (two arms: two robots, or one MJCF world with
+world_mujoco)."""),
+    Code("E154", "floating or planar joint", """
+A joint is 'floating' (six degrees of freedom) or 'planar' (three).
+robot_mujoco drives one-axis joints only (revolute, continuous, prismatic),
+one torque per joint, and the program refuses the others at start-up.
+Reported at the joint's type. Use 'fixed' for a base welded to the world,
+or one-axis joints in series."""),
+    Code("E155", "zero joint axis", """
+A moving joint's <axis xyz> is the zero vector (or not finite): the joint
+moves about no direction, and the program refuses it at start-up.
+Reported at the axis value. Give a nonzero axis, such as xyz="0 0 1"."""),
+    Code("E156", "joint limits missing or inverted", """
+A revolute or prismatic joint has no <limit> (urdfdom refuses it; a joint
+without a range is 'continuous'), its <limit> lacks effort or velocity
+(urdfdom refuses it), or its lower limit is above its upper limit (the
+program refuses it at start-up). Reported at the joint, or at the limit's
+lower value. Give <limit lower upper effort velocity> with lower <= upper."""),
+    Code("E157", "moving link without mass", """
+A link moved by a joint (the child of a revolute, continuous or prismatic
+joint) has no <inertial>, no <mass>, or a mass that is not positive.
+MuJoCo refuses a moving body without mass, and the model-based modules
+divide by it; the program refuses it at start-up. Reported at the mass
+value, or at the link. Give the link an <inertial> with a positive mass
+and its inertia."""),
+    Code("E158", "mesh file not found", """
+A <mesh filename> of the URDF cannot be found where the program will look
+for it (modules/common/onika_mj_load.h): a relative name relative to the
+URDF's folder (subfolders as written, 'meshes/link0.stl'); 'file://PATH' at
+PATH; 'package://PKG/REST' as DIR/PKG/REST for each folder DIR of
+ROS_PACKAGE_PATH, then as REST in the URDF's folder and the one and two
+folders above it (a ROS package's urdf/ and meshes/). The message lists
+the places looked at. Put the mesh there, fix its name, or set
+ROS_PACKAGE_PATH (when checking and when running)."""),
+    Code("E159", "robot model without a moving joint", """
+The URDF has no revolute, continuous or prismatic joint: there is nothing
+for robot_mujoco to drive, and the program refuses it at start-up.
+Reported at <robot>. Give the robot at least one moving joint."""),
+    Code("E160", "length does not match the robot model", """
+A list whose length is a count the robot model gives (NDOF, written by a
+port 'from_model: joint_count', such as robot_mujoco's) has another number
+of values: an object after a job (a 'joint_position' of 3 values for a
+robot with 6 joints), or a modifier value set by a job or a subsystem.
+onika check reads the model (the URDF named by the robot task's model
+modifier, with the subsystem's 'set:' applied), so it knows the count; the
+program would refuse the value at start-up or when the object arrives.
+Reported at the value, with a note at the setting that names the model.
+Give one value per joint, in the model's joint order (the message lists
+them)."""),
+    Code("E161", "from_model port without its model", """
+A module descriptor's port says 'from_model: joint_count', but it is not a
+scalar integer out-const, or the module does not have exactly one path
+modifier with a 'format' (the model file the count comes from). Make the
+port 'type: int32, mode: out-const' without a shape, and give one modifier
+'type: path, format: urdf'."""),
 ]
 
 CODES: dict[str, Code] = {c.code: c for c in _CODES}

@@ -61,7 +61,9 @@ def check_file_name(kind: str, name_node: Node, path: str, rep: Reporter) -> Non
 def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
     ports = tuple(Port(var=p.get("var").value, type=p.get("type").value, shape=shape_of(p.get("shape")),
                        mode=p.get("mode").value, summary=_text(p.get("summary")), pos=p.get("var").pos,
-                       capacity=p.get("capacity").value if p.get("capacity") else None, unit=_text(p.get("unit")))
+                       capacity=p.get("capacity").value if p.get("capacity") else None, unit=_text(p.get("unit")),
+                       from_model=_text(p.get("from_model")),
+                       from_model_pos=p.get("from_model").pos if p.get("from_model") else None)
                   for p in root.get("ports").value)
     mods = []
     for m in (root.get("modifiers").value if root.get("modifiers") else ()):
@@ -73,7 +75,9 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
                              summary=_text(m.get("summary")), pos=m.get("name").pos,
                              object_pos=m.get("object").pos if m.get("object") else None,
                              live=bool(m.get("live").value) if m.get("live") else False,
-                             live_pos=m.key_pos("live") if m.get("live") else None))
+                             live_pos=m.key_pos("live") if m.get("live") else None,
+                             format=_text(m.get("format")),
+                             format_pos=m.get("format").pos if m.get("format") else None))
     build = root.get("build")
 
     def strings(key: str) -> tuple[str, ...]:

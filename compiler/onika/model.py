@@ -70,6 +70,8 @@ class Port:
     pos: Pos
     capacity: Optional[int] = None  # symbolic shapes: most elements (None: the default)
     unit: str = ""            # for people ("rad", "N*m"); "" when none
+    from_model: str = ""      # out-const ports: "joint_count" when the robot model gives its value
+    from_model_pos: Optional[Pos] = None
 
 
 @dataclass(frozen=True)
@@ -88,6 +90,8 @@ class Modifier:
     object_file: str = ""     # object modifiers: the types file of the object type (absolute)
     live: bool = False        # read in every Cycle: the operator may change it while the task is on
     live_pos: Optional[Pos] = None  # the 'live' key, when written
+    format: str = ""          # path modifiers: the model format of the file it names ("urdf"), read at check time
+    format_pos: Optional[Pos] = None
 
 
 @dataclass(frozen=True)
@@ -245,6 +249,7 @@ class ModifierValue:
     value: Optional[Value]    # None for an object modifier filled by the application
     origin: str               # "job", "default" or "object"
     path: Optional[str] = None  # path modifiers: the file, resolved against the document that gave it
+    model: Optional[object] = field(default=None, compare=False)  # a 'format' modifier: its robot_model.RobotModel
 
 
 @dataclass(frozen=True)

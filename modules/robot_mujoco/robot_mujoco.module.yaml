@@ -9,7 +9,7 @@ timing: periodic
 frequency: 500
 critical: true   # holds the arm still (locally stable) while a reconfiguration takes more than a cycle
 ports:
-  - {var: NDOF, type: int32, mode: out-const, summary: Number of actuated joints.}
+  - {var: NDOF, type: int32, mode: out-const, from_model: joint_count, summary: "Number of actuated joints (a URDF's moving joints: known at check time)."}
   - {var: q_min, type: double, shape: NDOF, mode: out-const, unit: rad, summary: Lower joint limits (rad).}
   - {var: q_max, type: double, shape: NDOF, mode: out-const, unit: rad, summary: Upper joint limits (rad).}
   - {var: q, type: double, shape: NDOF, mode: out-both, unit: rad, summary: Measured joint positions (rad); the model's initial pose at Init.}
@@ -18,7 +18,7 @@ ports:
   - {var: NKIN, type: int32, mode: out-const, summary: Length of kin.}
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: out-const, summary: "The robot's kinematic and dynamic parameters, from its URDF (layout: modules/common/onika_kin.h); no joints for an MJCF model."}
 modifiers:
-  - {name: model, type: path, summary: "The robot's URDF file (or an MJCF file with one motor per joint)."}
+  - {name: model, type: path, format: urdf, summary: "The robot's URDF file (or an MJCF file with one motor per joint), read by onika check too."}
   - {name: hold_kp, type: double, default: 200, min: 0, max: 100000, unit: N*m/rad, live: true, summary: Stiffness of the locally stable hold.}
   - {name: hold_kd, type: double, default: 20, min: 0, max: 10000, unit: N*m*s/rad, live: true, summary: Damping of the locally stable hold.}
 resources:

@@ -13,7 +13,7 @@ from typing import Callable, Optional
 from ..diagnostics import Note, Pos, Reporter, suggest
 from ..model import (AppDecl, Application, Gap, IconDecl, Job, ModifierValue, ObjectType, ObjectValue, Step,
                      Subsystem, SubsystemDecl)
-from .jobs import rates, resolve_path, value_fits
+from .jobs import length_problem, model_length_settings, model_lengths, rates, resolve_path, value_fits
 from .values import range_problem, type_problem
 
 JobLookup = Callable[[str, Pos], Optional[Job]]
@@ -145,7 +145,7 @@ def _job_renames(steps, renames) -> tuple[tuple[Job, dict[str, str]], ...]:
     return tuple(out)
 
 
-def subsystem_settings(sub, app: AppDecl, jobs: list[Job], rep: Reporter) -> tuple:
+def subsystem_settings(sub, app: AppDecl, jobs: list[Job], rep: Reporter, models=None) -> tuple:
     """E067: a subsystem's 'set: {TASK.MODIFIER: VALUE}' names a task of one
     of its jobs and one of that task's modifiers (E014), with a value of the
     modifier's type and range (E016, E017); an object's modifier is filled
@@ -174,13 +174,40 @@ def subsystem_settings(sub, app: AppDecl, jobs: list[Job], rep: Reporter) -> tup
             continue
         if not value_fits(s.value, m, s.modifier, t.module.name, rep):
             continue
-        path = None
+        path = model = None
         if m.type == "path":
             path = resolve_path(s.value, app.dir, f"modifier '{s.modifier}'", rep)
             if path is None:
                 continue
-        out.append((task, ModifierValue(m, s.value, "application", path)))
+            if m.format and models is not None:
+                model = models(path, m.format, s.value.pos)
+        out.append((task, ModifierValue(m, s.value, "application", path, model)))
     return tuple(out)
+
+
+def model_lengths_in_subsystem(sub: SubsystemDecl, steps: list[Step], used: list[Job], settings: tuple,
+                               rep: Reporter) -> None:
+    """E160 in an application: with the subsystem's settings applied (a
+    robot model chosen for every job), each object after a job, and each
+    modifier value the subsystem's settings change or that a job sets,
+    has the length the job's robot model gives (NDOF, its joint count)."""
+    overrides = {(task, mv.modifier.name): mv for task, mv in settings}
+    for job in used:
+        lengths = model_lengths(job.tasks, overrides)
+        if overrides and lengths:
+            model_length_settings(job.tasks, lengths, rep, overrides)
+    for st in steps:
+        if st.kind != "job" or st.object is None:
+            continue  # the objects that fill a nested application's gaps: see README (not judged here)
+        lengths = model_lengths(st.job.tasks, overrides)
+        for task, mod_name in st.job.object_slots:
+            t = st.job.task(task)
+            mod = t.module.modifier(mod_name) if t else None
+            if mod is not None and mod.shape.kind == "symbolic":
+                if length_problem(st.object.value, mod.shape.symbol, lengths,
+                                  f"the '{st.object.type.name}' object after job '{st.job.name}' "
+                                  f"(modifier '{task}.{mod_name}')", rep, broadcast=False):
+                    break
 
 
 def subsystem_rates(name: str, pos: Pos, jobs: list[Job], rep: Reporter) -> Optional[Fraction]:
@@ -196,7 +223,7 @@ def subsystem_rates(name: str, pos: Pos, jobs: list[Job], rep: Reporter) -> Opti
 
 
 def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
-              rep: Reporter) -> Optional[Application]:
+              rep: Reporter, models=None) -> Optional[Application]:
     """The checked application. `apps` hands back the nested applications,
     each checked before (check.py walks them first, without recursion);
     nothing here walks into them but the lists they carry."""
@@ -267,7 +294,9 @@ def check_app(app: AppDecl, jobs: JobLookup, types: TypeLookup, apps: AppLookup,
     for sub, steps, gaps, unresolved in resolved:
         used = _distinct_jobs(steps)
         tick = subsystem_rates(sub.name, sub.pos, used, rep)
-        settings = subsystem_settings(sub, app, used, rep) if not unresolved else ()
+        settings = subsystem_settings(sub, app, used, rep, models) if not unresolved else ()
+        if not unresolved:
+            model_lengths_in_subsystem(sub, steps, used, settings, rep)
         renames = subsystem_renames(sub, used, rep) if not unresolved else ()
         subsystems.append(Subsystem(sub.name, tuple(steps), tuple(gaps), tick or Fraction(0), sub.pos, settings,
                                     renames, sub.service, jobs=_job_renames(steps, renames)))

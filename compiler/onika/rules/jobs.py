@@ -21,6 +21,9 @@ from .values import range_problem, type_problem
 MAX_BASE_TICK_HZ = 10_000  # the common base tick must be at most this fast (period >= 100 us)
 
 ModuleLookup = Callable[[str, Pos], Optional[Module]]
+# A robot model, read at check time (check.py, robot_model.py): (file, format, where the setting is) -> the
+# RobotModel, or None after reporting why the program would refuse it (E150-E159).
+ModelLookup = Callable[[str, str, Pos], Optional[object]]
 
 
 def unique_task_names(job: JobDecl, rep: Reporter) -> None:
@@ -74,7 +77,8 @@ def value_fits(value: Value, mod, what: str, module: str, rep: Reporter) -> bool
     return True
 
 
-def modifier_settings(t: TaskDecl, m: Module, job_dir: str, rep: Reporter) -> tuple[ModifierValue, ...]:
+def modifier_settings(t: TaskDecl, m: Module, job_dir: str, rep: Reporter,
+                      models: Optional[ModelLookup] = None) -> tuple[ModifierValue, ...]:
     """E014 unknown modifier, E016 wrong type or shape, E017 out of range,
     E018 a modifier without default that the job does not set."""
     given = {}
@@ -106,8 +110,63 @@ def modifier_settings(t: TaskDecl, m: Module, job_dir: str, rep: Reporter) -> tu
             continue
         if mod.type == "path":
             p = resolve_path(v, base, f"modifier '{t.name}.{mod.name}'", rep)
-            out[-1] = dataclasses.replace(out[-1], path=p)
+            model = models(p, mod.format, v.pos) if p and mod.format and models else None
+            out[-1] = dataclasses.replace(out[-1], path=p, model=model)
     return tuple(out)
+
+
+def model_lengths(tasks, overrides: Optional[dict] = None) -> dict:
+    """The symbolic lengths the robot models give at check time: {state
+    variable: (count, the model's ModifierValue, task name)} for each port
+    'from_model: joint_count' of a task whose model is known (a URDF; an
+    MJCF model's count is MuJoCo's, at start-up). overrides: {(task,
+    modifier): ModifierValue}, a subsystem's settings."""
+    overrides = overrides or {}
+    out = {}
+    for t in tasks:
+        for p, var in t.ports:
+            if p.from_model != "joint_count":
+                continue
+            mv = next((overrides.get((t.name, x.modifier.name), x) for x in t.modifiers if x.modifier.format), None)
+            model = mv.model if mv is not None else None
+            if model is not None and model.ndof is not None:
+                out[var] = (model.ndof, mv, t.name)
+    return out
+
+
+def length_problem(value: Value, symbol: str, lengths: dict, what: str, rep: Reporter,
+                   broadcast: bool = True) -> bool:
+    """E160: a list whose length is a symbolic length the robot model gives
+    (NDOF) has that many values. True when it was reported."""
+    if value is None or not isinstance(value.data, tuple) or symbol not in lengths:
+        return False
+    n, mv, task = lengths[symbol]
+    if len(value.data) == n:
+        return False
+    names = ", ".join(mv.model.joint_names)
+    rep.error("E160", value.pos, f"{what} has {len(value.data)} value{'s' if len(value.data) != 1 else ''}, but "
+              f"{symbol} is {n}: the robot model '{mv.value.data}' of task '{task}' has {n} moving "
+              f"joint{'s' if n != 1 else ''} ({names})",
+              notes=[Note(mv.value.pos, f"the model of task '{task}' ({mv.model.path}) is given here")],
+              help=f"give {n} values, one per joint in this order: {names}"
+                   f"{'; or one value, for every joint' if broadcast else ''}")
+    return True
+
+
+def model_length_settings(tasks, lengths: dict, rep: Reporter, overrides: Optional[dict] = None,
+                          only: Optional[set] = None) -> None:
+    """E160 for the modifier values of these tasks (with a subsystem's
+    overrides): a value sized by a length the model gives has that length.
+    only: judge just these (task, modifier) pairs."""
+    overrides = overrides or {}
+    for t in tasks:
+        for x in t.modifiers:
+            mv = overrides.get((t.name, x.modifier.name), x)
+            shape = mv.modifier.shape
+            if shape.kind != "symbolic" or mv.value is None or (only is not None and (t.name, x.modifier.name)
+                                                                  not in only):
+                continue
+            length_problem(mv.value, shape.symbol, lengths, f"modifier '{t.name}.{x.modifier.name}'", rep)
 
 
 def renames(t: TaskDecl, m: Module, rep: Reporter) -> dict[str, str]:
@@ -406,7 +465,8 @@ def rates(where: str, pos: Pos, freqs: list[tuple[str, float, Pos]], rep: Report
     return tick
 
 
-def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job]:
+def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter,
+              models: Optional[ModelLookup] = None) -> Optional[Job]:
     before = rep.error_count
     unique_task_names(job, rep)
     module_once(job, rep)
@@ -419,7 +479,7 @@ def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job
         if m is None:
             broken = True
             continue
-        mods = modifier_settings(t, m, job.dir, rep)
+        mods = modifier_settings(t, m, job.dir, rep, models)
         ren = renames(t, m, rep)
         f = task_frequency(t, m, rep)
         if f is not None:
@@ -450,6 +510,7 @@ def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter) -> Optional[Job
             units_agree(var, writers + readers, rep)
     external_variables(job, ends_by_var, rep)
     symbolic_lengths(ends_by_var, writer_of, rep, frozenset(external))
+    model_length_settings(tasks, model_lengths(tasks), rep)
     order, deps = init_order(job, ends_by_var, writer_of, rep)
     obj_type, slots = one_object_type(job, tasks, rep)
     variables = {v: StateVar(v, w.port.type, w.port.shape, w,

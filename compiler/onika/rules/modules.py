@@ -6,7 +6,7 @@ import os
 
 from .. import search
 from ..diagnostics import Note, Reporter
-from ..model import INPUTS, Module, ObjectType
+from ..model import INPUTS, INTEGER_ELEMENTS, Module, ObjectType
 from .values import range_problem, type_problem
 
 
@@ -164,8 +164,35 @@ def sources_placed(m: Module, rep: Reporter) -> None:
         rep.error(code, pos, message, help=help)
 
 
+def model_ports(m: Module, rep: Reporter) -> None:
+    """E022: 'format' only on a path modifier. E161: a port 'from_model' is
+    a scalar integer out-const, and the module has exactly one modifier
+    with a 'format' (the model it comes from)."""
+    for mod in m.modifiers:
+        if mod.format and mod.type != "path":
+            rep.error("E022", mod.format_pos or mod.pos, f"modifier '{mod.name}' has 'format: {mod.format}', but it "
+                      f"is not a path ({mod.type or 'an object'})",
+                      help="only a path modifier names a model file: remove 'format', or make it 'type: path'")
+    models = [mod for mod in m.modifiers if mod.format and mod.type == "path"]
+    for p in m.ports:
+        if not p.from_model:
+            continue
+        if p.mode != "out-const" or p.type not in INTEGER_ELEMENTS or p.shape.kind != "scalar":
+            rep.error("E161", p.from_model_pos or p.pos, f"port '{p.var}' is 'from_model: {p.from_model}', but it "
+                      f"is {p.mode} {p.type} {p.shape}, not a scalar integer out-const",
+                      help="a count the model gives is written once, at Init: make the port "
+                           "'type: int32, mode: out-const' with no shape")
+        elif len(models) != 1:
+            rep.error("E161", p.from_model_pos or p.pos, f"port '{p.var}' is 'from_model: {p.from_model}', but "
+                      f"module '{m.name}' has {len(models) or 'no'} modifier{'s' if len(models) != 1 else ''} "
+                      "with a 'format', so the model it comes from is "
+                      f"{'ambiguous' if models else 'unknown'}",
+                      notes=[Note(x.pos, "a model modifier") for x in models],
+                      help="give exactly one path modifier 'format: urdf' (the robot's model file)")
+
+
 MODULE_RULES = (module_name, unique_ports, unique_modifiers, modifier_declarations, live_modifiers, timing,
-                sources_placed)
+                sources_placed, model_ports)
 
 
 def object_types(types: tuple[ObjectType, ...], rep: Reporter) -> None:

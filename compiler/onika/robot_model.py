@@ -1,0 +1,388 @@
+"""The robot model, read at check time: a path modifier with `format: urdf`
+names a robot description, which is parsed here with yourdfpy (the URDF
+package of Python users) and judged by the rules the program applies at
+start-up (modules/common/onika_kin_urdf.cpp, urdfdom; MuJoCo's import;
+modules/common/onika_mj_load.h for the meshes), so that `onika check` and
+the program agree on which models they refuse.
+
+lxml is used only to find positions: each element's line (sourceline, the
+line where its start tag ends) and a column on it, the element's `<tag` or
+an attribute's value. Nothing here parses URDF itself.
+
+A file whose root element is <mujoco> is an MJCF model, which robot_mujoco
+also loads: it is only checked to be well-formed XML, and gives no joint
+count at check time (MuJoCo counts its actuators at start-up).
+
+read_model() is pure: it returns the frozen RobotModel, or the problems
+found (codes E150-E159), each with a line and column in the file.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import re
+from dataclasses import dataclass
+from typing import Optional
+
+FORMATS = ("urdf",)
+MOVING = ("revolute", "continuous", "prismatic")
+PACKAGE_PATH_VAR = "ROS_PACKAGE_PATH"  # folders that hold ROS packages, ':'-separated (as in ROS)
+
+
+@dataclass(frozen=True)
+class ModelJoint:
+    """A moving joint, in the order the program drives them (root to tip)."""
+
+    name: str
+    type: str                 # revolute, continuous or prismatic
+    lower: float              # -inf / inf for a continuous joint
+    upper: float
+    effort: float
+    velocity: float
+    line: int
+    col: int
+
+
+@dataclass(frozen=True)
+class RobotModel:
+    path: str                 # absolute
+    format: str               # "urdf" or "mjcf"
+    name: str                 # the robot's name ("" for MJCF)
+    joints: tuple[ModelJoint, ...]  # the moving joints, root to tip (empty for MJCF)
+
+    @property
+    def ndof(self) -> Optional[int]:
+        """The joint count the program computes at start-up; None when it is
+        not known at check time (an MJCF model)."""
+        return len(self.joints) if self.format == "urdf" else None
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        return tuple(j.name for j in self.joints)
+
+
+@dataclass(frozen=True)
+class Problem:
+    code: str
+    line: int
+    col: int
+    message: str
+    help: str
+    notes: tuple[tuple[int, int, str], ...] = ()  # (line, col, text) in the same file
+
+
+# --- positions (lxml) -------------------------------------------------------
+
+class _Places:
+    """Columns of elements and attribute values, found in the file's text."""
+
+    def __init__(self, text: str):
+        self.lines = text.splitlines()
+
+    def tag(self, el) -> tuple[int, int]:
+        """The line and column of the element's '<tag'. lxml gives the line
+        where the start tag ends: search back from it for the tag's start,
+        the k-th one on its line for the k-th such element there."""
+        line = el.sourceline or 1
+        name = el.tag if isinstance(el.tag, str) else ""
+        pat = re.compile(r"<" + re.escape(name) + r"(?=[\s/>]|$)")
+        same = [e for e in el.getroottree().getroot().iter(name) if e.sourceline == el.sourceline]
+        k = same.index(el) if el in same else 0
+        for ln in range(line, 0, -1):
+            found = list(pat.finditer(self._line(ln)))
+            if found:
+                if ln == line:
+                    # the k-th start tag that ends on this line (earlier ones that began above end here too)
+                    m = found[min(k, len(found) - 1)] if len(found) > k else found[-1]
+                else:
+                    m = found[-1]
+                return ln, m.start() + 1
+        return line, 1
+
+    def attr(self, el, name: str) -> tuple[int, int]:
+        """The line and column of the first character of an attribute's value
+        (its opening quote + 1), searching from the element's tag onward."""
+        line, col = self.tag(el)
+        pat = re.compile(r"(?<![\w:-])" + re.escape(name) + r"\s*=\s*([\"'])")
+        for ln in range(line, min(len(self.lines), (el.sourceline or line)) + 1):
+            text = self._line(ln)
+            start = col - 1 if ln == line else 0
+            m = pat.search(text, start)
+            if m:
+                return ln, m.end() + 1
+        return line, col
+
+    def _line(self, n: int) -> str:
+        return self.lines[n - 1] if 0 < n <= len(self.lines) else ""
+
+
+# --- meshes ------------------------------------------------------------------
+
+def package_path(env: Optional[dict] = None) -> list[str]:
+    env = os.environ if env is None else env
+    return [p for p in (env.get(PACKAGE_PATH_VAR) or "").split(os.pathsep) if p]
+
+
+def mesh_candidates(urdf: str, filename: str, env: Optional[dict] = None) -> list[str]:
+    """Where a <mesh filename> is looked for, in order (the same places as
+    modules/common/onika_mj_load.h): a relative name in the URDF's folder
+    (with its subfolders as written, 'meshes/link0.stl'); 'file://PATH' at
+    PATH; 'package://PKG/REST' as DIR/PKG/REST for each DIR of
+    ROS_PACKAGE_PATH, then as REST in the URDF's folder and the one and two
+    folders above it (where a ROS package keeps urdf/ and meshes/)."""
+    here = os.path.dirname(os.path.abspath(urdf))
+    if filename.startswith("package://"):
+        rest = filename[len("package://"):]
+        pkg, _, rel = rest.partition("/")
+        out = [os.path.join(d, pkg, rel) for d in package_path(env)]
+        for up in ("", "..", os.path.join("..", "..")):
+            out.append(os.path.normpath(os.path.join(here, up, rel)))
+        return out
+    if filename.startswith("file://"):
+        filename = filename[len("file://"):]
+    return [os.path.normpath(os.path.join(here, filename))]
+
+
+def find_mesh(urdf: str, filename: str, env: Optional[dict] = None) -> tuple[Optional[str], list[str]]:
+    looked = mesh_candidates(urdf, filename, env)
+    return next((p for p in looked if os.path.isfile(p)), None), looked
+
+
+# --- reading -----------------------------------------------------------------
+
+def _num(x) -> float:
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def read_model(path: str, env: Optional[dict] = None) -> tuple[Optional[RobotModel], tuple[Problem, ...]]:
+    """The model in this file, or None with the problems that the program
+    would refuse it for at start-up."""
+    from lxml import etree
+
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        return None, (Problem("E150", 1, 1, f"cannot read the model file: {e.strerror or e}",
+                              "make the file readable"),)
+    try:
+        root = etree.fromstring(data, etree.XMLParser(remove_comments=False, resolve_entities=False,
+                                                      no_network=True, huge_tree=False))
+    except etree.XMLSyntaxError as e:
+        line, col = e.position if e.position else (1, 1)
+        return None, (Problem("E150", max(line, 1), max(col, 1), f"the model file is not well-formed XML: {e.msg}",
+                              "fix the XML; the position is where the XML parser gave up (the mistake is often "
+                              "just before it)"),)
+    text = data.decode("utf-8", errors="replace")
+    places = _Places(text)
+    tag = root.tag if isinstance(root.tag, str) else ""
+    if tag == "mujoco":
+        return RobotModel(os.path.abspath(path), "mjcf", "", ()), ()
+    if tag != "robot":
+        line, col = places.tag(root)
+        return None, (Problem("E150", line, col, f"the model file's root element is <{tag}>, not <robot> (a URDF) "
+                              "or <mujoco> (an MJCF model)",
+                              "give the robot's URDF file (or an MJCF file with one motor per joint)"),)
+    return _read_urdf(path, root, places, env)
+
+
+def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotModel], tuple[Problem, ...]]:
+    import yourdfpy
+
+    log = logging.getLogger("yourdfpy")
+    level = log.level
+    log.setLevel(logging.CRITICAL)  # its messages are ours to give, with a position
+    try:
+        robot = yourdfpy.URDF.load(path, build_scene_graph=False, build_collision_scene_graph=False,
+                                   load_meshes=False, load_collision_meshes=False).robot
+    except Exception as e:  # yourdfpy raises ValueError, KeyError, ... for a value it cannot read
+        line, col = places.tag(root)
+        return None, (Problem("E150", line, col, f"yourdfpy cannot read this URDF: {type(e).__name__}: {e}",
+                              "fix the value it names (numbers in xyz, rpy, limit, mass, inertia), as urdfdom "
+                              "would refuse it too"),)
+    finally:
+        log.setLevel(level)
+    link_els = root.findall("link")
+    joint_els = root.findall("joint")
+    problems: list[Problem] = []
+
+    def add(code, el, msg, help, attr=None, notes=()):
+        line, col = places.attr(el, attr) if attr else places.tag(el)
+        problems.append(Problem(code, line, col, msg, help, tuple(notes)))
+
+    if len(robot.links) != len(link_els) or len(robot.joints) != len(joint_els):
+        line, col = places.tag(root)
+        return None, (Problem("E150", line, col, "yourdfpy and the XML disagree on the links and joints",
+                              "give each <link> and <joint> directly under <robot>"),)
+    links = {}
+    for lk, el in zip(robot.links, link_els):
+        if lk.name in links:
+            first = places.tag(links[lk.name][1])
+            add("E152", el, f"two links are named '{lk.name}'", "give each link its own name (urdfdom refuses "
+                "the file)", attr="name", notes=[(*first, "the first is here")])
+            continue
+        links[lk.name] = (lk, el)
+    joints = {}
+    for jt, el in zip(robot.joints, joint_els):
+        if jt.name in joints:
+            first = places.tag(joints[jt.name][1])
+            add("E152", el, f"two joints are named '{jt.name}'", "give each joint its own name (urdfdom refuses "
+                "the file)", attr="name", notes=[(*first, "the first is here")])
+            continue
+        joints[jt.name] = (jt, el)
+    # E151: the links a joint names exist
+    for jt, el in joints.values():
+        for which, name in (("parent", jt.parent), ("child", jt.child)):
+            sub = el.find(which)
+            if name not in links:
+                from .diagnostics import did_you_mean
+                best = did_you_mean(name or "", links)
+                add("E151", sub if sub is not None else el,
+                    f"joint '{jt.name}' names {which} link '{name}', which the URDF does not define"
+                    f"{f'; did you mean {best!r}?' if best else ''}",
+                    f"add <link name=\"{name}\"> or name one of the links: {', '.join(sorted(links)) or '(none)'}",
+                    attr="link" if sub is not None else None)
+    if problems:
+        return None, tuple(problems)
+    # E152: one root, each link the child of at most one joint (a tree)
+    parent_of: dict[str, tuple] = {}
+    children: dict[str, list] = {n: [] for n in links}
+    for jt, el in joints.values():
+        if jt.child in parent_of:
+            other = parent_of[jt.child]
+            add("E152", el.find("child"), f"link '{jt.child}' is the child of two joints, '{other[0].name}' and "
+                f"'{jt.name}': the links and joints do not form a tree", "a link has at most one parent joint; "
+                "a closed chain cannot be described in URDF", attr="link",
+                notes=[(*places.tag(other[1]), f"joint '{other[0].name}' is its parent")])
+            continue
+        parent_of[jt.child] = (jt, el)
+        children[jt.parent].append((jt, el))
+    roots = [n for n in links if n not in parent_of]
+    if not problems and len(roots) != 1:
+        if not roots:
+            add("E152", root, "every link is the child of a joint: the joints form a loop, so there is no root link",
+                "a URDF is a tree: one link (the base) is the child of no joint")
+        else:
+            second = links[roots[1]][1]
+            add("E152", second, f"the URDF has {len(roots)} root links ({', '.join(repr(r) for r in roots)}): "
+                "links that are the child of no joint", "connect every link to the base with a joint "
+                "(a 'fixed' joint for a rigid attachment); urdfdom refuses several roots",
+                notes=[(*places.tag(links[roots[0]][1]), f"'{roots[0]}' is a root too")])
+    if not problems:
+        # a loop that leaves one root: some link is not reachable from it
+        seen, todo = set(), [roots[0]]
+        while todo:
+            n = todo.pop()
+            if n not in seen:
+                seen.add(n)
+                todo.extend(jt.child for jt, _ in children[n])
+        cut = [n for n in links if n not in seen]
+        if cut:
+            add("E152", links[cut[0]][1], f"link '{cut[0]}' is on a loop of joints, not reachable from the root "
+                f"'{roots[0]}'", "a URDF is a tree: remove the joint that closes the loop")
+    if problems:
+        return None, tuple(problems)
+
+    # per joint: types, axes, limits, masses
+    for jt, el in joints.values():
+        if jt.type in ("floating", "planar"):
+            add("E154", el, f"joint '{jt.name}' is {jt.type}: robot_mujoco drives only revolute, continuous and "
+                "prismatic joints (one degree of freedom each, one torque each), and a "
+                f"{jt.type} joint has {'six' if jt.type == 'floating' else 'three'}",
+                "use 'fixed' for a base welded to the world, or split the motion into one-axis joints",
+                attr="type")
+            continue
+        if jt.type not in MOVING:
+            continue
+        axis = jt.axis if jt.axis is not None else (1.0, 0.0, 0.0)
+        ax = [_num(a) for a in axis]
+        if not all(math.isfinite(a) for a in ax) or not math.sqrt(sum(a * a for a in ax)) > 0:
+            a_el = el.find("axis")
+            add("E155", a_el if a_el is not None else el, f"joint '{jt.name}' has a zero axis "
+                f"({' '.join(f'{a:g}' for a in ax)}): it moves about no direction",
+                "give the axis as a nonzero vector, for example <axis xyz=\"0 0 1\"/>",
+                attr="xyz" if a_el is not None else None)
+        lim_el = el.find("limit")
+        if jt.type in ("revolute", "prismatic"):
+            if lim_el is None or jt.limit is None:
+                add("E156", el, f"{jt.type} joint '{jt.name}' has no <limit>: urdfdom refuses it, and the program "
+                    "needs its range and effort", "add <limit lower=\"..\" upper=\"..\" effort=\"..\" "
+                    "velocity=\"..\"/> (or make it 'continuous', which has no range)")
+            else:
+                lo, hi = _num(jt.limit.lower if jt.limit.lower is not None else 0.0), \
+                    _num(jt.limit.upper if jt.limit.upper is not None else 0.0)
+                if lo > hi:
+                    add("E156", lim_el, f"joint '{jt.name}' has lower limit {lo:g} above its upper limit {hi:g}",
+                        "swap them, or fix the one that is wrong", attr="lower")
+        if lim_el is not None and jt.limit is not None:
+            for key in ("effort", "velocity"):
+                if lim_el.get(key) is None:
+                    add("E156", lim_el, f"the <limit> of joint '{jt.name}' has no {key}: urdfdom refuses it",
+                        f"add {key}=\"..\" to the <limit>")
+                    break
+        child, child_el = links[jt.child]
+        mass = _num(child.inertial.mass) if child.inertial is not None and child.inertial.mass is not None else None
+        if mass is None or not mass > 0:
+            inert = child_el.find("inertial")
+            m_el = inert.find("mass") if inert is not None else None
+            what = "no <inertial>" if inert is None else "no <mass>" if m_el is None else f"mass {mass:g}"
+            add("E157", m_el if m_el is not None else child_el,
+                f"link '{jt.child}', moved by joint '{jt.name}', has {what}: MuJoCo refuses a moving body "
+                "without mass, and the model-based modules would divide by it",
+                "give the link an <inertial> with a positive <mass value> and <inertia>",
+                attr="value" if m_el is not None else None,
+                notes=[(*places.tag(el), f"joint '{jt.name}' moves it")])
+    # E153: a serial chain, no branch
+    for name, kids in children.items():
+        if len(kids) > 1:
+            first = kids[0]
+            for jt, el in kids[1:]:
+                add("E153", el, f"link '{name}' has {len(kids)} child joints ('{first[0].name}' and "
+                    f"'{jt.name}'{', ...' if len(kids) > 2 else ''}): robot_mujoco supports serial chains only",
+                    "its joints are driven in the order of one chain from the base to the tool, and the "
+                    "kinematic table (onika_kin.h) holds one chain: describe one arm per URDF, or attach the "
+                    "extra link with a single chain", notes=[(*places.tag(first[1]), f"joint '{first[0].name}' "
+                                                              "is its first child joint")])
+                break
+    # E158: every mesh can be found where the program looks for it
+    for el in root.iter("mesh"):
+        fn = el.get("filename")
+        if fn is None:
+            continue
+        found, looked = find_mesh(path, fn, env)
+        if found is None:
+            pkg = fn.startswith("package://")
+            add("E158", el, f"mesh '{fn}' not found (looked for {', '.join(looked)})",
+                "put the mesh there, or fix the file name: a relative name is relative to the URDF's folder; "
+                f"a package:// name is looked for in the folders of {PACKAGE_PATH_VAR}, then in the URDF's "
+                "folder and the two above it" if pkg else
+                "put the mesh there, or fix the file name (relative to the URDF's folder)", attr="filename")
+    if problems:
+        return None, tuple(problems)
+
+    order: list[ModelJoint] = []
+    link = roots[0]
+    while children[link]:
+        jt, el = children[link][0]
+        if jt.type in MOVING:
+            line, col = places.tag(el)
+            lim = jt.limit
+            if jt.type == "continuous":
+                lo, hi = -math.inf, math.inf
+            else:
+                lo, hi = _num(lim.lower if lim.lower is not None else 0.0), _num(lim.upper if lim.upper is not None
+                                                                                 else 0.0)
+            order.append(ModelJoint(jt.name, jt.type, lo, hi, _num(lim.effort) if lim and lim.effort is not None
+                                    else 0.0, _num(lim.velocity) if lim and lim.velocity is not None else 0.0,
+                                    line, col))
+        link = jt.child
+    if not order:
+        line, col = places.tag(root)
+        return None, (Problem("E159", line, col, f"robot '{robot.name}' has no moving joint (revolute, continuous "
+                              "or prismatic): there is nothing to drive", "give the arm at least one moving joint"),)
+    return RobotModel(os.path.abspath(path), "urdf", robot.name or "", tuple(order)), ()
