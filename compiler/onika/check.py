@@ -121,7 +121,7 @@ class Workspace:
                 pass
         for pr in problems:
             notes = [Note(Pos(shown, line, col), text) for line, col, text in pr.notes]
-            notes.append(Note(at, f"the {fmt.upper()} model is named here"))
+            notes.append(Note(at, f"the model file ({fmt}) is named here"))
             self.rep.error(pr.code, Pos(shown, pr.line, pr.col), pr.message, notes=notes, help=pr.help)
         self._models[path] = model
         return model

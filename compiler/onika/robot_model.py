@@ -114,6 +114,18 @@ class _Places:
                 return ln, m.end() + 1
         return line, col
 
+    def value(self, text: str) -> Optional[tuple[int, int]]:
+        """The first attribute value written exactly as text."""
+        for quote in ('"', "'"):
+            for i, line in enumerate(self.lines):
+                k = line.find("=" + quote + text + quote)
+                if k < 0:
+                    k = line.find("= " + quote + text + quote)
+                    k = k + 1 if k >= 0 else k
+                if k >= 0:
+                    return i + 1, k + 3
+        return None
+
     def _line(self, n: int) -> str:
         return self.lines[n - 1] if 0 < n <= len(self.lines) else ""
 
@@ -135,7 +147,9 @@ def mesh_candidates(urdf: str, filename: str, env: Optional[dict] = None) -> lis
     here = os.path.dirname(os.path.abspath(urdf))
     if filename.startswith("package://"):
         rest = filename[len("package://"):]
-        pkg, _, rel = rest.partition("/")
+        pkg, sep, rel = rest.partition("/")
+        if not sep:  # 'package://REST': no package name (as onika_mj_load.h reads it)
+            pkg, rel = "", rest
         out = [os.path.join(d, pkg, rel) for d in package_path(env)]
         for up in ("", "..", os.path.join("..", "..")):
             out.append(os.path.normpath(os.path.join(here, up, rel)))
@@ -202,6 +216,9 @@ def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotMod
                                    load_meshes=False, load_collision_meshes=False).robot
     except Exception as e:  # yourdfpy raises ValueError, KeyError, ... for a value it cannot read
         line, col = places.tag(root)
+        quoted = re.search(r"'([^']*)'", str(e))  # the value it could not read: its first place in the file
+        if quoted:
+            line, col = places.value(quoted.group(1)) or (line, col)
         return None, (Problem("E150", line, col, f"yourdfpy cannot read this URDF: {type(e).__name__}: {e}",
                               "fix the value it names (numbers in xyz, rpy, limit, mass, inertia), as urdfdom "
                               "would refuse it too"),)
@@ -345,8 +362,8 @@ def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotMod
                 add("E153", el, f"link '{name}' has {len(kids)} child joints ('{first[0].name}' and "
                     f"'{jt.name}'{', ...' if len(kids) > 2 else ''}): robot_mujoco supports serial chains only",
                     "its joints are driven in the order of one chain from the base to the tool, and the "
-                    "kinematic table (onika_kin.h) holds one chain: describe one arm per URDF, or attach the "
-                    "extra link with a single chain", notes=[(*places.tag(first[1]), f"joint '{first[0].name}' "
+                    "kinematic table (onika_kin.h) holds one chain: describe one arm per URDF, with one child "
+                    "joint per link (a fixed joint counts too)", notes=[(*places.tag(first[1]), f"joint '{first[0].name}' "
                                                               "is its first child joint")])
                 break
     # E158: every mesh can be found where the program looks for it

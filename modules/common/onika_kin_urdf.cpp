@@ -9,6 +9,9 @@
  * theorem, all in the moving joint's frame); links fixed to the world
  * (before the first moving joint) carry no dynamics and are dropped; the
  * fixed joints after the last moving joint give the tool frame.
+ *
+ * What it refuses, onika check refuses too, at the file's line and column
+ * (compiler/onika/robot_model.py, E150-E159): keep the two in step.
  */
 #include "onika_kin.h"
 #include "onika_kin_math.h"
@@ -132,6 +135,11 @@ extern "C" int onk_kin_from_urdf(const char *path, double *kin, uint32_t cap, ui
         for (int i = 0; i < 3; i++) r[ONK_KJ_AXIS + i] = a[i] / an;
         r[ONK_KJ_TYPE] = jt->type == urdf::Joint::PRISMATIC ? ONK_KIN_PRISMATIC : ONK_KIN_REVOLUTE;
         bool limited = jt->type != urdf::Joint::CONTINUOUS && jt->limits;
+        if (limited && jt->limits->lower > jt->limits->upper)
+            return fail(err, err_len, "joint '" + jt->name + "' has its lower limit above its upper limit");
+        if (!child->inertial || !(child->inertial->mass > 0)) /* onika check says so too (E157) */
+            return fail(err, err_len, "link '" + child->name + "', moved by joint '" + jt->name +
+                                          "', has no mass (no <inertial>, or a mass that is not positive)");
         r[ONK_KJ_LOWER] = limited ? jt->limits->lower : -ONK_KIN_UNLIMITED;
         r[ONK_KJ_UPPER] = limited ? jt->limits->upper : ONK_KIN_UNLIMITED;
         r[ONK_KJ_EFFORT] = jt->limits ? jt->limits->effort : 0.0;

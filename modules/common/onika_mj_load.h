@@ -38,10 +38,13 @@ static inline int onk_mj_is_urdf(const char *file)
  * keeps only a mesh's file name and looks for it beside the URDF, so a
  * mesh in a subfolder ("meshes/link0.stl") or given as
  * "package://PKG/meshes/link0.stl" is not found.  Each <mesh filename>
- * is resolved here, relative to the URDF's folder (a package:// path:
- * below the URDF's folder or one of the two above it, which is where a
- * ROS package keeps urdf/ and meshes/), and put in a virtual file system
- * under the name MuJoCo will ask for.  0, or -1 after onk_fail(). */
+ * is resolved here, relative to the URDF's folder (a package://PKG/REST
+ * path: DIR/PKG/REST for each DIR of ROS_PACKAGE_PATH, ':'-separated, then
+ * REST below the URDF's folder or one of the two above it, which is where
+ * a ROS package keeps urdf/ and meshes/), and put in a virtual file system
+ * under the name MuJoCo will ask for.  onika check looks in the same
+ * places, in the same order (compiler/onika/robot_model.py: mesh_candidates,
+ * E158).  0, or -1 after onk_fail(). */
 static inline int onk_mj_urdf_meshes(onk_ctx *ctx, const char *file, mjVFS *vfs)
 {
     FILE *f = fopen(file, "rb");
@@ -72,8 +75,23 @@ static inline int onk_mj_urdf_meshes(onk_ctx *ctx, const char *file, mjVFS *vfs)
             rel = name + 7;
         }
         char path[2048] = "";
+        if (package) { /* first DIR/PKG/REST for each DIR of ROS_PACKAGE_PATH, as ROS finds a package */
+            const char *pp = getenv("ROS_PACKAGE_PATH");
+            int pkg_len = (int)(rel - (name + 10)) - (rel > name + 10 && rel[-1] == '/' ? 1 : 0);
+            while (pp && *pp && !path[0]) {
+                const char *colon = strchr(pp, ':');
+                int len = colon ? (int)(colon - pp) : (int)strlen(pp);
+                if (len > 0) {
+                    snprintf(path, sizeof path, "%.*s/%.*s/%s", len, pp, pkg_len, name + 10, rel);
+                    FILE *probe = fopen(path, "rb");
+                    if (probe) fclose(probe);
+                    else path[0] = 0;
+                }
+                pp = colon ? colon + 1 : NULL;
+            }
+        }
         static const char *const up[] = { "", "../", "../../" };
-        for (int k = 0; k < (package ? 3 : 1); k++) {
+        for (int k = 0; k < (package ? 3 : 1) && !path[0]; k++) {
             if (rel[0] == '/') snprintf(path, sizeof path, "%s", rel);
             else snprintf(path, sizeof path, "%s%s%s", dir, up[k], rel);
             FILE *probe = fopen(path, "rb");
@@ -85,7 +103,8 @@ static inline int onk_mj_urdf_meshes(onk_ctx *ctx, const char *file, mjVFS *vfs)
         }
         if (!path[0]) {
             onk_fail(ctx, "model file '%s' (modifier model): mesh '%s' not found (looked for it relative to the "
-                          "URDF's folder%s)", file, name, package ? ", and one and two folders above it" : "");
+                          "URDF's folder%s)", file, name,
+                     package ? ", in the folders of ROS_PACKAGE_PATH, and one and two folders above the URDF's" : "");
             return -1;
         }
         const char *base = strrchr(path, '/');

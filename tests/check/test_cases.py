@@ -4,8 +4,10 @@ document with a line
     # expect: CODE at LINE:COL
 
 and the checker must report exactly that one diagnostic of that severity
-(errors for E codes, warnings for W codes), at exactly that place. A case
-may also say
+(errors for E codes, warnings for W codes), at exactly that place. The place
+may name another file of the case folder, `# expect: CODE at FILE:LINE:COL`,
+where a diagnostic is reported in a file that is not a document (a robot's
+URDF, E150-E159). A case may also say
 
     # onika-path: DIR [DIR...]
 
@@ -24,7 +26,7 @@ from onika.check import Workspace
 from onika.codes import CODES
 
 CASES = Path(__file__).parent / "cases"
-EXPECT = re.compile(r"#\s*expect:\s*([EW]\d{3})\s+at\s+(\d+):(\d+)")
+EXPECT = re.compile(r"#\s*expect:\s*([EW]\d{3})\s+at\s+(?:([^\s:]+):)?(\d+):(\d+)")
 PATHS = re.compile(r"#\s*onika-path:\s*(.+)")
 
 
@@ -34,7 +36,7 @@ def _targets():
         text = f.read_text(encoding="utf-8", errors="replace")
         m = EXPECT.search(text)
         if m:
-            out.append(pytest.param(f, m.group(1), int(m.group(2)), int(m.group(3)),
+            out.append(pytest.param(f, m.group(1), int(m.group(3)), int(m.group(4)), m.group(2) or f.name,
                                     id=str(f.relative_to(CASES))))
     return out
 
@@ -53,8 +55,8 @@ ELSEWHERE = {
 }
 
 
-@pytest.mark.parametrize("path,code,line,col", TARGETS)
-def test_case(path: Path, code: str, line: int, col: int, monkeypatch):
+@pytest.mark.parametrize("path,code,line,col,file", TARGETS)
+def test_case(path: Path, code: str, line: int, col: int, file: str, monkeypatch):
     case_dir = path.parent
     monkeypatch.chdir(case_dir)
     text = path.read_bytes().decode("utf-8", errors="replace")  # some cases are not UTF-8 on purpose
@@ -65,7 +67,7 @@ def test_case(path: Path, code: str, line: int, col: int, monkeypatch):
     severity = "error" if code.startswith("E") else "warning"
     got = [(d.code, d.pos.file if d.pos else None, d.pos.line if d.pos else None, d.pos.col if d.pos else None)
            for d in ws.rep.sorted() if d.severity == severity]
-    assert got == [(code, path.name, line, col)], "\n".join(f"{d.pos}: {d.code}: {d.message}" for d in ws.rep.sorted())
+    assert got == [(code, file, line, col)], "\n".join(f"{d.pos}: {d.code}: {d.message}" for d in ws.rep.sorted())
 
 
 def test_every_code_has_a_case():

@@ -1,0 +1,16 @@
+# the robot's URDF is broken (a moving link of mass 0): reported in the URDF, with a note at 'model' here
+# expect: E157 at robot.urdf:13:28
+kind: job
+name: e157_robot
+tasks:
+  - task: robot
+    module: robot_mujoco
+    set: {model: robot.urdf}
+  - task: hold
+    module: joint_hold
+  - task: pid
+    module: joint_pid
+  - task: timer
+    module: timer
+    set: {duration: 1.0}
+post: {until: timer_done, timeout: 5}

@@ -1,0 +1,16 @@
+# the robot's URDF is broken (a mesh that is not there): reported in the URDF, with a note at 'model' here
+# expect: E158 at robot.urdf:14:39
+kind: job
+name: e158_robot
+tasks:
+  - task: robot
+    module: robot_mujoco
+    set: {model: robot.urdf}
+  - task: hold
+    module: joint_hold
+  - task: pid
+    module: joint_pid
+  - task: timer
+    module: timer
+    set: {duration: 1.0}
+post: {until: timer_done, timeout: 5}
