@@ -261,7 +261,7 @@ static const onk_source sources[] = {
     { .path = "../../modules/joint_pid/joint_pid.module.yaml", .sha256 = "69b45c72e2bbbff42a4fb757af6c4a35cedb8892d49f929abbaa50851adc8b2b" },
     { .path = "../../modules/joint_traj/joint_traj.module.yaml", .sha256 = "5af6d4ef43c58732a0ddf5dd65a6c2a4aba4818628257411eb55b0ee29086b24" },
     { .path = "../../modules/logger/logger.module.yaml", .sha256 = "d097918bad74fed067637318a43465ca374dc541b999401b79b50b02a5701f39" },
-    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "d22dd0e7fad0dddedece136ef790532478c9a3868928f5807ca322c287a211fb" },
+    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "b46949edcb240bd3824e2c5bb3aa19fcdd83a212ea4fcea15391886e5e50f5cc" },
     { .path = "../../modules/timer/timer.module.yaml", .sha256 = "cbdcdd6db4f4e324283e02fb519c40e8c3be9a2bf637ebd2bec5634a0a645150" },
     { .path = "../jobs/hold.job.yaml", .sha256 = "c7a5067b000215912b4968b6c332ae7c6606c731784b816e6f96365e03953201" },
     { .path = "../jobs/home.job.yaml", .sha256 = "e44b8617eee67566d9bb5eeafe40eea2b42f4fea863bb9b6860f90573ddfb044" },
