@@ -167,7 +167,8 @@ def test_a_urdf_mesh_is_found_relative_to_the_urdf(tmp_path, mesh):
     """A URDF's <mesh filename> is found as ROS users expect: relative to the
     URDF's folder (MuJoCo 2.2 alone keeps only the file's name), or, for a
     package:// path, in the package around it (urdf/ and meshes/ side by
-    side).  A mesh that is nowhere is a clear start-up error."""
+    side).  A mesh that is nowhere is E158 for onika check, and a clear
+    start-up error for a program whose mesh went away after the build."""
     pkg = tmp_path / "arm3_description"
     urdf_dir = pkg / "urdf" if mesh.startswith("package://") else pkg
     _stl_block(pkg / "meshes" / "block.stl")
@@ -183,8 +184,15 @@ def test_a_urdf_mesh_is_found_relative_to_the_urdf(tmp_path, mesh):
     (tmp_path / "mesh.app.yaml").write_text("kind: application\nname: mesh\nsummary: Hold a mesh-based arm.\n"
                                             "subsystems:\n  - name: arm\n    icons:\n      - job: hold_mesh\n"
                                             "      - {object: duration, value: 0.2}\n")
+    if mesh == "nowhere.stl":  # onika check finds it missing (E158), where the program would look
+        b = run_onika(["build", tmp_path / "mesh.app.yaml", "-o", tmp_path / "out"], timeout=600)
+        assert b.returncode != 0 and "error[E158]: mesh 'nowhere.stl' not found" in b.stderr, b.stderr
+        assert str(urdf_dir / "nowhere.stl") in b.stderr
+        _stl_block(urdf_dir / "nowhere.stl")  # there while building, gone when the program starts
     b = run_onika(["build", tmp_path / "mesh.app.yaml", "-o", tmp_path / "out"], timeout=600)
     assert b.returncode == 0, b.stderr
+    if mesh == "nowhere.stl":
+        (urdf_dir / "nowhere.stl").unlink()
     r = render(tmp_path / "out" / "mesh", tmp_path, "--render", "fr", "--render-at-transitions")
     if mesh == "nowhere.stl":
         assert r.returncode == 4, r.stderr
