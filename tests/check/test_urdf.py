@@ -224,3 +224,24 @@ def test_subsystem_model_against_a_job_setting(tmp_path, monkeypatch):
     errors = [d for d in ws.rep.sorted() if d.severity == "error"]
     assert [(d.code, d.pos.file, d.pos.line) for d in errors] == [("E160", "g.job.yaml", 9)]
     assert "arm6.urdf" in errors[0].message and errors[0].notes[0].pos.file == "s.app.yaml"
+
+
+@pytest.mark.parametrize("robot,values,bad", [
+    (None, ("[0.5, 0.2]", "[-0.5, -0.2, -0.5]"), [11]),            # the first object: 2 of 3
+    ("arm6", ("[0.5, 0.2, 0.5]", "[-0.5, -0.2, -0.5]"), [12, 14]),  # the outer subsystem gives visit arm6
+    ("arm6", ("[1, 2, 3, 4, 5, 6]", "[0, 0, 0, 0, 0, 0]"), []),
+])
+def test_object_after_a_nested_application(tmp_path, monkeypatch, robot, values, bad):
+    """patrol's objects fill the gap of visit's move_to: judged against its
+    robot, with the outer subsystem's robot.model applied."""
+    text = (EXAMPLES / "apps" / "patrol.app.yaml").read_text()
+    text = text.replace("[0.5, 0.2, 0.5]", values[0]).replace("[-0.5, -0.2, -0.5]", values[1])
+    if robot:
+        text = text.replace("  - name: arm\n", f"  - name: arm\n    set: {{robot.model: {EXAMPLES / 'robots' / robot}.urdf}}\n")
+    (tmp_path / "p.app.yaml").write_text(text.replace("name: patrol", "name: p"))
+    monkeypatch.chdir(tmp_path)
+    ws = Workspace([tmp_path / "p.app.yaml"], env={"ONIKA_PATH": str(EXAMPLES)})
+    ws.check_file(tmp_path / "p.app.yaml")
+    errors = [d for d in ws.rep.sorted() if d.severity == "error"]
+    assert [(d.code, d.pos.file, d.pos.line) for d in errors] == [("E160", "p.app.yaml", n) for n in bad]
+    assert all("after application 'visit' (its job 'move_to'" in d.message for d in errors)

@@ -197,17 +197,57 @@ def model_lengths_in_subsystem(sub: SubsystemDecl, steps: list[Step], used: list
         if overrides and lengths:
             model_length_settings(job.tasks, lengths, rep, overrides)
     for st in steps:
-        if st.kind != "job" or st.object is None:
-            continue  # the objects that fill a nested application's gaps: see README (not judged here)
-        lengths = model_lengths(st.job.tasks, overrides)
-        for task, mod_name in st.job.object_slots:
-            t = st.job.task(task)
-            mod = t.module.modifier(mod_name) if t else None
-            if mod is not None and mod.shape.kind == "symbolic":
-                if length_problem(st.object.value, mod.shape.symbol, lengths,
-                                  f"the '{st.object.type.name}' object after job '{st.job.name}' "
-                                  f"(modifier '{task}.{mod_name}')", rep, broadcast=False):
-                    break
+        if st.object is None:
+            continue
+        targets = [(st.job, overrides)] if st.kind == "job" else _gap_jobs(st.app, overrides)
+        for job, settings in targets:
+            if _object_length(st, job, settings, rep):
+                break
+
+
+def _object_length(st: Step, job: Job, settings: dict, rep: Reporter) -> bool:
+    """E160 for the object of this step, filling the slots of this job with
+    these settings applied. True when it was reported."""
+    lengths = model_lengths(job.tasks, settings)
+    for task, mod_name in job.object_slots:
+        t = job.task(task)
+        mod = t.module.modifier(mod_name) if t else None
+        if mod is not None and mod.shape.kind == "symbolic":
+            via = f"job '{job.name}' (modifier" if st.kind == "job" else \
+                f"application '{st.app.name}' (its job '{job.name}', modifier"
+            if length_problem(st.object.value, mod.shape.symbol, lengths,
+                              f"the '{st.object.type.name}' object after {via} '{task}.{mod_name}')",
+                              rep, broadcast=False):
+                return True
+    return False
+
+
+def _gap_jobs(app: Application, outer: dict) -> list:
+    """The jobs whose gaps the object after this (nested) application fills,
+    each with the settings that apply to it there: its own subsystem's,
+    overridden by those of the applications around it (as plan.py expands
+    them). Walked with a stack of our own; each nested application once per
+    set of settings."""
+    out: list = []
+    seen: set = set()
+    stack = [(app, outer)]
+    while stack:
+        a, settings = stack.pop()
+        key = (id(a), tuple(sorted((k, id(v)) for k, v in settings.items())))
+        if key in seen or not a.gaps:
+            continue
+        seen.add(key)
+        for sub in a.subsystems:
+            inner = {(task, mv.modifier.name): mv for task, mv in sub.settings}
+            inner.update(settings)
+            for st in sub.steps:
+                if st.object is not None:
+                    continue
+                if st.kind == "job" and st.job.object_type is not None:
+                    out.append((st.job, inner))
+                elif st.kind == "app" and st.app is not None:
+                    stack.append((st.app, inner))
+    return out
 
 
 def subsystem_rates(name: str, pos: Pos, jobs: list[Job], rep: Reporter) -> Optional[Fraction]:
