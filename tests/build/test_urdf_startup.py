@@ -50,3 +50,45 @@ def test_wrong_joint_count_check_and_program(tour, tmp_path):
     assert r.returncode != 0 and "error[E160]" in r.stderr and "has 2 moving joints (j1, j2)" in r.stderr, r.stderr
     p = _start(tour, good, tmp_path)
     assert p.returncode == 4 and "has 3 values, but traj.goal has NDOF=2" in p.stdout + p.stderr
+
+
+def _stl_block(path: Path, s: float = 0.05) -> None:
+    """A cube of side 2s as a binary STL file."""
+    import struct
+    v = [(-s, -s, -s), (s, -s, -s), (s, s, -s), (-s, s, -s), (-s, -s, s), (s, -s, s), (s, s, s), (-s, s, s)]
+    f = [(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4), (2, 3, 7), (2, 7, 6), (1, 2, 6),
+         (1, 6, 5), (0, 4, 7), (0, 7, 3)]
+    data = b"\0" * 80 + struct.pack("<I", len(f))
+    for tri in f:
+        data += struct.pack("<3f", 0, 0, 0) + b"".join(struct.pack("<3f", *v[i]) for i in tri) + b"\0\0"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(data)
+
+
+def test_package_mesh_through_ros_package_path(tmp_path):
+    """A package:// mesh in a package that only ROS_PACKAGE_PATH leads to:
+    onika check and the program find it there, and neither without it."""
+    share = tmp_path / "share"
+    _stl_block(share / "arm3_description" / "meshes" / "block.stl")
+    text = (ROOT / "examples" / "robots" / "arm3.urdf").read_text()
+    old = '<geometry><cylinder radius="0.09" length="0.1"/></geometry>'
+    robot = tmp_path / "robot" / "arm3_mesh.urdf"
+    robot.parent.mkdir()
+    robot.write_text(text.replace(old, '<geometry><mesh filename="package://arm3_description/meshes/block.stl"/>'
+                                       "</geometry>", 1))
+    job = (ROOT / "examples" / "jobs" / "hold.job.yaml").read_text().replace("../robots/arm3.urdf", str(robot))
+    (tmp_path / "hold_pkg.job.yaml").write_text(job.replace("name: hold\n", "name: hold_pkg\n"))
+    (tmp_path / "pkg.app.yaml").write_text("kind: application\nname: pkg\nsubsystems:\n  - name: arm\n    icons:\n"
+                                           "      - job: hold_pkg\n      - {object: duration, value: 0.1}\n")
+    ros = {"ROS_PACKAGE_PATH": str(share)}
+    nothing = run_onika(["check", tmp_path / "pkg.app.yaml"], env_extra={"ROS_PACKAGE_PATH": ""})
+    assert nothing.returncode != 0 and "error[E158]" in nothing.stderr, nothing.stderr
+    b = run_onika(["build", tmp_path / "pkg.app.yaml", "-o", tmp_path / "out"], env_extra=ros, timeout=300)
+    assert b.returncode == 0, b.stderr
+    env = {"PATH": "/usr/bin:/bin", **ros}
+    r = subprocess.run([str(tmp_path / "out" / "pkg")], cwd=tmp_path, capture_output=True, text=True, timeout=120,
+                       env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    r = subprocess.run([str(tmp_path / "out" / "pkg")], cwd=tmp_path, capture_output=True, text=True, timeout=120,
+                       env={"PATH": "/usr/bin:/bin"})
+    assert r.returncode == 4 and "mesh 'package://arm3_description/meshes/block.stl' not found" in r.stdout + r.stderr
