@@ -486,9 +486,11 @@ Reported at the axis value. Give a nonzero axis, such as xyz="0 0 1"."""),
     Code("E156", "joint limits missing or inverted", """
 A revolute or prismatic joint has no <limit> (urdfdom refuses it; a joint
 without a range is 'continuous'), its <limit> lacks effort or velocity
-(urdfdom refuses it), or its lower limit is above its upper limit (the
-program refuses it at start-up). Reported at the joint, or at the limit's
-lower value. Give <limit lower upper effort velocity> with lower <= upper."""),
+(urdfdom refuses it), or its lower limit is not below its upper limit
+(the program refuses it at start-up: MuJoCo's import reads an empty range,
+such as a <limit> without lower and upper, both 0, as no limit at all).
+Reported at the joint, or at the limit. Give <limit lower upper effort
+velocity> with lower < upper."""),
     Code("E157", "moving link without mass", """
 A link moved by a joint (the child of a revolute, continuous or prismatic
 joint) has no <inertial>, no <mass>, or a mass that is not positive.

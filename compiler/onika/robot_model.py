@@ -333,9 +333,13 @@ def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotMod
             else:
                 lo, hi = _num(jt.limit.lower if jt.limit.lower is not None else 0.0), \
                     _num(jt.limit.upper if jt.limit.upper is not None else 0.0)
-                if lo > hi:
-                    add("E156", lim_el, f"joint '{jt.name}' has lower limit {lo:g} above its upper limit {hi:g}",
-                        "swap them, or fix the one that is wrong", attr="lower")
+                if not lo < hi:
+                    add("E156", lim_el, f"joint '{jt.name}' has lower limit {lo:g} "
+                        f"{'above' if lo > hi else 'equal to'} its upper limit {hi:g}"
+                        f"{' (both 0 when not written)' if lim_el.get('lower') is None and lim_el.get('upper') is None else ''}"
+                        ": the program refuses an empty range (MuJoCo's import reads it as no limit)",
+                        "give lower < upper (swap them, or fix the one that is wrong); a joint without a range "
+                        "is 'continuous'", attr="lower" if lim_el.get("lower") is not None else None)
         if lim_el is not None and jt.limit is not None:
             for key in ("effort", "velocity"):
                 if lim_el.get(key) is None:

@@ -135,8 +135,8 @@ extern "C" int onk_kin_from_urdf(const char *path, double *kin, uint32_t cap, ui
         for (int i = 0; i < 3; i++) r[ONK_KJ_AXIS + i] = a[i] / an;
         r[ONK_KJ_TYPE] = jt->type == urdf::Joint::PRISMATIC ? ONK_KIN_PRISMATIC : ONK_KIN_REVOLUTE;
         bool limited = jt->type != urdf::Joint::CONTINUOUS && jt->limits;
-        if (limited && jt->limits->lower > jt->limits->upper)
-            return fail(err, err_len, "joint '" + jt->name + "' has its lower limit above its upper limit");
+        if (limited && !(jt->limits->lower < jt->limits->upper)) /* MuJoCo reads an empty range as none */
+            return fail(err, err_len, "joint '" + jt->name + "' has its lower limit not below its upper limit");
         if (!child->inertial || !(child->inertial->mass > 0)) /* onika check says so too (E157) */
             return fail(err, err_len, "link '" + child->name + "', moved by joint '" + jt->name +
                                           "', has no mass (no <inertial>, or a mass that is not positive)");
