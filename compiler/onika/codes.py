@@ -493,11 +493,13 @@ Reported at the joint, or at the limit. Give <limit lower upper effort
 velocity> with lower < upper."""),
     Code("E157", "moving link without mass", """
 A link moved by a joint (the child of a revolute, continuous or prismatic
-joint) has no <inertial>, no <mass>, or a mass that is not positive.
-MuJoCo refuses a moving body without mass, and the model-based modules
-divide by it; the program refuses it at start-up. Reported at the mass
-value, or at the link. Give the link an <inertial> with a positive mass
-and its inertia."""),
+joint) has no <inertial>, no <mass>, a mass that is not positive, or an
+inertia MuJoCo 2.2 refuses for a moving body (a principal moment not
+above mjMINVAL, or moments that break the triangle inequality A + B >= C).
+The model-based modules divide by them too; the program refuses them at
+start-up. Reported at the mass value or the <inertia>, or at the link.
+Give the link an <inertial> with a positive mass and a real body's
+inertia."""),
     Code("E158", "mesh file not found", """
 A <mesh filename> of the URDF cannot be found where the program will look
 for it (modules/common/onika_mj_load.h): a relative name relative to the

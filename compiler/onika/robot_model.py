@@ -173,6 +173,27 @@ def _num(x) -> float:
         return float("nan")
 
 
+MJ_MINVAL = 1e-15  # MuJoCo's mjMINVAL: the least mass and principal inertia of a moving body
+
+
+def _inertia_problem(inertia) -> Optional[str]:
+    """Why MuJoCo 2.2 refuses this inertia tensor of a moving body (its
+    principal moments: each above mjMINVAL, and the triangle inequality A +
+    B >= C), or None."""
+    import numpy as np
+    try:
+        moments = sorted(float(x) for x in np.linalg.eigvalsh(np.asarray(inertia, dtype=float)))
+    except (ValueError, np.linalg.LinAlgError):
+        return "it is not a 3x3 matrix of numbers"
+    a, b, c = moments
+    text = ", ".join(f"{x:g}" for x in moments)
+    if not all(math.isfinite(x) for x in moments) or a < MJ_MINVAL:
+        return f"its principal moments ({text}) are not all positive"
+    if a + b < c:
+        return f"its principal moments ({text}) break the triangle inequality A + B >= C"
+    return None
+
+
 def read_model(path: str, env: Optional[dict] = None) -> tuple[Optional[RobotModel], tuple[Problem, ...]]:
     """The model in this file, or None with the problems that the program
     would refuse it for at start-up."""
@@ -358,6 +379,15 @@ def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotMod
                 "give the link an <inertial> with a positive <mass value> and <inertia>",
                 attr="value" if m_el is not None else None,
                 notes=[(*places.tag(el), f"joint '{jt.name}' moves it")])
+        elif child.inertial.inertia is not None:
+            why = _inertia_problem(child.inertial.inertia)
+            if why:
+                inert = child_el.find("inertial")
+                i_el = inert.find("inertia") if inert is not None else None
+                add("E157", i_el if i_el is not None else child_el,
+                    f"link '{jt.child}', moved by joint '{jt.name}', has an inertia MuJoCo refuses: {why}",
+                    "give the link's <inertia> of a real body (ixx, iyy, izz positive; each principal moment at "
+                    "most the sum of the other two)", notes=[(*places.tag(el), f"joint '{jt.name}' moves it")])
     # E153: a serial chain, no branch
     for name, kids in children.items():
         if len(kids) > 1:
