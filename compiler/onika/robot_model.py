@@ -11,7 +11,10 @@ an attribute's value. Nothing here parses URDF itself.
 
 A file whose root element is <mujoco> is an MJCF model, which robot_mujoco
 also loads: it is only checked to be well-formed XML, and gives no joint
-count at check time (MuJoCo counts its actuators at start-up).
+count at check time (MuJoCo counts its actuators at start-up). So is a
+<robot> file not named *.urdf: the program (robot_mujoco.c, onika_mj_load.h)
+parses only *.urdf files with urdfdom and resolves only their meshes, and
+leaves the rest to MuJoCo's import.
 
 read_model() is pure: it returns the frozen RobotModel, or the problems
 found (codes E150-E159), each with a line and column in the file.
@@ -217,6 +220,10 @@ def read_model(path: str, env: Optional[dict] = None) -> tuple[Optional[RobotMod
     places = _Places(text)
     tag = root.tag if isinstance(root.tag, str) else ""
     if tag == "mujoco":
+        return RobotModel(os.path.abspath(path), "mjcf", "", ()), ()
+    if tag == "robot" and not path.lower().endswith(".urdf"):
+        # MuJoCo loads it as a URDF, but the program parses only *.urdf files with urdfdom (and resolves only
+        # their meshes): judge it as the program does, as well-formed XML only
         return RobotModel(os.path.abspath(path), "mjcf", "", ()), ()
     if tag != "robot":
         line, col = places.tag(root)

@@ -94,6 +94,14 @@ def test_mjcf_is_only_parsed(tmp_path):
     assert model is None and [(p.code, p.line) for p in problems] == [("E150", 3)]
 
 
+def test_a_urdf_not_named_urdf_is_left_to_mujoco(tmp_path):
+    """The program parses only *.urdf files with urdfdom: check, too, only
+    parses another name, even with a <robot> root (here a branch)."""
+    shutil.copy(CORPUS / "e153_branch.urdf", tmp_path / "robot.xml")
+    model, problems = read_model(str(tmp_path / "robot.xml"))
+    assert problems == () and model.ndof is None
+
+
 def test_continuous_joint_needs_no_limit(tmp_path):
     text = (CORPUS / "ok_two_joints.urdf").read_text()
     text = text.replace('<joint name="j2" type="revolute">', '<joint name="j2" type="continuous">', 1)
