@@ -79,43 +79,51 @@ class Problem:
 # --- positions (lxml) -------------------------------------------------------
 
 class _Places:
-    """Columns of elements and attribute values, found in the file's text."""
+    """Columns of elements and attribute values, found in the file's text.
+    Comments, CDATA sections and processing instructions are blanked out
+    first (newlines kept), so that the k-th '<joint' of the text is the
+    k-th <joint> element, in the document order lxml gives."""
+
+    _HIDDEN = re.compile(r"<!--.*?-->|<!\[CDATA\[.*?\]\]>|<\?.*?\?>", re.S)
 
     def __init__(self, text: str):
         self.lines = text.splitlines()
+        self.text = self._HIDDEN.sub(lambda m: re.sub(r"[^\n]", " ", m.group(0)), text)
+        starts = [0]
+        for m in re.finditer(r"\n", self.text):
+            starts.append(m.end())
+        self._starts = starts
+        self._tags: dict[str, list[int]] = {}
+
+    def _where(self, offset: int) -> tuple[int, int]:
+        import bisect
+        i = bisect.bisect_right(self._starts, offset) - 1
+        return i + 1, offset - self._starts[i] + 1
+
+    def _offset(self, el) -> Optional[int]:
+        name = el.tag if isinstance(el.tag, str) else ""
+        if name not in self._tags:
+            pat = re.compile(r"<" + re.escape(name) + r"(?=[\s/>])")
+            self._tags[name] = [m.start() for m in pat.finditer(self.text)]
+        found = self._tags[name]
+        k = next((i for i, e in enumerate(el.getroottree().getroot().iter(name)) if e is el), None)
+        return found[k] if k is not None and k < len(found) else None
 
     def tag(self, el) -> tuple[int, int]:
-        """The line and column of the element's '<tag'. lxml gives the line
-        where the start tag ends: search back from it for the tag's start,
-        the k-th one on its line for the k-th such element there."""
-        line = el.sourceline or 1
-        name = el.tag if isinstance(el.tag, str) else ""
-        pat = re.compile(r"<" + re.escape(name) + r"(?=[\s/>]|$)")
-        same = [e for e in el.getroottree().getroot().iter(name) if e.sourceline == el.sourceline]
-        k = same.index(el) if el in same else 0
-        for ln in range(line, 0, -1):
-            found = list(pat.finditer(self._line(ln)))
-            if found:
-                if ln == line:
-                    # the k-th start tag that ends on this line (earlier ones that began above end here too)
-                    m = found[min(k, len(found) - 1)] if len(found) > k else found[-1]
-                else:
-                    m = found[-1]
-                return ln, m.start() + 1
-        return line, 1
+        """The line and column of the element's '<tag'."""
+        off = self._offset(el)
+        return self._where(off) if off is not None else (el.sourceline or 1, 1)
 
     def attr(self, el, name: str) -> tuple[int, int]:
         """The line and column of the first character of an attribute's value
-        (its opening quote + 1), searching from the element's tag onward."""
-        line, col = self.tag(el)
-        pat = re.compile(r"(?<![\w:-])" + re.escape(name) + r"\s*=\s*([\"'])")
-        for ln in range(line, min(len(self.lines), (el.sourceline or line)) + 1):
-            text = self._line(ln)
-            start = col - 1 if ln == line else 0
-            m = pat.search(text, start)
-            if m:
-                return ln, m.end() + 1
-        return line, col
+        (after its opening quote), in the element's start tag."""
+        off = self._offset(el)
+        if off is None:
+            return el.sourceline or 1, 1
+        end = self.text.find(">", off)
+        pat = re.compile(r"(?<![\w:.-])" + re.escape(name) + r"\s*=\s*([\"'])")
+        m = pat.search(self.text, off, end if end >= 0 else len(self.text))
+        return self._where(m.end()) if m else self._where(off)
 
     def value(self, text: str) -> Optional[tuple[int, int]]:
         """The first attribute value written exactly as text."""

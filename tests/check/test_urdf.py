@@ -253,3 +253,22 @@ def test_object_after_a_nested_application(tmp_path, monkeypatch, robot, values,
     errors = [d for d in ws.rep.sorted() if d.severity == "error"]
     assert [(d.code, d.pos.file, d.pos.line) for d in errors] == [("E160", "p.app.yaml", n) for n in bad]
     assert all("after application 'visit' (its job 'move_to'" in d.message for d in errors)
+
+
+def test_positions_past_comments_and_across_lines(tmp_path):
+    """A '<joint' in a comment is not a joint, a start tag may span lines,
+    and two elements may share one line: the position is still the one the
+    element's own text gives."""
+    (tmp_path / "r.urdf").write_text(
+        '<robot name="r">\n'
+        '  <!-- <joint name="j1" type="floating"> in a comment -->\n'
+        '  <link name="base"/><link name="l1"><inertial><mass value="1"/>'
+        '<inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>\n'
+        '  <joint name="j0" type="fixed"><parent link="base"/><child link="l0"/></joint>'
+        '<link name="l0"/>\n'
+        '  <joint\n'
+        '      name="j1"\n'
+        '      type="planar"><parent link="l0"/><child link="l1"/></joint>\n'
+        '</robot>\n')
+    _, problems = read_model(str(tmp_path / "r.urdf"))
+    assert [(p.code, p.line, p.col) for p in problems] == [("E154", 7, 13)]
