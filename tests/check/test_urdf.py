@@ -272,3 +272,57 @@ def test_positions_past_comments_and_across_lines(tmp_path):
         '</robot>\n')
     _, problems = read_model(str(tmp_path / "r.urdf"))
     assert [(p.code, p.line, p.col) for p in problems] == [("E154", 7, 13)]
+
+
+MODULE = """kind: module
+name: my_arm
+summary: Another robot interface, under another name and other port names.
+timing: periodic
+frequency: 100
+ports:
+  - {{var: JOINTS, type: int32, mode: out-const{from_model}}}
+  - {{var: angles, type: double, shape: JOINTS, mode: out-var}}
+  - {{var: arm_done, type: bool, mode: out-var}}
+modifiers:
+  - {{name: description, type: path{format}}}
+  - {{name: gains, type: double, shape: JOINTS, default: 1.0}}
+{extra}build:
+  sources: [my_arm.c]
+"""
+
+
+def _my_arm(tmp_path, from_model=", from_model: joint_count", format=", format: urdf", extra=""):
+    d = tmp_path / "my_arm"
+    d.mkdir()
+    (d / "my_arm.c").write_text("/* not compiled by check */\n")
+    (d / "my_arm.module.yaml").write_text(MODULE.format(from_model=from_model, format=format, extra=extra))
+    return d / "my_arm.module.yaml"
+
+
+def test_from_model_is_general(tmp_path, monkeypatch):
+    """Any module may say which port its model gives: here 'JOINTS' of a
+    module 'my_arm', from its modifier 'description'."""
+    _my_arm(tmp_path)
+    (tmp_path / "j.job.yaml").write_text(
+        "kind: job\nname: j\ntasks:\n  - task: arm\n    module: my_arm\n"
+        f"    set: {{description: {EXAMPLES / 'robots' / 'arm6.urdf'}, gains: [1, 2, 3]}}\n"
+        "post: {until: arm_done, timeout: 5}\n")
+    monkeypatch.chdir(tmp_path)
+    ws = Workspace([tmp_path / "j.job.yaml"], env={"ONIKA_PATH": str(tmp_path)})
+    ws.check_file(tmp_path / "j.job.yaml")
+    errors = [d for d in ws.rep.sorted() if d.severity == "error"]
+    assert [(d.code, d.pos.file, d.pos.line) for d in errors] == [("E160", "j.job.yaml", 6)]
+    assert "JOINTS is 6" in errors[0].message and "modifier 'arm.gains'" in errors[0].message
+
+
+@pytest.mark.parametrize("kw,why", [
+    ({"format": ""}, "has no modifiers with a 'format'"),
+    ({"extra": "  - {name: other, type: path, format: urdf, default: my_arm.c}\n"}, "has 2 modifiers with a 'format'"),
+    ({"from_model": ", shape: 3, from_model: joint_count"}, "not a scalar integer out-const"),
+])
+def test_from_model_needs_one_model(tmp_path, kw, why):
+    path = _my_arm(tmp_path, **kw)  # 'extra' is a third modifier
+    ws = Workspace([path], env={})
+    ws.check_file(path)
+    errors = [d for d in ws.rep.sorted() if d.severity == "error"]
+    assert [d.code for d in errors] == ["E161"] and why in errors[0].message, [d.message for d in errors]
