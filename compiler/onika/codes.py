@@ -451,8 +451,9 @@ A path modifier with 'format: urdf' (robot_mujoco's 'model') names a file
 that onika check reads as the program will at start-up, and this one cannot
 be read: it is not well-formed XML (the position is where lxml's parser gave
 up), its root element is neither <robot> (a URDF) nor <mujoco> (an MJCF
-model, which is only checked to be well-formed), or yourdfpy cannot read a
-value in it (a number that is not one). urdfdom and MuJoCo would refuse it
+model, which is only checked to be well-formed, as is a <robot> file not
+named *.urdf: the program leaves both to MuJoCo's import), or yourdfpy
+cannot read a value in it (a number that is not one). urdfdom and MuJoCo would refuse it
 at start-up. Fix the file; the note shows the setting that names it."""),
     Code("E151", "joint names a link that does not exist", """
 A joint's <parent link> or <child link> names a link the URDF does not
