@@ -394,7 +394,9 @@ def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotMod
                 "give the link an <inertial> with a positive <mass value> and <inertia>",
                 attr="value" if m_el is not None else None,
                 notes=[(*places.tag(el), f"joint '{jt.name}' moves it")])
-        elif child.inertial.inertia is not None:
+        elif child.inertial.inertia is not None and not any(k.type == "fixed" for k, _ in children[jt.child]):
+            # (a link with fixed children may be fused with them by MuJoCo's import: its body's inertia is
+            # theirs together, left to MuJoCo at start-up)
             why = _inertia_problem(child.inertial.inertia)
             if why:
                 inert = child_el.find("inertial")
