@@ -523,6 +523,9 @@ onika check reads the model (the URDF named by the robot task's model
 modifier, with the subsystem's 'set:' applied), so it knows the count; the
 program would refuse the value at start-up or when the object arrives.
 Reported at the value, with a note at the setting that names the model.
+Also a robot with more joints than a variable of that length holds (32
+elements, unless a port on it declares a larger 'capacity'), which the
+program refuses at start-up: reported at the setting that names the model.
 Give one value per joint, in the model's joint order (the message lists
 them)."""),
     Code("E161", "from_model port without its model", """

@@ -326,3 +326,22 @@ def test_from_model_needs_one_model(tmp_path, kw, why):
     ws.check_file(path)
     errors = [d for d in ws.rep.sorted() if d.severity == "error"]
     assert [d.code for d in errors] == ["E161"] and why in errors[0].message, [d.message for d in errors]
+
+
+def test_more_joints_than_the_variables_hold(tmp_path, monkeypatch):
+    """33 joints: more than an NDOF-sized variable holds (32), which the
+    program refuses at start-up: E160 at the model setting."""
+    inert = '<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
+    body = '<robot name="long">\n  <link name="l0"/>\n'
+    for i in range(1, 34):
+        body += (f'  <joint name="j{i}" type="revolute"><parent link="l{i - 1}"/><child link="l{i}"/>'
+                 f'<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n'
+                 f'  <link name="l{i}">{inert}</link>\n')
+    (tmp_path / "long.urdf").write_text(body + "</robot>\n")
+    (tmp_path / "j.job.yaml").write_text(JOB.format(name="j", model="long.urdf"))
+    monkeypatch.chdir(tmp_path)
+    ws = Workspace([tmp_path / "j.job.yaml"], env={})
+    ws.check_file(tmp_path / "j.job.yaml")
+    errors = [d for d in ws.rep.sorted() if d.severity == "error"]
+    assert [(d.code, d.pos.file, d.pos.line, d.pos.col) for d in errors] == [("E160", "j.job.yaml", 6, 18)]
+    assert "has 33 moving joints" in errors[0].message and "holds at most 32" in errors[0].message

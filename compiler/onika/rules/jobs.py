@@ -153,6 +153,26 @@ def length_problem(value: Value, symbol: str, lengths: dict, what: str, rep: Rep
     return True
 
 
+def model_capacity(ends_by_var: dict[str, list[Endpoint]], lengths: dict, rep: Reporter) -> None:
+    """E160: a variable sized by a length the model gives holds that many
+    elements (its capacity: MAX_LENGTH, or the most a port on it declares);
+    the program refuses a robot with more joints at start-up."""
+    from ..plan import MAX_LENGTH
+    for var in sorted(ends_by_var):
+        ends = ends_by_var[var]
+        sym = next((e.port.shape.symbol for e in ends if e.port.shape.kind == "symbolic"), None)
+        if sym not in lengths:
+            continue
+        n, mv, task = lengths[sym]
+        cap = max([MAX_LENGTH] + [e.port.capacity for e in ends if e.port.capacity])
+        if n > cap:
+            rep.error("E160", mv.value.pos, f"the robot model '{mv.value.data}' of task '{task}' has {n} moving "
+                      f"joints, but state variable '{var}' (sized {sym}) holds at most {cap}",
+                      help=f"a variable sized {sym} reserves {MAX_LENGTH} elements unless a port on it declares "
+                           "a larger 'capacity'; use a robot with fewer joints, or declare one")
+            return  # one report per model
+
+
 def model_length_settings(tasks, lengths: dict, rep: Reporter, overrides: Optional[dict] = None,
                           only: Optional[set] = None) -> None:
     """E160 for the modifier values of these tasks (with a subsystem's
@@ -510,7 +530,9 @@ def check_job(job: JobDecl, lookup: ModuleLookup, rep: Reporter,
             units_agree(var, writers + readers, rep)
     external_variables(job, ends_by_var, rep)
     symbolic_lengths(ends_by_var, writer_of, rep, frozenset(external))
-    model_length_settings(tasks, model_lengths(tasks), rep)
+    lengths = model_lengths(tasks)
+    model_length_settings(tasks, lengths, rep)
+    model_capacity(ends_by_var, lengths, rep)
     order, deps = init_order(job, ends_by_var, writer_of, rep)
     obj_type, slots = one_object_type(job, tasks, rep)
     variables = {v: StateVar(v, w.port.type, w.port.shape, w,
