@@ -257,12 +257,23 @@ A job's 'until' is one of:
   until: done              a bool state variable becomes true
   until: err < 0.01        a scalar state variable compared with a number
   until: ready == false    a bool compared with true or false
-with the operators == != < <= > >=. The number is one a double holds: 0,
-or between about 4.9e-324 and 1.8e308 in size (1e999 is refused, not read
-as infinity, and 1e-999 is refused, not read as 0). The job ends when it
-holds; 'timeout' (seconds) bounds how long that may take."""),
+with the operators == != < <= > >=, or such comparisons joined by 'and',
+'or', 'not' and parentheses:
+  until: traj_done and q_err < 0.005
+  until: not (busy or err > 1) and timer_done
+('and' binds tighter than 'or'; a long condition may be written over
+several lines with a YAML block, 'until: >-'). A compound condition is
+judged only once every variable in it has been written in the job, so a
+value left by the previous job never ends the next one. At most 16
+comparisons. The number is one a double holds: 0, or between about
+4.9e-324 and 1.8e308 in size (1e999 is refused, not read as infinity, and
+1e-999 is refused, not read as 0). The message says where the condition
+could not be read and what was expected there. The job ends when it holds;
+'timeout' (seconds) bounds how long that may take. 'until: never' runs until
+the application ends (a service subsystem)."""),
     Code("E071", "post-condition on an unknown variable", """
-The post-condition names a state variable that no task of the job writes."""),
+The post-condition (or one of its comparisons) names a state variable that
+no task of the job writes; the error is at that name."""),
     Code("E072", "post-condition of the wrong type", """
 A bare name in 'until' must be a scalar bool; a comparison with a number
 needs a scalar number; a bool compares only with == or != and true or

@@ -8,6 +8,8 @@ post-condition's syntax (E070).
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 import os
 import re
@@ -108,8 +110,6 @@ def read_types(root: Node, file: str = "") -> tuple[ObjectType, ...]:
                  for t in root.get("types").value)
 
 
-_COND = re.compile(r"\s*(?P<var>[A-Za-z][A-Za-z0-9_]*)\s*(?:(?P<op>==|!=|<=|>=|<|>)\s*(?P<val>\S+)\s*)?$")
-_NUMBER = re.compile(r"[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?$")
 
 
 def _inner_pos(node: Node, line_of, offset: int, length: int) -> Pos:
@@ -138,44 +138,55 @@ def _inner_pos(node: Node, line_of, offset: int, length: int) -> Pos:
 
 
 def read_condition(node: Node, line_of, rep: Reporter) -> Optional[Condition]:
-    """E070: 'until' is VAR, or VAR OP NUMBER, or VAR == true|false, or never."""
+    """E070: 'until' is never, or a condition of postcond.py's grammar: VAR,
+    VAR OP NUMBER, VAR == true|false, joined by and, or, not, parentheses."""
+    from . import postcond
     text = node.value
     if text.strip() == "never":
         return Condition(var="", op=None, value=None, text="never", pos=node.pos, never=True)
-    m = _COND.match(text)
-    val: Optional[float | bool] = None
-    if m and m.group("op"):
-        raw = m.group("val")
-        if raw in ("true", "false"):
-            val = raw == "true"
-        elif _NUMBER.match(raw):
-            val = float(raw)
-            why = ("is beyond the range of a double (about 1.8e308)" if math.isinf(val) else
-                   "is too small for a double: it would be read as 0"
-                   if val == 0.0 and re.match(r"[-+]?[0.]*[1-9]", raw) else None)
-            if why:
-                shown = raw if len(raw) <= 40 else f"{raw[:20]}...({len(raw)} characters)"
-                rep.error("E070", _inner_pos(node, line_of, m.start("val"), len(raw)),
-                          f"post-condition compares with {shown}, which {why}",
-                          help="compare with a number that a double holds: 0, or between about 4.9e-324 and 1.8e308 in size")
-                return None
+    try:
+        parsed = postcond.parse(text)
+    except postcond.ParseError as e:
+        end = len(text.rstrip())
+        if e.at >= end and end:   # at the end: just after the last character
+            last = _inner_pos(node, line_of, end - 1, 1)
+            where = Pos(last.file, last.line, last.col + 1) if last != node.pos else node.pos
         else:
-            rep.error("E070", _inner_pos(node, line_of, m.start("val"), len(raw)),
-                      f"post-condition compares with {raw!r}, which is not a number",
-                      help="write 'until: VAR', or 'until: VAR OP NUMBER' with OP one of == != < <= > >=")
-            return None
-    if not m:
-        bad = next((i for i, c in enumerate(text) if not c.isspace()), 0)
-        ident = re.match(r"\s*[A-Za-z][A-Za-z0-9_]*\s*", text)
-        if ident:
-            bad = ident.end()
-        rep.error("E070", _inner_pos(node, line_of, bad, 1), f"cannot read post-condition {text!r}",
-                  help="write 'until: VAR' for a bool state variable, or 'until: VAR OP NUMBER' "
-                       "with OP one of == != < <= > >= (for example 'until: err < 0.01')")
+            where = _inner_pos(node, line_of, e.at, 1)
+        rep.error("E070", where, e.message,
+                  help="write 'until: VAR' for a bool state variable, or 'until: VAR OP NUMBER' with OP one of "
+                       "== != < <= > >= (for example 'until: err < 0.01'), joined by and, or, not and "
+                       "parentheses ('until: traj_done and err < 0.01'), or 'until: never'")
         return None
-    var = m.group("var")
-    return Condition(var=var, op=m.group("op"), value=val, text=text.strip(),
-                     pos=_inner_pos(node, line_of, m.start("var"), len(var)))
+    terms = []
+    for t in parsed.terms:
+        val: Optional[float | bool] = None
+        end = t.var_at + len(t.var)
+        if t.op is not None:
+            if isinstance(t.value, bool):
+                val = t.value
+                end = t.value_at + len(str(t.value).lower())
+            else:
+                raw = t.value
+                end = t.value_at + len(raw)
+                val = float(raw)
+                why = ("is beyond the range of a double (about 1.8e308)" if math.isinf(val) else
+                       "is too small for a double: it would be read as 0"
+                       if val == 0.0 and re.match(r"[-+]?[0.]*[1-9]", raw) else None)
+                if why:
+                    shown = raw if len(raw) <= 40 else f"{raw[:20]}...({len(raw)} characters)"
+                    rep.error("E070", _inner_pos(node, line_of, t.value_at, len(raw)),
+                              f"post-condition compares with {shown}, which {why}",
+                              help="compare with a number that a double holds: 0, or between about 4.9e-324 and "
+                                   "1.8e308 in size")
+                    return None
+        terms.append(Condition(var=t.var, op=t.op, value=val, text=text[t.var_at:end],
+                               pos=_inner_pos(node, line_of, t.var_at, len(t.var))))
+    if len(terms) == 1:
+        return dataclasses.replace(terms[0], text=text.strip())
+    first = terms[0]
+    return Condition(var=first.var, op=first.op, value=first.value, text=" ".join(text.split()), pos=first.pos,
+                     terms=tuple(terms), rpn=parsed.rpn)
 
 
 def read_job(root: Node, path: str, folder: str, line_of, rep: Reporter) -> JobDecl:

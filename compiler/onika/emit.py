@@ -20,7 +20,7 @@ from .plan import C_TYPE, Plan
 # The version of the runtime's contract (ONK_ABI_VERSION in
 # runtime/include/onika.h) that the generated C is written for; the program
 # refuses to compile against any other.
-ABI_VERSION = 3
+ABI_VERSION = 4
 
 
 def c_str(s: str) -> str:

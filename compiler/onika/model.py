@@ -166,14 +166,20 @@ class TaskDecl:
 
 @dataclass(frozen=True)
 class Condition:
-    """The post-condition: var (a bool) holds, or var OP number."""
+    """The post-condition: var (a bool) holds, or var OP number; or such
+    terms joined by and, or, not and parentheses (postcond.py)."""
 
-    var: str                  # "" when never
+    var: str                  # "" when never; a compound condition's first term
     op: Optional[str]         # None, "==", "!=", "<", "<=", ">", ">="
     value: Optional[Union[float, bool]]
     text: str
     pos: Pos                  # the variable inside the 'until' string
     never: bool = False       # 'until: never': the job runs until the application ends
+    terms: tuple["Condition", ...] = ()  # a compound condition's comparisons, in the text's order; () for one
+    rpn: tuple[Union[int, str], ...] = ()  # a compound condition in postfix: term indices, "and", "or", "not"
+
+    def all_terms(self) -> tuple["Condition", ...]:
+        return self.terms or (self,)
 
 
 @dataclass(frozen=True)

@@ -115,6 +115,11 @@ class PJob:
     timeout: float
     sinks: tuple[tuple[int, int], ...]  # (task index, modifier index)
     on_error: str                  # ONK_ON_ERROR_FAIL, _CLEAR or _WAIT
+    # a compound post-condition (postcond.py): its terms, each (var, writer,
+    # ONK_OP_, value, text), and its postfix program, each ("ONK_POST_TERM",
+    # term) or ("ONK_POST_AND" | _OR | _NOT, 0); () for one comparison
+    post_terms: tuple[tuple[int, int, str, float, str], ...] = ()
+    post_ops: tuple[tuple[str, int], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -462,17 +467,23 @@ def _make_plan(app: Application, source: str, out_dir: str, rep: Reporter, check
                     mi = next(i for i, mv in enumerate(t.modifiers) if mv.modifier.name == mname)
                     sinks.append((task_of[tname], mi))
                 c = job.until
-                pvalue = float(c.value) if c.value is not None else 0.0
                 job_index[job.name] = len(jobs)
-                if c.never:
-                    pvar, writer = -1, -1
-                else:
-                    pvar = var_index[rn.get(c.var, c.var)]
+
+                def term(c):
+                    if c.never:
+                        return -1, -1, C_OP[None], 0.0, c.text
                     own = job.var(c.var)  # None when another subsystem writes it: nothing to wait for here
-                    writer = task_of[own.writer.task] if own is not None else -1
-                jobs.append(PJob(job.name, tuple(idx), pvar, writer, C_OP[c.op], pvalue, c.text,
+                    return (var_index[rn.get(c.var, c.var)], task_of[own.writer.task] if own is not None else -1,
+                            C_OP[c.op], float(c.value) if c.value is not None else 0.0, c.text)
+
+                pvar, writer, pop, pvalue, _ = term(c)
+                terms = tuple(term(t) for t in c.terms)
+                ops = tuple(("ONK_POST_TERM", x) if isinstance(x, int) else
+                            ({"and": "ONK_POST_AND", "or": "ONK_POST_OR", "not": "ONK_POST_NOT"}[x], 0)
+                            for x in c.rpn)
+                jobs.append(PJob(job.name, tuple(idx), pvar, writer, pop, pvalue, c.text,
                                  job.timeout, tuple(sinks),
-                                 C_ON_ERROR[job.decl.on_error]))
+                                 C_ON_ERROR[job.decl.on_error], terms, ops))
             oi = -1
             if obj is not None:
                 oi = len(objects)

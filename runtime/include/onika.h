@@ -19,7 +19,7 @@
  * Generated code must guard the contract:
  *
  *     #include "onika.h"
- *     #if ONK_ABI_VERSION != 3
+ *     #if ONK_ABI_VERSION != 4
  *     #error "this program needs Onika runtime ABI 3: rebuild it with the onika that matches this onika.h"
  *     #endif
  *     ...tables...
@@ -450,11 +450,12 @@ extern "C" {
 /* Version of this contract.  Bump on any change to the tables or the module
  * interface.  Generated code checks it with #error and also stores it in
  * onk_program.abi_version, which onk_main checks at run time. */
-#define ONK_ABI_VERSION 3   /* 2: 2 KiB task messages; units on variables and
+#define ONK_ABI_VERSION 4   /* 2: 2 KiB task messages; units on variables and
                                   modifiers; the program's source documents;
                                   onk_ctx.rt (module services).
                                   3: live modifiers, on_error WAIT, the
-                                  operator's commands (OPERATOR)            */
+                                  operator's commands (OPERATOR).
+                                  4: compound post-conditions (onk_post_op) */
 
 /* ===================================================================== */
 /* EXIT CODES (returned by onk_main)                                      */
@@ -665,6 +666,21 @@ typedef struct {
     double value;      /* constant compared with (element converted to double) */
 } onk_postcond;
 
+/* A compound post-condition ('until: traj_done and q_err < 0.005') is a
+ * postfix program over terms: TERM pushes whether post_terms[term] holds;
+ * AND and OR pop two and push one; NOT negates the top. It is judged only
+ * once every term's writer has cycled in the job (as a single condition
+ * is), so a value left by the previous job is never read. At most
+ * ONK_POST_MAX_OPS steps (the compiler bounds it, onk_validate checks it). */
+typedef enum { ONK_POST_TERM = 0, ONK_POST_AND, ONK_POST_OR, ONK_POST_NOT } onk_post_kind;
+
+typedef struct {
+    onk_post_kind kind;
+    uint32_t term;     /* TERM: index into the job's post_terms */
+} onk_post_op;
+
+#define ONK_POST_MAX_OPS 64
+
 /* Where a step's object goes: modifier slot `modifier` of task `task`. */
 typedef struct {
     uint32_t task;     /* index into onk_program.tasks (must be in the job)   */
@@ -688,6 +704,11 @@ typedef struct {
     const onk_sink *sinks;     /* [n_sinks] where the step's object goes      */
     uint32_t n_sinks;
     onk_on_error on_error;     /* job control policy for task errors          */
+    const onk_postcond *post_terms;  /* [n_post_terms]: a compound post-condition's
+                                        terms; n_post_ops == 0: `post` alone   */
+    uint32_t n_post_terms;
+    const onk_post_op *post_ops;     /* [n_post_ops] its postfix program      */
+    uint32_t n_post_ops;
 } onk_job;
 
 /* An object value (seed 4.4.1): modifier values given to a job. */

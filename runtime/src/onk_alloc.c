@@ -283,10 +283,13 @@ static int alloc_crossing(onk_rt *rt)
         }
     for (uint32_t s = 0; s < p->n_subsystems; s++) /* post-conditions may read across too */
         for (uint32_t j = 0; j < p->subsystems[s].n_jobs; j++) {
-            int32_t v = p->subsystems[s].jobs[j].post.var;
-            if (v >= 0 && rt->var_wss[v] >= 0 && (uint32_t)rt->var_wss[v] != s && !read_across[v]) {
-                read_across[v] = 1;
-                n++;
+            const onk_job *job = &p->subsystems[s].jobs[j];
+            for (uint32_t k = 0; k <= job->n_post_terms; k++) {
+                int32_t v = k < job->n_post_terms ? job->post_terms[k].var : job->post.var;
+                if (v >= 0 && rt->var_wss[v] >= 0 && (uint32_t)rt->var_wss[v] != s && !read_across[v]) {
+                    read_across[v] = 1;
+                    n++;
+                }
             }
         }
     rt->prev = calloc(p->table_size ? p->table_size : 8, 1);

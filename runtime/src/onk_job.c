@@ -170,6 +170,14 @@ static void rebuild_on(onk_ss_rt *ss);
  * the same order, as the general switch below, on the tasks that change
  * only.  Only the new job's post-condition writer has its cycled_in_job
  * reset for the tasks that stay ON (postcond_now reads no other). */
+/* A job begins: its post-condition's writers have not cycled in it yet. */
+static void post_writers_reset(onk_rt *rt, const onk_job *j)
+{
+    if (j->post.writer >= 0) rt->tasks[j->post.writer].cycled_in_job = 0;
+    for (uint32_t i = 0; i < j->n_post_terms; i++)
+        if (j->post_terms[i].writer >= 0) rt->tasks[j->post_terms[i].writer].cycled_in_job = 0;
+}
+
 static int planned_switch(onk_rt *rt, onk_ss_rt *ss, const onk_plan *pl)
 {
     onk_task_rt *const *pt = ss->plan_tasks;
@@ -186,7 +194,7 @@ static int planned_switch(onk_rt *rt, onk_ss_rt *ss, const onk_plan *pl)
             return job_failed(rt, ss, why);
     }
     const onk_job *j = &ss->def->jobs[pl->to];
-    if (j->post.writer >= 0) rt->tasks[j->post.writer].cycled_in_job = 0;
+    post_writers_reset(rt, j);
     uint32_t on = 0;
     for (uint32_t i = 0; i < pl->n_on; i++) {
         onk_task_rt *ts = pt[pl->on + i];
@@ -266,6 +274,30 @@ static inline int postcond_now(onk_rt *rt, const onk_ss_rt *ss, const onk_postco
     double x = onk_elem_as_double(v->type, base + v->offset, pc->elem);
     onk_table_unlock(rt);
     return onk_postcond_holds(pc, x);
+}
+
+/* A job's post-condition: `post`, or its compound program, judged only
+ * when every term's writer has cycled in the job (so that `not done` is not
+ * read from the previous job's flag). */
+static int job_done(onk_rt *rt, const onk_ss_rt *ss, const onk_job *job)
+{
+    if (!job->n_post_ops) return postcond_now(rt, ss, &job->post);
+    for (uint32_t i = 0; i < job->n_post_terms; i++) {
+        const onk_postcond *pc = &job->post_terms[i];
+        if (pc->var < 0 || (pc->writer >= 0 && !rt->tasks[pc->writer].cycled_in_job)) return 0;
+    }
+    uint8_t stack[ONK_POST_MAX_OPS];
+    uint32_t top = 0;
+    for (uint32_t i = 0; i < job->n_post_ops && i < ONK_POST_MAX_OPS; i++) {
+        const onk_post_op *op = &job->post_ops[i];
+        switch (op->kind) {
+        case ONK_POST_TERM: stack[top++] = (uint8_t)postcond_now(rt, ss, &job->post_terms[op->term]); break;
+        case ONK_POST_NOT: stack[top - 1] = !stack[top - 1]; break;
+        case ONK_POST_AND: top--; stack[top - 1] = stack[top - 1] && stack[top]; break;
+        case ONK_POST_OR: top--; stack[top - 1] = stack[top - 1] || stack[top]; break;
+        }
+    }
+    return top == 1 && stack[0];   /* onk_validate checked the program's shape */
 }
 
 /* A job of ss ends in this tick: keep the values its tasks wrote, for the
@@ -403,7 +435,7 @@ int onk_ss_tick(onk_rt *rt, onk_ss_rt *ss)
 
     /* Post-condition (not in a reconfiguration tick: the configuration is
      * incomplete), then timeout. */
-    if (!ss->in_reconfig && !ss->in_hold && postcond_now(rt, ss, &job->post)) {
+    if (!ss->in_reconfig && !ss->in_hold && job_done(rt, ss, job)) {
         keep_row_values(rt, ss);
         rc = advance(rt, ss);
     } else if (job->timeout_s > 0) {

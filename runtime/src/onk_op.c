@@ -277,6 +277,12 @@ static int off_breaks(onk_rt *rt, onk_ss_rt *ss, onk_task_rt *ts, onk_cmd_result
                p->vars[j->post.var].name, j->name);
         return 1;
     }
+    for (uint32_t k = 0; k < j->n_post_terms; k++)
+        if (j->post_terms[k].writer == (int32_t)t) {
+            refuse(r, "task %s writes %s, in the post-condition of job %s: the job could never end",
+                   ts->def->name, p->vars[j->post_terms[k].var].name, j->name);
+            return 1;
+        }
     for (uint32_t i = 0; i < ts->def->n_ports; i++) {
         onk_dir d = ts->def->ports[i].dir;
         if (d != ONK_OUT_VAR && d != ONK_OUT_BOTH) continue;

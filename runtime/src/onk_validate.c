@@ -135,6 +135,35 @@ static int validate_subsystems(const onk_program *p, FILE *err)
                 if (pc->writer >= 0 && !in_job) VFAIL("job %s: post-condition writer is not a task of the job", job->name);
                 if (pc->writer < -1) VFAIL("job %s: bad post-condition writer", job->name);
             }
+            if (job->n_post_ops) {
+                if (job->n_post_ops > ONK_POST_MAX_OPS || !job->post_ops || !job->post_terms)
+                    VFAIL("job %s: bad post-condition program", job->name);
+                uint32_t top = 0;
+                for (uint32_t k = 0; k < job->n_post_ops; k++) {
+                    const onk_post_op *op = &job->post_ops[k];
+                    if (op->kind == ONK_POST_TERM) {
+                        if (op->term >= job->n_post_terms) VFAIL("job %s: post-condition term out of range", job->name);
+                        top++;
+                    } else if (op->kind == ONK_POST_NOT) {
+                        if (top < 1) VFAIL("job %s: post-condition 'not' without an operand", job->name);
+                    } else if (op->kind == ONK_POST_AND || op->kind == ONK_POST_OR) {
+                        if (top < 2) VFAIL("job %s: post-condition 'and'/'or' without two operands", job->name);
+                        top--;
+                    } else {
+                        VFAIL("job %s: bad post-condition step", job->name);
+                    }
+                }
+                if (top != 1) VFAIL("job %s: post-condition program leaves %u values", job->name, top);
+                for (uint32_t k = 0; k < job->n_post_terms; k++) {
+                    const onk_postcond *t = &job->post_terms[k];
+                    if (t->var < 0 || (uint32_t)t->var >= p->n_vars || t->elem >= p->vars[t->var].capacity ||
+                        (unsigned)t->op > ONK_OP_GE || t->writer < -1)
+                        VFAIL("job %s: post-condition term %u out of range", job->name, k);
+                    int in_job = t->writer < 0;
+                    for (uint32_t i = 0; i < job->n_tasks; i++) in_job |= (int32_t)job->tasks[i] == t->writer;
+                    if (!in_job) VFAIL("job %s: post-condition term %u's writer is not a task of the job", job->name, k);
+                }
+            }
             if (!(job->timeout_s >= 0)) VFAIL("job %s: negative timeout", job->name);
             if ((unsigned)job->on_error > ONK_ON_ERROR_WAIT) VFAIL("job %s: bad on_error policy", job->name);
             for (uint32_t k = 0; k < job->n_sinks; k++) {

@@ -10,8 +10,8 @@
 
 #include <pthread.h>
 
-#if ONK_ABI_VERSION != 3
-#error "stub tables were written for Onika runtime ABI 3"
+#if ONK_ABI_VERSION != 4
+#error "stub tables were written for Onika runtime ABI 4"
 #endif
 
 /* ---- toy modules (each provides NAME_init ... NAME_clear) ---- */

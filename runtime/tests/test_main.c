@@ -1045,7 +1045,7 @@ static void test_external_signal_realtime(void)
 static void test_bad_tables(void)
 {
     CHECK_INT(run_main(&prog_badabi, ""), ONK_EXIT_STARTUP);
-    CHECK_HAS(g_err, "generated for runtime ABI 99, this runtime is ABI 3");
+    CHECK_HAS(g_err, "generated for runtime ABI 99, this runtime is ABI 4");
     CHECK_INT(run_main(&prog_badofs, ""), ONK_EXIT_STARTUP);
     CHECK_HAS(g_err, "variable m: bytes 8..16 outside table of 12 bytes");
     CHECK_STR(g_trace, "");

@@ -127,7 +127,7 @@ def test_on_error_policies_and_live_modifiers():
     assert not any(m.live for m in tasks["traj"].modifiers)
     assert _mod(tasks["robot"], "hold_kp").live and not _mod(tasks["robot"], "model").live
     c = program_c(plan)
-    assert "#if ONK_ABI_VERSION != 3" in c and ".on_error = ONK_ON_ERROR_WAIT" in c
+    assert "#if ONK_ABI_VERSION != 4" in c and ".on_error = ONK_ON_ERROR_WAIT" in c
     kp = next(line for line in c.splitlines() if '.name = "kp"' in line)
     duration = next(line for line in c.splitlines() if '.name = "duration"' in line)
     assert ".live = 1" in kp and ".live" not in duration

@@ -412,12 +412,18 @@ def one_object_type(job: JobDecl, tasks: list[Task], rep: Reporter) -> tuple[Opt
 
 
 def post_condition(job: JobDecl, variables: dict, rep: Reporter) -> bool:
-    """E071: the post-condition names a state variable of the job. E072: a
-    bare name is a scalar bool; a comparison is on a scalar number (bools
-    compare only with == or != and true or false)."""
-    c = job.until
-    if c.never:
+    """E071: each term of the post-condition names a state variable of the
+    job. E072: a bare name is a scalar bool; a comparison is on a scalar
+    number (bools compare only with == or != and true or false)."""
+    if job.until.never:
         return True
+    ok = True
+    for c in job.until.all_terms():
+        ok &= _post_term(job, c, variables, rep)
+    return ok
+
+
+def _post_term(job: JobDecl, c, variables: dict, rep: Reporter) -> bool:
     v = variables.get(c.var)
     if v is None:
         rep.error("E071", c.pos, f"post-condition names '{c.var}', which is not a state variable of job '{job.name}'"

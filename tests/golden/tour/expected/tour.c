@@ -7,8 +7,8 @@
  */
 #include "onika.h"
 
-#if ONK_ABI_VERSION != 3
-#error "this program needs Onika runtime ABI 3: rebuild it with the onika that matches this onika.h"
+#if ONK_ABI_VERSION != 4
+#error "this program needs Onika runtime ABI 4: rebuild it with the onika that matches this onika.h"
 #endif
 
 #define N(a) ((uint32_t)(sizeof(a) / sizeof((a)[0])))
