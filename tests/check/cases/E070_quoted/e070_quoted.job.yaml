@@ -1,5 +1,5 @@
 # the quoted post-condition has the operator '>>'
-# expect: E070 at 10:22
+# expect: E070 at 10:23
 kind: job
 name: e070_quoted
 tasks:
