@@ -10,8 +10,17 @@
  *        qd = J^T (J J^T + damping^2 I3)^-1 v  (the damped least-squares
  *             solution: minimizes |J qd - v|^2 + damping^2 |qd|^2);
  *        each qd_j is limited to the joint's velocity limit from kin (when
- *        given); q_ik += qd dt, clamped to [q_min, q_max];
+ *        given); q_ik += qd dt, kept within [q_min + m, q_max - m], m the
+ *        joint type's margin (`margin` in rad for a revolute joint,
+ *        `margin_prismatic` in m for a prismatic one: joint_limit_guard's,
+ *        so that the guard downstream never has to hold the reference);
  *        q_ref = q_ik, qd_ref = qd, qdd_ref = (qd - qd_prev) / dt.
+ *        A joint at its guarded limit whose step would take it further out
+ *        is fixed for this cycle (the furthest first, one at a time): its
+ *        column of J is taken out and the step solved again (at most NDOF
+ *        times), so the other joints do the work
+ *        and the IK does not stall against the limit; goals inside the
+ *        reachable space are reached.
  * Eigen matrices have fixed maximum sizes (ONK_KIN_MAX_JOINTS columns):
  * nothing is allocated in Cycle.
  */
@@ -31,6 +40,7 @@ typedef Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor, 3, ONK_KIN_MAX
 struct State {
     int n;
     VecN q_ik, qd_prev, qd_max;
+    bool prismatic[ONK_KIN_MAX_JOINTS];
     bool first;
 };
 } /* namespace */
@@ -51,6 +61,7 @@ int dls_ik_init(onk_ctx *ctx)
     for (int j = 0; j < n; j++) {
         double v = kin[ONK_KIN_JOINT(j) + ONK_KJ_VELOCITY];
         s->qd_max[j] = v > 0 ? v : INFINITY;
+        s->prismatic[j] = kin[ONK_KIN_JOINT(j) + ONK_KJ_TYPE] == ONK_KIN_PRISMATIC;
     }
     return ONK_OK;
 }
@@ -81,18 +92,47 @@ int dls_ik_cycle(onk_ctx *ctx)
     onk::forward_kinematics(dls_ik_kin(ctx), s->q_ik.data(), nullptr, &tool, J.data());
     Eigen::Vector3d v;
     for (int i = 0; i < 3; i++) v[i] = xd_ref[i] + gain * (x_ref[i] - tool.p[i]);
-    Eigen::Matrix3d A = J * J.transpose();
-    A.diagonal().array() += lambda * lambda;
-    VecN qd = J.transpose() * A.ldlt().solve(v);
+    double lo[ONK_KIN_MAX_JOINTS], hi[ONK_KIN_MAX_JOINTS];
+    for (int j = 0; j < n; j++) {
+        double m = onk_mod(ctx, s->prismatic[j] ? dls_ik_MOD_margin_prismatic : dls_ik_MOD_margin, 0);
+        lo[j] = q_min[j] + m;
+        hi[j] = q_max[j] - m;
+        if (lo[j] > hi[j]) lo[j] = hi[j] = 0.5 * (q_min[j] + q_max[j]);
+    }
+    /* Solve; a joint that the step would push past its guarded limit is
+     * fixed (its column out of J) and the step solved again. */
+    VecN qd(n);
+    bool fixed[ONK_KIN_MAX_JOINTS] = {false};
+    for (int round = 0; round <= n; round++) {
+        Jac Jf = J;
+        for (int j = 0; j < n; j++)
+            if (fixed[j]) Jf.col(j).setZero();
+        Eigen::Matrix3d A = Jf * Jf.transpose();
+        A.diagonal().array() += lambda * lambda;
+        qd = Jf.transpose() * A.ldlt().solve(v);
+        /* the joint at its limit that the step pushes furthest out is fixed,
+         * one a round: once it is out of J, another may no longer need to */
+        int worst = -1;
+        double worst_out = 0;
+        for (int j = 0; j < n; j++) {
+            if (fixed[j]) continue;
+            double qn = s->q_ik[j] + qd[j] * dt;
+            double out = qn > hi[j] && s->q_ik[j] >= hi[j] - 1e-12 ? qn - hi[j]
+                       : qn < lo[j] && s->q_ik[j] <= lo[j] + 1e-12 ? lo[j] - qn : 0;
+            if (out > worst_out) worst_out = out, worst = j;
+        }
+        if (worst < 0) break;
+        fixed[worst] = true;
+    }
 
     double *q_ref = dls_ik_q_ref(ctx);
     double *qd_ref = dls_ik_qd_ref(ctx);
     double *qdd_ref = dls_ik_qdd_ref(ctx);
     for (int j = 0; j < n; j++) {
-        qd[j] = std::fmax(-s->qd_max[j], std::fmin(s->qd_max[j], qd[j]));
+        qd[j] = fixed[j] ? 0.0 : std::fmax(-s->qd_max[j], std::fmin(s->qd_max[j], qd[j]));
         double qn = s->q_ik[j] + qd[j] * dt;
-        if (qn < q_min[j] || qn > q_max[j]) { /* at a limit: stop there */
-            qn = std::fmax(q_min[j], std::fmin(q_max[j], qn));
+        if (qn < lo[j] || qn > hi[j]) { /* reaching a limit: stop there */
+            qn = std::fmax(lo[j], std::fmin(hi[j], qn));
             qd[j] = (qn - s->q_ik[j]) / dt;
         }
         s->q_ik[j] = qn;

@@ -21,6 +21,8 @@ ports:
 modifiers:
   - {name: damping, type: double, default: 0.02, min: 0, max: 10, unit: m, live: true, summary: "DLS damping: bounds the joint speeds near singularities."}
   - {name: gain, type: double, default: 20, min: 0, max: 1000, unit: 1/s, live: true, summary: Feedback of the Cartesian error of the joint reference (closed-loop IK).}
+  - {name: margin, type: double, default: 0.02, min: 0, max: 1, unit: rad, live: true, summary: "Distance kept from a revolute joint's limits (joint_limit_guard's margin): a joint there is fixed and the others do the work."}
+  - {name: margin_prismatic, type: double, default: 0.002, min: 0, max: 1, unit: m, live: true, summary: "Distance kept from a prismatic joint's limits (joint_limit_guard's margin_prismatic)."}
 build:
   sources: [dls_ik.cpp]
   pkg-config: [eigen3]

@@ -2,6 +2,9 @@
  * formula (MuJoCo's Jacobian), convergence to a reachable point, damping
  * near a singularity, velocity and position limits, qdd_ref. */
 #include "robot_ref.h"
+#include "onika_kin_math.h"
+
+#include <string>
 
 #include "dls_ik.defaults.h"
 #include "dls_ik.ports.h"
@@ -249,6 +252,66 @@ static void test_init_failures(void)
     free(f);
 }
 
+/* A joint at its guarded limit is fixed and the others do the work: the
+ * goal is reached, not stalled against the limit, and no reference passes a
+ * guarded limit. slider3 (tests/modules_unit/robots): yaw, a slider of
+ * 0..0.3 m, a wrist of +-0.6 rad, a 0.2 m tool. Each case starts next to a
+ * limit, with a goal that the unconstrained step pushes further into it. */
+static void test_guarded_limits(void)
+{
+    const std::string urdf = std::string(ONK_TEST_ROOT) + "/tests/modules_unit/robots/slider3.urdf";
+    Robot r(urdf.c_str());
+    struct { const char *what; double q0[3], qstar[3]; int joint; double at; } cases[] = {
+        /* the slider: the goal needs 0.293..0.298 m with the wrist bent; the path runs into 0.298 */
+        {"prismatic", {0.0, 0.28, 0.4}, {0.7, 0.298, -0.3}, 1, 0.298},
+        /* the wrist: starting at 0.55 rad, a goal turned further; yaw and slider make up for it */
+        {"revolute", {0.0, 0.1, 0.55}, {0.9, 0.1, 0.9}, 2, 0.58},
+    };
+    for (auto &c : cases) {
+        fake *f = make(r, 0.002);
+        f->mval[dls_ik_MOD_margin][0] = 0.02;
+        f->mval[dls_ik_MOD_margin_prismatic][0] = 0.002;
+        CHECK(dls_ik_init(&f->c) == ONK_OK);
+        /* the tool point of kin (MuJoCo merges the fixed tool link into the hand, so its body is
+         * not the tool; the IK's own forward kinematics is the reference here) */
+        auto tool_of = [&r](const double *q, double *out) {
+            onk::Pose t;
+            onk::forward_kinematics(r.kin.data(), q, nullptr, &t, nullptr);
+            for (int i = 0; i < 3; i++) out[i] = t.p[i];
+        };
+        double qs[3] = {c.qstar[0], c.qstar[1], std::fmax(-0.58, std::fmin(0.58, c.qstar[2]))};
+        double target[3], x[3];
+        tool_of(qs, target);
+        for (int j = 0; j < 3; j++) P(f, dls_ik_PORT_q)[j] = c.q0[j];
+        for (int i = 0; i < 3; i++) P(f, dls_ik_PORT_x_ref)[i] = target[i];
+        CHECK(dls_ik_on(&f->c) == ONK_OK);
+        double err = 0, worst_out = -1, touched = -1e9;
+        int steps = 0;
+        for (; steps < 1500; steps++) {   /* 3 s */
+            CHECK(dls_ik_cycle(&f->c) == ONK_OK);
+            for (int j = 0; j < 3; j++) {
+                double q = P(f, dls_ik_PORT_q_ref)[j];
+                double m = j == 1 ? 0.002 : 0.02;
+                worst_out = std::fmax(worst_out, std::fmax(r.lower(j) + m - q, q - (r.upper(j) - m)));
+            }
+            touched = std::fmax(touched, P(f, dls_ik_PORT_q_ref)[c.joint]);
+            tool_of(P(f, dls_ik_PORT_q_ref), x);
+            err = std::sqrt((x[0] - target[0]) * (x[0] - target[0]) + (x[1] - target[1]) * (x[1] - target[1]) +
+                            (x[2] - target[2]) * (x[2] - target[2]));
+            if (err < 1e-6) break;
+        }
+        printf("  slider3, %s limit: IK error %.2e m after %.2f s; joint %d went up to %.6f (guarded limit %.3f); "
+               "furthest past a guarded limit %.1e\n", c.what, err, steps * 0.002, c.joint, touched, c.at,
+               worst_out > 0 ? worst_out : 0.0);
+        CHECK(err < 1e-6);
+        CHECK(steps * 0.002 < 2.0);
+        NEAR(touched, c.at, 1e-9);   /* the limit was met on the way */
+        CHECK(worst_out <= 1e-12);
+        CHECK(dls_ik_kill(&f->c) == ONK_OK);
+        free(f);
+    }
+}
+
 int main()
 {
     test_init_failures();
@@ -260,5 +323,6 @@ int main()
     test_converges(ARM6, q6, s6);
     test_singularity();
     test_limits();
+    test_guarded_limits();
     return fake_report();
 }

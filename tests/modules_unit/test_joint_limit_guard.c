@@ -1,6 +1,7 @@
 /* Unit test of modules/joint_limit_guard: clamping inside the margins, inward velocities kept. */
 #include "fake_ctx.h"
 #include "joint_limit_guard.ports.h"
+#include "onika_kin.h"
 
 enum { N = 5 };
 
@@ -71,6 +72,27 @@ int main(void)
     CHECK(joint_limit_guard_off(&f->c) == ONK_OK);
     CHECK(joint_limit_guard_error(&f->c) == ONK_ERR);
     CHECK(joint_limit_guard_clear(&f->c) == ONK_OK);
+    CHECK(joint_limit_guard_kill(&f->c) == ONK_OK);
+    free(f);
+
+    /* margins per joint type, from kin: joint 1 prismatic (m), the others revolute (rad) */
+    f = fake_new(joint_limit_guard_N_PORTS, joint_limit_guard_N_MODS, 3, 0.002);
+    f->plen[joint_limit_guard_PORT_NDOF] = f->plen[joint_limit_guard_PORT_NKIN] = 1;
+    f->plen[joint_limit_guard_PORT_limit_active] = 1;
+    I32(f, joint_limit_guard_PORT_NDOF)[0] = 3;
+    double *kin = P(f, joint_limit_guard_PORT_kin);
+    f->plen[joint_limit_guard_PORT_kin] = ONK_KIN_SIZE(3);
+    kin[0] = ONK_KIN_VERSION;
+    kin[1] = 3;
+    kin[ONK_KIN_JOINT(1) + ONK_KJ_TYPE] = ONK_KIN_PRISMATIC;
+    f->mval[joint_limit_guard_MOD_margin][0] = 0.1;
+    f->mval[joint_limit_guard_MOD_margin_prismatic][0] = 0.01;
+    CHECK(joint_limit_guard_init(&f->c) == ONK_OK);
+    lo = P(f, joint_limit_guard_PORT_q_min); hi = P(f, joint_limit_guard_PORT_q_max);
+    q = P(f, joint_limit_guard_PORT_q_cmd); qr = P(f, joint_limit_guard_PORT_q_ref);
+    for (int j = 0; j < 3; j++) { lo[j] = -1; hi[j] = 1; q[j] = 2; }
+    CHECK(joint_limit_guard_cycle(&f->c) == ONK_OK);
+    NEAR(qr[0], 0.9, 1e-15); NEAR(qr[1], 0.99, 1e-15); NEAR(qr[2], 0.9, 1e-15);
     CHECK(joint_limit_guard_kill(&f->c) == ONK_OK);
     free(f);
     return fake_report();
