@@ -255,13 +255,6 @@ static onk_task_state state_of(const onk_ss_rt *ss, const onk_task_rt *u)
     return (onk_task_state)atomic_load_explicit(&u->pub.state, memory_order_relaxed); /* another thread's */
 }
 
-static int in_job(const onk_job *j, uint32_t t)
-{
-    for (uint32_t i = 0; i < j->n_tasks; i++)
-        if (j->tasks[i] == t) return 1;
-    return 0;
-}
-
 /* Would turning ts off break the running job?  The reason, or 0. */
 static int off_breaks(onk_rt *rt, onk_ss_rt *ss, onk_task_rt *ts, onk_cmd_result *r)
 {
@@ -272,17 +265,13 @@ static int off_breaks(onk_rt *rt, onk_ss_rt *ss, onk_task_rt *ts, onk_cmd_result
         refuse(r, "task %s is critical: it holds the robot during reconfigurations, so it stays on", ts->def->name);
         return 1;
     }
-    if (j->post.writer == (int32_t)t) {
+    for (uint32_t k = 0; k <= j->n_post_terms; k++) { /* post, then a compound condition's terms */
+        const onk_postcond *pc = k < j->n_post_terms ? &j->post_terms[k] : &j->post;
+        if (pc->writer != (int32_t)t) continue;
         refuse(r, "task %s writes %s, the post-condition of job %s: the job could never end", ts->def->name,
-               p->vars[j->post.var].name, j->name);
+               p->vars[pc->var].name, j->name);
         return 1;
     }
-    for (uint32_t k = 0; k < j->n_post_terms; k++)
-        if (j->post_terms[k].writer == (int32_t)t) {
-            refuse(r, "task %s writes %s, in the post-condition of job %s: the job could never end",
-                   ts->def->name, p->vars[j->post_terms[k].var].name, j->name);
-            return 1;
-        }
     for (uint32_t i = 0; i < ts->def->n_ports; i++) {
         onk_dir d = ts->def->ports[i].dir;
         if (d != ONK_OUT_VAR && d != ONK_OUT_BOTH) continue;
@@ -361,7 +350,7 @@ static void apply_task(onk_rt *rt, onk_ss_rt *ss, const onk_cmd *c, onk_cmd_resu
         onk_task_off(rt, ts);
         break;
     case ONK_CMD_ON:
-        if (!in_job(j, c->task)) {
+        if (!onk_task_in_job(j, c->task)) {
             refuse(r, "task %s is not part of job %s, which runs now", name, j->name);
             break;
         }

@@ -32,4 +32,12 @@ size_t onk_put_str(char *p, size_t cap, const char *s);
 
 static inline double onk_ns_to_s(uint64_t ns) { return (double)ns / 1e9; }
 
+/* Task t is one of job j's tasks. */
+static inline int onk_task_in_job(const onk_job *j, uint32_t t)
+{
+    for (uint32_t i = 0; i < j->n_tasks; i++)
+        if (j->tasks[i] == t) return 1;
+    return 0;
+}
+
 #endif

@@ -24,13 +24,6 @@ static int is_len_var(const onk_program *p, int32_t v)
            lv->count == 1;
 }
 
-static int task_in_job(const onk_job *j, uint32_t t)
-{
-    for (uint32_t i = 0; i < j->n_tasks; i++)
-        if (j->tasks[i] == t)
-            return 1;
-    return 0;
-}
 
 static int validate_vars(const onk_program *p, FILE *err)
 {
@@ -168,7 +161,7 @@ static int validate_subsystems(const onk_program *p, FILE *err)
             if ((unsigned)job->on_error > ONK_ON_ERROR_WAIT) VFAIL("job %s: bad on_error policy", job->name);
             for (uint32_t k = 0; k < job->n_sinks; k++) {
                 const onk_sink *sk = &job->sinks[k];
-                if (sk->task >= p->n_tasks || !task_in_job(job, sk->task))
+                if (sk->task >= p->n_tasks || !onk_task_in_job(job, sk->task))
                     VFAIL("job %s: object sink %u: task not in the job", job->name, k);
                 if (sk->modifier >= p->tasks[sk->task].n_modifiers)
                     VFAIL("job %s: object sink %u: modifier out of range", job->name, k);

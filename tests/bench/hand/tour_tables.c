@@ -59,9 +59,9 @@ static const uint32_t init_order[] = { 0, 1, 2, 3, 4, 5, 6 };
 static const uint32_t j_move[] = { 0, 1, 2 }, j_hold[] = { 0, 3, 2, 4 }, j_home[] = { 0, 5, 2, 6 };
 static const onk_sink s_move[] = { { 1, 0 } }, s_hold[] = { { 4, 0 } };
 static const onk_job jobs[] = {
-    { "move_to", j_move, N(j_move), { TRAJ_DONE, 1, 0, ONK_OP_TRUE, 0 }, 10, s_move, N(s_move), ONK_ON_ERROR_FAIL },
-    { "hold", j_hold, N(j_hold), { TIMER_DONE, 4, 0, ONK_OP_TRUE, 0 }, 600, s_hold, N(s_hold), ONK_ON_ERROR_FAIL },
-    { "home", j_home, N(j_home), { TRAJ_DONE, 5, 0, ONK_OP_TRUE, 0 }, 10, NULL, 0, ONK_ON_ERROR_FAIL },
+    { "move_to", j_move, N(j_move), { TRAJ_DONE, 1, 0, ONK_OP_TRUE, 0 }, 10, s_move, N(s_move), ONK_ON_ERROR_FAIL, NULL, 0, NULL, 0 },
+    { "hold", j_hold, N(j_hold), { TIMER_DONE, 4, 0, ONK_OP_TRUE, 0 }, 600, s_hold, N(s_hold), ONK_ON_ERROR_FAIL, NULL, 0, NULL, 0 },
+    { "home", j_home, N(j_home), { TRAJ_DONE, 5, 0, ONK_OP_TRUE, 0 }, 10, NULL, 0, ONK_ON_ERROR_FAIL, NULL, 0, NULL, 0 },
 };
 static const onk_step steps[] = { { 0, 0 }, { 1, 1 }, { 0, 2 }, { 1, 3 }, { 0, 4 }, { 2, -1 } };
 
