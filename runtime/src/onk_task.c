@@ -303,6 +303,12 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
     }
     for (uint32_t i = 0; i < tk->n_modifiers; i++) {
         const onk_modifier *md = &tk->modifiers[i];
+        if (md->len_var >= 0 && own_out_const(tk, (uint32_t)md->len_var) >= 0) {
+            /* sized by a length this task gives itself (the robot interface's
+             * q0[NDOF]): its capacity during Init, the value Init writes after */
+            ts->mod_len[i] = ts->mod_given[i] > 1 ? ts->mod_given[i] : md->count;
+            continue;
+        }
         if (md->len_var >= 0) {
             int64_t n = onk_len_value(rt, md->len_var);
             if (n < 1 || n > md->count) {
@@ -361,6 +367,26 @@ static int task_create_locked(onk_rt *rt, uint32_t t)
         }
         ts->port_len[i] = (uint32_t)n;
         __atomic_store_n(&rt->var_count[tk->ports[i].var], (uint32_t)n, __ATOMIC_RELAXED);
+    }
+    /* Modifiers sized by a length this task gives itself: that length now,
+     * and a value list given with another length is refused. */
+    for (uint32_t i = 0; i < tk->n_modifiers; i++) {
+        const onk_modifier *md = &tk->modifiers[i];
+        int32_t j = md->len_var >= 0 ? own_out_const(tk, (uint32_t)md->len_var) : -1;
+        if (j < 0) continue;
+        const onk_var *lv = &rt->prog->vars[md->len_var];
+        int64_t n = (int64_t)onk_elem_as_double(lv->type, ts->ctx.port[j], 0);
+        if (n < 1 || n > md->count || (ts->mod_given[i] > 1 && ts->mod_given[i] != n)) {
+            onk_task_call(rt, ts, ONK_R_KILL);
+            ts->ctx.state = NULL;
+            onk_ss_say(rt->err, ss, "task %s: modifier %s was given %u values, but init gave %s=%lld (killed, not "
+                       "created)\n", tk->name, md->name, ts->mod_given[i], lv->name, (long long)n);
+            ts->init_failed = 1;
+            snprintf(ts->ctx.errmsg, sizeof ts->ctx.errmsg, "modifier %s has %u values, %s=%lld", md->name,
+                     ts->mod_given[i], lv->name, (long long)n);
+            return -1;
+        }
+        ts->mod_len[i] = (uint32_t)n;
     }
     set_copy_bytes(rt, ts);
     xfer(rt, ts, ONK_L_INIT_OUT);
