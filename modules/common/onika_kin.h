@@ -45,8 +45,10 @@
  *                   J_{n-1}, through the fixed joints after the last joint
  *   total ONK_KIN_SIZE(n) = ONK_KIN_HEAD + ONK_KIN_JREC*n + ONK_KIN_TOOLREC
  *
- * The chain must be serial: every link has at most one child joint.
- * Floating and planar joints are refused.  A model from which no table can
+ * The table holds one serial chain, root to tip: a URDF tree is cut to the
+ * chain from its root to a tip link (onk_kin_from_urdf_tip), the rest of
+ * the tree merged into the chain's bodies.  Floating and planar joints are
+ * refused.  A model from which no table can
  * be made (an MJCF file given to robot_mujoco) gets a table with n = 0,
  * which model-based modules refuse at Init.
  */
@@ -96,6 +98,23 @@ extern "C" {
  * one-line message in err.  Allocates: call it at Init only. */
 int onk_kin_from_urdf(const char *path, double *kin, uint32_t cap, uint32_t *len,
                       char *names, size_t names_len, char *err, size_t err_len);
+
+/* The same for the chain from the root link to the link named tip (NULL or
+ * "": the only chain, see onika_kin_urdf.cpp).  Everything off the chain is
+ * a rigid part of the chain link it hangs from, its moving joints at their
+ * hold position (onk_kin_hold_position); *held (may be NULL) gets the
+ * number of those moving joints off the chain. */
+int onk_kin_from_urdf_tip(const char *path, const char *tip, double *kin, uint32_t cap, uint32_t *len,
+                          char *names, size_t names_len, int *held, char *err, size_t err_len);
+
+/* Where a moving joint off the chain is held (robot_mujoco holds it there;
+ * its masses are merged there): 0, the URDF's zero, clamped into its range
+ * [lower, upper] when limited. */
+static inline double onk_kin_hold_position(double lower, double upper, int limited)
+{
+    if (!limited) return 0.0;
+    return 0.0 < lower ? lower : 0.0 > upper ? upper : 0.0;
+}
 
 #ifdef __cplusplus
 }

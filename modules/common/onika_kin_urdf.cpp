@@ -2,6 +2,17 @@
  * onika_kin_urdf.cpp - the kinematic table `kin` (onika_kin.h) from a URDF
  * file, parsed by urdfdom; and the table's check.
  *
+ * The chain: the links from the root to the tip link (`tip`, robot_mujoco's
+ * modifier tip), or, without a tip, the only chain: from the root, at a link
+ * with several child joints, the one child whose subtree holds moving
+ * joints (several such children: refused, a tip is needed); past the last
+ * moving joint, fixed joints are followed while a link has one child joint.
+ * Everything off the chain (fixed branches: sensor frames, a camera, a
+ * gripper; and moving joints off the chain, such as a hand's fingers, which
+ * robot_mujoco holds at their hold position, onk_kin_hold_position) is a
+ * rigid part of the chain's link it hangs from, and its masses are merged
+ * into that body as below.
+ *
  * The chain is walked from the root link.  Fixed joints before a moving
  * joint are composed into that joint's origin; links attached by fixed
  * joints to a moving body are merged into its mass properties (masses
@@ -19,6 +30,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include <urdf_parser/urdf_parser.h>
 
@@ -86,10 +98,61 @@ int fail(char *err, size_t len, const std::string &msg)
     return -1;
 }
 
+bool moving(const urdf::Joint &jt) { return jt.type != urdf::Joint::FIXED; }
+
+/* Does the subtree below joint jt (its child link and beyond) hold a moving joint, jt included? */
+bool moving_below(const urdf::ModelInterface &model, const urdf::Joint &jt)
+{
+    if (moving(jt)) return true;
+    urdf::LinkConstSharedPtr child = model.getLink(jt.child_link_name);
+    if (!child) return false;
+    for (const urdf::JointSharedPtr &k : child->child_joints)
+        if (moving_below(model, *k)) return true;
+    return false;
+}
+
+/* The pose of joint jt's child link in its parent link's frame, the joint at position q. */
+onk::Pose joint_pose(const urdf::Joint &jt, double q)
+{
+    onk::Pose T = to_pose(jt.parent_to_joint_origin_transform);
+    if (!moving(jt) || q == 0.0) return T;
+    onk::Vec3 a = onk::vec3(jt.axis.x, jt.axis.y, jt.axis.z);
+    double an = std::sqrt(onk::dot(a, a));
+    if (!(an > 0)) return T;
+    a = onk::scale(a, 1.0 / an);
+    onk::Pose M = onk::pose_identity();
+    if (jt.type == urdf::Joint::PRISMATIC) M.p = onk::scale(a, q);
+    else M.R = onk::axis_angle(a, q);
+    return onk::compose(T, M);
+}
+
+/* Merge the masses of the subtree below joint jt, whose parent link is at pose T, into body. */
+void merge_branch(const urdf::ModelInterface &model, const urdf::Joint &jt, const onk::Pose &T, MassSum &body,
+                  int *held)
+{
+    urdf::LinkConstSharedPtr child = model.getLink(jt.child_link_name);
+    if (!child) return;
+    double q = 0.0;
+    if (moving(jt)) {
+        ++*held;
+        bool limited = jt.type != urdf::Joint::CONTINUOUS && jt.limits;
+        q = onk_kin_hold_position(limited ? jt.limits->lower : 0.0, limited ? jt.limits->upper : 0.0, limited);
+    }
+    onk::Pose Tc = onk::compose(T, joint_pose(jt, q));
+    if (child->inertial) body.add(*child->inertial, Tc);
+    for (const urdf::JointSharedPtr &k : child->child_joints) merge_branch(model, *k, Tc, body, held);
+}
+
 } /* namespace */
 
 extern "C" int onk_kin_from_urdf(const char *path, double *kin, uint32_t cap, uint32_t *len, char *names,
                                  size_t names_len, char *err, size_t err_len)
+{
+    return onk_kin_from_urdf_tip(path, NULL, kin, cap, len, names, names_len, NULL, err, err_len);
+}
+
+extern "C" int onk_kin_from_urdf_tip(const char *path, const char *tip, double *kin, uint32_t cap, uint32_t *len,
+                                     char *names, size_t names_len, int *held, char *err, size_t err_len)
 {
     urdf::ModelInterfaceSharedPtr model;
     try {
@@ -99,16 +162,50 @@ extern "C" int onk_kin_from_urdf(const char *path, double *kin, uint32_t cap, ui
     }
     if (!model) return fail(err, err_len, std::string("urdfdom cannot parse '") + path + "'");
 
+    /* The chain's joints, root to tip. */
+    std::vector<urdf::JointSharedPtr> chain;
+    if (tip && tip[0]) {
+        urdf::LinkConstSharedPtr end = model->getLink(tip);
+        if (!end) {
+            std::string all;
+            for (const auto &kv : model->links_) all += (all.empty() ? "" : ", ") + kv.first;
+            return fail(err, err_len, std::string("tip '") + tip + "' (modifier tip) is not a link of '" + path +
+                                          "' (its links: " + all + ")");
+        }
+        for (urdf::LinkConstSharedPtr l = end; l->parent_joint; l = model->getLink(l->parent_joint->parent_link_name))
+            chain.insert(chain.begin(), l->parent_joint);
+    } else {
+        urdf::LinkConstSharedPtr l = model->getRoot();
+        for (;;) {
+            std::vector<urdf::JointSharedPtr> with_moving;
+            for (const urdf::JointSharedPtr &k : l->child_joints)
+                if (moving_below(*model, *k)) with_moving.push_back(k);
+            if (with_moving.size() > 1)
+                return fail(err, err_len, "link '" + l->name + "' has several child joints with moving joints below "
+                                              "them ('" + with_moving[0]->name + "', '" + with_moving[1]->name +
+                                              "'): name the chain's end link with the modifier tip");
+            urdf::JointSharedPtr next;
+            if (with_moving.size() == 1) next = with_moving[0];
+            else if (l->child_joints.size() == 1) next = l->child_joints[0];
+            if (!next) break;
+            chain.push_back(next);
+            l = model->getLink(next->child_link_name);
+            if (!l) return fail(err, err_len, "joint '" + next->name + "' has no child link");
+        }
+    }
+
     std::string joined;
     urdf::LinkConstSharedPtr link = model->getRoot();
     onk::Pose T = onk::pose_identity(); /* current link in the last moving joint's frame (or world) */
     MassSum body;
-    int n = 0;
-    for (;;) {
-        if (link->child_joints.size() > 1)
-            return fail(err, err_len, "link '" + link->name + "' has several child joints: only serial chains");
-        if (link->child_joints.empty()) break;
-        const urdf::JointSharedPtr &jt = link->child_joints[0];
+    int n = 0, off = 0;
+    for (size_t c = 0;; c++) {
+        /* the branches off the chain at this link: rigid parts of it (dropped before the first moving joint) */
+        MassSum world;
+        for (const urdf::JointSharedPtr &k : link->child_joints)
+            if (c >= chain.size() || k != chain[c]) merge_branch(*model, *k, T, n > 0 ? body : world, &off);
+        if (c >= chain.size()) break;
+        const urdf::JointSharedPtr &jt = chain[c];
         urdf::LinkConstSharedPtr child = model->getLink(jt->child_link_name);
         if (!child) return fail(err, err_len, "joint '" + jt->name + "' has no child link");
         T = onk::compose(T, to_pose(jt->parent_to_joint_origin_transform));
@@ -151,7 +248,9 @@ extern "C" int onk_kin_from_urdf(const char *path, double *kin, uint32_t cap, ui
         if (child->inertial) body.add(*child->inertial, T);
         link = child;
     }
-    if (n == 0) return fail(err, err_len, std::string("'") + path + "' has no moving joint");
+    if (n == 0) return fail(err, err_len, std::string("'") + path + "' has no moving joint" +
+                                              (tip && tip[0] ? std::string(" between its root and the tip '") + tip + "'" : ""));
+    if (held) *held = off;
     body.write(kin + ONK_KIN_JOINT(n - 1));
     put_pose(kin + ONK_KIN_TOOL(n), T);
     kin[0] = ONK_KIN_VERSION;

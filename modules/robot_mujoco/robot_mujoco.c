@@ -4,7 +4,8 @@
  * Init   loads the MJCF or URDF file named by the string modifier `model`
  *        (MuJoCo 2.2's mj_loadXML reads both), finds the driven joints,
  *        writes NDOF, the joint limits q_min/q_max, the kinematic table
- *        NKIN/kin and the initial pose q (the model's qpos0), and names the
+ *        NKIN/kin and the initial pose q (the modifier q0, each within its
+ *        joint's limits; all zero: the model's qpos0), and names the
  *        elements of the NDOF vectors after the joints (run log columns).  The task
  *        period must be an integer multiple of the model's timestep: each
  *        Cycle advances the simulation by exactly one task period.
@@ -17,9 +18,17 @@
  *     actuator per hinge or slide joint; NDOF = number of actuators, in
  *     actuator order; tau becomes the controls (clamped to ctrlrange).
  *     kin has no joints (n = 0: model-based modules refuse it).
- *   - a model without actuators (a URDF file: URDF has no actuators): every
- *     hinge and slide joint is driven, in MuJoCo's joint order; tau goes to
+ *   - a model without actuators (a URDF file: URDF has no actuators): the
+ *     moving joints of its chain, from the root to the link named by the
+ *     modifier tip (empty: the only chain, onika_kin_urdf.cpp), are driven,
+ *     root to tip, found by name in MuJoCo's import; tau goes to
  *     qfrc_applied at each joint's dof, clamped to the URDF effort limit.
+ *     The tree's other moving joints (a hand's fingers; a <mimic> is
+ *     ignored) are not part of NDOF: each is held at its zero, clamped into
+ *     its range (onk_kin_hold_position), by a stiff PD law with bias
+ *     compensation at every sub-step, and kin counts its links as rigid
+ *     parts of the chain link they hang from.  (Another model: every hinge
+ *     and slide joint, in MuJoCo's order.)
  *     A file named *.urdf is also parsed by urdfdom (onk_kin_from_urdf,
  *     modules/common): that gives kin (layout in modules/common/onika_kin.h,
  *     gravity taken from the MuJoCo model) and q_min/q_max, and the joint
@@ -95,7 +104,12 @@ typedef struct {
     double *effort;     /* |tau| limit of a joint without actuator (0: none) */
     onika_mj_watch watch; /* MuJoCo's warning counters as last seen          */
     double *q_hold;     /* pose held during a reconfiguration               */
+    /* Moving joints off a URDF's chain (a hand's fingers: modifier tip), held here: */
+    uint32_t noff;
+    int *off_qadr, *off_vadr;
+    double *off_q;      /* where each is held (onk_kin_hold_position)       */
     onika_renderer *render; /* --render: frames drawn on a thread of their own */
+    char names[2048];   /* a URDF: its chain's joint names, one a line      */
 } robot_state;
 
 /* Write the measured joint positions and velocities to ports q, qd. */
@@ -127,6 +141,22 @@ static void set_ctrl(const robot_state *s, uint32_t j, double force)
     s->d->ctrl[j] = u;
 }
 
+/* Before a simulation sub-step: the joints off the chain held at their
+ * place, by a stiff PD law (the gains a fraction of what an explicit step
+ * keeps stable for the joint's inertia) plus compensation of the bias forces
+ * (gravity, Coriolis), at the joint's dof (not clamped: a finger needs little). */
+static void hold_off_chain(const robot_state *s)
+{
+    double dt = s->m->opt.timestep;
+    for (uint32_t k = 0; k < s->noff; k++) {
+        int v = s->off_vadr[k];
+        double inertia = s->d->qM[s->m->dof_Madr[v]];
+        double e = s->off_q[k] - s->d->qpos[s->off_qadr[k]];
+        double f = 0.2 * inertia / (dt * dt) * e - 0.5 * inertia / dt * s->d->qvel[v] + s->d->qfrc_bias[v];
+        s->d->qfrc_applied[v] = f;
+    }
+}
+
 /* One task period of the locally stable hold: PD around q_hold plus bias
  * compensation, recomputed before every simulation sub-step. */
 static void hold_period(onk_ctx *ctx, robot_state *s)
@@ -149,6 +179,7 @@ static void hold_period(onk_ctx *ctx, robot_state *s)
              * sub-step): good enough for gravity compensation. */
             set_ctrl(s, j, kpj * e - kdj * v + s->d->qfrc_bias[s->vadr[j]]);
         }
+        hold_off_chain(s);
         mj_step(s->m, s->d);
     }
 }
@@ -209,6 +240,48 @@ static void map_joints(robot_state *s)
     }
 }
 
+/* A URDF: the driven joints are the chain's, named by urdfdom (names, one a
+ * line, root to tip: onk_kin_from_urdf_tip), found in MuJoCo's import by
+ * name; every other hinge or slide joint is off the chain, held (held: how
+ * many urdfdom found). */
+static int map_urdf_joints(onk_ctx *ctx, robot_state *s, const char *file, char *names, int held)
+{
+    const mjModel *m = s->m;
+    char *name = names;
+    for (uint32_t j = 0; j < s->ndof; j++) {
+        char *end = strchr(name, '\n');
+        *end = 0;
+        int jnt = mj_name2id(m, mjOBJ_JOINT, name);
+        if (jnt < 0 || (m->jnt_type[jnt] != mjJNT_HINGE && m->jnt_type[jnt] != mjJNT_SLIDE))
+            return onk_fail(ctx, "joint '%s' of the URDF's chain is not a hinge or slide joint of MuJoCo's import (%s)",
+                            name, file);
+        s->jnt[j] = jnt;
+        s->qadr[j] = m->jnt_qposadr[jnt];
+        s->vadr[j] = m->jnt_dofadr[jnt];
+        s->scale[j] = 1.0;
+        *end = '\n';
+        name = end + 1;
+    }
+    uint32_t noff = 0;
+    for (int jnt = 0; jnt < m->njnt; jnt++) {
+        if (m->jnt_type[jnt] != mjJNT_HINGE && m->jnt_type[jnt] != mjJNT_SLIDE) continue;
+        int on = 0;
+        for (uint32_t j = 0; j < s->ndof && !on; j++) on = s->jnt[j] == jnt;
+        if (on) continue;
+        if (noff < (uint32_t)held) {
+            s->off_qadr[noff] = m->jnt_qposadr[jnt];
+            s->off_vadr[noff] = m->jnt_dofadr[jnt];
+            int lim = m->jnt_limited[jnt];
+            s->off_q[noff] = onk_kin_hold_position(m->jnt_range[2 * jnt], m->jnt_range[2 * jnt + 1], lim);
+        }
+        noff++;
+    }
+    if (noff != (uint32_t)held)
+        return onk_fail(ctx, "MuJoCo finds %u moving joints off the chain, urdfdom %d (%s)", noff, held, file);
+    s->noff = noff;
+    return ONK_OK;
+}
+
 /* Does the file name end in ".urdf" (any case)? */
 static int is_urdf(const char *file)
 {
@@ -239,9 +312,8 @@ static int write_kin(onk_ctx *ctx, robot_state *s, const char *file, const doubl
         kin[0] = ONK_KIN_VERSION;
         len = ONK_KIN_SIZE(0);
     } else {
-        char names[2048], err[ONK_ERRMSG_MAX];
-        if (onk_kin_from_urdf(file, kin, cap, &len, names, sizeof names, err, sizeof err) != 0)
-            return onk_fail(ctx, "%s", err);
+        len = (uint32_t)ONK_KIN_SIZE((int)kin[1]); /* parsed in Init, names in s->names */
+        char *names = s->names;
         if ((uint32_t)kin[1] != s->ndof)
             return onk_fail(ctx, "urdfdom finds %d moving joints, MuJoCo %u (%s)", (int)kin[1], s->ndof, file);
         char *name = names;
@@ -280,12 +352,27 @@ int robot_mujoco_init(onk_ctx *ctx)
     s->m = onk_mj_load(ctx, file);
     if (!s->m) return ONK_ERR;
 
-    /* NDOF = number of actuators, or (no actuators: a URDF model) of hinge
-     * and slide joints; every NDOF-sized port must hold them (during Init
-     * their port_len is the variable's capacity). */
+    /* NDOF = number of actuators; or, a URDF (no actuators), the moving
+     * joints of its chain from the root to the tip (urdfdom); or the hinge
+     * and slide joints of any other model; every NDOF-sized port must hold
+     * them (during Init their port_len is the variable's capacity). */
+    const char *tip = onk_mod_str(ctx, robot_mujoco_MOD_tip);
     s->actuated = s->m->nu > 0;
+    int urdf = is_urdf(file) && !s->actuated, held = 0;
+    if (tip[0] && !urdf)
+        return onk_fail(ctx, "modifier tip ('%s') names a link of a URDF's tree, but %s is %s", tip, file,
+                        s->actuated ? "a model with actuators" : "not a *.urdf file");
     if (s->actuated) {
         s->ndof = (uint32_t)s->m->nu;
+    } else if (urdf) {
+        double *kin = robot_mujoco_kin(ctx);
+        uint32_t cap = robot_mujoco_kin_len(ctx), len = 0;
+        char err[ONK_ERRMSG_MAX];
+        if (cap < ONK_KIN_SIZE(0))
+            return onk_fail(ctx, "kin holds %u values, at least %d are needed", cap, ONK_KIN_SIZE(0));
+        if (onk_kin_from_urdf_tip(file, tip, kin, cap, &len, s->names, sizeof s->names, &held, err, sizeof err) != 0)
+            return onk_fail(ctx, "%s", err);
+        s->ndof = (uint32_t)kin[1];
     } else {
         for (int jnt = 0; jnt < s->m->njnt; jnt++)
             s->ndof += s->m->jnt_type[jnt] == mjJNT_HINGE || s->m->jnt_type[jnt] == mjJNT_SLIDE;
@@ -314,10 +401,18 @@ int robot_mujoco_init(onk_ctx *ctx)
     s->scale = calloc(s->ndof, sizeof *s->scale);
     s->effort = calloc(s->ndof, sizeof *s->effort);
     s->q_hold = calloc(s->ndof, sizeof *s->q_hold);
-    if (!s->jnt || !s->qadr || !s->vadr || !s->scale || !s->effort || !s->q_hold)
+    size_t nj = (size_t)s->m->njnt + 1;
+    s->off_qadr = calloc(nj, sizeof *s->off_qadr);
+    s->off_vadr = calloc(nj, sizeof *s->off_vadr);
+    s->off_q = calloc(nj, sizeof *s->off_q);
+    if (!s->jnt || !s->qadr || !s->vadr || !s->scale || !s->effort || !s->q_hold || !s->off_qadr || !s->off_vadr ||
+        !s->off_q)
         return onk_fail(ctx, "out of memory");
     if (s->actuated) {
         if (map_actuators(ctx, s, file) != ONK_OK)
+            return ONK_ERR;
+    } else if (urdf) {
+        if (map_urdf_joints(ctx, s, file, s->names, held) != ONK_OK)
             return ONK_ERR;
     } else {
         map_joints(s);
@@ -325,7 +420,6 @@ int robot_mujoco_init(onk_ctx *ctx)
 
     s->d = mj_makeData(s->m);
     if (!s->d) return onk_fail(ctx, "%s: mj_makeData failed", file);
-    mj_forward(s->m, s->d); /* qpos = qpos0; derived quantities (qfrc_bias) */
 
     /* Out-consts and the initial pose (q is out-both: copied out after Init). */
     robot_mujoco_NDOF(ctx)[0] = (int32_t)s->ndof;
@@ -343,6 +437,19 @@ int robot_mujoco_init(onk_ctx *ctx)
     }
     if (write_kin(ctx, s, file, q_min, q_max) != ONK_OK)
         return ONK_ERR;
+    for (uint32_t k = 0; k < s->noff; k++) s->d->qpos[s->off_qadr[k]] = s->off_q[k];
+    /* q0: the start pose (all zero: the model's own, qpos0) */
+    uint32_t nq0 = ctx->mod_len[robot_mujoco_MOD_q0];
+    int given = 0;
+    for (uint32_t j = 0; j < s->ndof && j < nq0; j++) given |= onk_mod(ctx, robot_mujoco_MOD_q0, j) != 0.0;
+    for (uint32_t j = 0; given && j < s->ndof; j++) {
+        double v = j < nq0 ? onk_mod(ctx, robot_mujoco_MOD_q0, j) : 0.0;
+        if (s->m->jnt_limited[s->jnt[j]] && (v < q_min[j] || v > q_max[j]))
+            return onk_fail(ctx, "q0[%u] (joint %s) is %g, outside its limits [%g, %g] (%s)", j,
+                            mj_id2name(s->m, mjOBJ_JOINT, s->jnt[j]), v, q_min[j], q_max[j], file);
+        s->d->qpos[s->qadr[j]] = v;
+    }
+    mj_forward(s->m, s->d); /* the start pose's derived quantities (qfrc_bias) */
     /* the joints' names, for the run log's columns: q[shoulder_pan] */
     const char **names = calloc(s->ndof, sizeof *names);
     if (!names) return onk_fail(ctx, "out of memory");
@@ -404,8 +511,10 @@ static int cycle(onk_ctx *ctx, robot_state *s)
     for (uint32_t j = 0; j < s->ndof; j++)
         set_ctrl(s, j, tau[j]);
     onika_mj_task = ctx->task ? ctx->task->name : NULL;
-    for (int k = 0; k < s->substeps; k++)
+    for (int k = 0; k < s->substeps; k++) {
+        hold_off_chain(s);
         mj_step(s->m, s->d);
+    }
     write_state(s, q, qd);
     /* what MuJoCo does silently: a reset after a bad state, a joint far beyond its limits */
     if (onika_mj_check_resets(ctx, &s->watch, s->d) != ONK_OK) return ONK_ERR;
@@ -437,6 +546,9 @@ int robot_mujoco_kill(onk_ctx *ctx)
     free(s->vadr);
     free(s->scale);
     free(s->q_hold);
+    free(s->off_qadr);
+    free(s->off_vadr);
+    free(s->off_q);
     free(s);
     ctx->state = NULL;
     return ONK_OK;
