@@ -60,7 +60,7 @@ class Workspace:
         self._apps: dict[Path, Optional[Application]] = {}
         self._real: dict[Path, Path] = {}
         self._env = env
-        self._models: dict[str, Optional[robot_model.RobotModel]] = {}
+        self._models: dict[tuple, Optional[robot_model.RobotModel]] = {}
         self._model_lines: dict[str, list[str]] = {}
         self.project_file = find_project_file(inputs[0] if inputs else self.cwd)
         project_dirs = self._project_dirs()
@@ -104,14 +104,17 @@ class Workspace:
             return lines[n - 1] if 0 < n <= len(lines) else None
         return src.line(n) if src else None
 
-    def model(self, path: str, fmt: str, at: Pos) -> Optional[robot_model.RobotModel]:
-        """The robot model in this file (a path modifier with 'format'), read
-        once per workspace; its problems (E150-E159) are reported at their
-        place in the file, with a note at the setting that names it (the
-        first one met)."""
-        if path in self._models:
-            return self._models[path]
-        model, problems = robot_model.read_model(path, self._env)
+    def model(self, path: str, fmt: str, at: Pos, tip: str = "",
+              tip_at: Optional[Pos] = None) -> Optional[robot_model.RobotModel]:
+        """The robot model in this file (a path modifier with 'format'), its
+        chain ending at the link tip ("": the only chain), read once per
+        workspace; its problems (E150-E159) are reported at their place in
+        the file, with a note at the setting that names it (the first one
+        met), and at the tip's setting."""
+        key = (path, tip)
+        if key in self._models:
+            return self._models[key]
+        model, problems = robot_model.read_model(path, self._env, tip)
         shown = self.shown(Path(path))
         if problems:
             try:
@@ -122,8 +125,10 @@ class Workspace:
         for pr in problems:
             notes = [Note(Pos(shown, line, col), text) for line, col, text in pr.notes]
             notes.append(Note(at, f"the model file ({fmt}) is named here"))
+            if tip and tip_at is not None:
+                notes.append(Note(tip_at, f"the tip '{tip}' is named here"))
             self.rep.error(pr.code, Pos(shown, pr.line, pr.col), pr.message, notes=notes, help=pr.help)
-        self._models[path] = model
+        self._models[key] = model
         return model
 
     def _project_dirs(self) -> list[Path]:

@@ -54,6 +54,8 @@ class RobotModel:
     format: str               # "urdf" or "mjcf"
     name: str                 # the robot's name ("" for MJCF)
     joints: tuple[ModelJoint, ...]  # the moving joints, root to tip (empty for MJCF)
+    tip: str = ""             # the chain's end link: the modifier tip, or the end of the only chain
+    held: tuple[str, ...] = ()  # moving joints off the chain (a hand's fingers): held by the program, not driven
 
     @property
     def ndof(self) -> Optional[int]:
@@ -205,9 +207,14 @@ def _inertia_problem(inertia) -> Optional[str]:
     return None
 
 
-def read_model(path: str, env: Optional[dict] = None) -> tuple[Optional[RobotModel], tuple[Problem, ...]]:
+TIP_MODIFIER = "tip"  # a string modifier of this name, beside a 'format: urdf' one, names the chain's end link
+
+
+def read_model(path: str, env: Optional[dict] = None, tip: str = "") -> tuple[Optional[RobotModel],
+                                                                             tuple[Problem, ...]]:
     """The model in this file, or None with the problems that the program
-    would refuse it for at start-up."""
+    would refuse it for at start-up. tip: the link the driven chain ends at
+    (robot_mujoco's modifier tip; "": the URDF's only chain)."""
     from lxml import etree
 
     try:
@@ -238,10 +245,11 @@ def read_model(path: str, env: Optional[dict] = None) -> tuple[Optional[RobotMod
         return None, (Problem("E150", line, col, f"the model file's root element is <{tag}>, not <robot> (a URDF) "
                               "or <mujoco> (an MJCF model)",
                               "give the robot's URDF file (or an MJCF file with one motor per joint)"),)
-    return _read_urdf(path, root, places, env)
+    return _read_urdf(path, root, places, env, tip)
 
 
-def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotModel], tuple[Problem, ...]]:
+def _read_urdf(path: str, root, places: _Places, env, tip: str = "") -> tuple[Optional[RobotModel],
+                                                                             tuple[Problem, ...]]:
     import yourdfpy
 
     log = logging.getLogger("yourdfpy")
@@ -405,18 +413,44 @@ def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotMod
                     f"link '{jt.child}', moved by joint '{jt.name}', has an inertia MuJoCo refuses: {why}",
                     "give the link's <inertia> of a real body (ixx, iyy, izz positive; each principal moment at "
                     "most the sum of the other two)", notes=[(*places.tag(el), f"joint '{jt.name}' moves it")])
-    # E153: a serial chain, no branch
-    for name, kids in children.items():
-        if len(kids) > 1:
-            first = kids[0]
-            for jt, el in kids[1:]:
-                add("E153", el, f"link '{name}' has {len(kids)} child joints ('{first[0].name}' and "
-                    f"'{jt.name}'{', ...' if len(kids) > 2 else ''}): robot_mujoco supports serial chains only",
-                    "its joints are driven in the order of one chain from the base to the tool, and the "
-                    "kinematic table (onika_kin.h) holds one chain: describe one arm per URDF, with one child "
-                    "joint per link (a fixed joint counts too)", notes=[(*places.tag(first[1]), f"joint '{first[0].name}' "
-                                                              "is its first child joint")])
+    # E153: the chain (onika_kin_urdf.cpp): from the root to the tip link; without a tip, the only chain (at a
+    # link with several child joints, the one with moving joints below it; several such: a tip is needed)
+    def moving_below(jt) -> bool:
+        return jt.type in MOVING or any(moving_below(k) for k, _ in children.get(jt.child, ()))
+
+    chain: list = []
+    if tip and not problems:
+        if tip not in links:
+            from .diagnostics import did_you_mean
+            best = did_you_mean(tip, links)
+            add("E153", root, f"the tip '{tip}' (modifier {TIP_MODIFIER}) is not a link of robot '{robot.name}'"
+                f"{f'; did you mean {best!r}?' if best else ''}", "name the link the driven chain ends at (its "
+                f"flange, hand or tool frame); the links are: {', '.join(links)}")
+        else:
+            n = tip
+            while n in parent_of:
+                chain.insert(0, parent_of[n])
+                n = parent_of[n][0].parent
+    elif not problems:
+        n = roots[0]
+        while True:
+            kids = children[n]
+            with_moving = [k for k in kids if moving_below(k[0])]
+            if len(with_moving) > 1:
+                first = with_moving[0]
+                jt, el = with_moving[1]
+                add("E153", el, f"link '{n}' has {len(with_moving)} child joints with moving joints below them "
+                    f"('{first[0].name}' and '{jt.name}'{', ...' if len(with_moving) > 2 else ''}), and no tip is "
+                    f"given: robot_mujoco drives one chain", f"name the link the driven chain ends at with the "
+                    f"modifier {TIP_MODIFIER} (for a hand's fingers, the hand or the flange): the moving joints off "
+                    "the chain are then held by the robot interface, not driven; fixed branches need no tip",
+                    notes=[(*places.tag(first[1]), f"joint '{first[0].name}' is the first of them")])
                 break
+            nxt = with_moving[0] if with_moving else kids[0] if len(kids) == 1 else None
+            if nxt is None:
+                break
+            chain.append(nxt)
+            n = nxt[0].child
     # E158: every mesh can be found where the program looks for it
     for el in root.iter("mesh"):
         fn = el.get("filename")
@@ -434,9 +468,7 @@ def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotMod
         return None, tuple(problems)
 
     order: list[ModelJoint] = []
-    link = roots[0]
-    while children[link]:
-        jt, el = children[link][0]
+    for jt, el in chain:
         if jt.type in MOVING:
             line, col = places.tag(el)
             lim = jt.limit
@@ -448,9 +480,14 @@ def _read_urdf(path: str, root, places: _Places, env) -> tuple[Optional[RobotMod
             order.append(ModelJoint(jt.name, jt.type, lo, hi, _num(lim.effort) if lim and lim.effort is not None
                                     else 0.0, _num(lim.velocity) if lim and lim.velocity is not None else 0.0,
                                     line, col))
-        link = jt.child
     if not order:
         line, col = places.tag(root)
+        between = f" between its root and the tip '{tip}'" if tip else ""
         return None, (Problem("E159", line, col, f"robot '{robot.name}' has no moving joint (revolute, continuous "
-                              "or prismatic): there is nothing to drive", "give the arm at least one moving joint"),)
-    return RobotModel(os.path.abspath(path), "urdf", robot.name or "", tuple(order)), ()
+                              f"or prismatic){between}: there is nothing to drive",
+                              "give the arm at least one moving joint" + (", or name a tip further out" if tip
+                                                                          else "")),)
+    on = {jt.name for jt, _ in chain}
+    held = tuple(jt.name for jt, _ in joints.values() if jt.type in MOVING and jt.name not in on)
+    end = chain[-1][0].child if chain else roots[0]
+    return RobotModel(os.path.abspath(path), "urdf", robot.name or "", tuple(order), end, held), ()

@@ -13,7 +13,7 @@ from typing import Callable, Optional
 from ..diagnostics import Note, Pos, Reporter, suggest
 from ..model import (AppDecl, Application, Gap, IconDecl, Job, ModifierValue, ObjectType, ObjectValue, Step,
                      Subsystem, SubsystemDecl)
-from .jobs import length_problem, model_length_settings, model_lengths, rates, resolve_path, value_fits
+from .jobs import TIP, length_problem, model_length_settings, model_lengths, rates, resolve_path, value_fits
 from .values import range_problem, type_problem
 
 JobLookup = Callable[[str, Pos], Optional[Job]]
@@ -180,9 +180,21 @@ def subsystem_settings(sub, app: AppDecl, jobs: list[Job], rep: Reporter, models
             if path is None:
                 continue
             if m.format and models is not None:
-                model = models(path, m.format, s.value.pos)
+                tip, tip_pos = _subsystem_tip(sub, task, t)
+                model = models(path, m.format, s.value.pos, tip, tip_pos)
         out.append((task, ModifierValue(m, s.value, "application", path, model)))
     return tuple(out)
+
+
+def _subsystem_tip(sub, task: str, t) -> tuple:
+    """The tip of task t (its modifier 'tip') with the subsystem's settings applied, and where it is set."""
+    for s in sub.settings:
+        if s.modifier == f"{task}.{TIP}":
+            return str(s.value.data), s.value.pos
+    mv = next((x for x in t.modifiers if x.modifier.name == TIP and x.modifier.type == "string"), None)
+    if mv is None or mv.value is None:
+        return "", None
+    return str(mv.value.data or ""), mv.value.pos
 
 
 def model_lengths_in_subsystem(sub: SubsystemDecl, steps: list[Step], used: list[Job], settings: tuple,

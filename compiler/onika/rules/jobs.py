@@ -21,9 +21,20 @@ from .values import range_problem, type_problem
 MAX_BASE_TICK_HZ = 10_000  # the common base tick must be at most this fast (period >= 100 us)
 
 ModuleLookup = Callable[[str, Pos], Optional[Module]]
-# A robot model, read at check time (check.py, robot_model.py): (file, format, where the setting is) -> the
-# RobotModel, or None after reporting why the program would refuse it (E150-E159).
-ModelLookup = Callable[[str, str, Pos], Optional[object]]
+# A robot model, read at check time (check.py, robot_model.py): (file, format, where the setting is, the tip
+# link, where the tip is set) -> the RobotModel, or None after reporting why the program would refuse it
+# (E150-E159).
+ModelLookup = Callable[..., Optional[object]]
+TIP = "tip"  # a string modifier beside a 'format' one: the link the model's driven chain ends at (robot_model.py)
+
+
+def tip_of(m: Module, given: dict) -> tuple[str, Optional[Pos]]:
+    """The tip link a task of module m names (its string modifier 'tip'), and where: ("", None) for none."""
+    mod = m.modifier(TIP)
+    if mod is None or mod.type != "string":
+        return "", None
+    v = given.get(TIP, mod.default)
+    return (str(v.data) if v is not None and v.data is not None else ""), (v.pos if v is not None else None)
 
 
 def unique_task_names(job: JobDecl, rep: Reporter) -> None:
@@ -110,7 +121,8 @@ def modifier_settings(t: TaskDecl, m: Module, job_dir: str, rep: Reporter,
             continue
         if mod.type == "path":
             p = resolve_path(v, base, f"modifier '{t.name}.{mod.name}'", rep)
-            model = models(p, mod.format, v.pos) if p and mod.format and models else None
+            tip, tip_pos = tip_of(m, given)
+            model = models(p, mod.format, v.pos, tip, tip_pos) if p and mod.format and models else None
             out[-1] = dataclasses.replace(out[-1], path=p, model=model)
     return tuple(out)
 
