@@ -18,9 +18,11 @@ enum {
 };
 enum {
     robot_mujoco_MOD_model = 0, /* path scalar */
-    robot_mujoco_MOD_hold_kp = 1, /* double scalar */
-    robot_mujoco_MOD_hold_kd = 2, /* double scalar */
-    robot_mujoco_N_MODS = 3
+    robot_mujoco_MOD_tip = 1, /* string scalar */
+    robot_mujoco_MOD_q0 = 2, /* double [NDOF] */
+    robot_mujoco_MOD_hold_kp = 3, /* double scalar */
+    robot_mujoco_MOD_hold_kd = 4, /* double scalar */
+    robot_mujoco_N_MODS = 5
 };
 /* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
 #define robot_mujoco_init onkm_robot_mujoco_init
