@@ -439,7 +439,9 @@ int robot_mujoco_init(onk_ctx *ctx)
         return ONK_ERR;
     for (uint32_t k = 0; k < s->noff; k++) s->d->qpos[s->off_qadr[k]] = s->off_q[k];
     /* q0: the start pose (all zero: the model's own, qpos0) */
-    uint32_t nq0 = ctx->mod_len[robot_mujoco_MOD_q0];
+    uint32_t nq0 = ctx->mod_len[robot_mujoco_MOD_q0]; /* during Init: the values given, or its capacity */
+    if (nq0 < s->ndof)
+        return onk_fail(ctx, "q0 has %u values, but the model has NDOF=%u joints (%s)", nq0, s->ndof, file);
     int given = 0;
     for (uint32_t j = 0; j < s->ndof && j < nq0; j++) given |= onk_mod(ctx, robot_mujoco_MOD_q0, j) != 0.0;
     for (uint32_t j = 0; given && j < s->ndof; j++) {

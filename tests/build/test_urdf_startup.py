@@ -28,9 +28,14 @@ def tour(tmp_path_factory) -> Path:
     return out / "tour"
 
 
+TIP = re.compile(r"<!--\s*tip:\s*(\S+)\s*-->")
+
+
 def _start(exe: Path, model: Path, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([str(exe), "--set", f"robot.model={model}"], cwd=cwd, capture_output=True, text=True,
-                          timeout=120, env={"PATH": "/usr/bin:/bin"})
+    tip = TIP.search(model.read_text())
+    args = ["--set", f"robot.tip={tip.group(1)}"] if tip else []
+    return subprocess.run([str(exe), "--set", f"robot.model={model}", *args], cwd=cwd, capture_output=True,
+                          text=True, timeout=120, env={"PATH": "/usr/bin:/bin"})
 
 
 @pytest.mark.parametrize("urdf", BROKEN, ids=lambda p: p.stem)

@@ -4,8 +4,9 @@ urdf/ holds broken robot models, each with a line
 
     <!-- expect: CODE at LINE:COL -->
 
-and reading it must give exactly that one problem there (the position in
-the URDF). The good models give their moving joints in the program's order.
+(and, for a case about robot_mujoco's modifier tip, a line <!-- tip: LINK
+-->, the tip it is read with), and reading it must give exactly that one
+problem there (the position in the URDF). The good models give their moving joints in the program's order.
 Through a workspace, a problem is reported in the URDF with a note at the
 job's model setting; a wrong-length object or setting against an example
 robot's joint count is E160.
@@ -28,6 +29,13 @@ ROOT = HERE.parent.parent
 EXAMPLES = ROOT / "examples"
 EXPECT = re.compile(r"<!--\s*expect:\s*(E\d{3})\s+at\s+(\d+):(\d+)\s*-->")
 BROKEN = sorted(p for p in CORPUS.glob("*.urdf") if EXPECT.search(p.read_text()))
+TIP = re.compile(r"<!--\s*tip:\s*(\S+)\s*-->")
+
+
+def tip_of(path: Path) -> str:
+    """The tip a corpus case is read with ("": none)."""
+    m = TIP.search(path.read_text())
+    return m.group(1) if m else ""
 
 JOB = """kind: job
 name: {name}
@@ -55,7 +63,7 @@ def test_the_corpus_covers_every_model_rule():
 @pytest.mark.parametrize("path", BROKEN, ids=lambda p: p.stem)
 def test_broken_model(path: Path):
     m = EXPECT.search(path.read_text())
-    model, problems = read_model(str(path), env={})
+    model, problems = read_model(str(path), env={}, tip=tip_of(path))
     assert model is None
     assert [(p.code, p.line, p.col) for p in problems] == [(m.group(1), int(m.group(2)), int(m.group(3)))], \
         "\n".join(f"{p.line}:{p.col}: {p.code}: {p.message}" for p in problems)
@@ -81,6 +89,32 @@ def test_example_robots(robot, names):
     assert problems == ()
     assert model.joint_names == names and model.ndof == len(names)
     assert all(j.lower < j.upper and j.effort > 0 for j in model.joints)
+
+
+PANDA = EXAMPLES / "robots" / "panda" / "panda.urdf"
+PANDA_ARM = tuple(f"fer_joint{i}" for i in range(1, 8))
+
+
+@pytest.mark.parametrize("tip", ["fer_link8", "fer_hand", "fer_hand_tcp"])
+def test_panda_chain_to_a_tip(tip):
+    """The Panda (a tree: its hand has two moving fingers) with a tip at the
+    flange, the hand or its tool frame: the arm's 7 joints, root to tip,
+    with franka_description's limits; the fingers held, not driven."""
+    model, problems = read_model(str(PANDA), env={}, tip=tip)
+    assert problems == ()
+    assert model.joint_names == PANDA_ARM and model.ndof == 7 and model.tip == tip
+    assert model.held == ("fer_finger_joint1", "fer_finger_joint2")
+    assert (model.joints[3].lower, model.joints[3].upper) == (-3.0718, -0.0698)  # joint 4: its zero is outside
+
+
+def test_panda_without_a_tip_is_a_moving_branch():
+    _, problems = read_model(str(PANDA), env={})
+    assert [p.code for p in problems] == ["E153"] and "fer_finger_joint1" in problems[0].message
+
+
+def test_fixed_branches_need_no_tip():
+    model, problems = read_model(str(CORPUS / "ok_fixed_branches.urdf"), env={})
+    assert problems == () and model.joint_names == ("j1", "j2") and model.tip == "l2" and model.held == ()
 
 
 def test_mjcf_is_only_parsed(tmp_path):
