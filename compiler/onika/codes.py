@@ -548,14 +548,21 @@ of two links or joints with one name, at a link that is the child of two
 joints, at a second root link, or at a link on a loop of joints. urdfdom
 refuses these. Connect every link to the base (a 'fixed' joint for a rigid
 attachment) and give each element its own name."""),
-    Code("E153", "branch in the kinematic chain", """
-A link has several child joints. robot_mujoco drives the joints of one
-serial chain, in order from the base to the tool: its kinematic table
-(modules/common/onika_kin.h), from which fk, dls_ik, gravity_comp and
-computed_torque build their models, holds one chain, and the program
-refuses a branch at start-up. Reported at the second child joint. Describe
-one arm per URDF (two arms: two robots, or one MJCF world with
-world_mujoco)."""),
+    Code("E153", "no one chain to drive: a moving branch without a tip, or a tip that is not a link", """
+robot_mujoco drives the moving joints of one chain, in order from the base
+to the tip: its kinematic table (modules/common/onika_kin.h), from which
+fk, dls_ik, gravity_comp and computed_torque build their models, holds one
+chain. A URDF tree is cut to the chain from its root to the link named by
+robot_mujoco's modifier 'tip'; without a tip, to its only chain: at a link
+with several child joints, the one with moving joints below it (fixed
+branches, such as a camera, a sensor frame or a gripper fixed to the
+flange, need no tip). Everything off the chain hangs rigidly from it; its
+moving joints (a hand's fingers) are held at their zero by the robot
+interface, not driven, not part of NDOF. Reported at the second child joint
+with moving joints below it when no tip is given (name the hand or the
+flange as the tip), or at the <robot> element when the tip names no link.
+The program refuses both at start-up. Two arms: two robots, or one MJCF
+world with world_mujoco."""),
     Code("E154", "floating or planar joint", """
 A joint is 'floating' (six degrees of freedom) or 'planar' (three).
 robot_mujoco drives one-axis joints only (revolute, continuous, prismatic),
