@@ -440,12 +440,12 @@ int robot_mujoco_init(onk_ctx *ctx)
     for (uint32_t k = 0; k < s->noff; k++) s->d->qpos[s->off_qadr[k]] = s->off_q[k];
     /* q0: the start pose (all zero: the model's own, qpos0) */
     uint32_t nq0 = ctx->mod_len[robot_mujoco_MOD_q0]; /* during Init: the values given, or its capacity */
-    if (nq0 < s->ndof)
+    if (nq0 > 1 && nq0 < s->ndof)
         return onk_fail(ctx, "q0 has %u values, but the model has NDOF=%u joints (%s)", nq0, s->ndof, file);
     int given = 0;
-    for (uint32_t j = 0; j < s->ndof && j < nq0; j++) given |= onk_mod(ctx, robot_mujoco_MOD_q0, j) != 0.0;
+    for (uint32_t j = 0; j < s->ndof; j++) given |= onk_mod(ctx, robot_mujoco_MOD_q0, nq0 == 1 ? 0 : j) != 0.0;
     for (uint32_t j = 0; given && j < s->ndof; j++) {
-        double v = j < nq0 ? onk_mod(ctx, robot_mujoco_MOD_q0, j) : 0.0;
+        double v = onk_mod(ctx, robot_mujoco_MOD_q0, nq0 == 1 ? 0 : j); /* one value: for every joint */
         if (s->m->jnt_limited[s->jnt[j]] && (v < q_min[j] || v > q_max[j]))
             return onk_fail(ctx, "q0[%u] (joint %s) is %g, outside its limits [%g, %g] (%s)", j,
                             mj_id2name(s->m, mjOBJ_JOINT, s->jnt[j]), v, q_min[j], q_max[j], file);

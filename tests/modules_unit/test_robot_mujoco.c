@@ -10,6 +10,7 @@
 
 #define ARM3 ONK_TEST_ROOT "/examples/robots/arm3.urdf"
 #define ARM6 ONK_TEST_ROOT "/examples/robots/arm6.urdf"
+#define PANDA ONK_TEST_ROOT "/examples/robots/panda/panda.urdf"
 #define CAP 8 /* capacity of the NDOF-sized variables */
 
 static void write_file(const char *name, const char *text)
@@ -121,7 +122,8 @@ static void test_init_failures(void)
     init_fails(make("servo.xml", 0.002, CAP), "not a plain torque/force actuator", NULL);
     init_fails(make("twice.xml", 0.002, CAP), "actuators 0 and 1 drive the same joint", NULL);
     init_fails(make("zero_gear.xml", 0.002, CAP), "zero gear or gain", NULL);
-    init_fails(make("tree.urdf", 0.002, CAP), "several child joints: only serial chains", NULL);
+    init_fails(make("tree.urdf", 0.002, CAP), "link 'base' has several child joints with moving joints below them",
+               "modifier tip");
     fake *f = make(ARM3, 0.002, CAP);
     f->plen[robot_mujoco_PORT_kin] = 4;
     init_fails(f, "kin holds 4 values, at least 11 are needed", NULL);
@@ -301,6 +303,78 @@ static void test_mjcf_actuator(void)
     free(f);
 }
 
+/* The start of robot_state (robot_mujoco.c): this white-box test reads the
+ * simulation's state, to see the joints off the chain held. */
+typedef struct {
+    mjModel *m;
+    mjData *d;
+} robot_state_head;
+
+/* The Panda, a tree (two moving fingers on its hand): a tip is needed; with
+ * tip fer_hand, the arm's 7 joints are driven, the fingers held at 0 (their
+ * lower limit) and their masses merged into link 7's body; q0 is the start
+ * pose, within the limits. */
+static void test_tree_tip_q0(void)
+{
+    init_fails(make(PANDA, 0.002, CAP), "link 'fer_hand' has several child joints with moving joints below them",
+               "('fer_finger_joint1', 'fer_finger_joint2')");
+    fake *f = make(PANDA, 0.002, CAP);
+    f->mstr[robot_mujoco_MOD_tip] = "fer_link9";
+    init_fails(f, "tip 'fer_link9' (modifier tip) is not a link", "fer_hand_tcp");
+    f = make("slide.xml", 0.002, CAP);
+    f->mstr[robot_mujoco_MOD_tip] = "hand";
+    init_fails(f, "modifier tip ('hand') names a link of a URDF's tree", "a model with actuators");
+    f = make(PANDA, 0.002, CAP);
+    f->mstr[robot_mujoco_MOD_tip] = "fer_hand";
+    f->mval[robot_mujoco_MOD_q0][0] = 0.5; /* one value, for every joint: joint 4's range is [-3.0718, -0.0698] */
+    init_fails(f, "q0[3] (joint fer_joint4) is 0.5, outside its limits [-3.0718, -0.0698]", NULL);
+    f = make(PANDA, 0.002, CAP);
+    f->mstr[robot_mujoco_MOD_tip] = "fer_hand";
+    f->mlen[robot_mujoco_MOD_q0] = 2;
+    f->mval[robot_mujoco_MOD_q0][0] = 0.1;
+    init_fails(f, "q0 has 2 values, but the model has NDOF=7 joints", NULL);
+
+    const double ready[7] = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
+    f = make(PANDA, 0.002, CAP);
+    f->mstr[robot_mujoco_MOD_tip] = "fer_hand";
+    f->mlen[robot_mujoco_MOD_q0] = 7;
+    for (int j = 0; j < 7; j++) f->mval[robot_mujoco_MOD_q0][j] = ready[j];
+    CHECK(robot_mujoco_init(&f->c) == ONK_OK);
+    CHECK(I32(f, robot_mujoco_PORT_NDOF)[0] == 7);
+    double *kin = P(f, robot_mujoco_PORT_kin);
+    NEAR(kin[1], 7, 0);
+    for (int j = 0; j < 7; j++) NEAR(P(f, robot_mujoco_PORT_q)[j], ready[j], 0);
+    NEAR(kin[ONK_KIN_JOINT(6) + ONK_KJ_MASS], 0.35973 + 0.6544 + 2 * 0.0291, 1e-12); /* link 7, hand, fingers */
+    NEAR(kin[ONK_KIN_TOOL(7) + 2], 0.107, 1e-12); /* the hand's frame: the flange, 0.107 m along link 7's z */
+    NEAR(P(f, robot_mujoco_PORT_q_max)[3], -0.0698, 1e-12);
+    resolve(f);
+    CHECK(robot_mujoco_on(&f->c) == ONK_OK);
+    /* 1 s with the arm's gravity torques applied (MuJoCo's, at the start pose): the fingers stay closed */
+    robot_state_head *s = (robot_state_head *)f->c.state;
+    int fingers[2] = {mj_name2id(s->m, mjOBJ_JOINT, "fer_finger_joint1"), mj_name2id(s->m, mjOBJ_JOINT, "fer_finger_joint2")};
+    CHECK(fingers[0] >= 0 && fingers[1] >= 0);
+    int dof[7];
+    for (int j = 0; j < 7; j++) {
+        char name[16];
+        snprintf(name, sizeof name, "fer_joint%d", j + 1);
+        dof[j] = s->m->jnt_dofadr[mj_name2id(s->m, mjOBJ_JOINT, name)];
+    }
+    double worst = 0;
+    for (int k = 0; k < 500; k++) {
+        for (int j = 0; j < 7; j++) P(f, robot_mujoco_PORT_tau)[j] = s->d->qfrc_bias[dof[j]];
+        CHECK(robot_mujoco_cycle(&f->c) == ONK_OK);
+        for (int i = 0; i < 2; i++) {
+            double q = s->d->qpos[s->m->jnt_qposadr[fingers[i]]];
+            worst = fabs(q) > worst ? fabs(q) : worst;
+        }
+    }
+    printf("  panda: fingers within %.3g m of 0 over 1 s; q[3] %.6f (q0 %.6f)\n", worst, P(f, robot_mujoco_PORT_q)[3],
+           ready[3]);
+    CHECK(worst < 1e-3);
+    CHECK(robot_mujoco_kill(&f->c) == ONK_OK);
+    free(f);
+}
+
 int main(void)
 {
     write_models();
@@ -311,5 +385,6 @@ int main(void)
     /* the descriptor's defaults, what every job gets */
     test_urdf_cycle_and_hold(robot_mujoco_DEFAULT_hold_kp, robot_mujoco_DEFAULT_hold_kd);
     test_mjcf_actuator();
+    test_tree_tip_q0();
     return fake_report();
 }

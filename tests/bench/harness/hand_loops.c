@@ -61,10 +61,10 @@ typedef struct {
     onk_ctx ctx;
     void *port[8];
     uint32_t port_len[8];
-    const double *mod[4];
-    uint32_t mod_len[4];
-    const char *mod_str[4];
-    double modv[4][CAP];
+    const double *mod[8];
+    uint32_t mod_len[8];
+    const char *mod_str[8];
+    double modv[8][CAP];
     uint8_t *local;     /* local table (copies = 1) */
 } htask;
 
@@ -172,6 +172,10 @@ int hand_move(const char *plant, int copies, uint64_t n, uint64_t *wall_ns)
             P.mod_str[robot_mujoco_MOD_model] = plant;
             set_mod(&P, robot_mujoco_MOD_model, 1, 0);
             P.mod[robot_mujoco_MOD_model] = NULL;
+            P.mod_str[robot_mujoco_MOD_tip] = "";
+            set_mod(&P, robot_mujoco_MOD_tip, 1, 0);
+            P.mod[robot_mujoco_MOD_tip] = NULL;
+            set_mod(&P, robot_mujoco_MOD_q0, CAP, 0); /* all zero: the model's own pose */
             set_mod(&P, robot_mujoco_MOD_hold_kp, 1, 200);
             set_mod(&P, robot_mujoco_MOD_hold_kd, 1, 20);
         }
