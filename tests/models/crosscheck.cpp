@@ -1,7 +1,14 @@
 /*
  * crosscheck.cpp - two independent engines on one robot description.
  *
- *   crosscheck ROBOT.urdf [CONFIGS] [SEED]
+ *   crosscheck ROBOT.urdf [CONFIGS] [SEED] [TIP]
+ *
+ * TIP: the chain's end link (robot_mujoco's modifier tip) of a URDF tree;
+ * MuJoCo's joints off the chain (a hand's fingers) are kept at their hold
+ * position (onk_kin_hold_position) with zero velocity, so the chain's
+ * dynamics are those of the tree with them rigid, which is what kin says.
+ * A URDF's meshes are given to MuJoCo as the robot interface does, by file
+ * name, from where the URDF names them (relative to its folder).
  *
  * The URDF is parsed twice: by urdfdom, into the flat table `kin`
  * (modules/common/onika_kin.h), from which Simbody's model and Onika's own
@@ -72,6 +79,7 @@ int main(int argc, char **argv)
     const char *path = argv[1];
     int configs = argc > 2 ? std::atoi(argv[2]) : 200;
     unsigned long seed = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : 20240611UL;
+    const char *tip = argc > 4 ? argv[4] : nullptr;
     std::string robot = path;
     robot = robot.substr(robot.find_last_of('/') + 1);
     robot = robot.substr(0, robot.find('.'));
@@ -80,14 +88,35 @@ int main(int argc, char **argv)
     std::vector<double> kin(ONK_KIN_CAPACITY);
     uint32_t len = 0;
     char names[4096], err[1000];
-    if (onk_kin_from_urdf(path, kin.data(), (uint32_t)kin.size(), &len, names, sizeof names, err, sizeof err)) {
+    if (onk_kin_from_urdf_tip(path, tip, kin.data(), (uint32_t)kin.size(), &len, names, sizeof names, nullptr, err,
+                              sizeof err)) {
         std::fprintf(stderr, "crosscheck: %s\n", err);
         return 2;
     }
     int n = (int)kin[1];
 
     /* MuJoCo */
-    mjModel *m = mj_loadXML(path, nullptr, err, sizeof err);
+    mjVFS vfs;
+    mj_defaultVFS(&vfs);
+    {
+        std::string text, dir = path;
+        dir = dir.find('/') == std::string::npos ? "./" : dir.substr(0, dir.find_last_of('/') + 1);
+        if (FILE *f = std::fopen(path, "rb")) {
+            char buf[4096];
+            size_t k;
+            while ((k = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, k);
+            std::fclose(f);
+        }
+        for (size_t at = text.find("<mesh"); at != std::string::npos; at = text.find("<mesh", at + 5)) {
+            size_t a = text.find("filename=\"", at);
+            if (a == std::string::npos || a > text.find('>', at)) continue;
+            size_t e = text.find('"', a + 10);
+            std::string file = text.substr(a + 10, e - a - 10);
+            mj_addFileVFS(&vfs, "", (file[0] == '/' ? file : dir + file).c_str()); /* 2: the same file again */
+        }
+    }
+    mjModel *m = mj_loadXML(path, &vfs, err, sizeof err);
+    mj_deleteVFS(&vfs);
     if (!m) {
         std::fprintf(stderr, "crosscheck: MuJoCo cannot load %s: %s\n", path, err);
         return 2;
@@ -96,28 +125,44 @@ int main(int argc, char **argv)
     for (int i = 0; i < 3; i++) kin[2 + i] = m->opt.gravity[i];
 
     /* Joint j of kin <-> MuJoCo joint, by name (urdfdom's order, root to tip). */
-    std::vector<int> jnt(n), body(n);
+    std::vector<int> jnt(n), body(n), qadr(n), vadr(n);
     char *save = nullptr;
     char *name = strtok_r(names, "\n", &save);
     for (int j = 0; j < n; j++, name = strtok_r(nullptr, "\n", &save)) {
         jnt[j] = name ? mj_name2id(m, mjOBJ_JOINT, name) : -1;
-        if (jnt[j] < 0 || m->jnt_dofadr[jnt[j]] != j || m->jnt_qposadr[jnt[j]] != j) {
-            std::fprintf(stderr, "crosscheck: joint %d (%s) is not MuJoCo's dof %d\n", j, name ? name : "?", j);
+        if (jnt[j] < 0 || (m->jnt_type[jnt[j]] != mjJNT_HINGE && m->jnt_type[jnt[j]] != mjJNT_SLIDE)) {
+            std::fprintf(stderr, "crosscheck: joint %d (%s) is not a joint of MuJoCo's\n", j, name ? name : "?");
             return 2;
         }
         body[j] = m->jnt_bodyid[jnt[j]];
+        qadr[j] = m->jnt_qposadr[jnt[j]];
+        vadr[j] = m->jnt_dofadr[jnt[j]];
     }
-    if (m->nv != n) {
-        std::fprintf(stderr, "crosscheck: MuJoCo has %d dofs, kin %d joints\n", m->nv, n);
+    /* MuJoCo's joints off the chain: at their hold position */
+    for (int k = 0; k < m->njnt; k++) {
+        bool on = false;
+        for (int j = 0; j < n; j++) on = on || jnt[j] == k;
+        if (on) continue;
+        if (m->jnt_type[k] != mjJNT_HINGE && m->jnt_type[k] != mjJNT_SLIDE) {
+            std::fprintf(stderr, "crosscheck: MuJoCo's joint %d is not a hinge or slide joint\n", k);
+            return 2;
+        }
+        m->qpos0[m->jnt_qposadr[k]] =
+            onk_kin_hold_position(m->jnt_range[2 * k], m->jnt_range[2 * k + 1], m->jnt_limited[k]);
+    }
+    mj_resetData(m, d);
+    int tool_body = tip ? mj_name2id(m, mjOBJ_BODY, tip) : m->nbody - 1; /* the chain's last link: the tool frame */
+    if (tool_body < 0) {
+        std::fprintf(stderr, "crosscheck: MuJoCo has no body '%s'\n", tip);
         return 2;
     }
-    int tool_body = m->nbody - 1; /* the chain's last link: the tool frame */
+    const int nv = m->nv;
 
     onk::SimbodyArm arm(kin.data());
     Stat gravity("gravity", 1e-3), bias("bias", 1e-3), mass("mass", 1e-6), bodies("bodies", 1e-3),
         tool("tool", 1e-3), jacobian("jacobian", 1e-3);
     std::mt19937_64 rng(seed);
-    std::vector<double> q(n), qd(n), zero(n, 0.0), tau(n), M(n * n), Mmj(n * n), J(3 * n), jacp(3 * n);
+    std::vector<double> q(n), qd(n), zero(n, 0.0), tau(n), M(n * n), Mmj(nv * nv), J(3 * n), jacp(3 * nv);
 
     for (int k = 0; k < configs; k++) {
         for (int j = 0; j < n; j++) {
@@ -128,13 +173,14 @@ int main(int argc, char **argv)
             qd[j] = v(rng);
         }
         /* Zero velocity: gravity, mass matrix, positions. */
-        for (int j = 0; j < n; j++) d->qpos[j] = q[j], d->qvel[j] = 0.0;
+        for (int j = 0; j < n; j++) d->qpos[qadr[j]] = q[j], d->qvel[vadr[j]] = 0.0;
         mj_forward(m, d);
         arm.gravity(q.data(), tau.data());
-        for (int j = 0; j < n; j++) gravity.add(tau[j], d->qfrc_bias[j], k);
+        for (int j = 0; j < n; j++) gravity.add(tau[j], d->qfrc_bias[vadr[j]], k);
         arm.mass_matrix(q.data(), M.data());
         mj_fullM(m, Mmj.data(), d->qM);
-        for (int i = 0; i < n * n; i++) mass.add(M[i], Mmj[i], k);
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) mass.add(M[i * n + j], Mmj[vadr[i] * nv + vadr[j]], k);
         for (int j = 0; j < n; j++) {
             double p[3];
             arm.origin(q.data(), j, p);
@@ -144,13 +190,14 @@ int main(int argc, char **argv)
         onk::forward_kinematics(kin.data(), q.data(), nullptr, &E, J.data());
         for (int i = 0; i < 3; i++) tool.add(E.p[i], d->xpos[3 * tool_body + i], k);
         mj_jac(m, d, jacp.data(), nullptr, &d->xpos[3 * tool_body], tool_body);
-        for (int i = 0; i < 3 * n; i++) jacobian.add(J[i], jacp[i], k);
+        for (int r = 0; r < 3; r++)
+            for (int j = 0; j < n; j++) jacobian.add(J[r * n + j], jacp[r * nv + vadr[j]], k);
 
         /* Nonzero velocity: Coriolis and centrifugal terms as well. */
-        for (int j = 0; j < n; j++) d->qvel[j] = qd[j];
+        for (int j = 0; j < n; j++) d->qvel[vadr[j]] = qd[j];
         mj_forward(m, d);
         arm.inverse_dynamics(q.data(), qd.data(), zero.data(), true, tau.data());
-        for (int j = 0; j < n; j++) bias.add(tau[j], d->qfrc_bias[j], k);
+        for (int j = 0; j < n; j++) bias.add(tau[j], d->qfrc_bias[vadr[j]], k);
     }
 
     int bad = 0;
