@@ -47,10 +47,11 @@ def test_check_accepts_the_panda():
     assert r.returncode == 0, r.stderr
 
 
-def test_holds_the_panda_and_agrees_with_check(program, tmp_path):
-    model, problems = read_model(str(PANDA), env={}, tip="fer_hand")
+@pytest.mark.parametrize("tip", ["fer_hand", "fer_link8"])   # the app's, and the flange
+def test_holds_the_panda_and_agrees_with_check(program, tmp_path, tip):
+    model, problems = read_model(str(PANDA), env={}, tip=tip)
     assert problems == ()
-    r = _run(program, tmp_path, "--report", "NDOF,q_min,q_max,q", "--log", "run.csv")
+    r = _run(program, tmp_path, "--set", f"robot.tip={tip}", "--report", "NDOF,q_min,q_max,q", "--log", "run.csv")
     out = r.stdout + r.stderr
     assert r.returncode == 0, out
     final = {k: [float(x) for x in v.split(",")] for k, v in FINAL.findall(out)}
