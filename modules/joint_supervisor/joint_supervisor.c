@@ -11,7 +11,8 @@
  *        - a velocity that is not finite, or |qd| > qd_max;
  *        - a joint within limit_margin of a limit, or beyond it;
  *        - |q_ref - q| > err_max;
- *        - a torque at its limit (|tau| >= 0.99 tau_limit) on more than
+ *        - a torque at its limit (|tau| >= 0.99 tau_limit; tau_limit 0:
+ *          the joint's URDF effort from kin) on more than
  *          sat_share of the last `window` cycles;
  *        - a torque whose sign flipped (both sides above 5% of its limit)
  *          on more than chatter_share of the last `window` cycles.
@@ -21,7 +22,10 @@
  */
 #include "joint_supervisor.ports.h"
 
+#include "../common/onika_kin.h"
+
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #define SUP_MAX_JOINTS 32
@@ -33,6 +37,8 @@ typedef struct {
     uint32_t sat_count[SUP_MAX_JOINTS], flip_count[SUP_MAX_JOINTS];
     double last_tau[SUP_MAX_JOINTS];
     double started;                /* time of On */
+    double effort[SUP_MAX_JOINTS]; /* URDF effort limits from kin (0: none) */
+    char name[80];                 /* "joint 2 (elbow)", for a message */
 } sup_state;
 
 static void sup_reset(sup_state *s, double now)
@@ -52,6 +58,12 @@ int joint_supervisor_init(onk_ctx *ctx)
     sup_state *s = calloc(1, sizeof *s);
     if (!s) return onk_fail(ctx, "out of memory");
     s->window = (uint32_t)onk_mod(ctx, joint_supervisor_MOD_window, 0);
+    /* the effort limits, when the robot interface gives a kinematic table */
+    const double *kin = joint_supervisor_kin(ctx);
+    uint32_t klen = joint_supervisor_kin_len(ctx);
+    int kn = klen >= ONK_KIN_HEAD && kin[0] == ONK_KIN_VERSION ? (int)kin[1] : 0;
+    if (kn == (int)n && klen == (uint32_t)ONK_KIN_SIZE(kn))
+        for (uint32_t j = 0; j < n; j++) s->effort[j] = kin[ONK_KIN_JOINT(j) + ONK_KJ_EFFORT];
     s->sat = calloc(s->window, sizeof *s->sat);
     s->flip = calloc(s->window, sizeof *s->flip);
     ctx->state = s;
@@ -71,6 +83,26 @@ static double per_joint(const onk_ctx *ctx, uint32_t mod, uint32_t j)
     return onk_mod(ctx, mod, ctx->mod_len[mod] > 1 ? j : 0);
 }
 
+/* "joint 2 (elbow)": joint j, with the name its robot interface gave it
+ * (the run log's column name), looked up when a message needs it. */
+static const char *jname(onk_ctx *ctx, uint32_t j)
+{
+    sup_state *s = ctx->state;
+    const char *nm = ctx->rt ? onk_rt_elem_name(ctx->rt, ctx->task->ports[joint_supervisor_PORT_q].var, j) : NULL;
+    if (nm && nm[0])
+        snprintf(s->name, sizeof s->name, "joint %u (%s)", j, nm);
+    else
+        snprintf(s->name, sizeof s->name, "joint %u", j);
+    return s->name;
+}
+
+/* Joint j's torque limit: tau_limit, or where it is 0 the URDF's effort. */
+static double tau_limit(const onk_ctx *ctx, const sup_state *s, uint32_t j)
+{
+    double lim = per_joint(ctx, joint_supervisor_MOD_tau_limit, j);
+    return lim > 0 ? lim : s->effort[j];
+}
+
 int joint_supervisor_cycle(onk_ctx *ctx)
 {
     sup_state *s = ctx->state;
@@ -81,7 +113,7 @@ int joint_supervisor_cycle(onk_ctx *ctx)
     /* the window's bookkeeping runs from On, the checks after the grace time */
     uint32_t sat = 0, flip = 0;
     for (uint32_t j = 0; j < n; j++) {
-        double lim = per_joint(ctx, joint_supervisor_MOD_tau_limit, j);
+        double lim = tau_limit(ctx, s, j);
         if (lim > 0 && fabs(tau[j]) >= 0.99 * lim) sat |= 1u << j;
         if (lim > 0 && tau[j] * s->last_tau[j] < 0 && fabs(tau[j]) > 0.05 * lim && fabs(s->last_tau[j]) > 0.05 * lim)
             flip |= 1u << j;
@@ -105,13 +137,13 @@ int joint_supervisor_cycle(onk_ctx *ctx)
     double err_max = onk_mod(ctx, joint_supervisor_MOD_err_max, 0);
     for (uint32_t j = 0; j < n; j++) {
         if (!isfinite(qd[j]) || fabs(qd[j]) > qd_max)
-            return onk_fail(ctx, "joint %u: velocity %g rad/s %s (at t=%.3f s)", j, qd[j],
+            return onk_fail(ctx, "%s: velocity %g rad/s %s (at t=%.3f s)", jname(ctx, j), qd[j],
                             isfinite(qd[j]) ? "exceeds qd_max" : "is not finite", ctx->time_s);
         if (q[j] <= q_min[j] + margin || q[j] >= q_max[j] - margin)
-            return onk_fail(ctx, "joint %u: at %.6g rad it reaches its limit [%g, %g] (margin %g rad, at t=%.3f s)",
-                            j, q[j], q_min[j], q_max[j], margin, ctx->time_s);
+            return onk_fail(ctx, "%s: at %.6g rad it reaches its limit [%g, %g] (margin %g rad, at t=%.3f s)",
+                            jname(ctx, j), q[j], q_min[j], q_max[j], margin, ctx->time_s);
         if (fabs(q_ref[j] - q[j]) > err_max)
-            return onk_fail(ctx, "joint %u: tracking error %.4g rad exceeds err_max %g rad (at t=%.3f s)", j,
+            return onk_fail(ctx, "%s: tracking error %.4g rad exceeds err_max %g rad (at t=%.3f s)", jname(ctx, j),
                             fabs(q_ref[j] - q[j]), err_max, ctx->time_s);
     }
     if (s->filled < s->window) return ONK_OK;
@@ -119,12 +151,12 @@ int joint_supervisor_cycle(onk_ctx *ctx)
     double chatter_share = onk_mod(ctx, joint_supervisor_MOD_chatter_share, 0);
     for (uint32_t j = 0; j < n; j++) {
         if (s->sat_count[j] > sat_share * s->window)
-            return onk_fail(ctx, "joint %u: torque at its limit %g N*m on %u of the last %u cycles (%.0f%% > %.0f%%, "
-                            "at t=%.3f s)", j, per_joint(ctx, joint_supervisor_MOD_tau_limit, j), s->sat_count[j],
+            return onk_fail(ctx, "%s: torque at its limit %g N*m on %u of the last %u cycles (%.0f%% > %.0f%%, "
+                            "at t=%.3f s)", jname(ctx, j), tau_limit(ctx, s, j), s->sat_count[j],
                             s->window, 100.0 * s->sat_count[j] / s->window, 100 * sat_share, ctx->time_s);
         if (s->flip_count[j] > chatter_share * s->window)
-            return onk_fail(ctx, "joint %u: torque chatters, its sign changed on %u of the last %u cycles "
-                            "(%.0f%% > %.0f%%, at t=%.3f s): the gains are too high for this joint", j,
+            return onk_fail(ctx, "%s: torque chatters, its sign changed on %u of the last %u cycles "
+                            "(%.0f%% > %.0f%%, at t=%.3f s): the gains are too high for this joint", jname(ctx, j),
                             s->flip_count[j], s->window, 100.0 * s->flip_count[j] / s->window,
                             100 * chatter_share, ctx->time_s);
     }

@@ -13,6 +13,8 @@ ports:
   - {var: NDOF, type: int32, mode: in-const}
   - {var: q_min, type: double, shape: NDOF, mode: in-const, unit: rad}
   - {var: q_max, type: double, shape: NDOF, mode: in-const, unit: rad}
+  - {var: NKIN, type: int32, mode: in-const}
+  - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: in-const, summary: "The robot's parameters (modules/common/onika_kin.h): each joint's effort limit, when tau_limit is 0."}
   - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad}
   - {var: qd, type: double, shape: NDOF, mode: in-var, unit: rad/s}
   - {var: q_ref, type: double, shape: NDOF, mode: in-var, unit: rad}
@@ -20,7 +22,7 @@ ports:
 modifiers:
   # live: Cycle reads them, so the operator may loosen a bound while the task is on
   - {name: err_max, type: double, default: 0.5, min: 0, max: 100, unit: rad, live: true, summary: "Bound on each joint's tracking error |q_ref - q|."}
-  - {name: tau_limit, type: double, shape: NDOF, default: 50, min: 0, max: 100000, unit: N*m, live: true, summary: "Each joint's torque limit: the controller's saturation (joint_pid's tau_max)."}
+  - {name: tau_limit, type: double, shape: NDOF, default: 0, min: 0, max: 100000, unit: N*m, live: true, summary: "Each joint's torque limit, the controller's saturation (joint_pid's tau_max); 0 (the default): the joint's URDF effort limit from kin (joint_ctpd's saturation)."}
   - {name: window, type: int32, default: 250, min: 10, max: 4096, summary: "Recent cycles over which saturation and chatter are judged."}
   - {name: sat_share, type: double, default: 0.5, min: 0, max: 1, live: true, summary: "Fails when some torque sits at its limit (within 1%) in more than this share of the window's cycles."}
   - {name: chatter_share, type: double, default: 0.5, min: 0, max: 1, live: true, summary: "Fails when some torque changes sign (each side above 5% of its limit) in more than this share of the window's cycles."}
