@@ -9,8 +9,14 @@
  * Cycle  a = qdd_ref + Kd (qd_ref - qd) + Kp (q_ref - q),
  *            Kp = omega^2, Kd = 2 zeta omega,
  *            qdd_ref = (qd_ref - qd_ref of the previous Cycle) / dt;
- *        tau = M(q) a + C(q, qd) qd + g(q) + D qd (Simbody's inverse
- *        dynamics at the measured state; D the URDF's joint damping), each
+ *        tau = M(q) a + C(q, qd) qd + g(q) + D (qd + dt a) (Simbody's
+ *        inverse dynamics at the measured state; D the URDF's joint
+ *        damping; the dt D a term only with implicit_damping, for a plant
+ *        that integrates the damping implicitly over the period dt, as
+ *        MuJoCo's Euler integrator does: its acceleration is
+ *        (M + dt D)^-1 (tau - h - D qd), so without the term a light joint
+ *        with much damping, arm6's wrist_roll with dt D / I = 0.4, gets
+ *        only 1 / 1.4 of the commanded acceleration), each
  *        clamped to [-effort_scale * effort, +effort_scale * effort]
  *        (effort 0 in kin: none given, no clamp).  q_err = max_j |e_j|.
  *        Nothing is allocated.
@@ -101,8 +107,9 @@ int joint_ctpd_cycle(onk_ctx *ctx)
     } catch (const std::exception &e) {
         return onk_fail(ctx, "Simbody: %s", e.what());
     }
+    double dt_d = onk_mod(ctx, joint_ctpd_MOD_implicit_damping, 0) != 0 ? ctx->dt_s : 0.0;
     for (int j = 0; j < n; j++) {
-        double u = tau[j] + s->damping[j] * qd[j], lim = scale * s->effort[j];
+        double u = tau[j] + s->damping[j] * (qd[j] + dt_d * s->a[j]), lim = scale * s->effort[j];
         if (lim > 0) u = u > lim ? lim : u < -lim ? -lim : u;
         tau[j] = u;
     }

@@ -8,8 +8,9 @@ kind: module
 name: joint_ctpd
 summary: >-
   Robot-independent joint controller: model-based PD (computed torque) on Simbody,
-  tau = M(q) (qdd_ref + 2 zeta omega ed + omega^2 e) + C(q, qd) qd + g(q) + D qd, with e = q_ref - q,
-  ed = qd_ref - qd, qdd_ref the backward difference of qd_ref, and each torque saturated at the
+  tau = M(q) a + C(q, qd) qd + g(q) + D (qd + dt a), a = qdd_ref + 2 zeta omega ed + omega^2 e, e = q_ref - q,
+  ed = qd_ref - qd, qdd_ref the backward difference of qd_ref, dt D a for a plant with implicit damping
+  (MuJoCo Euler; implicit_damping), and each torque saturated at the
   joint's URDF effort limit (from kin). With an exact model every joint's error obeys
   e'' + 2 zeta omega e' + omega^2 e = 0 whatever the robot, so omega and zeta need no tuning per
   robot; keep omega * dt well below 1 (omega <= 100 rad/s at 500 Hz).
@@ -29,6 +30,7 @@ modifiers:
   - {name: omega, type: double, default: 30, min: 0, max: 200, unit: rad/s, live: true, summary: "Natural frequency of every joint's error dynamics (Kp = omega^2)."}
   - {name: zeta, type: double, default: 1, min: 0, max: 10, live: true, summary: "Damping ratio of the error dynamics (Kd = 2 zeta omega); 1: critically damped."}
   - {name: feedforward, type: bool, default: true, summary: "Add qdd_ref, the backward difference of qd_ref over the task period, to the commanded acceleration."}
+  - {name: implicit_damping, type: bool, default: true, summary: "Add dt D a (D the URDF's joint damping, dt the task period): the plant integrates damping implicitly over one period, as MuJoCo's Euler integrator does with robot_mujoco's one step per Cycle, and its acceleration is (M + dt D)^-1 (tau - h - D qd). False for a plant that is not so integrated."}
   - {name: effort_scale, type: double, default: 1, min: 0.01, max: 1, live: true, summary: "Saturate each torque at this share of the joint's URDF effort (a joint without effort limit: no saturation)."}
 build:
   sources: [joint_ctpd.cpp]

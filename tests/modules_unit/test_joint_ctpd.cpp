@@ -1,4 +1,4 @@
-/* Unit test of modules/joint_ctpd: tau = M(q) a + C(q, qd) qd + g(q) + D qd
+/* Unit test of modules/joint_ctpd: tau = M(q) a + C(q, qd) qd + g(q) + D (qd + dt a)
  * with a = qdd_ref + 2 zeta omega ed + omega^2 e (qdd_ref the backward
  * difference of qd_ref), against MuJoCo's mass matrix and bias forces for
  * the same URDF; the clamp at the URDF's effort limits; q_err; the closed
@@ -17,6 +17,7 @@ static fake *make(const Robot &r)
     f->mval[joint_ctpd_MOD_zeta][0] = joint_ctpd_DEFAULT_zeta;
     f->mval[joint_ctpd_MOD_feedforward][0] = joint_ctpd_DEFAULT_feedforward;
     f->mval[joint_ctpd_MOD_effort_scale][0] = joint_ctpd_DEFAULT_effort_scale;
+    f->mval[joint_ctpd_MOD_implicit_damping][0] = joint_ctpd_DEFAULT_implicit_damping;
     return f;
 }
 
@@ -47,6 +48,8 @@ static void test_against_mujoco(const char *urdf, int configs)
         double omega = c % 2 ? joint_ctpd_DEFAULT_omega : 5.0 * (c % 9), zeta = c % 3 ? 1.0 : 0.7;
         f->mval[joint_ctpd_MOD_omega][0] = omega;
         f->mval[joint_ctpd_MOD_zeta][0] = zeta;
+        const bool implicit = c % 5 != 4; /* the default, and now and then without the dt D a term */
+        f->mval[joint_ctpd_MOD_implicit_damping][0] = implicit;
         double a[ONK_KIN_MAX_JOINTS], bias[ONK_KIN_MAX_JOINTS], M[ONK_KIN_MAX_JOINTS * ONK_KIN_MAX_JOINTS];
         for (int j = 0; j < n; j++) {
             double qddr = c == 0 ? 0.0 : (qdr[j] - prev_qdr[j]) / 0.002; /* no feed-forward in the first Cycle */
@@ -56,7 +59,7 @@ static void test_against_mujoco(const char *urdf, int configs)
         r.dynamics(q, qd, bias, M);
         CHECK(joint_ctpd_cycle(&f->c) == ONK_OK);
         for (int j = 0; j < n; j++) {
-            double want = bias[j] + r.m->dof_damping[j] * qd[j];
+            double want = bias[j] + r.m->dof_damping[j] * (qd[j] + (implicit ? 0.002 * a[j] : 0.0));
             for (int k = 0; k < n; k++) want += M[j * n + k] * a[k];
             double lim = effort(r, j);
             if (std::fabs(want) > lim) {
@@ -69,7 +72,7 @@ static void test_against_mujoco(const char *urdf, int configs)
         }
         ok_err &= P(f, joint_ctpd_PORT_q_err)[0] == emax;
     }
-    printf("  %s: %d states: tau vs M a + qfrc_bias + D qd (MuJoCo), clamped at effort, max relative difference "
+    printf("  %s: %d states: tau vs M a + qfrc_bias + D (qd + dt a) (MuJoCo), clamped at effort, max relative difference "
            "%.2e, %d torques clamped\n", urdf, configs, worst, clamped);
     CHECK(ok);
     CHECK(ok_err);
@@ -99,8 +102,9 @@ static void test_against_mujoco(const char *urdf, int configs)
 
 /* Closed loop on MuJoCo's simulation of the same URDF (500 Hz, Euler), with
  * the default omega and zeta for both robots: a quintic move of 0.5 rad per
- * joint in 1.5 s is tracked within 1e-3 rad, ends within 1e-4 rad of the
- * goal and never clamps. */
+ * joint in 1.5 s is tracked within 3e-4 rad, ends within 1e-4 rad of the
+ * goal and never clamps (MuJoCo's Euler integrates the damping implicitly:
+ * implicit_damping, the default, is what makes arm6's wrist_roll track). */
 static void test_closed_loop(const char *urdf)
 {
     Robot r(urdf);
@@ -135,7 +139,7 @@ static void test_closed_loop(const char *urdf)
     for (int j = 0; j < n; j++) e_end = std::fmax(e_end, std::fabs((j % 2 ? -D : D) - r.d->qpos[j]));
     printf("  %s closed loop on MuJoCo: tracking |e| <= %.2e rad, final |e| %.2e rad, peak |tau| %.0f%% of effort\n",
            urdf, track, e_end, 100 * peak_share);
-    CHECK(track < 1e-3);
+    CHECK(track < 3e-4); /* without implicit_damping arm6 gives 5.8e-4 */
     CHECK(e_end < 1e-4);
     CHECK(peak_share < 0.99);
     CHECK(joint_ctpd_kill(&f->c) == ONK_OK);
