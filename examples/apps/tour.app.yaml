@@ -5,6 +5,7 @@ name: tour
 summary: Visit three joint positions, pausing at each, and return home.
 subsystems:
   - name: arm
+    set: {robot.model: ../robots/arm3.urdf}     # tour_arm6.app.yaml says arm6.urdf
     icons:
       - job: move_to
       - {object: joint_position, value: [0.6, -0.4, 0.9]}

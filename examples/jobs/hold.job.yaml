@@ -9,9 +9,10 @@ tasks:
     set: {model: ../robots/arm3.urdf}
   - task: hold
     module: joint_hold
-  - task: pid
-    module: joint_pid
-    set: {kp: 400, kd: 4, ki: 2000}   # small kd: a 500 Hz PD loop needs kd * dt / I < 2, and with no rotor inertia (URDF has none) the upright yaw joint has a tiny I
+  - task: ctl
+    module: joint_ctpd          # model-based PD: the same settings on every robot
+  - task: watch
+    module: joint_supervisor    # a bad run fails the job, naming the joint and the symptom
   - task: timer
     module: timer
 post:
