@@ -10,12 +10,15 @@
  *        holds is the error, naming the joint and the symptom):
  *        - a velocity that is not finite, or |qd| > qd_max;
  *        - a joint within limit_margin of a limit, or beyond it;
- *        - |q_ref - q| > err_max;
+ *        - a torque whose sign flipped (both sides above 5% of its limit)
+ *          on more than chatter_share of the last `window` cycles (first:
+ *          a torque flipping between its limits is chatter, though it is
+ *          saturated too);
  *        - a torque at its limit (|tau| >= 0.99 tau_limit; tau_limit 0:
  *          the joint's URDF effort from kin) on more than
  *          sat_share of the last `window` cycles;
- *        - a torque whose sign flipped (both sides above 5% of its limit)
- *          on more than chatter_share of the last `window` cycles.
+ *        - |q_ref - q| > err_max (last: chatter and saturation are the
+ *          causes that a large error has, and the message names those).
  *        The share checks wait for a full window.
  * Error  does not recover: the job fails, or follows its on_error.
  * Clear  accepts (the operator judged it), and On starts afresh.
@@ -142,24 +145,24 @@ int joint_supervisor_cycle(onk_ctx *ctx)
         if (q[j] <= q_min[j] + margin || q[j] >= q_max[j] - margin)
             return onk_fail(ctx, "%s: at %.6g rad it reaches its limit [%g, %g] (margin %g rad, at t=%.3f s)",
                             jname(ctx, j), q[j], q_min[j], q_max[j], margin, ctx->time_s);
-        if (fabs(q_ref[j] - q[j]) > err_max)
-            return onk_fail(ctx, "%s: tracking error %.4g rad exceeds err_max %g rad (at t=%.3f s)", jname(ctx, j),
-                            fabs(q_ref[j] - q[j]), err_max, ctx->time_s);
     }
-    if (s->filled < s->window) return ONK_OK;
     double sat_share = onk_mod(ctx, joint_supervisor_MOD_sat_share, 0);
     double chatter_share = onk_mod(ctx, joint_supervisor_MOD_chatter_share, 0);
-    for (uint32_t j = 0; j < n; j++) {
-        if (s->sat_count[j] > sat_share * s->window)
-            return onk_fail(ctx, "%s: torque at its limit %g N*m on %u of the last %u cycles (%.0f%% > %.0f%%, "
-                            "at t=%.3f s)", jname(ctx, j), tau_limit(ctx, s, j), s->sat_count[j],
-                            s->window, 100.0 * s->sat_count[j] / s->window, 100 * sat_share, ctx->time_s);
+    for (uint32_t j = 0; s->filled == s->window && j < n; j++)
         if (s->flip_count[j] > chatter_share * s->window)
             return onk_fail(ctx, "%s: torque chatters, its sign changed on %u of the last %u cycles "
                             "(%.0f%% > %.0f%%, at t=%.3f s): the gains are too high for this joint", jname(ctx, j),
                             s->flip_count[j], s->window, 100.0 * s->flip_count[j] / s->window,
                             100 * chatter_share, ctx->time_s);
-    }
+    for (uint32_t j = 0; s->filled == s->window && j < n; j++)
+        if (s->sat_count[j] > sat_share * s->window)
+            return onk_fail(ctx, "%s: torque at or beyond its limit %g N*m on %u of the last %u cycles (%.0f%% > %.0f%%, "
+                            "at t=%.3f s)", jname(ctx, j), tau_limit(ctx, s, j), s->sat_count[j],
+                            s->window, 100.0 * s->sat_count[j] / s->window, 100 * sat_share, ctx->time_s);
+    for (uint32_t j = 0; j < n; j++)
+        if (fabs(q_ref[j] - q[j]) > err_max)
+            return onk_fail(ctx, "%s: tracking error %.4g rad exceeds err_max %g rad (at t=%.3f s)", jname(ctx, j),
+                            fabs(q_ref[j] - q[j]), err_max, ctx->time_s);
     return ONK_OK;
 }
 

@@ -1,5 +1,6 @@
 /* Unit test of modules/joint_supervisor: a quiet run passes; each symptom fails with the joint named. */
 #include "fake_ctx.h"
+#include "../../modules/common/onika_kin.h"
 #include "joint_supervisor.ports.h"
 
 enum { N = 3, WIN = 20 };
@@ -61,7 +62,7 @@ static void test_symptoms(void)
 {
     struct { void (*set)(fake *, int); const char *msg; } cases[] = {
         {chatter, "joint 2: torque chatters, its sign changed on 1"},
-        {saturated, "joint 0: torque at its limit 50 N*m on 20 of the last 20 cycles (100% > 50%"},
+        {saturated, "joint 0: torque at or beyond its limit 50 N*m on 20 of the last 20 cycles (100% > 50%"},
         {far, "joint 1: tracking error 0.7 rad exceeds err_max 0.5 rad"},
         {at_limit, "joint 0: at 1.9995 rad it reaches its limit [-2, 2]"},
         {nan_qd, "joint 2: velocity nan rad/s is not finite"},
@@ -75,6 +76,38 @@ static void test_symptoms(void)
         CHECK(joint_supervisor_kill(&f->c) == ONK_OK);
         free(f);
     }
+}
+
+/* tau_limit 0: each joint's limit is its URDF effort, from a kinematic table
+ * (only its header and the effort fields matter here); a torque flipping
+ * between its limits is reported as chatter, not as saturation. */
+static void bang(fake *f, int i) { P(f, joint_supervisor_PORT_tau)[1] = i % 2 ? 8 : -8; }
+static void test_effort_from_kin(void)
+{
+    fake *f = fake_new(joint_supervisor_N_PORTS, joint_supervisor_N_MODS, N, 0.002);
+    double *kin = P(f, joint_supervisor_PORT_kin);
+    kin[0] = ONK_KIN_VERSION;
+    kin[1] = N;
+    for (int j = 0; j < N; j++) kin[ONK_KIN_JOINT(j) + ONK_KJ_EFFORT] = 4.0 * (j + 1); /* 4, 8, 12 N*m */
+    f->plen[joint_supervisor_PORT_NDOF] = f->plen[joint_supervisor_PORT_NKIN] = 1;
+    I32(f, joint_supervisor_PORT_NDOF)[0] = N;
+    I32(f, joint_supervisor_PORT_NKIN)[0] = ONK_KIN_SIZE(N);
+    f->plen[joint_supervisor_PORT_kin] = ONK_KIN_SIZE(N);
+    for (int j = 0; j < N; j++) P(f, joint_supervisor_PORT_q_min)[j] = -2, P(f, joint_supervisor_PORT_q_max)[j] = 2;
+    f->mval[joint_supervisor_MOD_err_max][0] = 0.5;
+    f->mval[joint_supervisor_MOD_tau_limit][0] = 0;
+    f->mval[joint_supervisor_MOD_window][0] = WIN;
+    f->mval[joint_supervisor_MOD_sat_share][0] = 0.5;
+    f->mval[joint_supervisor_MOD_chatter_share][0] = 0.5;
+    f->mval[joint_supervisor_MOD_limit_margin][0] = 0.001;
+    f->mval[joint_supervisor_MOD_qd_max][0] = 50;
+    f->mval[joint_supervisor_MOD_grace][0] = 0.01;
+    CHECK(joint_supervisor_init(&f->c) == ONK_OK);
+    CHECK(joint_supervisor_on(&f->c) == ONK_OK);
+    CHECK(run(f, 3 * WIN, bang) == ONK_ERR);
+    CHECK_STR(f->c.errmsg, "joint 1: torque chatters, its sign changed on 19 of the last 20 cycles");
+    CHECK(joint_supervisor_kill(&f->c) == ONK_OK);
+    free(f);
 }
 
 static void test_quiet_and_grace(void)
@@ -97,6 +130,7 @@ int main(void)
 {
     test_init();
     test_symptoms();
+    test_effort_from_kin();
     test_quiet_and_grace();
     return fake_report();
 }
