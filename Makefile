@@ -13,7 +13,7 @@ DEB_PACKAGES := gcc g++ make pkg-config valgrind libmujoco-dev libsimbody-dev li
 APP          := examples/apps/tour.app.yaml
 SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all run test test-python test-runtime fuzz bench setup deps venv clean
+.PHONY: all run test test-python test-runtime fuzz bench quality setup deps venv clean
 
 all: run
 
@@ -38,6 +38,11 @@ test-python: setup
 bench: setup
 	$(MAKE) -C runtime
 	$(VENV)/bin/python tests/bench/bench.py
+
+## quality: the example joint jobs (the tour) on arm3 and arm6, one table of figures against
+##          their bounds from the run logs (tests/quality/quality.py; the suite asserts the bounds)
+quality: setup
+	$(VENV)/bin/python tests/quality/quality.py
 
 ## fuzz: a long pass of the document fuzzer (the suite runs a quick one)
 fuzz: setup
