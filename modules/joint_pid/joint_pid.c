@@ -16,6 +16,12 @@
  * the torque the integral already gives stays, and only its growth rate
  * changes (ki = 0 holds it; the next On resets it).
  *
+ * Stability (joint_pid.module.yaml says more): with I the joint's
+ * effective inertia (kg*m^2; M(q)_jj from the robot's kin), the discrete PD
+ * needs kd dt / I < 2 and the PID ki < kp kd / I (Routh).  The gains are
+ * torques per error, so they are right for one robot only: joint_ctpd
+ * (model-based, omega and zeta) is the robot-independent controller.
+ *
  * The typed port accessors and the modifier indices come from the
  * generated joint_pid.ports.h.
  */
