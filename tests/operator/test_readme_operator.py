@@ -52,7 +52,7 @@ def test_the_worked_example(tour, tmp_path):
             console.stdin.flush()
 
         say("watch q samples=3")
-        say("set pid.kp 300")
+        say("set ctl.omega 25")
         while ctl(sock, "status")["subsystems"][0]["job"] != "home":
             assert time.monotonic() < deadline + 20, "home never came"
             time.sleep(0.05)
@@ -72,7 +72,7 @@ def test_the_worked_example(tour, tmp_path):
     lines = shown.splitlines()
     assert lines[0].split() == ["time", "cycle", "q[yaw]", "q[shoulder]", "q[elbow]"], shown   # the watch
     assert all(len(l.split()) == 5 for l in lines[1:4]), shown
-    assert any(l.startswith("set pid.kp: done, in arm, at cycle") for l in lines), shown
+    assert any(l.startswith("set ctl.omega: done, in arm, at cycle") for l in lines), shown
     assert any(l.startswith("off log: done") and l.endswith("the task is off") for l in lines), shown
     assert any(l.startswith("on log: done") and l.endswith("the task is on") for l in lines), shown
     assert any(l.startswith("off robot: refused: task robot is critical") for l in lines), shown
@@ -82,7 +82,7 @@ def test_the_worked_example(tour, tmp_path):
     assert "onika: tour: stopped by the operator at t=" in err
     meta = json.loads((tmp_path / "run.csv.json").read_text())
     acts = [(a["action"], a.get("task"), a["status"]) for a in meta["operator_actions"]]
-    assert acts == [("set", "pid", "done"), ("off", "log", "done"), ("on", "log", "done"),
+    assert acts == [("set", "ctl", "done"), ("off", "log", "done"), ("on", "log", "done"),
                     ("off", "robot", "refused"), ("stop", None, "done")], acts
     assert meta["end"] == {"exit": 143, "reason": "stopped by the operator", "time": meta["end"]["time"]}, meta["end"]
     assert meta["complete"] is True
