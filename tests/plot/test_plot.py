@@ -2,9 +2,11 @@
 matplotlib's objects (labels, units, lines), its warnings, the overlay of
 two runs, and what bad input says.
 
-The tour is built once; three runs of it: the normal one, one whose
+The tour as it was before issue 18, on joint_pid (tests/plot/apps/pid_tour:
+the example jobs now use joint_ctpd and a supervisor that fails a chattering
+run), is built once; three runs of it: the normal one, one whose
 derivative gain makes every joint's torque chatter (--set pid.kd=40: a 500 Hz
-PD loop needs kd * dt / I < 2, see examples/jobs/move_to.job.yaml), and the
+PD loop needs kd * dt / I < 2, see modules/joint_pid/joint_pid.module.yaml), and the
 normal one again under another name for the overlay.
 """
 
@@ -27,9 +29,9 @@ from onika.plot import PlotError, plot, split_arguments  # noqa: E402
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory) -> dict:
     out = tmp_path_factory.mktemp("plot")
-    r = run_onika(["build", ROOT / "examples" / "apps" / "tour.app.yaml", "-o", out / "tour"], timeout=600)
+    r = run_onika(["build", Path(__file__).parent / "apps" / "pid_tour.app.yaml", "-o", out / "tour"], timeout=600)
     assert r.returncode == 0, r.stderr
-    exe = out / "tour" / "tour"
+    exe = out / "tour" / "pid_tour"
     runs = {"normal": [], "chatter": ["--set", "pid.kd=40"], "qd_only": ["--log-vars", "qd,traj_done"]}
     paths = {}
     for name, extra in runs.items():
@@ -79,7 +81,7 @@ def test_default_figure_has_the_panels_labels_units_and_transitions(logs, tmp_pa
     # the jobs named at the top: the steps of the application, in order
     top = by["yaw\nq [rad]"]
     names = [t.get_text() for t in top.texts if t.get_gid() == "transition-label"]
-    assert names == ["move_to", "hold", "move_to", "hold", "move_to", "home"] == m["subsystems"][0]["steps"]
+    assert names == ["pid_move_to", "pid_hold", "pid_move_to", "pid_hold", "pid_move_to", "pid_home"] == m["subsystems"][0]["steps"]
     # the measured line is the log's column
     rows = list(csv.DictReader(open(logs["normal"])))
     q_yaw = next(line for line in top.lines if line.get_label() == "q[yaw]")
@@ -98,16 +100,16 @@ def test_the_normal_run_has_no_warning_and_the_command_writes_the_figure(logs, t
 def test_chatter_is_warned_about(logs, tmp_path):
     # the torque really changes sign on most ticks of every move_to (checked here on the log itself)
     rows = list(csv.DictReader(open(logs["chatter"])))
-    move = [float(r["tau[elbow]"]) for r in rows if r["job[arm]"] == "move_to"][:751]
+    move = [float(r["tau[elbow]"]) for r in rows if r["job[arm]"] == "pid_move_to"][:751]
     flips = sum(1 for a, b in zip(move, move[1:]) if a * b < 0)
     assert flips > 0.9 * (len(move) - 1)
     _, warnings = plot([logs["chatter"]])
     chatter = [w for w in warnings if w.kind == "chatter"]
     assert {w.column for w in chatter} == {"tau[yaw]", "tau[shoulder]", "tau[elbow]"}
-    assert {w.job for w in chatter} == {"move_to", "hold", "home"}
+    assert {w.job for w in chatter} == {"pid_move_to", "pid_hold", "pid_home"}
     first = next(w for w in chatter if w.column == "tau[elbow]")
     assert first.start == 0 and first.end == 1.5
-    assert "changes sign" in first.text and "job move_to" in first.text
+    assert "changes sign" in first.text and "job pid_move_to" in first.text
     # it saturates too: the robot clamps to the URDF effort (15 N·m at the elbow)
     assert any(w.kind == "saturation" and w.column == "tau[elbow]" and "±15 N·m" in w.text for w in warnings)
     r = run_onika(["plot", logs["chatter"], "-o", tmp_path / "c.png"])
@@ -175,7 +177,7 @@ def test_an_error_growing_at_the_end_of_a_job_is_warned_about(logs, tmp_path):
         csv.writer(f).writerows(rows)
     shutil.copy(str(logs["normal"]) + ".json", str(grown) + ".json")
     _, warnings = plot([grown])
-    assert [(w.kind, w.column, w.job, w.end) for w in warnings] == [("growing error", "q_err", "move_to", 1.5)]
+    assert [(w.kind, w.column, w.job, w.end) for w in warnings] == [("growing error", "q_err", "pid_move_to", 1.5)]
     assert "to 0.01 rad in its last 75 rows" in warnings[0].text
 
 
@@ -193,5 +195,5 @@ def test_a_logger_task_log_is_drawn_over_its_own_time(logs):
     lo, hi = ax.get_xlim()
     assert lo == pytest.approx(5.5, abs=0.03) and hi == pytest.approx(7.5)
     assert transition_xs(ax) == pytest.approx([7.5])
-    assert [t.get_text() for t in ax.texts if t.get_gid() == "transition-label"] == ["home"]
+    assert [t.get_text() for t in ax.texts if t.get_gid() == "transition-label"] == ["pid_home"]
     assert warnings == []
