@@ -77,9 +77,9 @@ def test_a_device_is_refused_unless_asked_for(tour, tmp_path):
                            "1e-3), not ' 5'"),
     (["--duration", "0x10"], "not '0x10'"),
     (["--watchdog", "1e-999"], "--watchdog needs a number of seconds (0: off), in decimal"),
-    (["--set", "pid.kp=0x10"], "onika: --set pid.kp=0x10: '0x10' is not a number (write a decimal number, for "
+    (["--set", "ctl.omega=0x10"], "onika: --set ctl.omega=0x10: '0x10' is not a number (write a decimal number, for "
                                "example 2.5 or -1e-3)"),
-    (["--set", "pid.kp= 400"], "' 400' is not a number"),
+    (["--set", "ctl.omega= 400"], "' 400' is not a number"),
     (["--set", "traj.duration=1e-320"], "1e-320 is too small to be stored (it would become 0"),
 ])
 def test_numbers_on_the_command_line_are_read_strictly(tour, tmp_path, args, message):
@@ -244,7 +244,9 @@ def test_hangup_quit_and_user_signals_shut_down_in_order(faulty, tmp_path, sig, 
 # the tour then went on to "application complete".
 @pytest.mark.parametrize("damping,said", [
     ("-5", "task robot: cycle error: joint yaw (DOF 0) at "),                          # it drifts beyond its limits
-    ("-1e12", "task robot: cycle error: MuJoCo reset the simulation at t="),           # it blows up at once
+    # it blows up at once: on joint_ctpd (whose model has the same damping) the joint leaves its limits in
+    # the second cycle, before MuJoCo's reset, which joint_pid met first
+    ("-1e12", "task robot: cycle error: joint yaw (DOF 0) at "),
 ])
 def test_unstable_physics_is_an_error_of_the_robot_interface(tour, tmp_path, damping, said):
     urdf = tmp_path / "unstable.urdf"
@@ -255,7 +257,7 @@ def test_unstable_physics_is_an_error_of_the_robot_interface(tour, tmp_path, dam
     assert said in r.stderr and "job move_to failed: task robot:" in r.stderr
     assert "application complete" not in r.stdout
     assert "WARNING" not in r.stdout and not (tmp_path / "MUJOCO_LOG.TXT").exists()
-    if damping == "-1e12":
+    if "MuJoCo reset the simulation" in r.stderr:
         assert "onika: MuJoCo warning (task robot): Nan, Inf or huge value in QACC at DOF 0" in r.stderr
 
 

@@ -2,5 +2,5 @@ kind: application
 name: c085_tuned
 subsystems:
   - name: s
-    set: {pid.kp: 123}
+    set: {ctl.omega: 25}
     icons: [{job: home}]
