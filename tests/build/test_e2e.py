@@ -99,7 +99,7 @@ def test_no_cycle_is_lost_through_a_dynamic_switch(tour_exe, tmp_path):
     assert switches == 5
     # the robot interface and the controller are in every job: they cycle on every tick, switches included
     assert int(stats["robot"]) == ticks
-    assert int(stats["pid"]) == ticks
+    assert int(stats["ctl"]) == ticks and int(stats["watch"]) == ticks
 
 
 def test_static_switches_take_a_reconfiguration_tick_where_only_critical_tasks_run(tour_exe, tmp_path):
@@ -108,7 +108,7 @@ def test_static_switches_take_a_reconfiguration_tick_where_only_critical_tasks_r
     stats = dict(re.findall(r"onika: stats: (?:task|subsystem) (\S+): (\d+)", r.stdout))
     ticks, switches = int(stats["arm"]), 5
     assert int(stats["robot"]) == ticks            # critical: holds the arm through every switch
-    assert int(stats["pid"]) == ticks - switches   # not critical: one tick lost at each switch
+    assert int(stats["ctl"]) == ticks - switches   # not critical: one tick lost at each switch
 
 
 def test_set_changes_a_modifier_at_run_time(tour_exe, tmp_path):
@@ -119,7 +119,7 @@ def test_set_changes_a_modifier_at_run_time(tour_exe, tmp_path):
 
 
 @pytest.mark.parametrize("args,message", [
-    (["--set", "pid.kx=1"], "task 'pid' has no modifier 'kx'"),
+    (["--set", "ctl.kx=1"], "task 'ctl' has no modifier 'kx'"),
     (["--set", "traj.duration=-3"], "traj.duration"),
     (["--set", "nobody.kp=1"], "nobody"),
     (["--report", "nope"], "unknown state variable 'nope'"),
@@ -162,7 +162,8 @@ def test_build_writes_sources_and_executable(tour_exe):
     out = tour_exe.parent
     assert (out / "tour.c").is_file()
     assert sorted(p.name for p in (out / "include").iterdir()) == [
-        f"{m}.ports.h" for m in ("joint_hold", "joint_pid", "joint_traj", "logger", "robot_mujoco", "timer")]
+        f"{m}.ports.h" for m in ("joint_ctpd", "joint_hold", "joint_supervisor", "joint_traj", "logger",
+                                       "robot_mujoco", "timer")]
 
 
 def test_three_levels_of_nesting_run_their_jobs_in_order_with_the_outer_objects(tmp_path):

@@ -27,11 +27,11 @@ def _mod(task, name):
 def test_subsystem_settings_override_every_job():
     plan = _plan(HERE / "apps" / "tuned_tour.app.yaml")
     tasks = {t.name: t for t in plan.tasks}
-    # pid is in both jobs, configured alike after the override: one task
-    assert [t.name for t in plan.tasks].count("pid") == 1
-    pid = tasks["pid"]
-    assert _mod(pid, "kp").default == (300.0,) and _mod(pid, "kp").origin == "application"
-    assert _mod(pid, "kd").default == (4.0,) and _mod(pid, "kd").origin == "job"
+    # ctl is in both jobs, configured alike after the override: one task
+    assert [t.name for t in plan.tasks].count("ctl") == 1
+    ctl = tasks["ctl"]
+    assert _mod(ctl, "omega").default == (25.0,) and _mod(ctl, "omega").origin == "application"
+    assert _mod(ctl, "zeta").default == (1.0,) and _mod(ctl, "zeta").origin == "default"
     # traj is set in move_to, and the home job's traj (goal 0) differs: two tasks, both with duration 1.0
     assert _mod(tasks["traj"], "duration").default == (1.0,)
     assert _mod(tasks["traj@home"], "duration").default == (1.0,)
@@ -41,10 +41,10 @@ def test_subsystem_settings_override_every_job():
 def test_tasks_are_shared_across_jobs_and_init_order_is_global():
     plan = _plan(ROOT / "examples" / "apps" / "tour.app.yaml")
     names = [t.name for t in plan.tasks]
-    assert names == ["robot", "traj", "pid", "hold", "timer", "traj@home", "log"]
+    assert names == ["robot", "traj", "ctl", "watch", "hold", "timer", "traj@home", "log"]
     assert plan.init_order[0] == names.index("robot")  # gives NDOF and the limits: first
     (arm,) = plan.subsystems
-    assert arm.tick_ns == 2_000_000 and [t.divisor for t in plan.tasks] == [1, 1, 1, 1, 5, 1, 10]
+    assert arm.tick_ns == 2_000_000 and [t.divisor for t in plan.tasks] == [1, 1, 1, 1, 1, 5, 1, 10]
     assert [j.name for j in arm.jobs] == ["move_to", "hold", "home"]
     assert [(s.job, s.object) for s in arm.steps] == [(0, 0), (1, 1), (0, 2), (1, 3), (0, 4), (2, -1)]
     move_to = arm.jobs[0]
@@ -82,8 +82,8 @@ def test_sources_are_every_document_once_relative_to_the_application():
     plan = _plan(ROOT / "examples" / "apps" / "tour.app.yaml")
     assert [s.path for s in plan.sources] == [
         "../../modules/core.types.yaml",
-        "../../modules/joint_hold/joint_hold.module.yaml", "../../modules/joint_pid/joint_pid.module.yaml",
-        "../../modules/joint_traj/joint_traj.module.yaml", "../../modules/logger/logger.module.yaml",
+        "../../modules/joint_ctpd/joint_ctpd.module.yaml", "../../modules/joint_hold/joint_hold.module.yaml",
+        "../../modules/joint_supervisor/joint_supervisor.module.yaml", "../../modules/joint_traj/joint_traj.module.yaml", "../../modules/logger/logger.module.yaml",
         "../../modules/robot_mujoco/robot_mujoco.module.yaml", "../../modules/timer/timer.module.yaml",
         "../jobs/hold.job.yaml", "../jobs/home.job.yaml", "../jobs/move_to.job.yaml",
         "../robots/arm3.urdf", "tour.app.yaml"]

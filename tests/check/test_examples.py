@@ -25,16 +25,16 @@ def test_move_to_model():
     ws = _ws()
     job = ws.job("move_to", None)
     assert job is not None, [d.message for d in ws.rep.items]
-    assert [t.name for t in job.tasks] == ["robot", "traj", "pid"]
-    assert job.init_order == ("robot", "traj", "pid")
+    assert [t.name for t in job.tasks] == ["robot", "traj", "ctl", "watch"]
+    assert job.init_order == ("robot", "traj", "ctl", "watch")
     assert job.object_type == "joint_position"
     assert job.object_slots == (("traj", "goal"),)
     assert job.base_tick == Fraction(500)
     assert job.until.var == "traj_done" and job.until.op is None
     ndof = job.var("NDOF")
     assert ndof.writer.task == "robot" and ndof.is_const
-    assert sorted(r.task for r in ndof.readers) == ["pid", "traj"]
-    assert job.var("tau").writer.task == "pid"
+    assert sorted(r.task for r in ndof.readers) == ["ctl", "traj", "watch"]
+    assert job.var("tau").writer.task == "ctl"
     # every input of every task is connected to the one writer
     for t in job.tasks:
         for port, var in t.ports:

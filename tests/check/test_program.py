@@ -79,13 +79,13 @@ def test_explain_transitions_of_the_tour():
     assert r.stdout.splitlines() == [
         "application tour",
         "  subsystem arm:",
-        "    start -> move_to (tour.app.yaml:9): on pid, robot, traj",
-        "    move_to -> hold (tour.app.yaml:11): off traj; on hold, timer; carry on pid, robot",
-        "    hold -> move_to (tour.app.yaml:13): off hold, timer; on traj; carry on pid, robot",
-        "    move_to -> hold (tour.app.yaml:15): off traj; on hold, timer; carry on pid, robot",
-        "    hold -> move_to (tour.app.yaml:17): off hold, timer; on traj; carry on pid, robot",
-        "    move_to -> home (tour.app.yaml:19): off traj; on log, traj@home; carry on pid, robot",
-        "    home -> done: off log, pid, robot, traj@home",
+        "    start -> move_to (tour.app.yaml:10): on ctl, robot, traj, watch",
+        "    move_to -> hold (tour.app.yaml:12): off traj; on hold, timer; carry on ctl, robot, watch",
+        "    hold -> move_to (tour.app.yaml:14): off hold, timer; on traj; carry on ctl, robot, watch",
+        "    move_to -> hold (tour.app.yaml:16): off traj; on hold, timer; carry on ctl, robot, watch",
+        "    hold -> move_to (tour.app.yaml:18): off hold, timer; on traj; carry on ctl, robot, watch",
+        "    move_to -> home (tour.app.yaml:20): off traj; on log, traj@home; carry on ctl, robot, watch",
+        "    home -> done: off ctl, log, robot, traj@home, watch",
     ]
     # the split of traj is a note, shown to the user, not a fault
     assert "note[N001]: task 'traj' of job 'home' is configured otherwise than in job 'move_to'" in r.stderr

@@ -117,7 +117,7 @@ def test_lexicon_dims_with_the_reason():
     for g in ET.fromstring(svg).iter(SVG + "g"):
         if g.get("class") == "node":
             nodes[g.findtext(SVG + "title")] = " ".join(" ".join(x.text or "" for x in g.iter(SVG + "text")).split())
-    assert "dimmed: module 'joint_pid' appears twice in job" in nodes["m/joint_pid"]   # the reason, on its icon
+    assert "dimmed: module 'joint_ctpd' appears twice in job" in nodes["m/joint_ctpd"]   # the reason, on its icon
     assert "dimmed" not in nodes["m/timer"]                                            # timer can join
     assert "can be added" in joined(svg)
 

@@ -84,9 +84,11 @@ def test_status_watch_set_and_stop(tour):
         with Client(address) as c:
             d = c.describe()
             assert d["application"] == "tour" and d["clock"] == "realtime"
-            pid = next(t for t in d["tasks"] if t["name"] == "pid")
-            assert {m["name"]: m["live"] for m in pid["modifiers"]} == {"kp": True, "kd": True, "ki": True,
-                                                                       "tau_max": True}
+            ctl = next(t for t in d["tasks"] if t["name"] == "ctl")
+            assert {m["name"]: m["live"] for m in ctl["modifiers"]} == {"omega": True, "zeta": True,
+                                                                       "feedforward": False,
+                                                                       "implicit_damping": False,
+                                                                       "effort_scale": True}
             st = c.status()
             assert st["subsystems"][0]["name"] == "arm" and st["subsystems"][0]["job"] in ("move_to", "hold")
             with c.subscribe(["q", "q_err"], rate=50) as sub:
@@ -94,20 +96,20 @@ def test_status_watch_set_and_stop(tour):
             assert all(len(s.values["q"]) == 3 for s in samples)
             cycles = [s.cycle for s in samples]
             assert cycles == sorted(cycles) and len(set(cycles)) == 5
-            r = c.set("pid.kp", 300)
+            r = c.set("ctl.omega", 25)
             assert r["status"] == "done" and r["cycle"] - r["queued_cycle"] <= 2
             with pytest.raises(OperatorError) as e:
                 c.off("robot")
             assert e.value.code == -32001 and e.value.data["status"] == "refused"
             with pytest.raises(OperatorError) as e:
                 c.on("pdi")
-            assert e.value.code == -32602 and "pid" in e.value.data["valid"]
+            assert e.value.code == -32602 and "ctl" in e.value.data["valid"]
             # the command line tools on the same program
             r = run_onika(["ctl", sock, "read", "q_err"])
             assert r.returncode == 0, r.stderr
             r = run_onika(["attach", sock], input_bytes="status\nwatch q rate=20 samples=3\n")
             assert r.returncode == 0, r.stderr
-            assert "pid" in r.stdout and r.stdout.count("\n") > 5
+            assert "ctl" in r.stdout and r.stdout.count("\n") > 5
             assert c.stop()["command"] == "stop"
         assert run.end() == 143
     finally:

@@ -133,20 +133,20 @@ def test_bad_input_costs_no_tick(tour, tmp_path):
         e = c.call("fly")["error"]
         assert e["code"] == -32601 and "status" in e["data"]["valid"], e
         e = c.call("off", task="nobody")["error"]
-        assert e["code"] == -32602 and "pid" in e["data"]["valid"], e
-        e = c.call("set", target="pid.kq", value=1)["error"]
-        assert e["code"] == -32602 and "pid.kp" in e["data"]["valid"], e
+        assert e["code"] == -32602 and "ctl" in e["data"]["valid"], e
+        e = c.call("set", target="ctl.kq", value=1)["error"]
+        assert e["code"] == -32602 and "ctl.omega" in e["data"]["valid"], e
         e = c.call("set", target="nobody.kp", value=1)["error"]
-        assert e["code"] == -32602 and "pid" in e["data"]["valid"], e
+        assert e["code"] == -32602 and "ctl" in e["data"]["valid"], e
         e = c.call("read", vars=["q", "nothing"])["error"]
         assert e["code"] == -32602 and "q" in e["data"]["valid"], e
         e = c.call("subscribe", vars=[], rate=10)["error"]
         assert e["code"] == -32602, e
-        e = c.call("set", target="pid.kp", value="400")["error"]
+        e = c.call("set", target="ctl.omega", value="30")["error"]
         assert e["code"] == -32602, e
-        e = c.call("set", target="pid.kp", value=[1, 2, 3, 4, 5, 6, 7])["error"]
+        e = c.call("set", target="ctl.omega", value=[1, 2, 3, 4, 5, 6, 7])["error"]
         assert e["code"] == -32602, e
-        e = c.call("set", target="pid.kp", value=-5)["error"]
+        e = c.call("set", target="ctl.omega", value=-5)["error"]
         assert e["code"] == -32602, e
         e = c.call("unsubscribe", subscription=12345)["error"]
         assert e["code"] == -32602, e

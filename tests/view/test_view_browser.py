@@ -133,8 +133,8 @@ def test_documents_lexicon_and_edits_on_disk(workbench, browser, project):
     assert headings[:3] == ["APPLICATIONS", "JOBS", "MODULES"], headings
     # a job: its canvas, and its lexicon with the dimmed modules and their reasons
     click(b, 'a.doc[data-id="jobs/move_to.job.yaml"]')
-    wait_for("the canvas of move_to", lambda: text(b, "#canvas-title") == "job move_to" and node(b, "#canvas", "pid"))
-    assert all(node(b, "#canvas", t) for t in ("robot", "traj", "pid"))
+    wait_for("the canvas of move_to", lambda: text(b, "#canvas-title") == "job move_to" and node(b, "#canvas", "ctl"))
+    assert all(node(b, "#canvas", t) for t in ("robot", "traj", "ctl", "watch"))
     wait_for("the lexicon", lambda: css(b, "#lexicon li.dim"))
     assert attr(b, "#lexicon li.dim", "title").startswith("cannot join: ")
     hold = '#lexicon li[data-module="joint_hold"]'
@@ -222,24 +222,24 @@ def test_attached_to_the_running_tour(workbench, browser, exes, tmp_path):
         # the canvas follows the running job: its tasks, coloured by state, with their wires
         wait_for("the canvas of home", lambda: text(b, "#canvas-title") == "job home", timeout=10)
         assert current_icon(b) == "s0/10"
-        wait_for("task states", lambda: state_of(b, "pid") == "on" and state_of(b, "log") == "on")
+        wait_for("task states", lambda: state_of(b, "ctl") == "on" and state_of(b, "log") == "on")
         assert js(b, "return document.querySelectorAll('#canvas g.edge').length") >= 8
         label = js(b, "return [...document.querySelectorAll('#canvas .ov-label')].map(t => t.textContent)")
         assert any(l.startswith("on · cycle ") for l in label), label
-        # the PID's kp, from its panel
-        click_node(b, "#canvas", "pid")
-        kp = wait_for("the kp field", lambda: css(b, "#mod-kp"))[0]
-        assert text(b, "#now-kp") == "400, 400, 400 N*m/rad"
+        # the controller's omega, from its panel
+        click_node(b, "#canvas", "ctl")
+        kp = wait_for("the omega field", lambda: css(b, "#mod-omega"))[0]
+        assert text(b, "#now-omega") == "30 rad/s"
         kp.clear()
         kp.send_keys("1e9")
-        click(b, "#set-kp")
-        assert "above kp's maximum" in wait_for("the range check", lambda: text(b, "#task-reply"))
-        kp = css(b, "#mod-kp")[0]
+        click(b, "#set-omega")
+        assert "above omega's maximum" in wait_for("the range check", lambda: text(b, "#task-reply"))
+        kp = css(b, "#mod-omega")[0]
         kp.clear()
-        kp.send_keys("350")
-        click(b, "#set-kp")
-        wait_for("the reply", lambda: "set pid.kp: done at cycle" in text(b, "#task-reply"))
-        wait_for("the new value in the status", lambda: text(b, "#now-kp") == "350, 350, 350 N*m/rad")
+        kp.send_keys("25")
+        click(b, "#set-omega")
+        wait_for("the reply", lambda: "set ctl.omega: done at cycle" in text(b, "#task-reply"))
+        wait_for("the new value in the status", lambda: text(b, "#now-omega") == "25 rad/s")
         # the logger off, then on
         click_node(b, "#canvas", "log")
         wait_for("the logger's panel", lambda: text(b, "#task-name") == "log" and text(b, "#task-toggle") == "Turn off")
@@ -249,7 +249,7 @@ def test_attached_to_the_running_tour(workbench, browser, exes, tmp_path):
         wait_for("the logger on", lambda: state_of(b, "log") == "on" and text(b, "#task-toggle") == "Turn off")
         # every action is in the event list, with its time and cycle
         events = texts(b, "#events li")
-        for what in ("set pid.kp = 350: done", "off log: done", "on log: done"):
+        for what in ("set ctl.omega = 25: done", "off log: done", "on log: done"):
             e = next((x for x in events if what in x), None)
             assert e is not None and e.startswith("t = ") and ", cycle " in e, (what, events)
         assert any("arm: hold -> move_to" in e for e in events)

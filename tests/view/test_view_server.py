@@ -58,7 +58,7 @@ def test_documents_and_token(workbench):
     assert status == 200 and b"app.js" in body and "script-src 'self'" in headers["content-security-policy"]
     status, body, _ = get(w, "/api/doc?id=examples/jobs/move_to.job.yaml")
     doc = json.loads(body)
-    assert doc["svg"].startswith("<?xml") and [t["task"] for t in doc["tasks"]] == ["robot", "traj", "pid"]
+    assert doc["svg"].startswith("<?xml") and [t["task"] for t in doc["tasks"]] == ["robot", "traj", "ctl", "watch"]
 
 
 @pytest.mark.parametrize("path", ["/etc/passwd", "../../../../etc/passwd", "examples/../../../etc/passwd",

@@ -4,7 +4,7 @@ name: tuned_tour
 subsystems:
   - name: arm
     set:
-      pid.kp: 300
+      ctl.omega: 25
       traj.duration: 1.0
       robot.model: ../../../examples/robots/arm3.urdf
     icons:
