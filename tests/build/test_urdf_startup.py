@@ -44,7 +44,8 @@ def test_the_program_refuses_what_check_refuses(tour, urdf, tmp_path):
 def test_wrong_joint_count_check_and_program(tour, tmp_path):
     good = CORPUS / "ok_two_joints.urdf"
     app = (ROOT / "examples" / "apps" / "tour.app.yaml").read_text()
-    app = app.replace("  - name: arm\n", f"  - name: arm\n    set: {{robot.model: {good}}}\n", 1)
+    app = app.replace("    set: {robot.model: ../robots/arm3.urdf}", f"    set: {{robot.model: {good}}}", 1)
+    assert str(good) in app
     (tmp_path / "tour.app.yaml").write_text(app)
     r = run_onika(["check", tmp_path / "tour.app.yaml"], env_extra={"ONIKA_PATH": str(ROOT / "examples")})
     assert r.returncode != 0 and "error[E160]" in r.stderr and "has 2 moving joints (j1, j2)" in r.stderr, r.stderr
