@@ -7,8 +7,8 @@
  */
 #include "onika.h"
 
-#if ONK_ABI_VERSION != 3
-#error "this program needs Onika runtime ABI 3: rebuild it with the onika that matches this onika.h"
+#if ONK_ABI_VERSION != 4
+#error "this program needs Onika runtime ABI 4: rebuild it with the onika that matches this onika.h"
 #endif
 
 #define N(a) ((uint32_t)(sizeof(a) / sizeof((a)[0])))
@@ -74,12 +74,15 @@ static const onk_port task0_ports[] = {
     { 1, ONK_OUT_CONST }, /* NKIN */
     { 2, ONK_OUT_CONST }, /* kin */
 };
-static const double task0_mod1[] = { 200.0 };
-static const double task0_mod2[] = { 20.0 };
+static const double task0_mod2[] = { 0.0 };
+static const double task0_mod3[] = { 200.0 };
+static const double task0_mod4[] = { 20.0 };
 static const onk_modifier task0_mods[] = {
     { .name = "model", .kind = ONK_MOD_PATH, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "../../../examples/robots/arm3.urdf", .min = 0.0, .max = 0.0, .unit = NULL }, /* application */
-    { .name = "hold_kp", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod1, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad", .live = 1 }, /* default */
-    { .name = "hold_kd", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod2, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad", .live = 1 }, /* default */
+    { .name = "tip", .kind = ONK_MOD_STRING, .count = 1, .len_var = -1, .dflt = NULL, .n_dflt = 0, .str_dflt = "", .min = 0.0, .max = 0.0, .unit = NULL }, /* default */
+    { .name = "q0", .kind = ONK_MOD_REAL, .count = 32, .len_var = 0, .dflt = task0_mod2, .n_dflt = 1, .str_dflt = NULL, .min = -1000.0, .max = 1000.0, .unit = "rad" }, /* default */
+    { .name = "hold_kp", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod3, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 100000.0, .unit = "N*m/rad", .live = 1 }, /* default */
+    { .name = "hold_kd", .kind = ONK_MOD_REAL, .count = 1, .len_var = -1, .dflt = task0_mod4, .n_dflt = 1, .str_dflt = NULL, .min = 0.0, .max = 10000.0, .unit = "N*m*s/rad", .live = 1 }, /* default */
 };
 
 /* task 1: traj (joint_traj), every 1 base ticks (500 Hz); in move_to */
@@ -303,7 +306,7 @@ static const onk_source sources[] = {
     { .path = "../../modules/joint_supervisor/joint_supervisor.module.yaml", .sha256 = "30552d544dd216a6629ed810bea6908b24c8ae7835a82d4c62dc7f1b5bcc95ca" },
     { .path = "../../modules/joint_traj/joint_traj.module.yaml", .sha256 = "5af6d4ef43c58732a0ddf5dd65a6c2a4aba4818628257411eb55b0ee29086b24" },
     { .path = "../../modules/logger/logger.module.yaml", .sha256 = "d097918bad74fed067637318a43465ca374dc541b999401b79b50b02a5701f39" },
-    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "b46949edcb240bd3824e2c5bb3aa19fcdd83a212ea4fcea15391886e5e50f5cc" },
+    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "a591574a0ea9d852670d3bf694b881ccfec2d42f2ce50054f3f827c8c2c4569f" },
     { .path = "../../modules/timer/timer.module.yaml", .sha256 = "cbdcdd6db4f4e324283e02fb519c40e8c3be9a2bf637ebd2bec5634a0a645150" },
     { .path = "../jobs/hold.job.yaml", .sha256 = "1362d21f426a7d8dc9f0e51f491b78d2bffeae0a7f7ead393c492c9dc118f27f" },
     { .path = "../jobs/home.job.yaml", .sha256 = "6f19bfc749fa914f62da929b6f5de238a58a8677fe731c20faf064daf3626725" },
