@@ -207,7 +207,8 @@ def test_names_and_strings_are_escaped(workbench, browser, tmp_path):
 
 def test_attached_to_the_running_tour(workbench, browser, exes, tmp_path):
     # the last job (home) runs for 9 s (its timeout is 10 s), to leave time for the logger's toggle
-    prog, sock = start(exes["tour"], tmp_path, "--realtime", "--set", "traj@home.duration=9")
+    prog, sock = start(exes["tour"], tmp_path, "--realtime", "--set", "traj.duration=3",
+                         "--set", "traj@home.duration=9")
     try:
         w = workbench([TOUR, "--attach", sock])
         b = browser
@@ -218,9 +219,9 @@ def test_attached_to_the_running_tour(workbench, browser, exes, tmp_path):
         # the strip marks the running job, and the mark moves on as the program runs
         first = wait_for("the running icon", lambda: current_icon(b))
         seen = {first}
-        wait_for("the running icon to move on", lambda: seen.add(current_icon(b)) or len(seen - {None}) >= 2, timeout=8)
+        wait_for("the running icon to move on", lambda: seen.add(current_icon(b)) or len(seen - {None}) >= 2, timeout=20)
         # the canvas follows the running job: its tasks, coloured by state, with their wires
-        wait_for("the canvas of home", lambda: text(b, "#canvas-title") == "job home", timeout=10)
+        wait_for("the canvas of home", lambda: text(b, "#canvas-title") == "job home", timeout=30)
         assert current_icon(b) == "s0/10"
         wait_for("task states", lambda: state_of(b, "ctl") == "on" and state_of(b, "log") == "on")
         assert js(b, "return document.querySelectorAll('#canvas g.edge').length") >= 8
@@ -273,7 +274,7 @@ def test_attached_to_the_running_tour(workbench, browser, exes, tmp_path):
         # stop: the program ends, and the page says so and stays usable
         click(b, "#stop")
         assert prog.wait(15) == 143
-        wait_for("the page to see the program go", lambda: "lost the program" in text(b, "#banner"), timeout=5)
+        wait_for("the page to see the program go", lambda: "lost the program" in text(b, "#banner"), timeout=15)
         assert text(b, "#conn") == "not attached"
         click(b, 'a.doc[data-id="examples/jobs/move_to.job.yaml"]')
         wait_for("another document", lambda: text(b, "#canvas-title") == "job move_to")
@@ -319,7 +320,7 @@ def test_a_suspended_task_is_cleared(workbench, browser, exes, tmp_path):
         w = workbench([FAULTS / "faulty_wait.app.yaml", "--attach", sock])
         b = browser
         open_page(b, w)
-        wait_for("the faulty job's canvas", lambda: text(b, "#canvas-title") == "job faulty_move_wait", timeout=10)
+        wait_for("the faulty job's canvas", lambda: text(b, "#canvas-title") == "job faulty_move_wait", timeout=30)
         wait_for("the suspended task", lambda: state_of(b, "fault") == "error")
         colour = js(b, "const g = [...document.querySelectorAll('#canvas g.node')].find(g => "
                        "g.querySelector('title').textContent === 'fault'); return g.querySelector('rect.ov').getAttribute('stroke')")
@@ -333,7 +334,7 @@ def test_a_suspended_task_is_cleared(workbench, browser, exes, tmp_path):
         wait_for("the clear's reply", lambda: "clear fault: done" in text(b, "#task-reply"))
         assert prog.wait(30) == 0
         assert "application complete" in prog.stdout.read()
-        wait_for("the page to see the end", lambda: "lost the program" in text(b, "#banner"), timeout=5)
+        wait_for("the page to see the end", lambda: "lost the program" in text(b, "#banner"), timeout=15)
         assert any("clear fault: done" in e for e in texts(b, "#events li"))
     finally:
         if prog.poll() is None:

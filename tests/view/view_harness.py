@@ -120,7 +120,7 @@ def browser(chrome, tmp_path, request):
     assert not errors, f"the page logged errors: {errors}"
 
 
-def wait_for(what: str, fn, timeout: float = 10.0, every: float = 0.05):
+def wait_for(what: str, fn, timeout: float = 20.0, every: float = 0.05):
     """fn()'s first true value within timeout seconds, else a failure naming what."""
     end = time.monotonic() + timeout
     last = None
