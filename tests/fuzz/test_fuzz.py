@@ -35,7 +35,7 @@ import time
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, seed, settings, strategies as st
+from hypothesis import HealthCheck, Phase, given, seed, settings, strategies as st
 from ruamel.yaml import YAML
 
 from conftest import ROOT
@@ -323,7 +323,10 @@ def _build_sources(tree: Path, ws: Workspace, app: Application, shown: str, out_
 
 @seed(1993)
 @settings(max_examples=EXAMPLES, deadline=None, derandomize=False,
-          suppress_health_check=list(HealthCheck))
+          suppress_health_check=list(HealthCheck),
+          # no explain phase: it traces every line once an example fails, which makes a
+          # failure take many minutes to report; the shrunk example is what we read
+          phases=[Phase.explicit, Phase.reuse, Phase.generate, Phase.shrink])
 @given(case=cases())
 def test_mutated_documents_get_diagnostics_never_an_exception(tree, case):
     texts, (search_text, onika_path), fs, also, out_choice = case
