@@ -63,6 +63,7 @@ class Reporter:
         self.items: list[Diagnostic] = []
         self.dropped = 0
         self._dropped_errors = 0
+        self._errors = 0   # errors in items: counted as added, since error_count is asked after every step
 
     def error(self, code: str, pos: Optional[Pos], message: str, *,
               notes: Iterable[Note] = (), help: Optional[str] = None) -> None:
@@ -93,10 +94,11 @@ class Reporter:
         self._per_file[f] = self._per_file.get(f, 0) + 1
         self._seen.add(key)
         self.items.append(d)
+        self._errors += d.severity == "error"
 
     @property
     def error_count(self) -> int:
-        return sum(1 for d in self.items if d.severity == "error") + self._dropped_errors
+        return self._errors + self._dropped_errors
 
     def sorted(self) -> list[Diagnostic]:
         return sorted(self.items, key=Diagnostic.sort_key)

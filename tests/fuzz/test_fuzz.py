@@ -246,7 +246,11 @@ def tree(tmp_path_factory):
     """A copy of the project, so that mutated documents sit beside the ones
     they use; it is Onika's library for these tests (ONIKA_HOME), so each
     module is found once (not also in the repository's modules/)."""
-    root = tmp_path_factory.mktemp("proj")
+    # in a folder of its own: a mutated 'search: [..]' then searches this folder, not pytest's
+    # whole temporary folder, which holds whatever the suite's earlier tests left there (copies
+    # of the examples, builds): an example's time would depend on the tests run before it
+    root = tmp_path_factory.mktemp("fuzz") / "proj"
+    root.mkdir()
     for d in ("examples", "modules"):
         shutil.copytree(ROOT / d, root / d)
     (root / "examples" / "nested").mkdir()
