@@ -418,7 +418,7 @@ class Workspace:
             app = self.app_at(path)
             if app is not None:
                 self.report_gaps(app)
-                from .plan import check_program   # the program-level rules (plan.py): build never finds more
+                from .plan import check_program   # the program-level rules (plan.py, rules/program.py): build never finds more
                 check_program(app, self.rep)
             return app
         return None

@@ -194,7 +194,8 @@ def cmd_check(args) -> int:
     if status == EXIT_OK and args.format == "text":
         sys.stderr.write(f"onika: {len(files)} document{'s' if len(files) != 1 else ''} checked, no errors\n")
     if status == EXIT_OK and args.explain_transitions:
-        from .plan import check_program, transitions_text
+        from .plan import check_program
+        from .rules.program import transitions_text
         from .diagnostics import Reporter
         apps = [f for f in files if ws.load(f).kind == "application"]
         if not apps:
