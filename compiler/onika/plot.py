@@ -57,7 +57,7 @@ MIN_ROWS = 10
 
 ROLES = ("q_err", "q_ref", "tau", "q")  # longest first: q_ref_left is q_ref's, not q's
 FORMATS = (".png", ".svg", ".pdf")
-KIN_HEAD, KIN_JREC, KIN_EFFORT = 5, 25, 12  # modules/common/onika_kin.h
+KIN_HEAD, KIN_JREC, KIN_EFFORT = 5, 26, 12  # modules/common/onika_kin.h
 
 
 class PlotError(Exception):

@@ -40,6 +40,9 @@
  *                           ixx iyy izz ixy ixz iyz (kg*m^2; the tensor's
  *                           entries, as in URDF); merged links are combined
  *                           with the parallel-axis theorem
+ *     +25     ONK_KJ_FRICTION dry (Coulomb) friction: the URDF's
+ *                           <dynamics friction>, which MuJoCo reads as the
+ *                           joint's frictionloss (N*m or N)
  *   tool at ONK_KIN_TOOL(n) = ONK_KIN_HEAD + ONK_KIN_JREC*n:
  *     +0..2, +3..5  xyz, rpy of the chain's last link (the tool frame) in
  *                   J_{n-1}, through the fixed joints after the last joint
@@ -59,15 +62,15 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#define ONK_KIN_VERSION 1
+#define ONK_KIN_VERSION 2   /* 2: ONK_KJ_FRICTION added */
 #define ONK_KIN_HEAD 5
-#define ONK_KIN_JREC 25
+#define ONK_KIN_JREC 26
 #define ONK_KIN_TOOLREC 6
 #define ONK_KIN_JOINT(j) (ONK_KIN_HEAD + ONK_KIN_JREC * (j))
 #define ONK_KIN_TOOL(n) (ONK_KIN_HEAD + ONK_KIN_JREC * (n))
 #define ONK_KIN_SIZE(n) (ONK_KIN_HEAD + ONK_KIN_JREC * (n) + ONK_KIN_TOOLREC)
 #define ONK_KIN_CAPACITY 1024                       /* capacity of kin (descriptors) */
-#define ONK_KIN_MAX_JOINTS ((ONK_KIN_CAPACITY - ONK_KIN_HEAD - ONK_KIN_TOOLREC) / ONK_KIN_JREC) /* 40 */
+#define ONK_KIN_MAX_JOINTS ((ONK_KIN_CAPACITY - ONK_KIN_HEAD - ONK_KIN_TOOLREC) / ONK_KIN_JREC) /* 38 */
 
 /* Offsets within a joint record. */
 #define ONK_KJ_XYZ 0
@@ -82,6 +85,7 @@
 #define ONK_KJ_MASS 15
 #define ONK_KJ_COM 16
 #define ONK_KJ_INERTIA 19
+#define ONK_KJ_FRICTION 25
 
 #define ONK_KIN_REVOLUTE 0
 #define ONK_KIN_PRISMATIC 1

@@ -242,6 +242,7 @@ extern "C" int onk_kin_from_urdf_tip(const char *path, const char *tip, double *
         r[ONK_KJ_EFFORT] = jt->limits ? jt->limits->effort : 0.0;
         r[ONK_KJ_VELOCITY] = jt->limits ? jt->limits->velocity : 0.0;
         r[ONK_KJ_DAMPING] = jt->dynamics ? jt->dynamics->damping : 0.0;
+        r[ONK_KJ_FRICTION] = jt->dynamics ? jt->dynamics->friction : 0.0;
         joined += jt->name + "\n";
         n++;
         T = onk::pose_identity();

@@ -4,7 +4,7 @@
  * limits (module joint_ctpd).
  *
  * Init   checks kin, builds the Simbody model (onk::SimbodyArm) and reads
- *        each joint's damping and effort limit from kin.
+ *        each joint's damping, friction and effort limit from kin.
  * On     forgets the previous qd_ref (the first Cycle has no feed-forward).
  * Cycle  a = qdd_ref + Kd (qd_ref - qd) + Kp (q_ref - q),
  *            Kp = omega^2, Kd = 2 zeta omega,
@@ -16,7 +16,13 @@
  *        MuJoCo's Euler integrator does: its acceleration is
  *        (M + dt D)^-1 (tau - h - D qd), so without the term a light joint
  *        with much damping, arm6's wrist_roll with dt D / I = 0.4, gets
- *        only 1 / 1.4 of the commanded acceleration), each
+ *        only 1 / 1.4 of the commanded acceleration), plus the joint's
+ *        dry friction f (kin, the URDF's <dynamics friction>: MuJoCo's
+ *        frictionloss) as f tanh(v / friction_band), v = qd_ref + omega e:
+ *        the velocity the error dynamics ask for, so the compensation
+ *        pushes through the friction the way the error must go, in motion
+ *        and at rest, and is smooth through v = 0 (the Panda's 0.2 N*m on
+ *        a 0.01 kg*m^2 wrist is ten times its inertial torque); each
  *        clamped to [-effort_scale * effort, +effort_scale * effort]
  *        (effort 0 in kin: none given, no clamp).  q_err = max_j |e_j|.
  *        Nothing is allocated.
@@ -38,13 +44,15 @@
 namespace {
 struct State {
     onk::SimbodyArm arm;
-    std::vector<double> a, damping, effort, qd_ref_prev;
+    std::vector<double> a, damping, friction, effort, qd_ref_prev;
     bool have_prev = false;
     explicit State(const double *kin)
-        : arm(kin), a(arm.ndof()), damping(arm.ndof()), effort(arm.ndof()), qd_ref_prev(arm.ndof())
+        : arm(kin), a(arm.ndof()), damping(arm.ndof()), friction(arm.ndof()), effort(arm.ndof()),
+          qd_ref_prev(arm.ndof())
     {
         for (int j = 0; j < arm.ndof(); j++) {
             damping[j] = kin[ONK_KIN_JOINT(j) + ONK_KJ_DAMPING];
+            friction[j] = kin[ONK_KIN_JOINT(j) + ONK_KJ_FRICTION];
             effort[j] = kin[ONK_KIN_JOINT(j) + ONK_KJ_EFFORT];
         }
     }
@@ -108,8 +116,11 @@ int joint_ctpd_cycle(onk_ctx *ctx)
         return onk_fail(ctx, "Simbody: %s", e.what());
     }
     double dt_d = onk_mod(ctx, joint_ctpd_MOD_implicit_damping, 0) != 0 ? ctx->dt_s : 0.0;
+    double band = onk_mod(ctx, joint_ctpd_MOD_friction_band, 0);
     for (int j = 0; j < n; j++) {
         double u = tau[j] + s->damping[j] * (qd[j] + dt_d * s->a[j]), lim = scale * s->effort[j];
+        if (s->friction[j] > 0 && band > 0) /* dry friction, in the way the error dynamics want to go */
+            u += s->friction[j] * std::tanh((qd_ref[j] + omega * (q_ref[j] - q[j])) / band);
         if (lim > 0) u = u > lim ? lim : u < -lim ? -lim : u;
         tau[j] = u;
     }

@@ -31,6 +31,7 @@ modifiers:
   - {name: zeta, type: double, default: 1, min: 0, max: 10, live: true, summary: "Damping ratio of the error dynamics (Kd = 2 zeta omega); 1: critically damped."}
   - {name: feedforward, type: bool, default: true, summary: "Add qdd_ref, the backward difference of qd_ref over the task period, to the commanded acceleration."}
   - {name: implicit_damping, type: bool, default: true, summary: "Add dt D a (D the URDF's joint damping, dt the task period): the plant integrates damping implicitly over one period, as MuJoCo's Euler integrator does with robot_mujoco's one step per Cycle, and its acceleration is (M + dt D)^-1 (tau - h - D qd). False for a plant that is not so integrated."}
+  - {name: friction_band, type: double, default: 0.02, min: 0, max: 10, unit: rad/s, live: true, summary: "Compensation of each joint's dry friction f (the URDF's <dynamics friction>, MuJoCo's frictionloss; from kin): f tanh(v / friction_band), v = qd_ref + omega e the velocity the error dynamics ask for, so that the compensation is smooth through v = 0. 0: no compensation."}
   - {name: effort_scale, type: double, default: 1, min: 0.01, max: 1, live: true, summary: "Saturate each torque at this share of the joint's URDF effort (a joint without effort limit: no saturation)."}
 build:
   sources: [joint_ctpd.cpp]

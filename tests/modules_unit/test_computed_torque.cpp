@@ -143,13 +143,13 @@ static void test_init_failures(void)
     fake *f = make(r);
     P(f, computed_torque_PORT_kin)[0] = 0;
     CHECK(computed_torque_init(&f->c) == ONK_ERR);
-    CHECK_STR(f->c.errmsg, "not a version 1 kinematic table");
+    CHECK_STR(f->c.errmsg, "not a version 2 kinematic table");
     CHECK(computed_torque_kill(&f->c) == ONK_OK);
     free(f);
     f = make(r);
     f->plen[computed_torque_PORT_kin] = r.len + 1;
     CHECK(computed_torque_init(&f->c) == ONK_ERR);
-    CHECK_STR(f->c.errmsg, "kin has 87 elements, 3 joints need 86");
+    CHECK_STR(f->c.errmsg, "kin has 90 elements, 3 joints need 89");
     free(f);
 }
 

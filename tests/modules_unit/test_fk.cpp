@@ -117,7 +117,7 @@ static void test_init_failures(void)
     f = make(r);
     f->plen[fk_PORT_kin] = 3;
     CHECK(fk_init(&f->c) == ONK_ERR);
-    CHECK_STR(f->c.errmsg, "not a version 1 kinematic table");
+    CHECK_STR(f->c.errmsg, "not a version 2 kinematic table");
     free(f);
 }
 

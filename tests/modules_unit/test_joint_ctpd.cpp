@@ -18,6 +18,7 @@ static fake *make(const Robot &r)
     f->mval[joint_ctpd_MOD_feedforward][0] = joint_ctpd_DEFAULT_feedforward;
     f->mval[joint_ctpd_MOD_effort_scale][0] = joint_ctpd_DEFAULT_effort_scale;
     f->mval[joint_ctpd_MOD_implicit_damping][0] = joint_ctpd_DEFAULT_implicit_damping;
+    f->mval[joint_ctpd_MOD_friction_band][0] = joint_ctpd_DEFAULT_friction_band;
     return f;
 }
 
@@ -105,11 +106,16 @@ static void test_against_mujoco(const char *urdf, int configs)
  * joint in 1.5 s is tracked within 3e-4 rad, ends within 1e-4 rad of the
  * goal and never clamps (MuJoCo's Euler integrates the damping implicitly:
  * implicit_damping, the default, is what makes arm6's wrist_roll track). */
-static void test_closed_loop(const char *urdf)
+struct Loop {
+    double track, e_end, peak_share;
+};
+
+static Loop closed_loop(const char *urdf, double friction_band)
 {
     Robot r(urdf);
     const int n = r.n;
     fake *f = make(r);
+    f->mval[joint_ctpd_MOD_friction_band][0] = friction_band;
     CHECK(joint_ctpd_init(&f->c) == ONK_OK);
     CHECK(joint_ctpd_on(&f->c) == ONK_OK);
     double *q = P(f, joint_ctpd_PORT_q), *qd = P(f, joint_ctpd_PORT_qd);
@@ -137,13 +143,56 @@ static void test_closed_loop(const char *urdf)
     }
     double e_end = 0;
     for (int j = 0; j < n; j++) e_end = std::fmax(e_end, std::fabs((j % 2 ? -D : D) - r.d->qpos[j]));
-    printf("  %s closed loop on MuJoCo: tracking |e| <= %.2e rad, final |e| %.2e rad, peak |tau| %.0f%% of effort\n",
-           urdf, track, e_end, 100 * peak_share);
-    CHECK(track < 3e-4); /* without implicit_damping arm6 gives 5.8e-4 */
-    CHECK(e_end < 1e-4);
-    CHECK(peak_share < 0.99);
+    printf("  %s closed loop on MuJoCo (friction_band %g): tracking |e| <= %.2e rad, final |e| %.2e rad, peak |tau| "
+           "%.0f%% of effort\n", urdf, friction_band, track, e_end, 100 * peak_share);
     CHECK(joint_ctpd_kill(&f->c) == ONK_OK);
     free(f);
+    return Loop{track, e_end, peak_share};
+}
+
+static void test_closed_loop(const char *urdf)
+{
+    Loop l = closed_loop(urdf, joint_ctpd_DEFAULT_friction_band);
+    CHECK(l.track < 3e-4); /* without implicit_damping arm6 gives 5.8e-4 */
+    CHECK(l.e_end < 1e-4);
+    CHECK(l.peak_share < 0.99);
+}
+
+/* Dry friction (the URDF's <dynamics friction>, MuJoCo's frictionloss):
+ * arm6 with 0.05 N*m on every joint, several times its wrist's inertial
+ * torque in this move.  Uncompensated (friction_band 0) the wrist lags by
+ * 0.2 rad and stops 0.05 rad short (measured); compensated (the default
+ * friction_band) it ends within the quality bound, 1e-3 rad, and tracks ten
+ * times better.  Not as well as without friction: MuJoCo's frictionloss is
+ * a soft constraint whose force depends on the joint's inertia and the
+ * solver, so f tanh(v / band) is an approximation of it. */
+static void test_friction(void)
+{
+    FILE *in = fopen(ARM6, "r"), *out = fopen("arm6_friction.urdf", "w");
+    CHECK(in && out);
+    if (!in || !out) return;
+    char line[512];
+    while (fgets(line, sizeof line, in)) {
+        char *at = strstr(line, "<dynamics damping=");
+        if (at) {
+            char *end = strstr(at, "/>");
+            CHECK(end != nullptr);
+            *end = 0;
+            fprintf(out, "%s friction=\"0.05\"/>\n", line);
+        } else {
+            fputs(line, out);
+        }
+    }
+    fclose(in), fclose(out);
+    Robot r("arm6_friction.urdf");
+    NEAR(r.m->dof_frictionloss[5], 0.05, 0);
+    NEAR(r.kin[ONK_KIN_JOINT(5) + ONK_KJ_FRICTION], 0.05, 0);
+    Loop on = closed_loop("arm6_friction.urdf", joint_ctpd_DEFAULT_friction_band);
+    Loop off = closed_loop("arm6_friction.urdf", 0.0);
+    CHECK(on.e_end < 1e-3);
+    CHECK(on.track < 0.1 * off.track);
+    CHECK(on.peak_share < 0.99);
+    CHECK(off.e_end > 10 * on.e_end && off.e_end > 1e-3); /* the compensation is what makes it arrive */
 }
 
 static void test_init_failures(void)
@@ -152,7 +201,7 @@ static void test_init_failures(void)
     fake *f = make(r);
     P(f, joint_ctpd_PORT_kin)[0] = 0;
     CHECK(joint_ctpd_init(&f->c) == ONK_ERR);
-    CHECK_STR(f->c.errmsg, "not a version 1 kinematic table");
+    CHECK_STR(f->c.errmsg, "not a version 2 kinematic table");
     CHECK(joint_ctpd_kill(&f->c) == ONK_OK);
     free(f);
 }
@@ -164,5 +213,6 @@ int main()
     test_against_mujoco(ARM6, 60);
     test_closed_loop(ARM3);
     test_closed_loop(ARM6);
+    test_friction();
     return fake_report();
 }

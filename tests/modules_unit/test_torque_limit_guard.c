@@ -36,8 +36,8 @@ int main(void)
 
     /* Init refuses tables that do not fit */
     fake *f = make(3, effort);
-    P(f, torque_limit_guard_PORT_kin)[0] = 2;
-    init_fails(f, "not a version 1 kinematic table");
+    P(f, torque_limit_guard_PORT_kin)[0] = ONK_KIN_VERSION + 1;
+    init_fails(f, "not a version 2 kinematic table");
     f = make(3, effort);
     P(f, torque_limit_guard_PORT_kin)[1] = 0;
     init_fails(f, "supplies no kinematic parameters (it needs a URDF model)");
@@ -46,7 +46,7 @@ int main(void)
     init_fails(f, "kin describes 3 joints, NDOF is 4");
     f = make(3, effort);
     f->plen[torque_limit_guard_PORT_kin] = 85;
-    init_fails(f, "kin has 85 elements, 3 joints need 86");
+    init_fails(f, "kin has 85 elements, 3 joints need 89");
 
     f = make(4, effort);
     double *cmd = P(f, torque_limit_guard_PORT_tau_cmd), *tau = P(f, torque_limit_guard_PORT_tau);
