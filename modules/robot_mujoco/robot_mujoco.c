@@ -4,8 +4,8 @@
  * Init   loads the MJCF or URDF file named by the string modifier `model`
  *        (MuJoCo 2.2's mj_loadXML reads both), finds the driven joints,
  *        writes NDOF, the joint limits q_min/q_max, the kinematic table
- *        NKIN/kin and the initial pose q (the modifier q0, each within its
- *        joint's limits; all zero: the model's qpos0), and names the
+ *        NKIN/kin and the initial pose q and q_home (the modifier q0, each
+ *        within its joint's limits; all zero: the model's qpos0), and names the
  *        elements of the NDOF vectors after the joints (run log columns).  The task
  *        period must be an integer multiple of the model's timestep: each
  *        Cycle advances the simulation by exactly one task period.
@@ -298,7 +298,7 @@ static int is_urdf(const char *file)
 
 /* Write NKIN and kin.  A URDF file is parsed by urdfdom into kin; its
  * joints must be MuJoCo's driven joints, in the same order, with the same
- * limits (q_min/q_max, from MuJoCo, are checked against urdfdom's), and
+ * limits, friction and damping (MuJoCo's are checked against urdfdom's), and
  * their effort limits bound the applied torques.  Gravity is the MuJoCo
  * model's.  Any other model gets a table with no joints. */
 static int write_kin(onk_ctx *ctx, robot_state *s, const char *file, const double *q_min, const double *q_max)
@@ -328,6 +328,12 @@ static int write_kin(onk_ctx *ctx, robot_state *s, const char *file, const doubl
             if (fabs(r[ONK_KJ_LOWER] - q_min[j]) > 1e-12 || fabs(r[ONK_KJ_UPPER] - q_max[j]) > 1e-12)
                 return onk_fail(ctx, "joint '%s': limits [%g, %g] for urdfdom, [%g, %g] for MuJoCo", name,
                                 r[ONK_KJ_LOWER], r[ONK_KJ_UPPER], q_min[j], q_max[j]);
+            int dof = s->m->jnt_dofadr[s->jnt[j]];
+            if (fabs(r[ONK_KJ_FRICTION] - s->m->dof_frictionloss[dof]) > 1e-12 ||
+                fabs(r[ONK_KJ_DAMPING] - s->m->dof_damping[dof]) > 1e-12)
+                return onk_fail(ctx, "joint '%s': friction %g and damping %g for urdfdom, frictionloss %g and damping %g "
+                                "for MuJoCo", name, r[ONK_KJ_FRICTION], r[ONK_KJ_DAMPING],
+                                s->m->dof_frictionloss[dof], s->m->dof_damping[dof]);
             s->effort[j] = r[ONK_KJ_EFFORT];
             name = end + 1;
         }
@@ -379,8 +385,8 @@ int robot_mujoco_init(onk_ctx *ctx)
         if (s->ndof < 1)
             return onk_fail(ctx, "%s: the model has neither actuators nor hinge or slide joints", file);
     }
-    static const int sized[] = { robot_mujoco_PORT_q_min, robot_mujoco_PORT_q_max, robot_mujoco_PORT_q,
-                                 robot_mujoco_PORT_qd, robot_mujoco_PORT_tau };
+    static const int sized[] = { robot_mujoco_PORT_q_min, robot_mujoco_PORT_q_max, robot_mujoco_PORT_q_home,
+                                 robot_mujoco_PORT_q, robot_mujoco_PORT_qd, robot_mujoco_PORT_tau };
     for (size_t i = 0; i < sizeof sized / sizeof sized[0]; i++)
         if (s->ndof > ctx->port_len[sized[i]])
             return onk_fail(ctx, "the model has %u driven joints, but the joint variables hold at most %u (%s)",
@@ -451,6 +457,8 @@ int robot_mujoco_init(onk_ctx *ctx)
                             mj_id2name(s->m, mjOBJ_JOINT, s->jnt[j]), v, q_min[j], q_max[j], file);
         s->d->qpos[s->qadr[j]] = v;
     }
+    double *q_home = robot_mujoco_q_home(ctx); /* the start pose, where a home job returns */
+    for (uint32_t j = 0; j < s->ndof; j++) q_home[j] = s->d->qpos[s->qadr[j]];
     mj_forward(s->m, s->d); /* the start pose's derived quantities (qfrc_bias) */
     /* the joints' names, for the run log's columns: q[shoulder_pan] */
     const char **names = calloc(s->ndof, sizeof *names);

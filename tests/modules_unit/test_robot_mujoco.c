@@ -83,8 +83,8 @@ static fake *make(const char *model, double dt, uint32_t cap)
 static void resolve(fake *f)
 {
     uint32_t n = (uint32_t)I32(f, robot_mujoco_PORT_NDOF)[0];
-    const int sized[] = {robot_mujoco_PORT_q_min, robot_mujoco_PORT_q_max, robot_mujoco_PORT_q, robot_mujoco_PORT_qd,
-                         robot_mujoco_PORT_tau};
+    const int sized[] = {robot_mujoco_PORT_q_min, robot_mujoco_PORT_q_max, robot_mujoco_PORT_q_home,
+                         robot_mujoco_PORT_q, robot_mujoco_PORT_qd, robot_mujoco_PORT_tau};
     for (size_t i = 0; i < sizeof sized / sizeof sized[0]; i++) f->plen[sized[i]] = n;
     f->plen[robot_mujoco_PORT_kin] = (uint32_t)I32(f, robot_mujoco_PORT_NKIN)[0];
 }
@@ -314,6 +314,12 @@ typedef struct {
  * tip fer_hand, the arm's 7 joints are driven, the fingers held at 0 (their
  * lower limit) and their masses merged into link 7's body; q0 is the start
  * pose, within the limits. */
+static double s_frictionloss(fake *f, const char *joint)
+{
+    robot_state_head *s = (robot_state_head *)f->c.state;
+    return s->m->dof_frictionloss[s->m->jnt_dofadr[mj_name2id(s->m, mjOBJ_JOINT, joint)]];
+}
+
 static void test_tree_tip_q0(void)
 {
     init_fails(make(PANDA, 0.002, CAP), "link 'fer_hand' has several child joints with moving joints below them",
@@ -344,6 +350,9 @@ static void test_tree_tip_q0(void)
     double *kin = P(f, robot_mujoco_PORT_kin);
     NEAR(kin[1], 7, 0);
     for (int j = 0; j < 7; j++) NEAR(P(f, robot_mujoco_PORT_q)[j], ready[j], 0);
+    for (int j = 0; j < 7; j++) NEAR(P(f, robot_mujoco_PORT_q_home)[j], ready[j], 0); /* home is the start pose */
+    NEAR(kin[ONK_KIN_JOINT(0) + ONK_KJ_FRICTION], 0.2, 0); /* <dynamics friction="0.2">: MuJoCo's frictionloss */
+    NEAR(s_frictionloss(f, "fer_joint1"), 0.2, 0);
     NEAR(kin[ONK_KIN_JOINT(6) + ONK_KJ_MASS], 0.35973 + 0.6544 + 2 * 0.0291, 1e-12); /* link 7, hand, fingers */
     NEAR(kin[ONK_KIN_TOOL(7) + 2], 0.107, 1e-12); /* the hand's frame: the flange, 0.107 m along link 7's z */
     NEAR(P(f, robot_mujoco_PORT_q_max)[3], -0.0698, 1e-12);
