@@ -16,5 +16,5 @@ tasks:
   - task: watch
     module: joint_supervisor    # a bad run fails the job, naming the joint and the symptom
 post:
-  until: traj_done
+  until: traj_done and q_err < 0.001   # the move's time is up and the arm is there (joint_ctpd's q_err, rad)
   timeout: 10

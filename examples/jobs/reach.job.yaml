@@ -9,8 +9,9 @@
 #   robot -> q, qd, kin ; fk -> x_ee ; traj -> x_ref, xd_ref, x_goal
 #   ik (damped least squares) -> q_ik, qd_ik, qdd_ref
 #   limits (joint-limit guard) -> q_ref, qd_ref
-#   ct (computed torque, without gravity) -> tau_ct ; grav -> tau_g
-#   sum -> tau_cmd ; torque (torque-limit guard) -> tau -> robot
+#   ctl (joint_ctpd: model-based PD with gravity and friction, the same
+#        settings on every robot) -> tau_cmd ; torque (torque-limit guard) -> tau -> robot
+#   watch (joint_supervisor) fails the job on a bad run
 #   err -> x_err, x_track_err ; quality -> settled, and the printed figures
 kind: job
 name: reach
@@ -30,22 +31,18 @@ tasks:
   - task: limits
     module: joint_limit_guard
     rename: {q_cmd: q_ik, qd_cmd: qd_ik}
-  - task: ct
-    module: computed_torque
-    set: {kp: 400, kd: 40, gravity: false}
-    rename: {tau: tau_ct}
-  - task: grav
-    module: gravity_comp
-  - task: sum
-    module: torque_sum
-    rename: {tau_a: tau_ct, tau_b: tau_g, tau: tau_cmd}
+  - task: ctl
+    module: joint_ctpd          # model-based PD: the same settings on every robot
+    rename: {tau: tau_cmd}
   - task: torque
     module: torque_limit_guard
+  - task: watch
+    module: joint_supervisor    # a bad run fails the job, naming the joint and the symptom
   - task: err
     module: cart_error
   - task: quality
     module: cart_monitor
-    set: {tol: 0.002, window: 0.2}
+    set: {tol: 0.0005, window: 0.2}   # settled: within 0.5 mm of the goal for 0.2 s
 post:
   until: settled
   timeout: 10

@@ -9,12 +9,13 @@ enum {
     robot_mujoco_PORT_NDOF = 0, /* out-const int32 scalar */
     robot_mujoco_PORT_q_min = 1, /* out-const double [NDOF] */
     robot_mujoco_PORT_q_max = 2, /* out-const double [NDOF] */
-    robot_mujoco_PORT_q = 3, /* out-both double [NDOF] */
-    robot_mujoco_PORT_qd = 4, /* out-var double [NDOF] */
-    robot_mujoco_PORT_tau = 5, /* in-var double [NDOF] */
-    robot_mujoco_PORT_NKIN = 6, /* out-const int32 scalar */
-    robot_mujoco_PORT_kin = 7, /* out-const double [NKIN] */
-    robot_mujoco_N_PORTS = 8
+    robot_mujoco_PORT_q_home = 3, /* out-const double [NDOF] */
+    robot_mujoco_PORT_q = 4, /* out-both double [NDOF] */
+    robot_mujoco_PORT_qd = 5, /* out-var double [NDOF] */
+    robot_mujoco_PORT_tau = 6, /* in-var double [NDOF] */
+    robot_mujoco_PORT_NKIN = 7, /* out-const int32 scalar */
+    robot_mujoco_PORT_kin = 8, /* out-const double [NKIN] */
+    robot_mujoco_N_PORTS = 9
 };
 enum {
     robot_mujoco_MOD_model = 0, /* path scalar */
@@ -44,6 +45,9 @@ static inline uint32_t robot_mujoco_q_min_len(const onk_ctx *ctx) { return ctx->
 /* q_max: out-const double [NDOF] rad */
 static inline double *robot_mujoco_q_max(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q_max]; }
 static inline uint32_t robot_mujoco_q_max_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q_max]; }
+/* q_home: out-const double [NDOF] rad */
+static inline double *robot_mujoco_q_home(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q_home]; }
+static inline uint32_t robot_mujoco_q_home_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q_home]; }
 /* q: out-both double [NDOF] rad */
 static inline double *robot_mujoco_q(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q]; }
 static inline uint32_t robot_mujoco_q_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q]; }

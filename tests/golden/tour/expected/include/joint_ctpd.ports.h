@@ -22,8 +22,9 @@ enum {
     joint_ctpd_MOD_zeta = 1, /* double scalar */
     joint_ctpd_MOD_feedforward = 2, /* bool scalar */
     joint_ctpd_MOD_implicit_damping = 3, /* bool scalar */
-    joint_ctpd_MOD_effort_scale = 4, /* double scalar */
-    joint_ctpd_N_MODS = 5
+    joint_ctpd_MOD_friction_band = 4, /* double scalar */
+    joint_ctpd_MOD_effort_scale = 5, /* double scalar */
+    joint_ctpd_N_MODS = 6
 };
 /* the routines are linked as onkm_NAME_*: a module name never takes a library's symbol */
 #define joint_ctpd_init onkm_joint_ctpd_init
