@@ -1,6 +1,6 @@
 """Cross-checks between two independent engines on each robot's one URDF.
 
-crosscheck.cpp parses the URDF with urdfdom into `kin` (modules/common/
+modules/common/tools/crosscheck.cpp parses the URDF with urdfdom into `kin` (modules/common/
 onika_kin.h), builds Simbody's model and Onika's forward kinematics from it,
 and compares them with MuJoCo 2.2's import of the same file at 200 random
 configurations (fixed seed): gravity torques vs qfrc_bias at zero velocity,
@@ -46,7 +46,7 @@ def pkg(flag: str, *names: str) -> list[str]:
 def crosscheck(tmp_path_factory) -> Path:
     exe = tmp_path_factory.mktemp("crosscheck") / "crosscheck"
     cmd = ["c++", "-std=c++17", "-Wall", "-Wextra", "-Werror", "-O2", "-I", str(COMMON),
-           *pkg("--cflags", "simbody", "urdfdom"), str(HERE / "crosscheck.cpp"),
+           *pkg("--cflags", "simbody", "urdfdom"), str(COMMON / "tools" / "crosscheck.cpp"),
            str(COMMON / "onika_kin_urdf.cpp"), "-o", str(exe), *pkg("--libs", "simbody", "urdfdom"), "-lmujoco"]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
