@@ -55,7 +55,9 @@ def crosscheck(tmp_path_factory) -> Path:
 
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_simbody_and_mujoco_agree_on_the_same_urdf(crosscheck, robot):
-    r = subprocess.run([str(crosscheck), str(ROOT / "examples" / "robots" / f"{robot}.urdf"), "200"],
+    from onika.robot_model import read_model
+    urdf = str(ROOT / "examples" / "robots" / f"{robot}.urdf")
+    r = subprocess.run([str(crosscheck), urdf, "200", "20240611", read_model(urdf)[0].tip],
                        capture_output=True, text=True, timeout=120)
     print(r.stdout)
     found = {m.group(2): float(m.group(3)) for m in map(LINE.match, r.stdout.splitlines()) if m}
