@@ -12,6 +12,10 @@
     onika attach PROGRAM|SOCKET         the operator's console on a running program
     onika plot RUN.csv [VAR...] -o FILE.png|.svg|.pdf [RUN2.csv...]   a run log as a figure,
                               with warnings (saturation, chatter, a growing error) on stderr
+    onika robot URDF [--tip LINK] [--crosscheck N [--seed S] [--tolerance QUANTITY=X]]
+                              the joints, limits, NDOF and tip the robot interface will use;
+                              --crosscheck: Simbody and Onika's kinematics against MuJoCo's
+                              import on N random configurations (exit 1 on a disagreement)
 
 Exit status: 0 valid (warnings allowed), 1 errors found (ctl, attach: an
 error reply, or no connection), 2 usage error,
@@ -132,7 +136,98 @@ def _parser() -> argparse.ArgumentParser:
     vw.add_argument("--token", metavar="FILE", help="the token file given to the program's --serve-token")
     vw.add_argument("--frames", metavar="DIR", help="with RUN.csv: the folder of the run's --render frames")
     vw.add_argument("--port", type=int, default=0, metavar="N", help="the port on 127.0.0.1 (default: any free one)")
+    rb = sub.add_parser("robot", help="a robot's URDF as the robot interface will use it; --crosscheck N",
+                        description="Check a URDF as onika check does, and print what the robot interface "
+                                    "(robot_mujoco) will use: the driven joints root to tip with their limits, "
+                                    "effort and velocity, NDOF, the tip, the joints held off the chain. With "
+                                    "--crosscheck N: build (once, in $XDG_CACHE_HOME/onika or ~/.cache/onika) and "
+                                    "run modules/common/tools/crosscheck.cpp, which compares Simbody and Onika's "
+                                    "forward kinematics, both built from Onika's URDF conversion, with MuJoCo "
+                                    "2.2's own import at N random configurations: gravity, bias forces, mass "
+                                    "matrix, body positions, tool point, Jacobian. Each must agree to 1e-6 "
+                                    "relative; exit 1 if one does not.")
+    rb.add_argument("urdf", metavar="URDF", help="the robot's URDF file")
+    rb.add_argument("--tip", default="", metavar="LINK",
+                    help="the link the driven chain ends at (robot_mujoco's modifier tip; default: the end of "
+                         "the URDF's only chain)")
+    rb.add_argument("--crosscheck", type=_positive_int, metavar="N", help="compare with MuJoCo at N random "
+                    "configurations")
+    rb.add_argument("--seed", type=_seed, default=None, metavar="S",
+                    help="the random configurations' seed (default 20240611)")
+    rb.add_argument("--tolerance", action="append", default=[], metavar="QUANTITY=X",
+                    help="allow a relative error X for one quantity (gravity, bias, mass, bodies, tool, jacobian) "
+                         "instead of 1e-6, shown in the table: only for a disagreement you have explained, such "
+                         "as MuJoCo 2.2's diagonalization of the published Panda's inertias (mass, bias: 1e-3, "
+                         "tests/models/test_crosscheck.py)")
     return p
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"N must be a positive integer, not {text!r}")
+    return n
+
+
+def _seed(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = -1
+    if not 0 <= n < 2 ** 64:
+        raise argparse.ArgumentTypeError(f"S must be an integer from 0 to 2^64-1, not {text!r}")
+    return n
+
+
+def cmd_robot(args) -> int:
+    from . import robot_cmd as rc
+    if args.crosscheck is None and (args.seed is not None or args.tolerance):
+        sys.stderr.write("onika: error: --seed and --tolerance go with --crosscheck N\n")
+        return EXIT_USAGE
+    tolerances = {}
+    for t in args.tolerance:
+        try:
+            name, value = rc.parse_tolerance(t)
+        except ValueError as e:
+            sys.stderr.write(f"onika: error: {e}\n")
+            return EXIT_USAGE
+        tolerances[name] = value
+    model, diags, not_urdf = rc.read(args.urdf, args.tip)
+    if not_urdf:
+        sys.stderr.write(f"onika: error: {not_urdf}\n")
+        return EXIT_ERRORS
+    if diags or model is None:
+        sys.stderr.write(rc.diagnostics_text(args.urdf, diags))
+        sys.stderr.write(f"onika: {len(diags)} error{'s' if len(diags) != 1 else ''}\n")
+        return EXIT_ERRORS
+    sys.stdout.write(rc.describe(model, args.tip, rc.held_ranges(model)))
+    if args.crosscheck is None:
+        return EXIT_OK
+    sys.stdout.write("\n")
+    sys.stdout.flush()
+    try:
+        h = rc.harness()
+        if not h.built:
+            sys.stderr.write(f"onika: building the cross-check harness into {h.exe.parent} (once)\n")
+            rc.build(h)
+        result = rc.run(h, model, args.crosscheck, rc.DEFAULT_SEED if args.seed is None else args.seed)
+    except rc.RobotError as e:
+        sys.stderr.write(f"onika: error: {e}\n")
+        return EXIT_ERRORS
+    text, failed = rc.report(result, tolerances)
+    sys.stdout.write(text)
+    if failed:
+        sys.stderr.write("".join(f"onika: error: crosscheck: {f}\n" for f in failed))
+        sys.stderr.write("help: a disagreement is a bug in Onika's URDF conversion (modules/common/"
+                         "onika_kin_urdf.cpp) or a model MuJoCo reads otherwise; mass and bias alone, on a URDF "
+                         "whose inertias have products, can be MuJoCo 2.2's mju_eig3 (see tests/models/"
+                         "test_crosscheck.py): allow that with --tolerance only once measured\n")
+        return EXIT_ERRORS
+    sys.stderr.write(f"onika: crosscheck passed: {len(result.findings)} quantities within tolerance\n")
+    return EXIT_OK
 
 
 def cmd_plot(args) -> int:
@@ -568,7 +663,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     try:
         return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "draw": cmd_draw,
                 "build": cmd_build, "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach, "plot": cmd_plot,
-                "video": cmd_video, "view": cmd_view}[args.command](args)
+                "video": cmd_video, "view": cmd_view, "robot": cmd_robot}[args.command](args)
     except BrokenPipeError:
         return EXIT_OK
     except KeyboardInterrupt:
