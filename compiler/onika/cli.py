@@ -201,7 +201,6 @@ def cmd_robot(args) -> int:
         return EXIT_ERRORS
     if diags or model is None:
         sys.stderr.write(rc.diagnostics_text(args.urdf, diags))
-        sys.stderr.write(f"onika: {len(diags)} error{'s' if len(diags) != 1 else ''}\n")
         return EXIT_ERRORS
     sys.stdout.write(rc.describe(model, args.tip, rc.held_ranges(model)))
     if args.crosscheck is None:

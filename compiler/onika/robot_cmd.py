@@ -29,8 +29,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
-from .diagnostics import Diagnostic, Note, Pos, render_text
-from .robot_model import Problem, RobotModel, read_model
+from .diagnostics import Diagnostic, Note, Pos, render_text, summary
+from .robot_model import TIP_MODIFIER, Problem, RobotModel, read_model
 from .search import ONIKA_HOME
 
 COMMON = ONIKA_HOME / "modules" / "common"
@@ -58,7 +58,8 @@ def read(path: str, tip: str = "") -> tuple[Optional[RobotModel], list[Diagnosti
     shown = _shown(path)
     diags = [_diagnostic(shown, pr) for pr in problems]
     if model is not None and model.format != "urdf":
-        if not path.lower().endswith(".urdf"):
+        from lxml import etree
+        if etree.parse(path).getroot().tag == "robot":  # a URDF not named *.urdf
             return None, [], (f"{shown} is not named *.urdf: onika robot reads a URDF (as the robot interface "
                               "does, which leaves other files to MuJoCo's import)")
         return None, [], (f"{shown} is an MJCF model (<mujoco>): onika robot reads a URDF (the robot interface "
@@ -72,8 +73,11 @@ def _shown(path: str) -> str:
 
 
 def _diagnostic(shown: str, pr: Problem) -> Diagnostic:
-    notes = tuple(Note(Pos(shown, line, col), text) for line, col, text in pr.notes)
-    return Diagnostic("error", pr.code, pr.message, Pos(shown, pr.line, pr.col), notes, pr.help)
+    """robot_model's problem as a diagnostic; its tip is --tip here, not robot_mujoco's modifier."""
+    def here(text: str) -> str:
+        return text.replace(f"(modifier {TIP_MODIFIER})", "(--tip)").replace(f"the modifier {TIP_MODIFIER}", "--tip")
+    notes = tuple(Note(Pos(shown, line, col), here(text)) for line, col, text in pr.notes)
+    return Diagnostic("error", pr.code, here(pr.message), Pos(shown, pr.line, pr.col), notes, here(pr.help))
 
 
 def diagnostics_text(path: str, diags: list[Diagnostic]) -> str:
@@ -87,7 +91,8 @@ def diagnostics_text(path: str, diags: list[Diagnostic]) -> str:
 
     def line(_file: str, n: int) -> Optional[str]:
         return lines[n - 1] if 0 < n <= len(lines) else None
-    return render_text(sorted(diags, key=Diagnostic.sort_key), line)
+    diags = sorted(diags, key=Diagnostic.sort_key)
+    return render_text(diags, line) + f"onika: {summary(diags)}\n"
 
 
 def hold_position(lower: float, upper: float) -> float:
