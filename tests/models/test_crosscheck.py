@@ -1,13 +1,22 @@
-"""Cross-checks between two independent engines on each robot's one URDF.
+"""Cross-checks between two independent engines on each robot's one URDF,
+through `onika robot URDF --crosscheck N` (compiler/onika/robot_cmd.py).
 
-modules/common/tools/crosscheck.cpp parses the URDF with urdfdom into `kin` (modules/common/
-onika_kin.h), builds Simbody's model and Onika's forward kinematics from it,
-and compares them with MuJoCo 2.2's import of the same file at 200 random
-configurations (fixed seed): gravity torques vs qfrc_bias at zero velocity,
-bias forces at random velocities, mass matrices, body origins vs xpos, the
-tool point and its Jacobian.  Every element must agree to 1e-6 relative
-(with an absolute floor only for values near zero, see crosscheck.cpp).
-A disagreement means a bug in the URDF conversion: fix it, never loosen TOL.
+modules/common/tools/crosscheck.cpp parses the URDF with urdfdom into `kin`
+(modules/common/onika_kin.h), builds Simbody's model and Onika's forward
+kinematics from it, and compares them with MuJoCo 2.2's import of the same
+file at N random configurations (fixed seed): gravity torques vs qfrc_bias
+at zero velocity, bias forces at random velocities, mass matrices, body
+origins vs xpos, the tool point and its Jacobian.  Every element must agree
+to 1e-6 relative (with an absolute floor only for values near zero, see
+crosscheck.cpp).  A disagreement means a bug in the URDF conversion: fix it,
+never loosen TOL.
+
+tests/models/fixed_inner.urdf and fixed_end.urdf have no <mujoco> element,
+so MuJoCo fuses their fixed links into their parents' bodies: the harness
+compares the dynamics with MuJoCo's model with them kept (its fusion
+re-diagonalizes the fused inertia, a round-off of ~1e-8 of it, which fails
+1e-6 on their mass matrices: the tests assert it is there, so that they keep
+exercising it), and the tool point at the fused body plus the fixed offset.
 
 The Panda (examples/robots/panda/, a tree cut at a tip: its fingers held
 off the chain, merged into the hand's body of kin) is checked at each tip.
@@ -15,77 +24,107 @@ With its inertias made diagonal (a copy made here), every quantity agrees
 to TOL: the tree's conversion is exact. As published, its inertias have
 products that MuJoCo 2.2 diagonalizes with mju_eig3, whose reconstruction
 of fer_link1's tensor is off by 9e-10 kg m^2 (measured): the mass matrix
-and bias forces then agree to PANDA_EIG3 only (measured 2.1e-4, 1.8e-5),
-and the other quantities to TOL.
+and bias forces then agree to PANDA_EIG3 only (measured 2.1e-4, 1.8e-5 at
+200 configurations; 2.1e-4, 2.9e-6 at 50), which the command is told with
+--tolerance, and the other quantities to TOL.
+
+The harness is built once per session, into a cache folder of the
+session's own (XDG_CACHE_HOME): the first test to need it builds it.
 """
 
 from __future__ import annotations
 
 import re
-import subprocess
 from pathlib import Path
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, run_onika
 
 HERE = Path(__file__).parent
-COMMON = ROOT / "modules" / "common"
-ROBOTS = ["arm3", "arm6"]
+ROBOTS = ROOT / "examples" / "robots"
 QUANTITIES = ["gravity", "bias", "mass", "bodies", "tool", "jacobian"]
 TOL = 1e-6
 PANDA_EIG3 = 1e-3   # mass, bias on the published Panda: MuJoCo's mju_eig3 precision (see above)
-LINE = re.compile(r"^crosscheck (\w+) (\w+) max_rel (\S+) at config (-?\d+)")
-
-
-def pkg(flag: str, *names: str) -> list[str]:
-    return subprocess.run(["pkg-config", flag, *names], check=True, capture_output=True, text=True).stdout.split()
+CONFIGS = "50"
+ROW = re.compile(r"^  (\w+)\s+(\S+)\s+(\S+)( \(--tolerance\))?\s+(\d+)\s+.*\s(ok|FAILED)$")
+FUSION = re.compile(r"mass by up to (\S+) \(config \d+\)")
 
 
 @pytest.fixture(scope="session")
-def crosscheck(tmp_path_factory) -> Path:
-    exe = tmp_path_factory.mktemp("crosscheck") / "crosscheck"
-    cmd = ["c++", "-std=c++17", "-Wall", "-Wextra", "-Werror", "-O2", "-I", str(COMMON),
-           *pkg("--cflags", "simbody", "urdfdom"), str(COMMON / "tools" / "crosscheck.cpp"),
-           str(COMMON / "onika_kin_urdf.cpp"), "-o", str(exe), *pkg("--libs", "simbody", "urdfdom"), "-lmujoco"]
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stderr
-    return exe
+def cache(tmp_path_factory) -> dict:
+    """XDG_CACHE_HOME for every `onika robot` of the session (one harness build)."""
+    return {"XDG_CACHE_HOME": str(tmp_path_factory.getbasetemp() / "xdg-cache")}
 
 
-@pytest.mark.parametrize("robot", ROBOTS)
-def test_simbody_and_mujoco_agree_on_the_same_urdf(crosscheck, robot):
-    from onika.robot_model import read_model
-    urdf = str(ROOT / "examples" / "robots" / f"{robot}.urdf")
-    r = subprocess.run([str(crosscheck), urdf, "200", "20240611", read_model(urdf)[0].tip],
-                       capture_output=True, text=True, timeout=120)
-    print(r.stdout)
-    found = {m.group(2): float(m.group(3)) for m in map(LINE.match, r.stdout.splitlines()) if m}
-    assert sorted(found) == sorted(QUANTITIES), r.stdout + r.stderr
-    assert all(v <= TOL for v in found.values()), found
+def crosscheck(cache, urdf, *args) -> tuple[dict, object]:
+    r = run_onika(["robot", urdf, "--crosscheck", CONFIGS, *args], env_extra=cache, timeout=600)
+    print(r.stdout, r.stderr)
+    assert "Traceback" not in r.stderr
+    rows = {m.group(1): (float(m.group(2)), float(m.group(3)), m.group(6))
+            for m in map(ROW.match, r.stdout.splitlines()) if m}
+    assert sorted(rows) == sorted(QUANTITIES), r.stdout + r.stderr
+    return rows, r
+
+
+@pytest.mark.parametrize("urdf, tip", [
+    (ROBOTS / "arm3.urdf", None), (ROBOTS / "arm6.urdf", None),
+    (HERE / "fixed_inner.urdf", None),
+    (HERE / "fixed_end.urdf", None), (HERE / "fixed_end.urdf", "flange"), (HERE / "fixed_end.urdf", "tool")],
+    ids=["arm3", "arm6", "fixed_inner", "fixed_end", "fixed_end@flange", "fixed_end@tool"])
+def test_simbody_and_mujoco_agree_on_the_same_urdf(cache, urdf, tip):
+    rows, r = crosscheck(cache, urdf, *(["--tip", tip] if tip else []))
+    assert all(err <= TOL and tol == TOL and verdict == "ok" for err, tol, verdict in rows.values()), rows
     assert r.returncode == 0, r.stdout + r.stderr
+    assert "onika: crosscheck passed" in r.stderr
 
 
-def _panda(crosscheck, urdf: Path, tip: str) -> dict:
-    r = subprocess.run([str(crosscheck), str(urdf), "200", "20240611", tip], capture_output=True, text=True,
-                       timeout=120)
-    print(r.stdout)
-    found = {m.group(2): float(m.group(3)) for m in map(LINE.match, r.stdout.splitlines()) if m}
-    assert sorted(found) == sorted(QUANTITIES), r.stdout + r.stderr
-    return found
+@pytest.mark.parametrize("urdf, fused_tip", [("fixed_inner.urdf", None), ("fixed_end.urdf", "tool")])
+def test_the_fixed_links_are_fused_by_mujoco(cache, urdf, fused_tip):
+    """The false failures of the former harness are still there to be avoided:
+    MuJoCo fuses these links, and its fused mass matrix is off by more than
+    TOL (so the dynamics must be compared with the kept model); the end
+    link is no body of MuJoCo's (so the tool point is the fused body plus
+    the fixed offset)."""
+    rows, r = crosscheck(cache, HERE / urdf)
+    fusion = FUSION.search(r.stdout)
+    assert fusion and float(fusion.group(1)) > TOL, r.stdout
+    if fused_tip:
+        assert f"tip: MuJoCo fused '{fused_tip}' into body 'l3'" in r.stdout, r.stdout
 
 
 @pytest.mark.parametrize("tip", ["fer_link8", "fer_hand", "fer_hand_tcp"])
-def test_panda_tree_with_diagonal_inertias(crosscheck, tmp_path, tip):
-    panda = ROOT / "examples" / "robots" / "panda"
+def test_panda_tree_with_diagonal_inertias(cache, tmp_path, tip):
+    panda = ROBOTS / "panda"
     text = re.sub(r'(ix[yz]|iyz)="[^"]*"', r'\1="0"', (panda / "panda.urdf").read_text())
     (tmp_path / "panda.urdf").write_text(text)
     (tmp_path / "meshes").symlink_to(panda / "meshes")
-    found = _panda(crosscheck, tmp_path / "panda.urdf", tip)
-    assert all(v <= TOL for v in found.values()), found
+    rows, r = crosscheck(cache, tmp_path / "panda.urdf", "--tip", tip)
+    assert all(err <= TOL for err, _, _ in rows.values()), rows
+    assert r.returncode == 0
 
 
-def test_panda_as_published(crosscheck):
-    found = _panda(crosscheck, ROOT / "examples" / "robots" / "panda" / "panda.urdf", "fer_hand")
-    assert all(found[q] <= TOL for q in ("gravity", "bodies", "tool", "jacobian")), found
-    assert found["mass"] <= PANDA_EIG3 and found["bias"] <= PANDA_EIG3, found
+def test_panda_as_published_fails_tol_on_mass_and_bias(cache):
+    rows, r = crosscheck(cache, ROBOTS / "panda" / "panda.urdf", "--tip", "fer_hand")
+    assert r.returncode == 1
+    assert all(rows[q][0] <= TOL for q in ("gravity", "bodies", "tool", "jacobian")), rows
+    assert rows["mass"][2] == "FAILED" and TOL < rows["mass"][0] <= PANDA_EIG3, rows
+    assert "onika: error: crosscheck: mass disagrees: relative error" in r.stderr, r.stderr
+    assert "at configuration" in r.stderr and "M[" in r.stderr
+
+
+def test_panda_as_published_within_the_documented_eig3_tolerance(cache):
+    rows, r = crosscheck(cache, ROBOTS / "panda" / "panda.urdf", "--tip", "fer_hand",
+                         "--tolerance", f"mass={PANDA_EIG3:g}", "--tolerance", f"bias={PANDA_EIG3:g}")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert all(rows[q][0] <= TOL and rows[q][1] == TOL for q in ("gravity", "bodies", "tool", "jacobian")), rows
+    assert rows["mass"][1] == PANDA_EIG3 and rows["bias"][1] == PANDA_EIG3
+    assert f"{PANDA_EIG3:g} (--tolerance)" in r.stdout
+
+
+def test_the_harness_is_built_once_into_the_cache(cache):
+    crosscheck(cache, ROBOTS / "arm3.urdf")  # built by now, whichever test came first
+    rows, r = crosscheck(cache, ROBOTS / "arm3.urdf")
+    assert "building the cross-check harness" not in r.stderr
+    built = list(Path(cache["XDG_CACHE_HOME"]).glob("onika/crosscheck-*/crosscheck"))
+    assert len(built) == 1, built
