@@ -67,30 +67,38 @@ def crosscheck(cache, urdf, *args) -> tuple[dict, object]:
     return rows, r
 
 
-@pytest.mark.parametrize("urdf, tip", [
-    (ROBOTS / "arm3.urdf", None), (ROBOTS / "arm6.urdf", None),
-    (HERE / "fixed_inner.urdf", None),
-    (HERE / "fixed_end.urdf", None), (HERE / "fixed_end.urdf", "flange"), (HERE / "fixed_end.urdf", "tool")],
+@pytest.mark.parametrize("urdf, tip, fused", [
+    (ROBOTS / "arm3.urdf", None, None), (ROBOTS / "arm6.urdf", None, None),
+    (HERE / "fixed_inner.urdf", None, "block"),
+    (HERE / "fixed_end.urdf", None, "tool"), (HERE / "fixed_end.urdf", "flange", "flange"),
+    (HERE / "fixed_end.urdf", "tool", "tool")],
     ids=["arm3", "arm6", "fixed_inner", "fixed_end", "fixed_end@flange", "fixed_end@tool"])
-def test_simbody_and_mujoco_agree_on_the_same_urdf(cache, urdf, tip):
+def test_simbody_and_mujoco_agree_on_the_same_urdf(cache, urdf, tip, fused):
     rows, r = crosscheck(cache, urdf, *(["--tip", tip] if tip else []))
     assert all(err <= TOL and tol == TOL and verdict == "ok" for err, tol, verdict in rows.values()), rows
     assert r.returncode == 0, r.stdout + r.stderr
     assert "onika: crosscheck passed" in r.stderr
-
-
-@pytest.mark.parametrize("urdf, fused_tip", [("fixed_inner.urdf", None), ("fixed_end.urdf", "tool")])
-def test_the_fixed_links_are_fused_by_mujoco(cache, urdf, fused_tip):
-    """The false failures of the former harness are still there to be avoided:
-    MuJoCo fuses these links, and its fused mass matrix is off by more than
-    TOL (so the dynamics must be compared with the kept model); the end
-    link is no body of MuJoCo's (so the tool point is the fused body plus
-    the fixed offset)."""
-    rows, r = crosscheck(cache, HERE / urdf)
+    # the false failures of the former harness are still there to be avoided: MuJoCo fuses these links, and
+    # its fused mass matrix is off by more than TOL (so the dynamics must be compared with the kept model);
+    # an end link is no body of MuJoCo's (so the tool point is the fused body plus the fixed offset)
     fusion = FUSION.search(r.stdout)
-    assert fusion and float(fusion.group(1)) > TOL, r.stdout
-    if fused_tip:
-        assert f"tip: MuJoCo fused '{fused_tip}' into body 'l3'" in r.stdout, r.stdout
+    assert (fusion is not None and float(fusion.group(1)) > TOL) == (fused is not None), r.stdout
+    fused_tip = fused if fused != "block" else None
+    assert (f"tip: MuJoCo fused '{fused_tip}' into body 'l3'" in r.stdout) == (fused_tip is not None), r.stdout
+
+
+@pytest.mark.parametrize("mujoco", [
+    '<mujoco><compiler fusestatic="true" discardvisual="false"/></mujoco>',   # fusestatic said, replaced
+    "<mujoco>\n    <compiler angle='radian'/>\n  </mujoco>",                  # a compiler without fusestatic
+    '<mujoco><option timestep="0.002"/></mujoco>',                              # no compiler
+    '<mujoco/>'], ids=["fusestatic", "compiler", "option", "empty"])
+def test_static_bodies_kept_whatever_the_urdf_says_of_mujoco(cache, tmp_path, mujoco):
+    text = (HERE / "fixed_end.urdf").read_text().replace('<robot name="fixed_end">',
+                                                         f'<robot name="fixed_end">\n  {mujoco}')
+    (tmp_path / "fixed_end.urdf").write_text(text)
+    rows, r = crosscheck(cache, tmp_path / "fixed_end.urdf")
+    assert r.returncode == 0 and all(err <= TOL for err, _, _ in rows.values()), rows
+    assert "tip: MuJoCo fused 'tool' into body 'l3'" in r.stdout, r.stdout
 
 
 @pytest.mark.parametrize("tip", ["fer_link8", "fer_hand", "fer_hand_tcp"])
