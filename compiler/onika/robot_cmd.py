@@ -58,13 +58,18 @@ def read(path: str, tip: str = "") -> tuple[Optional[RobotModel], list[Diagnosti
     shown = _shown(path)
     diags = [_diagnostic(shown, pr) for pr in problems]
     if model is not None and model.format != "urdf":
-        from lxml import etree
-        if etree.parse(path).getroot().tag == "robot":  # a URDF not named *.urdf
+        if _xml_root(path).tag == "robot":  # a URDF not named *.urdf
             return None, [], (f"{shown} is not named *.urdf: onika robot reads a URDF (as the robot interface "
                               "does, which leaves other files to MuJoCo's import)")
         return None, [], (f"{shown} is an MJCF model (<mujoco>): onika robot reads a URDF (the robot interface "
                           "counts an MJCF model's actuators at start-up)")
     return model, diags, None
+
+
+def _xml_root(path: str):
+    """The root element, parsed as robot_model.py parses it (no entities, no network)."""
+    from lxml import etree
+    return etree.parse(path, etree.XMLParser(resolve_entities=False, no_network=True)).getroot()
 
 
 def _shown(path: str) -> str:
@@ -144,9 +149,8 @@ def held_ranges(model: RobotModel) -> dict[str, tuple[str, float, float]]:
     keeps only their names)."""
     if not model.held:
         return {}
-    from lxml import etree
     out = {}
-    for el in etree.parse(model.path).getroot().findall("joint"):
+    for el in _xml_root(model.path).findall("joint"):
         name = el.get("name")
         if name in model.held:
             lim = el.find("limit")

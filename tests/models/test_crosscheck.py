@@ -34,6 +34,7 @@ session's own (XDG_CACHE_HOME): the first test to need it builds it.
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
@@ -136,3 +137,14 @@ def test_the_harness_is_built_once_into_the_cache(cache):
     assert "building the cross-check harness" not in r.stderr
     built = list(Path(cache["XDG_CACHE_HOME"]).glob("onika/crosscheck-*/crosscheck"))
     assert len(built) == 1, built
+
+
+def test_a_continuous_joint_is_sampled_within_one_turn(cache, tmp_path):
+    text = (ROBOTS / "arm3.urdf").read_text().replace('<joint name="yaw" type="revolute">',
+                                                      '<joint name="yaw" type="continuous">')
+    (tmp_path / "arm3.urdf").write_text(text)
+    rows, r = crosscheck(cache, tmp_path / "arm3.urdf")
+    assert r.returncode == 0 and all(err <= TOL for err, _, _ in rows.values()), rows
+    assert " 0  yaw       continuous   none   none  rad" in r.stdout
+    yaw = [float(m.group(1)) for m in re.finditer(r"^config \d+: q = \(([^,]+),", r.stdout, re.M)]
+    assert yaw and all(-math.pi <= q <= math.pi for q in yaw), yaw

@@ -38,8 +38,8 @@
  * MuJoCo fused into a parent body is that body's frame composed with the
  * URDF's fixed joints between them (parent body plus the fixed offset).
  *
- * At CONFIGS random joint configurations (uniform within the joint limits,
- * std::mt19937_64 seeded with SEED) it compares:
+ * At CONFIGS random joint configurations (uniform within the joint limits, a
+ * continuous joint within one turn, std::mt19937_64 seeded with SEED) it compares:
  *
  *   gravity    Simbody's gravity torques g(q)            vs MuJoCo qfrc_bias, qvel = 0
  *   bias       Simbody's inverse dynamics C(q,qd) + g(q) vs MuJoCo qfrc_bias, random qvel
@@ -323,7 +323,9 @@ int main(int argc, char **argv)
     for (int k = 0; k < configs; k++) {
         for (int j = 0; j < n; j++) {
             const double *r = kin.data() + ONK_KIN_JOINT(j);
-            std::uniform_real_distribution<double> u(r[ONK_KJ_LOWER], r[ONK_KJ_UPPER]);
+            bool continuous = r[ONK_KJ_UPPER] >= ONK_KIN_UNLIMITED; /* one turn, not +/-ONK_KIN_UNLIMITED */
+            std::uniform_real_distribution<double> u(continuous ? -M_PI : r[ONK_KJ_LOWER],
+                                                     continuous ? M_PI : r[ONK_KJ_UPPER]);
             std::uniform_real_distribution<double> v(-2.0, 2.0);
             q[j] = u(rng);
             qd[j] = v(rng);
