@@ -150,6 +150,9 @@ def _parser() -> argparse.ArgumentParser:
     rb.add_argument("--tip", default="", metavar="LINK",
                     help="the link the driven chain ends at (robot_mujoco's modifier tip; default: the end of "
                          "the URDF's only chain)")
+    rb.add_argument("--q0", type=_floats, default=None, metavar="V,V,...",
+                    help="the start pose to judge (robot.q0: one value per driven joint, rad or m; default: the "
+                         "zero pose): within the limits, and singular or not")
     rb.add_argument("--crosscheck", type=_positive_int, metavar="N", help="compare with MuJoCo at N random "
                     "configurations")
     rb.add_argument("--seed", type=_seed, default=None, metavar="S",
@@ -170,6 +173,13 @@ def _positive_int(text: str) -> int:
     if n < 1:
         raise argparse.ArgumentTypeError(f"N must be a positive integer, not {text!r}")
     return n
+
+
+def _floats(text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.replace(",", " ").split()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected numbers separated by commas, not {text!r}") from None
 
 
 def _seed(text: str) -> int:
@@ -203,6 +213,12 @@ def cmd_robot(args) -> int:
         sys.stderr.write(rc.diagnostics_text(args.urdf, diags))
         return EXIT_ERRORS
     sys.stdout.write(rc.describe(model, args.tip, rc.held_ranges(model)))
+    from . import robot_pose
+    if args.q0 is not None and len(args.q0) != len(model.joints):
+        sys.stderr.write(f"onika: error: --q0 has {len(args.q0)} values, the chain has {len(model.joints)} driven "
+                         "joints\n")
+        return EXIT_USAGE
+    sys.stdout.write("\n" + robot_pose.text(model, robot_pose.analyse(model, args.q0), args.q0 is not None))
     if args.crosscheck is None:
         return EXIT_OK
     sys.stdout.write("\n")

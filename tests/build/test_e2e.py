@@ -115,7 +115,8 @@ def test_set_changes_a_modifier_at_run_time(tour_exe, tmp_path):
     r = run(tour_exe, "--set", "traj.duration=0.5", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     trs = transitions(r.stdout)
-    assert trs[1][2:] == ("move_to", "hold") and trs[1][0] == pytest.approx(0.5, abs=0.01)
+    # the move's time is up at 0.5 s (1.5 s without --set); it ends once the arm is there too (q_err < 0.001)
+    assert trs[1][2:] == ("move_to", "hold") and 0.5 <= trs[1][0] < 0.6
 
 
 @pytest.mark.parametrize("args,message", [
@@ -162,7 +163,7 @@ def test_build_writes_sources_and_executable(tour_exe):
     out = tour_exe.parent
     assert (out / "tour.c").is_file()
     assert sorted(p.name for p in (out / "include").iterdir()) == [
-        f"{m}.ports.h" for m in ("joint_ctpd", "joint_hold", "joint_supervisor", "joint_traj", "logger",
+        f"{m}.ports.h" for m in ("joint_ctpd", "joint_hold", "joint_home", "joint_supervisor", "joint_traj", "logger",
                                        "robot_mujoco", "timer")]
 
 

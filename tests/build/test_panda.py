@@ -7,7 +7,9 @@ the driven joints (their names, order and limits) and on NDOF = 7. A q0
 outside the limits (the Panda's zero pose: joint 4 at 0) or of another
 length, and no tip, are start-up errors. Without q0 (all zero: the URDF's
 zero pose) the program runs, joint 4 starting beyond its limit and pushed
-back by MuJoCo's limit constraint while the hold pulls it to 0."""
+back by MuJoCo's limit constraint while the hold pulls it to 0, and the
+supervisor fails the job (`onika robot` says the zero pose is outside the
+limits)."""
 
 from __future__ import annotations
 
@@ -25,7 +27,7 @@ from onika.robot_model import read_model
 APP = ROOT / "examples" / "apps" / "hold_panda.app.yaml"
 PANDA = ROOT / "examples" / "robots" / "panda" / "panda.urdf"
 Q0 = [0, -0.785, 0, -2.356, 0, 1.571, 0.785]   # the app's robot.q0: franka's "ready" pose
-DRIFT_MAX = 0.15   # rad: joint_pid (kp 400, no gravity compensation) lets the 7 kg arm sag this much in 1 s
+DRIFT_MAX = 1e-3   # rad: joint_ctpd (gravity and friction from the model) holds the ready pose within this in 1 s
 FINAL = re.compile(r"^onika: final (\w+) = \[?([^\]\n]*)\]?$", re.M)
 
 
@@ -77,9 +79,12 @@ def test_start_up_errors(program, tmp_path, args, message):
     assert r.returncode == 4 and message in r.stdout + r.stderr, r.stdout + r.stderr
 
 
-def test_the_zero_pose_starts_beyond_joint_4s_limit(program, tmp_path):
+def test_the_zero_pose_starts_beyond_joint_4s_limit_and_the_supervisor_fails_the_job(program, tmp_path):
     r = _run(program, tmp_path, "--set", "robot.q0=0", "--report", "q")
     out = r.stdout + r.stderr
-    assert r.returncode == 0, out
+    # the hold holds the pose at its start, beyond the limit: a bad run, failed once the grace time is over
+    assert r.returncode == 1, out
+    assert "job hold failed: task watch: joint 3 (fer_joint4): at -0.06" in out, out
+    assert "it reaches its limit [-3.0718, -0.0698] (margin 0.001 rad, at t=0.100 s)" in out, out
     q = [float(x) for x in dict(FINAL.findall(out))["q"].split(",")]
     assert -0.0698 < q[3] < 0, out  # pushed towards its range [-3.0718, -0.0698], not into it: the hold pulls to 0

@@ -32,16 +32,16 @@ def test_subsystem_settings_override_every_job():
     ctl = tasks["ctl"]
     assert _mod(ctl, "omega").default == (25.0,) and _mod(ctl, "omega").origin == "application"
     assert _mod(ctl, "zeta").default == (1.0,) and _mod(ctl, "zeta").origin == "default"
-    # traj is set in move_to, and the home job's traj (goal 0) differs: two tasks, both with duration 1.0
+    # traj (move_to's) and home (home's, another module) are both set by the subsystem
     assert _mod(tasks["traj"], "duration").default == (1.0,)
-    assert _mod(tasks["traj@home"], "duration").default == (1.0,)
+    assert _mod(tasks["home"], "duration").default == (1.0,) and _mod(tasks["home"], "duration").origin == "application"
     assert _mod(tasks["robot"], "model").text == "../../examples/robots/arm3.urdf"
 
 
 def test_tasks_are_shared_across_jobs_and_init_order_is_global():
     plan = _plan(ROOT / "examples" / "apps" / "tour.app.yaml")
     names = [t.name for t in plan.tasks]
-    assert names == ["robot", "traj", "ctl", "watch", "hold", "timer", "traj@home", "log"]
+    assert names == ["robot", "traj", "ctl", "watch", "hold", "timer", "home", "log"]
     assert plan.init_order[0] == names.index("robot")  # gives NDOF and the limits: first
     (arm,) = plan.subsystems
     assert arm.tick_ns == 2_000_000 and [t.divisor for t in plan.tasks] == [1, 1, 1, 1, 1, 5, 1, 10]
@@ -83,7 +83,7 @@ def test_sources_are_every_document_once_relative_to_the_application():
     assert [s.path for s in plan.sources] == [
         "../../modules/core.types.yaml",
         "../../modules/joint_ctpd/joint_ctpd.module.yaml", "../../modules/joint_hold/joint_hold.module.yaml",
-        "../../modules/joint_supervisor/joint_supervisor.module.yaml", "../../modules/joint_traj/joint_traj.module.yaml", "../../modules/logger/logger.module.yaml",
+        "../../modules/joint_home/joint_home.module.yaml", "../../modules/joint_supervisor/joint_supervisor.module.yaml", "../../modules/joint_traj/joint_traj.module.yaml", "../../modules/logger/logger.module.yaml",
         "../../modules/robot_mujoco/robot_mujoco.module.yaml", "../../modules/timer/timer.module.yaml",
         "../jobs/hold.job.yaml", "../jobs/home.job.yaml", "../jobs/move_to.job.yaml",
         "../robots/arm3.urdf", "tour.app.yaml"]

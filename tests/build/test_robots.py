@@ -87,7 +87,9 @@ def test_the_two_programs_differ_only_where_the_robot_does(builds):
                if line[:1] in "+-" and not line.startswith(("+++", "---"))]
     assert changed, "the programs should differ in the robot"
     for line in changed:
-        assert re.search(r"arm[36]\.urdf|reach_arm[36]", line), line
+        # the robot's set: block: its model, and arm3's start pose (its zero pose is singular)
+        assert re.search(r"arm[36]\.urdf|reach_arm[36]|task0_mod2\[\] = \{ 0\.0(, 0\.3, 0\.6)? \}|"
+                         r"\.n_dflt = [13], .*/\* (application|default) \*/", line), line
     # the headers of the modules are the same
     for h in (builds["arm3"] / "include").iterdir():
         assert h.read_text() == (builds["arm6"] / "include" / h.name).read_text(), h.name

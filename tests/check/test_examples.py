@@ -42,15 +42,16 @@ def test_move_to_model():
             assert v is not None and v.type == port.type and v.shape == port.shape
 
 
-def test_home_sets_its_own_goal_and_logs_at_50_hz():
+def test_home_goes_to_the_start_pose_and_logs_at_50_hz():
     job = _ws().job("home", None)
-    assert job.object_type is None
-    traj = job.task("traj")
-    goal = next(mv for mv in traj.modifiers if mv.modifier.name == "goal")
-    assert goal.origin == "job" and goal.value.data == 0.0
+    assert job.object_type is None  # a plain action: its goal is the robot's, not an object
+    assert job.task("home").module.name == "joint_home"
     assert job.task("log").frequency == 50
     assert job.base_tick == Fraction(500)
-    assert job.until.var == "traj_done" and job.until.op is None
+    # it ends when the move's time is up and the arm is there
+    assert [(t.var, t.op, t.value) for t in job.until.all_terms()] == [("traj_done", None, None),
+                                                                        ("q_err", "<", 0.001)]
+    assert job.until.rpn == (0, 1, "and")
 
 
 def test_tour_binds_each_object_to_its_action():

@@ -84,8 +84,8 @@ def test_explain_transitions_of_the_tour():
         "    hold -> move_to (tour.app.yaml:14): off hold, timer; on traj; carry on ctl, robot, watch",
         "    move_to -> hold (tour.app.yaml:16): off traj; on hold, timer; carry on ctl, robot, watch",
         "    hold -> move_to (tour.app.yaml:18): off hold, timer; on traj; carry on ctl, robot, watch",
-        "    move_to -> home (tour.app.yaml:20): off traj; on log, traj@home; carry on ctl, robot, watch",
-        "    home -> done: off ctl, log, robot, traj@home, watch",
+        "    move_to -> home (tour.app.yaml:20): off traj; on home, log; carry on ctl, robot, watch",
+        "    home -> done: off ctl, home, log, robot, watch",
     ]
     # the split of traj is a note, shown to the user, not a fault
     assert "note[N001]: task 'traj' of job 'home' is configured otherwise than in job 'move_to'" in r.stderr

@@ -137,3 +137,54 @@ def test_no_writable_cache_is_one_line(tmp_path):
     r = robot(ROBOTS / "arm3.urdf", "--crosscheck", "1", env_extra={"XDG_CACHE_HOME": str(tmp_path / "ro")})
     assert r.returncode == 1
     assert r.stderr.strip().splitlines()[-1].startswith("onika: error: cannot write the cache folder "), r.stderr
+
+
+# ---- the start pose (compiler/onika/robot_pose.py) ------------------------------------------
+
+PANDA_READY = "0,-0.785,0,-2.356,0,1.571,0.785"
+RANK = re.compile(r"rank (\d+)")
+
+
+def pose_lines(stdout: str) -> list[str]:
+    return stdout[stdout.index("pose"):].splitlines()
+
+
+def test_the_zero_pose_of_arm3_is_singular_and_a_bent_one_is_not():
+    r = robot(ROBOTS / "arm3.urdf")
+    assert r.returncode == 0, r.stderr
+    lines = pose_lines(r.stdout)
+    assert lines[0].endswith("[0, 0, 0]")
+    assert "singular for the tool point: its position Jacobian has rank 1 < 3" in lines[1], lines
+    assert "start it elsewhere (robot.q0)" in lines[1]
+    r = robot(ROBOTS / "arm3.urdf", "--q0", "0,0.3,0.6")
+    lines = pose_lines(r.stdout)
+    assert lines[0] == "pose q0: [0, 0.3, 0.6]"  # from "the start pose q0: ..."
+    assert lines[1].startswith("  not singular for the tool point: position Jacobian rank 3"), lines
+
+
+def test_the_panda_zero_pose_is_outside_its_limits_and_its_ready_pose_is_regular():
+    r = robot(ROBOTS / "panda" / "panda.urdf", "--tip", "fer_hand")
+    lines = pose_lines(r.stdout)
+    assert "outside the joint limits: fer_joint4 (0, limits [-3.0718, -0.0698])" in lines[1], lines
+    assert "singular for the tool frame (position and orientation): rank 5 of 6" in r.stdout
+    r = robot(ROBOTS / "panda" / "panda.urdf", "--tip", "fer_hand", "--q0", PANDA_READY)
+    lines = pose_lines(r.stdout)
+    assert not any("outside" in ln for ln in lines), lines
+    assert "not singular for the tool frame (position and orientation): rank 6 of 6" in r.stdout
+    # a q0 outside the limits is what the program refuses
+    r = robot(ROBOTS / "panda" / "panda.urdf", "--tip", "fer_hand", "--q0", "0,0,0,0.5,0,1,0")
+    assert "fer_joint4 (0.5, limits [-3.0718, -0.0698]): the program refuses this q0" in r.stdout
+
+
+def test_arm6_zero_pose_loses_one_orientation():
+    r = robot(ROBOTS / "arm6.urdf")
+    assert "not singular for the tool point: position Jacobian rank 3" in r.stdout
+    m = RANK.findall(r.stdout)
+    assert m == ["3", "5"], r.stdout  # its wrist axes aligned: rank 5 of 6
+
+
+@pytest.mark.parametrize("q0, message", [("1,2", "--q0 has 2 values, the chain has 3 driven joints"),
+                                         ("a,b,c", "expected numbers separated by commas")])
+def test_a_bad_q0_is_a_usage_error(q0, message):
+    r = robot(ROBOTS / "arm3.urdf", "--q0", q0)
+    assert r.returncode == 2 and message in r.stderr, r.stderr

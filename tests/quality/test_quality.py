@@ -1,9 +1,11 @@
-"""Issue 18 end to end: the example joint jobs on arm3 and arm6, judged from
-their run logs against the bounds of quality.py (final error 1e-3 rad,
-saturation <= 5% of a job, no chatter), and a bad run (joint_pid with the
-gains tuned for arm3, on arm6) failing its job through joint_supervisor.
+"""Issue 18 end to end: the example jobs (the tour: move_to, hold, home; and
+reach) on arm3, arm6 and the Panda, the same job files on every robot,
+judged from their run logs against the bounds of quality.py (final error
+1e-3 rad or 1 mm, saturation <= 5% of a job, no chatter), and a bad run
+(joint_pid with the gains tuned for arm3, on arm6) failing its job through
+joint_supervisor.
 
-Builds and runs three real programs against MuJoCo (the tour is 7.5 s of
+Builds and runs seven real programs against MuJoCo (each about 5-8 s of
 simulated time, run as fast as possible).  The full table: make quality."""
 
 from __future__ import annotations
@@ -21,13 +23,17 @@ import quality  # noqa: E402
 from conftest import run_onika  # noqa: E402
 
 
-@pytest.mark.parametrize("robot", sorted(quality.APPS))
-def test_the_tour_meets_the_bounds(robot, tmp_path):
-    rows = quality.judge(quality.run_app(robot, tmp_path), robot)
+JOBS = {"tour": ["move_to", "hold", "move_to", "hold", "move_to", "home"], "reach": ["reach"] * 3}
+
+
+@pytest.mark.parametrize("robot, app", sorted(quality.APPS))
+def test_the_example_jobs_meet_the_bounds(robot, app, tmp_path):
+    rows = quality.judge(quality.run_app(robot, app, tmp_path), robot)
     print(quality.table(rows))
-    assert [r.job for r in rows] == ["move_to", "hold", "move_to", "hold", "move_to", "home"]
+    assert [r.job for r in rows] == JOBS[app]
+    assert {r.unit for r in rows} == {"m" if app == "reach" else "rad"}
     for r in rows:
-        assert r.final <= quality.FINAL_MAX, r
+        assert r.final <= (quality.CART_MAX if app == "reach" else quality.FINAL_MAX), r
         assert r.sat <= quality.SAT_MAX, r
         assert r.chatter == 0, r
         assert not r.misses()

@@ -208,7 +208,7 @@ def test_names_and_strings_are_escaped(workbench, browser, tmp_path):
 def test_attached_to_the_running_tour(workbench, browser, exes, tmp_path):
     # the last job (home) runs for 9 s (its timeout is 10 s), to leave time for the logger's toggle
     prog, sock = start(exes["tour"], tmp_path, "--realtime", "--set", "traj.duration=3",
-                         "--set", "traj@home.duration=9")
+                         "--set", "home.duration=9")
     try:
         w = workbench([TOUR, "--attach", sock])
         b = browser

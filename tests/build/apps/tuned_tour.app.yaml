@@ -6,6 +6,7 @@ subsystems:
     set:
       ctl.omega: 25
       traj.duration: 1.0
+      home.duration: 1.0
       robot.model: ../../../examples/robots/arm3.urdf
     icons:
       - job: move_to
