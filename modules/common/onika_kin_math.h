@@ -1,7 +1,9 @@
 /*
  * onika_kin_math.h - small, allocation-free 3-D rigid-body helpers for the
- * modules that read the kinematic table `kin` (onika_kin.h), and forward
- * kinematics with the position Jacobian of the tool point.
+ * modules that read the kinematic table `kin` (onika_kin.h), forward
+ * kinematics with the position and angular Jacobians of the tool frame,
+ * orientations (log and exponential maps, rotation distance, slerp) and the
+ * smooth time law of the Cartesian trajectories.
  *
  * Header-only C++ (inline), no dependencies, so that it can be used in
  * Cycle routines (nothing here allocates) and by the cross-check programs.
@@ -126,8 +128,12 @@ inline Pose pose_from_kin(const double *k)
  *   tool       pose of the tool frame in the world
  *   J          3 x n position Jacobian of the tool point, row-major
  *              (J[r * n + j] = d tool.p[r] / d q[j])
+ *   Jw         3 x n angular Jacobian of the tool frame, row-major: the
+ *              tool's angular velocity in the world frame is Jw qd (a
+ *              revolute joint's column is its axis in the world, a
+ *              prismatic joint's is zero)
  * No allocation. */
-inline void forward_kinematics(const double *kin, const double *q, Pose *frames, Pose *tool, double *J)
+inline void forward_kinematics(const double *kin, const double *q, Pose *frames, Pose *tool, double *J, double *Jw)
 {
     int n = (int)kin[1];
     Pose T = pose_identity();
@@ -147,13 +153,93 @@ inline void forward_kinematics(const double *kin, const double *q, Pose *frames,
     }
     Pose E = compose(T, pose_from_kin(kin + ONK_KIN_TOOL(n)));
     if (tool) *tool = E;
-    if (J) {
-        for (int j = 0; j < n; j++) {
-            const double *r = kin + ONK_KIN_JOINT(j);
-            Vec3 col = (int)r[ONK_KJ_TYPE] == ONK_KIN_PRISMATIC ? axis_w[j] : cross(axis_w[j], sub(E.p, org_w[j]));
-            for (int i = 0; i < 3; i++) J[i * n + j] = col[i];
+    for (int j = 0; j < n && (J || Jw); j++) {
+        bool prismatic = (int)kin[ONK_KIN_JOINT(j) + ONK_KJ_TYPE] == ONK_KIN_PRISMATIC;
+        Vec3 col = prismatic ? axis_w[j] : cross(axis_w[j], sub(E.p, org_w[j]));
+        Vec3 w = prismatic ? vec3(0, 0, 0) : axis_w[j];
+        for (int i = 0; i < 3; i++) {
+            if (J) J[i * n + j] = col[i];
+            if (Jw) Jw[i * n + j] = w[i];
         }
     }
+}
+
+/* The same without the angular Jacobian. */
+inline void forward_kinematics(const double *kin, const double *q, Pose *frames, Pose *tool, double *J)
+{
+    forward_kinematics(kin, q, frames, tool, J, nullptr);
+}
+
+/* ---- Orientations (the pose modules: fk's R_ee, pose_traj, pose_ik,
+ * pose_error).  A rotation on a port is 9 doubles, row-major. ---- */
+
+inline Mat3 mat3(const double *m9)
+{
+    Mat3 R;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) R.m[i][j] = m9[3 * i + j];
+    return R;
+}
+inline void store(const Mat3 &R, double *m9)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) m9[3 * i + j] = R.m[i][j];
+}
+inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
+
+/* The rotation vector of R (the log map): axis * angle, angle in [0, pi],
+ * so that axis_angle(axis, angle) = R.  The angle comes from atan2 of the
+ * skew and the symmetric parts (accurate near 0 and near pi); near pi,
+ * where the skew part vanishes, the axis comes from the symmetric part
+ * (sign from the skew part). */
+inline Vec3 rot_log(const Mat3 &R)
+{
+    Vec3 v = vec3(R.m[2][1] - R.m[1][2], R.m[0][2] - R.m[2][0], R.m[1][0] - R.m[0][1]); /* 2 sin(a) u */
+    double s = 0.5 * norm(v), c = 0.5 * (R.m[0][0] + R.m[1][1] + R.m[2][2] - 1.0);
+    double a = std::atan2(s, c);
+    if (s < 1e-12 && c > 0) return scale(v, 0.5);        /* a ~ 0: first order, sin a ~ a */
+    if (s > 1e-3 || c > 0) return scale(v, a / (2.0 * s));
+    /* near pi: (R + R^T) / 2 = c I + (1 - c) u u^T */
+    int k = 0;
+    for (int i = 1; i < 3; i++)
+        if (R.m[i][i] > R.m[k][k]) k = i;
+    Vec3 u;
+    for (int i = 0; i < 3; i++) u[i] = 0.5 * (R.m[i][k] + R.m[k][i]) - (i == k ? c : 0.0);
+    u = scale(u, 1.0 / norm(u));
+    if (dot(u, v) < 0) u = scale(u, -1.0);
+    return scale(u, a);
+}
+
+/* Rotation by the rotation vector w (the exponential map). */
+inline Mat3 rot_exp(const Vec3 &w)
+{
+    double a = norm(w);
+    if (a < 1e-300) return identity();
+    return axis_angle(scale(w, 1.0 / a), a);
+}
+
+/* The angle (rad, in [0, pi]) of the rotation that takes frame B to frame
+ * A: |rot_log(A B^T)|. */
+inline double rot_distance(const Mat3 &A, const Mat3 &B) { return norm(rot_log(mul(A, transpose(B)))); }
+
+/* The orientation error of frame R against the reference R_ref, as the
+ * rotation vector (world frame, rad) that turns R into R_ref:
+ * rot_log(R_ref R^T).  Its norm is rot_distance(R_ref, R). */
+inline Vec3 rot_error(const Mat3 &R_ref, const Mat3 &R) { return rot_log(mul(R_ref, transpose(R))); }
+
+/* Geodesic interpolation (slerp) from A (t = 0) to B (t = 1) about the
+ * world-fixed axis of B A^T: rot_exp(t rot_log(B A^T)) A. */
+inline Mat3 slerp(const Mat3 &A, const Mat3 &B, double t) { return mul(rot_exp(scale(rot_log(mul(B, transpose(A))), t)), A); }
+
+/* ---- The smooth time law of the Cartesian trajectories (cart_traj,
+ * pose_traj): b(s) = 10 s^3 - 15 s^4 + 6 s^5, s clamped into [0, 1]
+ * (zero velocity and acceleration at both ends); *db gets db/ds. ---- */
+inline double smooth_step(double s, double *db)
+{
+    s = s < 0 ? 0 : s > 1 ? 1 : s;
+    double s2 = s * s;
+    if (db) *db = s2 * (30.0 + s * (-60.0 + 30.0 * s));
+    return s2 * s * (10.0 + s * (-15.0 + 6.0 * s));
 }
 
 } /* namespace onk */

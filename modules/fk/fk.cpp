@@ -1,10 +1,10 @@
 /*
- * fk.cpp - forward kinematics and the tool point's Jacobian (module fk).
+ * fk.cpp - forward kinematics and the tool frame's Jacobians (module fk).
  *
  * Init   checks kin, writes NJAC = 3 NDOF.
- * Cycle  x_ee and J at the measured q (onk::forward_kinematics, from the
- *        joint origins, axes and tool frame of kin).  No state, nothing
- *        allocated.
+ * Cycle  x_ee, R_ee, J and J_w at the measured q (onk::forward_kinematics,
+ *        from the joint origins, axes and tool frame of kin).  No state,
+ *        nothing allocated.
  */
 #include "fk.ports.h"
 
@@ -20,6 +20,8 @@ int fk_init(onk_ctx *ctx)
         return onk_fail(ctx, "%s", err);
     if ((uint32_t)(3 * ndof) > fk_J_len(ctx))
         return onk_fail(ctx, "J holds %u values, 3 x %d are needed", fk_J_len(ctx), ndof);
+    if ((uint32_t)(3 * ndof) > fk_J_w_len(ctx))
+        return onk_fail(ctx, "J_w holds %u values, 3 x %d are needed", fk_J_w_len(ctx), ndof);
     fk_NJAC(ctx)[0] = 3 * ndof;
     return ONK_OK;
 }
@@ -29,9 +31,10 @@ int fk_on(onk_ctx *ctx) { (void)ctx; return ONK_OK; }
 int fk_cycle(onk_ctx *ctx)
 {
     onk::Pose tool;
-    onk::forward_kinematics(fk_kin(ctx), fk_q(ctx), nullptr, &tool, fk_J(ctx));
+    onk::forward_kinematics(fk_kin(ctx), fk_q(ctx), nullptr, &tool, fk_J(ctx), fk_J_w(ctx));
     double *x = fk_x_ee(ctx);
     for (int i = 0; i < 3; i++) x[i] = tool.p[i];
+    onk::store(tool.R, fk_R_ee(ctx));
     return ONK_OK;
 }
 
