@@ -5,7 +5,8 @@
  * A move is the stretch of cycles with one goal x_goal.  The task stays
  * On across jobs that share it (it is no object sink), so a new move is
  * recognized by a change of x_goal (two moves in a row to the same point
- * count as one).
+ * count as one).  The bookkeeping is modules/common/onika_monitor.h's
+ * (shared with pose_monitor), on one channel: x_err against `tol`.
  * On     starts a move with the next cycle.
  * Cycle  a changed x_goal ends the current move (its line is printed, see
  *        below) and starts a new one at this cycle's time t0.  Then it
@@ -23,89 +24,54 @@
  */
 #include "cart_monitor.ports.h"
 
-#include <math.h>
+#include "../common/onika_monitor.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 
-typedef struct {
-    double t0;          /* time of On (s)                                   */
-    double t_in;        /* time of the first cycle of the current stay in the band */
-    int in_band;        /* x_err < tol since t_in                           */
-    double sum_sq;      /* sum of x_track_err^2                             */
-    unsigned long count;/* cycles                                           */
-    double last_err;    /* last x_err                                       */
-    double goal[3];     /* x_goal of the current move                       */
-} monitor_state;
-
-/* Start a move at time t towards goal. */
-static void start_move(monitor_state *s, double t, const double *goal)
-{
-    s->t0 = t;
-    s->t_in = t;
-    s->in_band = 0;
-    s->sum_sq = 0;
-    s->count = 0;
-    s->last_err = NAN;
-    for (int i = 0; i < 3; i++) s->goal[i] = goal[i];
-}
-
 /* Print the figures of the current move, if it has any cycle. */
-static void end_move(const onk_ctx *ctx, monitor_state *s)
+static void end_move(const onk_ctx *ctx, onk_move *m)
 {
-    if (!s->count) return;
-    double rms = sqrt(s->sum_sq / (double)s->count);
-    double settle = s->in_band ? s->t_in - s->t0 : NAN; /* nan: not settled */
+    if (!m->count) return;
     printf("onika: quality %s: goal [%g, %g, %g] settle_time %.4f s final_error %.6g m rms_error %.6g m\n",
-           ctx->task->name, s->goal[0], s->goal[1], s->goal[2], settle, s->last_err, rms);
+           ctx->task->name, m->goal[0], m->goal[1], m->goal[2], onk_move_settle_time(m), m->last_err[0],
+           onk_move_rms(m, 0));
     fflush(stdout);
-    s->count = 0;
+    m->count = 0;
 }
 
 int cart_monitor_init(onk_ctx *ctx)
 {
-    monitor_state *s = calloc(1, sizeof *s);
-    if (!s) return onk_fail(ctx, "out of memory");
-    ctx->state = s;
+    onk_move *m = calloc(1, sizeof *m);
+    if (!m) return onk_fail(ctx, "out of memory");
+    ctx->state = m;
     return ONK_OK;
 }
 
 int cart_monitor_on(onk_ctx *ctx)
 {
-    monitor_state *s = ctx->state;
-    s->count = 0; /* the first Cycle starts a move */
+    onk_move *m = ctx->state;
+    m->count = 0; /* the first Cycle starts a move */
     return ONK_OK;
 }
 
 int cart_monitor_cycle(onk_ctx *ctx)
 {
-    monitor_state *s = ctx->state;
-    double err = cart_monitor_x_err(ctx)[0];
-    double track = cart_monitor_x_track_err(ctx)[0];
+    onk_move *m = ctx->state;
     const double *goal = cart_monitor_x_goal(ctx);
     double tol = onk_mod(ctx, cart_monitor_MOD_tol, 0), window = onk_mod(ctx, cart_monitor_MOD_window, 0);
-    if (!s->count || goal[0] != s->goal[0] || goal[1] != s->goal[1] || goal[2] != s->goal[2]) {
-        end_move(ctx, s);
-        start_move(s, ctx->time_s, goal);
+    if (onk_move_is_new(m, goal, 3)) {
+        end_move(ctx, m);
+        onk_move_start(m, ctx->time_s, goal, 3, 1);
     }
-    s->sum_sq += track * track;
-    s->count++;
-    s->last_err = err;
-    if (err < tol) {
-        if (!s->in_band) s->t_in = ctx->time_s;
-        s->in_band = 1;
-    } else {
-        s->in_band = 0; /* NaN is outside, too */
-    }
-    uint8_t done = cart_monitor_cart_done(ctx)[0];
-    cart_monitor_settled(ctx)[0] =
-        done && s->in_band && ctx->time_s - s->t_in + 1e-9 >= window;
+    onk_move_sample(m, ctx->time_s, cart_monitor_x_err(ctx), cart_monitor_x_track_err(ctx), &tol);
+    cart_monitor_settled(ctx)[0] = onk_move_settled(m, cart_monitor_cart_done(ctx)[0], ctx->time_s, window);
     return ONK_OK;
 }
 
 int cart_monitor_off(onk_ctx *ctx)
 {
-    monitor_state *s = ctx->state;
-    end_move(ctx, s);
+    end_move(ctx, ctx->state);
     cart_monitor_settled(ctx)[0] = 0;
     return ONK_OK;
 }

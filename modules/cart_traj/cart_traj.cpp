@@ -5,7 +5,8 @@
  *        from kin: at the first job the fk task has not cycled yet, but q
  *        holds the robot's initial pose); the goal is the cartesian_point
  *        object; t0 = the On time.
- * Cycle  s = clamp((t - t0) / duration, 0, 1), b(s) = 10 s^3 - 15 s^4 + 6 s^5:
+ * Cycle  s = clamp((t - t0) / duration, 0, 1), b(s) = 10 s^3 - 15 s^4 + 6 s^5
+ *        (onk::smooth_step, shared with pose_traj):
  *        x_ref = start + (goal - start) b, xd_ref = (goal - start) b' / duration,
  *        x_goal = goal, cart_done = (s >= 1) (with 1e-9 s of slack, as
  *        joint_traj).
@@ -58,11 +59,9 @@ int cart_traj_on(onk_ctx *ctx)
 int cart_traj_cycle(onk_ctx *ctx)
 {
     State *s = static_cast<State *>(ctx->state);
-    double sn = (ctx->time_s - s->t0 + CART_TRAJ_TIME_SLACK) / s->duration;
-    sn = sn < 0 ? 0 : sn > 1 ? 1 : sn;
-    double s2 = sn * sn, s3 = s2 * sn;
-    double b = s3 * (10.0 + sn * (-15.0 + 6.0 * sn));
-    double db = s2 * (30.0 + sn * (-60.0 + 30.0 * sn)) / s->duration;
+    double sn = (ctx->time_s - s->t0 + CART_TRAJ_TIME_SLACK) / s->duration, db;
+    double b = onk::smooth_step(sn, &db);
+    db /= s->duration;
     double *x = cart_traj_x_ref(ctx), *xd = cart_traj_xd_ref(ctx);
     double *g = cart_traj_x_goal(ctx);
     for (int i = 0; i < 3; i++) {
