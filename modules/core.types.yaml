@@ -15,6 +15,15 @@ types:
     element: double
     shape: 3
     unit: m
+  - name: cartesian_pose
+    summary: >-
+      A pose of the tool frame in the world frame, [x, y, z, roll, pitch, yaw]: the position
+      (m), then the orientation as URDF's fixed-axis roll-pitch-yaw (rad), R = Rz(yaw) Ry(pitch)
+      Rx(roll): roll about the world x axis, then pitch about y, then yaw about z. One unit per
+      type: the unit below names both.
+    element: double
+    shape: 6
+    unit: m, rad
   - name: duration
     summary: A length of time.
     element: double
