@@ -101,15 +101,46 @@ struct Robot {
     }
 };
 
-/* Put NDOF, NKIN and kin on a fake task's ports (lengths as the runtime resolves them). */
-static inline void put_kin(fake *f, int p_ndof, int p_nkin, int p_kin, const Robot &r)
+/* Put NDOF, NKIN and the table kin[len] on a fake task's ports (lengths as the runtime resolves them). */
+static inline void put_kin(fake *f, int p_ndof, int p_nkin, int p_kin, const double *kin, uint32_t len)
 {
     f->plen[p_ndof] = f->plen[p_nkin] = 1;
-    I32(f, p_ndof)[0] = r.n;
-    I32(f, p_nkin)[0] = (int32_t)r.len;
-    f->plen[p_kin] = r.len;
-    for (uint32_t i = 0; i < r.len; i++) P(f, p_kin)[i] = r.kin[i];
+    I32(f, p_ndof)[0] = (int32_t)kin[1];
+    I32(f, p_nkin)[0] = (int32_t)len;
+    f->plen[p_kin] = len;
+    for (uint32_t i = 0; i < len; i++) P(f, p_kin)[i] = kin[i];
 }
+static inline void put_kin(fake *f, int p_ndof, int p_nkin, int p_kin, const Robot &r)
+{
+    put_kin(f, p_ndof, p_nkin, p_kin, r.kin.data(), r.len);
+}
+
+/* A kinematic table alone (no MuJoCo reference), from a URDF cut at a tip
+ * link as robot_mujoco's `tip` cuts it. */
+struct KinTable {
+    std::vector<double> kin;
+    uint32_t len = 0;
+    int n = 0;
+    double lower(int j) const { return kin[ONK_KIN_JOINT(j) + ONK_KJ_LOWER]; }
+    double upper(int j) const { return kin[ONK_KIN_JOINT(j) + ONK_KJ_UPPER]; }
+};
+static inline KinTable kin_at_tip(const char *urdf, const char *tip)
+{
+    KinTable t;
+    t.kin.assign(ONK_KIN_CAPACITY, 0.0);
+    char err[1000] = "";
+    int held = 0;
+    if (onk_kin_from_urdf_tip(urdf, tip, t.kin.data(), ONK_KIN_CAPACITY, &t.len, nullptr, 0, &held, err,
+                              sizeof err) != 0) {
+        printf("cannot parse %s at tip %s: %s\n", urdf, tip, err);
+        exit(2);
+    }
+    t.n = (int)t.kin[1];
+    return t;
+}
+/* The Panda cut at its tool frame between the fingers, as reach_pose_panda.app.yaml does. */
+#define PANDA ONK_TEST_ROOT "/examples/robots/panda/panda.urdf"
+#define PANDA_TCP "fer_hand_tcp"
 
 /* |a - b| <= rel * max(|b|, floor): relative, with an absolute floor near zero. */
 static inline bool close_rel(double a, double b, double rel, double floor)

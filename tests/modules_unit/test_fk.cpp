@@ -6,8 +6,6 @@
 #include "robot_ref.h"
 #include "onika_kin_math.h"
 
-#include <string>
-
 #include "fk.ports.h"
 
 static fake *make(const Robot &r)
@@ -123,21 +121,12 @@ static void test_robot(const char *urdf, int configs)
  * reach_pose_panda.app.yaml does): J and J_w against finite differences. */
 static void test_panda(int configs)
 {
-    const std::string urdf = std::string(ONK_TEST_ROOT) + "/examples/robots/panda/panda.urdf";
-    std::vector<double> kin(ONK_KIN_CAPACITY);
-    uint32_t len = 0;
-    char err[1000] = "";
-    int held = 0;
-    CHECK(onk_kin_from_urdf_tip(urdf.c_str(), "fer_hand_tcp", kin.data(), ONK_KIN_CAPACITY, &len, nullptr, 0, &held,
-                                err, sizeof err) == 0);
-    const int n = (int)kin[1];
+    const KinTable t = kin_at_tip(PANDA, PANDA_TCP);
+    const int n = t.n;
     CHECK(n == 7);
     fake *f = fake_new(fk_N_PORTS, fk_N_MODS, (uint32_t)n, 0.002);
-    f->plen[fk_PORT_NDOF] = f->plen[fk_PORT_NKIN] = f->plen[fk_PORT_NJAC] = 1;
-    I32(f, fk_PORT_NDOF)[0] = n;
-    I32(f, fk_PORT_NKIN)[0] = (int32_t)len;
-    f->plen[fk_PORT_kin] = len;
-    for (uint32_t i = 0; i < len; i++) P(f, fk_PORT_kin)[i] = kin[i];
+    put_kin(f, fk_PORT_NDOF, fk_PORT_NKIN, fk_PORT_kin, t.kin.data(), t.len);
+    f->plen[fk_PORT_NJAC] = 1;
     f->plen[fk_PORT_x_ee] = 3;
     f->plen[fk_PORT_R_ee] = 9;
     f->plen[fk_PORT_J] = f->plen[fk_PORT_J_w] = (uint32_t)(3 * n);
@@ -147,7 +136,7 @@ static void test_panda(int configs)
     for (int c = 0; c < configs; c++) {
         double q[ONK_KIN_MAX_JOINTS];
         for (int j = 0; j < n; j++) {
-            std::uniform_real_distribution<double> u(kin[ONK_KIN_JOINT(j) + ONK_KJ_LOWER], kin[ONK_KIN_JOINT(j) + ONK_KJ_UPPER]);
+            std::uniform_real_distribution<double> u(t.lower(j), t.upper(j));
             q[j] = u(rng);
         }
         fd_check(f, q, n, &worst_fd, &worst_wfd, &worst_ortho);

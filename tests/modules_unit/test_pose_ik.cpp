@@ -8,8 +8,6 @@
 #include "robot_ref.h"
 #include "onika_kin_math.h"
 
-#include <string>
-
 #include "pose_ik.defaults.h"
 #include "pose_ik.ports.h"
 
@@ -18,11 +16,7 @@ static fake *make(const double *kin, uint32_t len, const double *lo, const doubl
 {
     int n = (int)kin[1];
     fake *f = fake_new(pose_ik_N_PORTS, pose_ik_N_MODS, (uint32_t)n, 0.002);
-    f->plen[pose_ik_PORT_NDOF] = f->plen[pose_ik_PORT_NKIN] = 1;
-    I32(f, pose_ik_PORT_NDOF)[0] = n;
-    I32(f, pose_ik_PORT_NKIN)[0] = (int32_t)len;
-    f->plen[pose_ik_PORT_kin] = len;
-    for (uint32_t i = 0; i < len; i++) P(f, pose_ik_PORT_kin)[i] = kin[i];
+    put_kin(f, pose_ik_PORT_NDOF, pose_ik_PORT_NKIN, pose_ik_PORT_kin, kin, len);
     f->plen[pose_ik_PORT_x_ref] = f->plen[pose_ik_PORT_xd_ref] = f->plen[pose_ik_PORT_w_ref] = 3;
     f->plen[pose_ik_PORT_R_ref] = 9;
     for (int j = 0; j < n; j++) {
@@ -179,20 +173,16 @@ static void test_converges_arm6(void)
 
 static void test_panda(void)
 {
-    const std::string urdf = std::string(ONK_TEST_ROOT) + "/examples/robots/panda/panda.urdf";
-    std::vector<double> kin(ONK_KIN_CAPACITY);
-    uint32_t len = 0;
-    char err[1000] = "";
-    int held = 0;
-    CHECK(onk_kin_from_urdf_tip(urdf.c_str(), "fer_hand_tcp", kin.data(), ONK_KIN_CAPACITY, &len, nullptr, 0, &held,
-                                err, sizeof err) == 0);
-    const int n = (int)kin[1];
+    const KinTable t = kin_at_tip(PANDA, PANDA_TCP);
+    const int n = t.n;
     CHECK(n == 7);
+    const double *kin = t.kin.data();
+    const uint32_t len = t.len;
     double lo[7], hi[7];
-    for (int j = 0; j < n; j++) lo[j] = kin[ONK_KIN_JOINT(j) + ONK_KJ_LOWER], hi[j] = kin[ONK_KIN_JOINT(j) + ONK_KJ_UPPER];
+    for (int j = 0; j < n; j++) lo[j] = t.lower(j), hi[j] = t.upper(j);
     const double ready[7] = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
     const double qs[7] = {0.5, -0.3, -0.3, -2.2, 0.4, 1.9, -0.3};
-    Result res = converge(kin.data(), len, lo, hi, ready, qs, -1);
+    Result res = converge(kin, len, lo, hi, ready, qs, -1);
     printf("  panda: IK from the ready pose: %.2e m, %.2e rad after %.3f s\n", res.pos, res.rot, res.steps * 0.002);
     CHECK(res.pos < 1e-7 && res.rot < 1e-7);
     CHECK(res.worst_out <= 1e-12);
@@ -201,9 +191,10 @@ static void test_panda(void)
      * the pose with the others */
     hi[0] = 0.3;
     const double qs2[7] = {0.2, -0.3, 0.3, -2.2, 0.4, 1.9, 0.2};
-    Result unconstrained = converge(kin.data(), len, lo, (const double[]){2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973},
-                                    ready, qs2, 0);
-    res = converge(kin.data(), len, lo, hi, ready, qs2, 0);
+    double hi_urdf[7];
+    for (int j = 0; j < n; j++) hi_urdf[j] = t.upper(j);
+    Result unconstrained = converge(kin, len, lo, hi_urdf, ready, qs2, 0);
+    res = converge(kin, len, lo, hi, ready, qs2, 0);
     printf("  panda, joint 1 limited to 0.3 rad: %.2e m, %.2e rad after %.3f s; joint 1 went up to %.6f (%.3f "
            "without the limit); furthest past a guarded limit %.1e\n", res.pos, res.rot, res.steps * 0.002,
            res.touched, unconstrained.touched, res.worst_out > 0 ? res.worst_out : 0.0);

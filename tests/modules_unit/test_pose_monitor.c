@@ -7,32 +7,9 @@
 #include "fake_ctx.h"
 #include "pose_monitor.ports.h"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include "capture_stdout.h"
 
 #define TICK_NS 2000000ull
-
-/* The module prints its figures on stdout: capture them in a file. */
-static int saved_fd = -1;
-static void capture_start(void)
-{
-    fflush(stdout);
-    saved_fd = dup(1);
-    int fd = open("monitor_stdout.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(fd, 1);
-    close(fd);
-}
-static void capture_end(char *buf, size_t cap)
-{
-    fflush(stdout);
-    dup2(saved_fd, 1);
-    close(saved_fd);
-    FILE *in = fopen("monitor_stdout.txt", "r");
-    size_t n = in ? fread(buf, 1, cap - 1, in) : 0;
-    if (in) fclose(in);
-    buf[n] = 0;
-    fputs(buf, stdout);
-}
 
 typedef struct {
     double goal[6], settle, final_err, rms, final_rot, rms_rot;
