@@ -7,9 +7,9 @@ summary: >-
 timing: periodic
 frequency: 500
 ports:
-  - {var: x_goal, type: double, shape: 3, mode: in-var, unit: m}
-  - {var: x_ref, type: double, shape: 3, mode: in-var, unit: m}
-  - {var: x_ee, type: double, shape: 3, mode: in-var, unit: m}
+  - {var: x_goal, type: double, shape: 3, mode: in-var, unit: m, summary: "The goal point (m)."}
+  - {var: x_ref, type: double, shape: 3, mode: in-var, unit: m, summary: "Reference tool point (m)."}
+  - {var: x_ee, type: double, shape: 3, mode: in-var, unit: m, summary: "Measured tool point (m)."}
   - {var: x_err, type: double, mode: out-var, unit: m, summary: "|x_goal - x_ee| (m)."}
   - {var: x_track_err, type: double, mode: out-var, unit: m, summary: "|x_ref - x_ee| (m)."}
 build:

@@ -8,7 +8,7 @@ summary: >-
 timing: periodic
 frequency: 500
 ports:
-  - {var: x_goal, type: double, shape: 3, mode: in-var, unit: m}
+  - {var: x_goal, type: double, shape: 3, mode: in-var, unit: m, summary: "The goal point; a change starts a new move (m)."}
   - {var: x_err, type: double, mode: in-var, unit: m, summary: Distance to the goal (m).}
   - {var: x_track_err, type: double, mode: in-var, unit: m, summary: Distance to the reference (m).}
   - {var: cart_done, type: bool, mode: in-var, summary: The move's time has elapsed.}

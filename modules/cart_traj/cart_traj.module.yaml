@@ -7,8 +7,8 @@ summary: >-
 timing: periodic
 frequency: 500
 ports:
-  - {var: NDOF, type: int32, mode: in-const}
-  - {var: NKIN, type: int32, mode: in-const}
+  - {var: NDOF, type: int32, mode: in-const, summary: "Number of driven joints (from the robot interface)."}
+  - {var: NKIN, type: int32, mode: in-const, summary: "Elements of kin."}
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: in-const, summary: The robot's parameters; the start point is computed from q with them.}
   - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad, summary: Measured position; the move starts from its tool point.}
   - {var: x_ref, type: double, shape: 3, mode: out-var, unit: m, summary: Reference tool point (m).}

@@ -7,14 +7,14 @@ summary: >-
 timing: periodic
 frequency: 500
 ports:
-  - {var: NDOF, type: int32, mode: in-const}
-  - {var: NKIN, type: int32, mode: in-const}
+  - {var: NDOF, type: int32, mode: in-const, summary: "Number of driven joints (from the robot interface)."}
+  - {var: NKIN, type: int32, mode: in-const, summary: "Elements of kin."}
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: in-const, summary: The robot's parameters (modules/common/onika_kin.h).}
-  - {var: q_min, type: double, shape: NDOF, mode: in-const, unit: rad}
-  - {var: q_max, type: double, shape: NDOF, mode: in-const, unit: rad}
+  - {var: q_min, type: double, shape: NDOF, mode: in-const, unit: rad, summary: "Lower joint limits (rad, or m for a prismatic joint)."}
+  - {var: q_max, type: double, shape: NDOF, mode: in-const, unit: rad, summary: "Upper joint limits (rad, or m for a prismatic joint)."}
   - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad, summary: Measured position; the joint references start from it.}
-  - {var: x_ref, type: double, shape: 3, mode: in-var, unit: m}
-  - {var: xd_ref, type: double, shape: 3, mode: in-var, unit: m/s}
+  - {var: x_ref, type: double, shape: 3, mode: in-var, unit: m, summary: "Reference tool point (m)."}
+  - {var: xd_ref, type: double, shape: 3, mode: in-var, unit: m/s, summary: "Reference tool velocity (m/s): the feed-forward."}
   - {var: q_ref, type: double, shape: NDOF, mode: out-var, unit: rad, summary: Joint reference (rad).}
   - {var: qd_ref, type: double, shape: NDOF, mode: out-var, unit: rad/s, summary: Joint reference velocity (rad/s).}
   - {var: qdd_ref, type: double, shape: NDOF, mode: out-var, unit: rad/s^2, summary: "Joint reference acceleration (rad/s^2): the difference of successive qd_ref."}

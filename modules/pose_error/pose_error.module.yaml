@@ -8,9 +8,9 @@ summary: >-
 timing: periodic
 frequency: 500
 ports:
-  - {var: R_goal, type: double, shape: 9, mode: in-var, summary: "Goal orientation, a rotation matrix, row-major (unitless)."}
-  - {var: R_ref, type: double, shape: 9, mode: in-var, summary: "Reference orientation, a rotation matrix, row-major (unitless)."}
-  - {var: R_ee, type: double, shape: 9, mode: in-var, summary: "Measured orientation of the tool frame (fk), a rotation matrix, row-major (unitless)."}
+  - {var: R_goal, type: double, shape: 9, mode: in-var, unit: "1", summary: "Goal orientation, a rotation matrix, row-major (unitless)."}
+  - {var: R_ref, type: double, shape: 9, mode: in-var, unit: "1", summary: "Reference orientation, a rotation matrix, row-major (unitless)."}
+  - {var: R_ee, type: double, shape: 9, mode: in-var, unit: "1", summary: "Measured orientation of the tool frame (fk), a rotation matrix, row-major (unitless)."}
   - {var: r_err, type: double, mode: out-var, unit: rad, summary: "Angle of R_goal R_ee^T, in [0, pi] (rad)."}
   - {var: r_track_err, type: double, mode: out-var, unit: rad, summary: "Angle of R_ref R_ee^T, in [0, pi] (rad)."}
 build:

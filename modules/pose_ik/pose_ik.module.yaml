@@ -10,15 +10,15 @@ summary: >-
 timing: periodic
 frequency: 500
 ports:
-  - {var: NDOF, type: int32, mode: in-const}
-  - {var: NKIN, type: int32, mode: in-const}
+  - {var: NDOF, type: int32, mode: in-const, summary: "Number of driven joints (from the robot interface)."}
+  - {var: NKIN, type: int32, mode: in-const, summary: "Elements of kin."}
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: in-const, summary: The robot's parameters (modules/common/onika_kin.h).}
-  - {var: q_min, type: double, shape: NDOF, mode: in-const, unit: rad}
-  - {var: q_max, type: double, shape: NDOF, mode: in-const, unit: rad}
+  - {var: q_min, type: double, shape: NDOF, mode: in-const, unit: rad, summary: "Lower joint limits (rad, or m for a prismatic joint)."}
+  - {var: q_max, type: double, shape: NDOF, mode: in-const, unit: rad, summary: "Upper joint limits (rad, or m for a prismatic joint)."}
   - {var: q, type: double, shape: NDOF, mode: in-var, unit: rad, summary: Measured position; the joint references start from it.}
   - {var: x_ref, type: double, shape: 3, mode: in-var, unit: m, summary: Reference tool point (m).}
   - {var: xd_ref, type: double, shape: 3, mode: in-var, unit: m/s, summary: Reference tool velocity (m/s).}
-  - {var: R_ref, type: double, shape: 9, mode: in-var, summary: "Reference orientation of the tool frame, a rotation matrix, row-major (unitless)."}
+  - {var: R_ref, type: double, shape: 9, mode: in-var, unit: "1", summary: "Reference orientation of the tool frame, a rotation matrix, row-major (unitless)."}
   - {var: w_ref, type: double, shape: 3, mode: in-var, unit: rad/s, summary: "Reference angular velocity of the tool frame, world frame (rad/s)."}
   - {var: q_ref, type: double, shape: NDOF, mode: out-var, unit: rad, summary: Joint reference (rad).}
   - {var: qd_ref, type: double, shape: NDOF, mode: out-var, unit: rad/s, summary: Joint reference velocity (rad/s).}

@@ -10,7 +10,7 @@ timing: periodic
 frequency: 500
 ports:
   - {var: x_goal, type: double, shape: 3, mode: in-var, unit: m, summary: The goal point (m).}
-  - {var: R_goal, type: double, shape: 9, mode: in-var, summary: "The goal orientation, a rotation matrix, row-major (unitless)."}
+  - {var: R_goal, type: double, shape: 9, mode: in-var, unit: "1", summary: "The goal orientation, a rotation matrix, row-major (unitless)."}
   - {var: x_err, type: double, mode: in-var, unit: m, summary: Distance to the goal point (m).}
   - {var: x_track_err, type: double, mode: in-var, unit: m, summary: Distance to the reference point (m).}
   - {var: r_err, type: double, mode: in-var, unit: rad, summary: Rotation angle to the goal orientation (rad).}
