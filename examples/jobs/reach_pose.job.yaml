@@ -20,12 +20,14 @@
 #   err -> x_err, x_track_err ; rot_err -> r_err, r_track_err
 #   quality -> settled, and the printed figures ; watch: a bad run fails the job
 #
-# ct's gains are omega 50 rad/s (kp 2500, kd 100, zeta 1), not reach's 400 and
-# 40: the Panda's URDF gives every joint a dry friction of 0.2 N*m (MuJoCo's
-# frictionloss), which no module here compensates, and its wrist is light
-# (joint 7's inertia is about 0.004 kg*m^2); with kp 400 the friction holds
-# joint 7 about 0.1 rad (0.2 / (M kp)) behind its reference and watch fails
-# the job; with kp 2500 the orientation settles within 0.2 degree.
+# ct's gains are omega 80 rad/s (kp 6400, kd 160, zeta 1), not reach's 400
+# and 40: the Panda's URDF gives every joint a dry friction of 0.2 N*m
+# (MuJoCo's frictionloss), which no module here compensates, and its joint 7
+# turns only the hand (a few 1e-3 kg*m^2); with kp 400 the friction holds
+# joint 7 up to 0.2 / (M kp), about 0.1 rad, behind its reference and watch
+# fails the job; with kp 6400 the tracking error stays below 0.02 rad and
+# the orientation settles within 0.1 degree (arm6: the same within 0.001
+# degree).
 kind: job
 name: reach_pose
 summary: Move the tool frame to a pose (position and orientation) and settle there.
@@ -46,7 +48,7 @@ tasks:
     rename: {q_cmd: q_ik, qd_cmd: qd_ik}
   - task: ct
     module: computed_torque
-    set: {kp: 2500, kd: 100, gravity: false}   # omega 50 rad/s: see above
+    set: {kp: 6400, kd: 160, gravity: false}   # omega 80 rad/s: see above
     rename: {tau: tau_ct}
   - task: grav
     module: gravity_comp
