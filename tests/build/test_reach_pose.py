@@ -21,6 +21,9 @@ transitions):
     chatters (a sign flip between consecutive rows with both sides above 5%
     of the effort: tests/quality's and joint_supervisor's rule);
   - pose_monitor's printed figures agree with the log.
+Two more runs of the built programs: arm3 chosen instead is refused at
+start-up (a pose needs 6 joints), and the Panda at reach's gains fails the
+job through its supervisor, naming joint 7.
 """
 
 from __future__ import annotations
@@ -165,3 +168,19 @@ def test_a_robot_of_three_joints_is_refused_at_start_up(runs, tmp_path):
     out = p.stdout + p.stderr
     assert p.returncode == 4, out
     assert "task ik: init failed: the robot has 3 joints: a pose (position and orientation) needs at least 6" in out
+
+
+def test_reachs_gains_fail_the_panda_on_its_wrist(runs, tmp_path):
+    """The job's supervisor (joint_supervisor) makes a bad run a failure: at
+    reach's gains (kp 400, kd 40) the Panda's joint friction holds its light
+    joint 7 behind the reference, and the job fails naming the joint and the
+    symptom instead of ending in a timeout or a wrong pose."""
+    r, log = runs["panda"]
+    assert r.returncode == 0, r.stdout + r.stderr
+    exe = log.parent / "panda" / "reach_pose_panda"
+    p = subprocess.run([str(exe), "--set", "ct.kp=400", "--set", "ct.kd=40"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=120)
+    out = p.stdout + p.stderr
+    assert p.returncode == 1, out
+    assert re.search(r"job reach_pose failed: task watch: joint 6 \(fer_joint7\): tracking error \S+ rad exceeds "
+                     r"err_max 0\.05 rad", out), out
