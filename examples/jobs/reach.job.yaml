@@ -4,7 +4,8 @@
 # Shared by every robot: an application chooses the robot with
 #   subsystems: [{name: arm, set: {robot.model: ROBOT.urdf}, ...}]
 # (see reach_arm3.app.yaml and reach_arm6.app.yaml), and nothing here
-# depends on the number of joints.
+# depends on the number of joints.  For a pose goal (position and
+# orientation, a cartesian_pose) see reach_pose.job.yaml.
 #
 #   robot -> q, qd, kin ; fk -> x_ee ; traj -> x_ref, xd_ref, x_goal
 #   ik (damped least squares) -> q_ik, qd_ik, qdd_ref
