@@ -39,7 +39,7 @@ bench: setup
 	$(MAKE) -C runtime
 	$(VENV)/bin/python tests/bench/bench.py
 
-## quality: the example jobs (the tour and reach) on arm3, arm6 and the Panda, one table of figures against
+## quality: the example jobs (the tour, reach, reach_pose) on arm3, arm6 and the Panda, one table of figures against
 ##          their bounds from the run logs (tests/quality/quality.py; the suite asserts the bounds)
 quality: setup
 	$(VENV)/bin/python tests/quality/quality.py

@@ -15,19 +15,10 @@
 #   robot -> q, qd, kin ; fk -> x_ee, R_ee ; traj -> x_ref, xd_ref, R_ref, w_ref, x_goal, R_goal
 #   ik (6-D damped least squares) -> q_ik, qd_ik, qdd_ref
 #   limits (joint-limit guard) -> q_ref, qd_ref
-#   ct (computed torque, without gravity) -> tau_ct ; grav -> tau_g
-#   sum -> tau_cmd ; torque (torque-limit guard) -> tau -> robot
+#   ctl (joint_ctpd: model-based PD with gravity and friction, the same
+#        settings on every robot) -> tau_cmd ; torque (torque-limit guard) -> tau -> robot
 #   err -> x_err, x_track_err ; rot_err -> r_err, r_track_err
 #   quality -> settled, and the printed figures ; watch: a bad run fails the job
-#
-# ct's gains are omega 80 rad/s (kp 6400, kd 160, zeta 1), not reach's 400
-# and 40: the Panda's URDF gives every joint a dry friction of 0.2 N*m
-# (MuJoCo's frictionloss), which no module here compensates, and its joint 7
-# turns only the hand (a few 1e-3 kg*m^2); with kp 400 the friction holds
-# joint 7 up to 0.2 / (M kp), about 0.1 rad, behind its reference and watch
-# fails the job; with kp 6400 the tracking error stays below 0.02 rad and
-# the orientation settles within 0.1 degree (arm6: the same within 0.001
-# degree).
 kind: job
 name: reach_pose
 summary: Move the tool frame to a pose (position and orientation) and settle there.
@@ -46,15 +37,9 @@ tasks:
   - task: limits
     module: joint_limit_guard
     rename: {q_cmd: q_ik, qd_cmd: qd_ik}
-  - task: ct
-    module: computed_torque
-    set: {kp: 6400, kd: 160, gravity: false}   # omega 80 rad/s: see above
-    rename: {tau: tau_ct}
-  - task: grav
-    module: gravity_comp
-  - task: sum
-    module: torque_sum
-    rename: {tau_a: tau_ct, tau_b: tau_g, tau: tau_cmd}
+  - task: ctl
+    module: joint_ctpd          # model-based PD: the same settings on every robot
+    rename: {tau: tau_cmd}
   - task: torque
     module: torque_limit_guard
   - task: err

@@ -22,8 +22,8 @@ transitions):
     of the effort: tests/quality's and joint_supervisor's rule);
   - pose_monitor's printed figures agree with the log.
 Two more runs of the built programs: arm3 chosen instead is refused at
-start-up (a pose needs 6 joints), and the Panda at reach's gains fails the
-job through its supervisor, naming joint 7.
+start-up (a pose needs 6 joints), and the Panda without joint_ctpd's friction
+compensation fails the job through its supervisor, naming joint 7.
 """
 
 from __future__ import annotations
@@ -170,15 +170,16 @@ def test_a_robot_of_three_joints_is_refused_at_start_up(runs, tmp_path):
     assert "task ik: init failed: the robot has 3 joints: a pose (position and orientation) needs at least 6" in out
 
 
-def test_reachs_gains_fail_the_panda_on_its_wrist(runs, tmp_path):
-    """The job's supervisor (joint_supervisor) makes a bad run a failure: at
-    reach's gains (kp 400, kd 40) the Panda's joint friction holds its light
-    joint 7 behind the reference, and the job fails naming the joint and the
-    symptom instead of ending in a timeout or a wrong pose."""
+def test_without_friction_compensation_the_panda_fails_on_its_wrist(runs, tmp_path):
+    """The job's supervisor (joint_supervisor) makes a bad run a failure:
+    without joint_ctpd's compensation (friction_band 0) the Panda's joint
+    friction (0.2 N*m, MuJoCo's frictionloss) holds its light joint 7 behind
+    the reference, and the job fails naming the joint and the symptom
+    instead of ending in a timeout or a wrong pose."""
     r, log = runs["panda"]
     assert r.returncode == 0, r.stdout + r.stderr
     exe = log.parent / "panda" / "reach_pose_panda"
-    p = subprocess.run([str(exe), "--set", "ct.kp=400", "--set", "ct.kd=40"], cwd=tmp_path, capture_output=True,
+    p = subprocess.run([str(exe), "--set", "ctl.friction_band=0"], cwd=tmp_path, capture_output=True,
                        text=True, timeout=120)
     out = p.stdout + p.stderr
     assert p.returncode == 1, out

@@ -8,6 +8,8 @@ example robot:
   - the tour (move_to, hold, home: joint space): tour.app.yaml on arm3,
     tour_arm6.app.yaml on arm6, tour_panda.app.yaml on the Panda;
   - reach (Cartesian points): reach_arm3, reach_arm6, reach_panda.app.yaml;
+  - reach_pose (position and orientation, 6 joints or more):
+    reach_pose_arm6, reach_pose_panda.app.yaml;
 the same job files on every robot, only the robot's set: block (and the
 joint goals' length) differing.  It prints one table: a row per job run,
 with its figures against their bounds.  Given run logs, it judges those
@@ -22,6 +24,8 @@ x_track_err (|x_ref - x_ee|).  limit_j is the URDF effort (kin):
            the trajectory or the held pose, against the measured position),
            bound FINAL_MAX (1e-3 rad); Cartesian: x_err at the job's last
            row, bound CART_MAX (1e-3 m)
+  orient.  a pose goal's r_err (pose_error: the angle of R_goal R_ee^T) at
+           the job's last row, in degrees; bound ROT_MAX (0.5 degree)
   settle   time from the job's start after which the error stays below the
            final bound to the job's end (0: never above); no bound, a figure
   rms      RMS of e (joint) or of x_track_err (Cartesian) over the job's
@@ -53,6 +57,7 @@ from onika.plot import KIN_EFFORT, KIN_HEAD, KIN_JREC, load_run  # noqa: E402
 
 FINAL_MAX = 1e-3       # rad
 CART_MAX = 1e-3        # m
+ROT_MAX = 0.5          # degrees
 SAT_MAX = 0.05         # share of a job's rows
 SAT_TOLERANCE = 1e-3   # |tau| >= (1 - SAT_TOLERANCE) limit is "at the limit"
 CHATTER_FLOOR = 0.05   # share of the limit: both sides of a flip above it
@@ -61,7 +66,9 @@ ROBOTS = ("arm3", "arm6", "panda")
 # (robot, application): the tour and reach on each robot
 APPS = {("arm3", "tour"): APPS_DIR / "tour.app.yaml", ("arm6", "tour"): APPS_DIR / "tour_arm6.app.yaml",
         ("panda", "tour"): APPS_DIR / "tour_panda.app.yaml",
-        **{(r, "reach"): APPS_DIR / f"reach_{r}.app.yaml" for r in ROBOTS}}
+        **{(r, "reach"): APPS_DIR / f"reach_{r}.app.yaml" for r in ROBOTS},
+        # pose goals need 6 joints: not arm3
+        **{(r, "reach_pose"): APPS_DIR / f"reach_pose_{r}.app.yaml" for r in ("arm6", "panda")}}
 
 
 @dataclass
@@ -80,12 +87,15 @@ class Row:
     sat_joint: str
     chatter: int
     chatter_joint: str
+    rot: float = math.nan   # a pose goal's final orientation error (degrees); nan: not a pose job
 
     def misses(self) -> list[str]:
         out = []
         bound = FINAL_MAX if self.unit == "rad" else CART_MAX
         if not self.final <= bound:
             out.append(f"final error {self.final:.3g} {self.unit} > {bound:g}")
+        if not math.isnan(self.rot) and not self.rot <= ROT_MAX:
+            out.append(f"final orientation error {self.rot:.3g} deg > {ROT_MAX:g}")
         if not self.sat <= SAT_MAX:
             out.append(f"{self.sat_joint} saturated on {100 * self.sat:.1f}% > {100 * SAT_MAX:g}% of the job")
         if self.chatter:
@@ -108,6 +118,9 @@ def judge(csv_path, robot: str | None = None) -> list[Row]:
     cart = any(c.variable == "x_err" for c in run.columns.values())
     if cart:
         x_err, x_track = col("x_err", None).values, col("x_track_err", None).values
+    pose = any(c.variable == "r_err" for c in run.columns.values())
+    if pose:
+        r_err = col("r_err", None).values
     tau = [col("tau", j) for j in range(n)]
     names = [c.element_name or str(j) for j, c in enumerate(q)]
     limit = [float(kin[KIN_HEAD + KIN_JREC * j + KIN_EFFORT]) or math.inf for j in range(n)]
@@ -142,7 +155,8 @@ def judge(csv_path, robot: str | None = None) -> list[Row]:
             flips.append(sum(1 for u, v in zip(x, x[1:]) if u * v < 0 and abs(u) > fl and abs(v) > fl))
         jp, js, jc = (max(range(n), key=f.__getitem__) for f in (peak, sat, flips))
         rows.append(Row(robot, job, "m" if cart else "rad", run.time[a], run.time[b - 1], err[-1], settle,
-                        math.sqrt(sum(sq) / len(sq)), peak[jp], names[jp], sat[js], names[js], sum(flips), names[jc]))
+                        math.sqrt(sum(sq) / len(sq)), peak[jp], names[jp], sat[js], names[js], sum(flips), names[jc],
+                        math.degrees(r_err[b - 1]) if pose else math.nan))
     return rows
 
 
@@ -159,14 +173,16 @@ def run_app(robot: str, app: str, out: Path) -> Path:
 
 
 def table(rows: list[Row]) -> str:
-    head = (f"{'robot':<6} {'job':<8} {'t (s)':>11}  {'final':>12} {'settle (s)':>10} {'rms':>11} "
+    w = max([6] + [len(r.robot) for r in rows])
+    head = (f"{'robot':<{w}} {'job':<10} {'t (s)':>11}  {'final':>12} {'orient.':>8} {'settle (s)':>10} {'rms':>11} "
             f"{'peak |tau|/effort':>24}  {'saturated':>9}  {'chatter':>7}  verdict")
-    bound = (f"{'':<6} {'bound':<8} {'':>11}  {'<= 1e-3':>12} {'':>10} {'':>11} {'':>24}  {'<= 5%':>9}  "
+    bound = (f"{'':<{w}} {'bound':<10} {'':>11}  {'<= 1e-3':>12} {'<= 0.5°':>8} {'':>10} {'':>11} {'':>24}  {'<= 5%':>9}  "
              f"{'0':>7}")
     lines = [head, bound, "-" * len(head)]
     for r in rows:
         m = r.misses()
-        lines.append(f"{r.robot:<6} {r.job:<8} {r.t0:5.2f}-{r.t1:5.2f}  {r.final:8.2e} {r.unit:<3} {r.settle:10.3f} "
+        rot = "" if math.isnan(r.rot) else f"{r.rot:.4f}°"
+        lines.append(f"{r.robot:<{w}} {r.job:<10} {r.t0:5.2f}-{r.t1:5.2f}  {r.final:8.2e} {r.unit:<3} {rot:>8} {r.settle:10.3f} "
                      f"{r.rms:7.2e} {r.unit:<3} {100 * r.peak:5.1f}% ({r.peak_joint:>14})  {100 * r.sat:8.1f}%  "
                      f"{r.chatter:7d}  {'PASS' if not m else 'MISS: ' + '; '.join(m)}")
     return "\n".join(lines)

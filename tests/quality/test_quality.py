@@ -5,7 +5,7 @@ judged from their run logs against the bounds of quality.py (final error
 (joint_pid with the gains tuned for arm3, on arm6) failing its job through
 joint_supervisor.
 
-Builds and runs seven real programs against MuJoCo (each about 5-8 s of
+Builds and runs nine real programs against MuJoCo (each about 5-8 s of
 simulated time, run as fast as possible).  The full table: make quality."""
 
 from __future__ import annotations
@@ -23,7 +23,8 @@ import quality  # noqa: E402
 from conftest import run_onika  # noqa: E402
 
 
-JOBS = {"tour": ["move_to", "hold", "move_to", "hold", "move_to", "home"], "reach": ["reach"] * 3}
+JOBS = {"tour": ["move_to", "hold", "move_to", "hold", "move_to", "home"], "reach": ["reach"] * 3,
+        "reach_pose": ["reach_pose"] * 3}
 
 
 @pytest.mark.parametrize("robot, app", sorted(quality.APPS))
@@ -31,9 +32,11 @@ def test_the_example_jobs_meet_the_bounds(robot, app, tmp_path):
     rows = quality.judge(quality.run_app(robot, app, tmp_path), robot)
     print(quality.table(rows))
     assert [r.job for r in rows] == JOBS[app]
-    assert {r.unit for r in rows} == {"m" if app == "reach" else "rad"}
+    assert {r.unit for r in rows} == {"rad" if app == "tour" else "m"}
     for r in rows:
-        assert r.final <= (quality.CART_MAX if app == "reach" else quality.FINAL_MAX), r
+        assert r.final <= (quality.FINAL_MAX if app == "tour" else quality.CART_MAX), r
+        if app == "reach_pose":
+            assert r.rot <= quality.ROT_MAX, r
         assert r.sat <= quality.SAT_MAX, r
         assert r.chatter == 0, r
         assert not r.misses()

@@ -323,7 +323,7 @@ static const onk_subsystem subsystems[] = {
 /* ---- the documents it was built from (paths relative to the application's folder) ---- */
 
 static const onk_source sources[] = {
-    { .path = "../../modules/core.types.yaml", .sha256 = "105fe2cdba605d48aa21db5d9394492c0b4d4e37cb641ef97dd0946a54a1472b" },
+    { .path = "../../modules/core.types.yaml", .sha256 = "58a86a792b2625144c714a48a3bf45138940a2bd87ee88cf703cc17182aee3d7" },
     { .path = "../../modules/joint_ctpd/joint_ctpd.module.yaml", .sha256 = "4fc0e279ce247584047a872748c553a3adb3af2d1f5b74792e9c5d4965eafb82" },
     { .path = "../../modules/joint_hold/joint_hold.module.yaml", .sha256 = "ecf495637a53bea0bb40f415f6ba446818e46024ee50d861741f38b0c6cb4418" },
     { .path = "../../modules/joint_home/joint_home.module.yaml", .sha256 = "67380c205ab7a3d39badfa12f5c1e0b5e70ca0a9d1dc110e190b8fa93d2c3a78" },
