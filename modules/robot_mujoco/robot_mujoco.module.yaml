@@ -12,10 +12,10 @@ ports:
   - {var: NDOF, type: int32, mode: out-const, from_model: joint_count, summary: "Number of actuated joints (a URDF's moving joints: known at check time)."}
   - {var: q_min, type: double, shape: NDOF, mode: out-const, unit: rad, summary: Lower joint limits (rad).}
   - {var: q_max, type: double, shape: NDOF, mode: out-const, unit: rad, summary: Upper joint limits (rad).}
-  - {var: q_home, type: double, shape: NDOF, mode: out-const, unit: rad, summary: "The start pose (rad, or m for a prismatic joint): q0, or the model's own initial pose; where a home job returns (joint_home)."}
   - {var: q, type: double, shape: NDOF, mode: out-both, unit: rad, summary: Measured joint positions (rad); the model's initial pose at Init.}
   - {var: qd, type: double, shape: NDOF, mode: out-var, unit: rad/s, summary: Measured joint velocities (rad/s).}
   - {var: tau, type: double, shape: NDOF, mode: in-var, unit: N*m, summary: Joint torques to apply (N*m).}
+  - {var: q_home, type: double, shape: NDOF, mode: out-const, unit: rad, summary: "The start pose (rad, or m for a prismatic joint): q0, or the model's own initial pose; where a home job returns (joint_home)."}
   - {var: NKIN, type: int32, mode: out-const, summary: Length of kin.}
   - {var: kin, type: double, shape: NKIN, capacity: 1024, mode: out-const, summary: "The robot's kinematic and dynamic parameters, from its URDF (layout: modules/common/onika_kin.h); no joints for an MJCF model."}
 modifiers:

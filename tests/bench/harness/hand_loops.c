@@ -46,6 +46,8 @@ _Static_assert((int)bench_plant_PORT_NDOF == (int)robot_mujoco_PORT_NDOF && (int
                (int)bench_plant_PORT_q_max == (int)robot_mujoco_PORT_q_max && (int)bench_plant_PORT_q == (int)robot_mujoco_PORT_q &&
                (int)bench_plant_PORT_qd == (int)robot_mujoco_PORT_qd && (int)bench_plant_PORT_tau == (int)robot_mujoco_PORT_tau,
                "bench_plant has robot_mujoco's first six ports");
+_Static_assert(robot_mujoco_PORT_q_home == 6 && robot_mujoco_PORT_NKIN == 7 && robot_mujoco_PORT_kin == 8 &&
+               robot_mujoco_N_PORTS == 9, "the robot's ports, as laid out below");
 
 extern uint64_t *bench_stamps, bench_n_stamps;
 
@@ -59,8 +61,8 @@ static inline uint64_t now_ns(void)
 /* One task: its context, port pointers, lengths and modifier slots. */
 typedef struct {
     onk_ctx ctx;
-    void *port[8];
-    uint32_t port_len[8];
+    void *port[9];
+    uint32_t port_len[9];
     const double *mod[8];
     uint32_t mod_len[8];
     const char *mod_str[8];
@@ -71,7 +73,7 @@ typedef struct {
 /* The global table (copies = 1) or the shared arrays (copies = 0). */
 static struct {
     int32_t NDOF, NKIN;
-    double q_min[CAP], q_max[CAP], q[CAP], qd[CAP], tau[CAP], q_ref[CAP], qd_ref[CAP], q_err;
+    double q_min[CAP], q_max[CAP], q[CAP], qd[CAP], tau[CAP], q_home[CAP], q_ref[CAP], qd_ref[CAP], q_err;
     uint8_t traj_done;
     double kin[KIN_CAP];
 } G;
@@ -161,10 +163,10 @@ int hand_move(const char *plant, int copies, uint64_t n, uint64_t *wall_ns)
 
     /* robot (plant) */
     {
-        uint32_t caps[8] = { 4, V, V, V, V, V, 4, KIN_CAP * 8 };
-        void *sh[8] = { &G.NDOF, G.q_min, G.q_max, G.q, G.qd, G.tau, &G.NKIN, G.kin };
-        layout(&P, copies, caps, sh, cheap ? 6 : 8);
-        uint32_t lens[8] = { 1, CAP, CAP, CAP, CAP, CAP, 1, KIN_CAP };
+        uint32_t caps[9] = { 4, V, V, V, V, V, V, 4, KIN_CAP * 8 };
+        void *sh[9] = { &G.NDOF, G.q_min, G.q_max, G.q, G.qd, G.tau, G.q_home, &G.NKIN, G.kin };
+        layout(&P, copies, caps, sh, cheap ? 6 : 9);
+        uint32_t lens[9] = { 1, CAP, CAP, CAP, CAP, CAP, CAP, 1, KIN_CAP };
         memcpy(P.port_len, lens, sizeof lens);
         if (cheap) {
             set_mod(&P, bench_plant_MOD_ndof, 1, 3);
@@ -184,8 +186,9 @@ int hand_move(const char *plant, int copies, uint64_t n, uint64_t *wall_ns)
             return 1;
         }
         int32_t nd = *(int32_t *)P.port[0];
+        if (!cheap) P.port_len[robot_mujoco_PORT_q_home] = (uint32_t)nd;
         for (int i = 1; i < 6; i++) P.port_len[i] = (uint32_t)nd;
-        if (!cheap) P.port_len[7] = (uint32_t)*(int32_t *)P.port[6];
+        if (!cheap) P.port_len[robot_mujoco_PORT_kin] = (uint32_t)*(int32_t *)P.port[robot_mujoco_PORT_NKIN];
         if (copies) { /* out-consts and out-both after Init */
             CP(&G.NDOF, P.port[0], 4); CP(G.q_min, P.port[1], 8u * nd); CP(G.q_max, P.port[2], 8u * nd);
             CP(G.q, P.port[3], 8u * nd);

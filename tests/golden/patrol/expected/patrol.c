@@ -72,10 +72,10 @@ static const onk_port task0_ports[] = {
     { 0, ONK_OUT_CONST }, /* NDOF */
     { 7, ONK_OUT_CONST }, /* q_min */
     { 6, ONK_OUT_CONST }, /* q_max */
-    { 5, ONK_OUT_CONST }, /* q_home */
     { 3, ONK_OUT_BOTH }, /* q */
     { 9, ONK_OUT_VAR }, /* qd */
     { 11, ONK_IN_VAR }, /* tau */
+    { 5, ONK_OUT_CONST }, /* q_home */
     { 1, ONK_OUT_CONST }, /* NKIN */
     { 2, ONK_OUT_CONST }, /* kin */
 };
@@ -330,7 +330,7 @@ static const onk_source sources[] = {
     { .path = "../../modules/joint_supervisor/joint_supervisor.module.yaml", .sha256 = "30552d544dd216a6629ed810bea6908b24c8ae7835a82d4c62dc7f1b5bcc95ca" },
     { .path = "../../modules/joint_traj/joint_traj.module.yaml", .sha256 = "5af6d4ef43c58732a0ddf5dd65a6c2a4aba4818628257411eb55b0ee29086b24" },
     { .path = "../../modules/logger/logger.module.yaml", .sha256 = "d097918bad74fed067637318a43465ca374dc541b999401b79b50b02a5701f39" },
-    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "cf4279167852036c9f5bce0868823ac3a3dd77415474c22ad9182ab8c5fa62d1" },
+    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "909107461c56cb3c7ecd52cc3e65ab873a993ccd217446a419be30a5ca0dd62a" },
     { .path = "../../modules/timer/timer.module.yaml", .sha256 = "cbdcdd6db4f4e324283e02fb519c40e8c3be9a2bf637ebd2bec5634a0a645150" },
     { .path = "../jobs/hold.job.yaml", .sha256 = "1362d21f426a7d8dc9f0e51f491b78d2bffeae0a7f7ead393c492c9dc118f27f" },
     { .path = "../jobs/home.job.yaml", .sha256 = "8c27d8e196aca1bb29780fe461bd77390d61e576f3e1aa54c2b2b5b62c78f794" },

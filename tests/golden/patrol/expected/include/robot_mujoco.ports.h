@@ -9,10 +9,10 @@ enum {
     robot_mujoco_PORT_NDOF = 0, /* out-const int32 scalar */
     robot_mujoco_PORT_q_min = 1, /* out-const double [NDOF] */
     robot_mujoco_PORT_q_max = 2, /* out-const double [NDOF] */
-    robot_mujoco_PORT_q_home = 3, /* out-const double [NDOF] */
-    robot_mujoco_PORT_q = 4, /* out-both double [NDOF] */
-    robot_mujoco_PORT_qd = 5, /* out-var double [NDOF] */
-    robot_mujoco_PORT_tau = 6, /* in-var double [NDOF] */
+    robot_mujoco_PORT_q = 3, /* out-both double [NDOF] */
+    robot_mujoco_PORT_qd = 4, /* out-var double [NDOF] */
+    robot_mujoco_PORT_tau = 5, /* in-var double [NDOF] */
+    robot_mujoco_PORT_q_home = 6, /* out-const double [NDOF] */
     robot_mujoco_PORT_NKIN = 7, /* out-const int32 scalar */
     robot_mujoco_PORT_kin = 8, /* out-const double [NKIN] */
     robot_mujoco_N_PORTS = 9
@@ -45,9 +45,6 @@ static inline uint32_t robot_mujoco_q_min_len(const onk_ctx *ctx) { return ctx->
 /* q_max: out-const double [NDOF] rad */
 static inline double *robot_mujoco_q_max(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q_max]; }
 static inline uint32_t robot_mujoco_q_max_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q_max]; }
-/* q_home: out-const double [NDOF] rad */
-static inline double *robot_mujoco_q_home(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q_home]; }
-static inline uint32_t robot_mujoco_q_home_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q_home]; }
 /* q: out-both double [NDOF] rad */
 static inline double *robot_mujoco_q(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q]; }
 static inline uint32_t robot_mujoco_q_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q]; }
@@ -57,6 +54,9 @@ static inline uint32_t robot_mujoco_qd_len(const onk_ctx *ctx) { return ctx->por
 /* tau: in-var double [NDOF] N*m */
 static inline const double *robot_mujoco_tau(const onk_ctx *ctx) { return (const double *)ctx->port[robot_mujoco_PORT_tau]; }
 static inline uint32_t robot_mujoco_tau_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_tau]; }
+/* q_home: out-const double [NDOF] rad */
+static inline double *robot_mujoco_q_home(onk_ctx *ctx) { return (double *)ctx->port[robot_mujoco_PORT_q_home]; }
+static inline uint32_t robot_mujoco_q_home_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_q_home]; }
 /* NKIN: out-const int32 scalar */
 static inline int32_t *robot_mujoco_NKIN(onk_ctx *ctx) { return (int32_t *)ctx->port[robot_mujoco_PORT_NKIN]; }
 static inline uint32_t robot_mujoco_NKIN_len(const onk_ctx *ctx) { return ctx->port_len[robot_mujoco_PORT_NKIN]; }
