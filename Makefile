@@ -9,7 +9,7 @@
 PYTHON       ?= python3
 VENV         := .venv
 ONIKA        := $(VENV)/bin/onika
-DEB_PACKAGES := gcc g++ make pkg-config valgrind libmujoco-dev libsimbody-dev liburdfdom-dev libeigen3-dev libjansson-dev libegl-dev libegl-mesa0 libgl1-mesa-dri zlib1g-dev ffmpeg graphviz fonts-dejavu-core chromium chromium-driver
+DEB_PACKAGES := gcc g++ make ninja-build pkg-config valgrind libmujoco-dev libsimbody-dev liburdfdom-dev libeigen3-dev libjansson-dev libegl-dev libegl-mesa0 libgl1-mesa-dri zlib1g-dev ffmpeg graphviz fonts-dejavu-core chromium chromium-driver
 APP          := examples/apps/tour.app.yaml
 SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

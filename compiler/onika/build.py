@@ -3,6 +3,15 @@ library and the runtime, into one standalone executable.
 
 This is the only stage besides the CLI that touches files or runs programs.
 
+The compiling is ninja's: the build writes DIR/build.ninja (and
+DIR/compile_commands.json, for editors) and runs ninja in DIR, which
+compiles only what changed (headers from the compiler's depfiles) and in
+parallel. A generated file is written only when its bytes change, so a
+rebuild after one modifier value changed recompiles the program's C file
+alone. Module sources compile through objcache.py, the object cache shared
+by every output folder. A compile that fails is still E084, naming the
+module; a link that fails because a routine is missing is E170.
+
 The output folder is onika's own: new, empty, or one that onika build made
 before, which holds its manifest (MANIFEST) listing every file it wrote
 there with the SHA-256 of its bytes. The build writes nothing else there,
@@ -16,14 +25,19 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import shlex
+import shutil
 import stat
 import subprocess
+import sys
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
 from . import __version__
+from .cnames import ROUTINES
 from .diagnostics import Reporter, short_path
 from .emit import module_header, program_c
 from .model import Module
@@ -31,9 +45,15 @@ from .plan import Plan
 from .rules.modules import locate_sources
 from .search import ONIKA_HOME, kind_of_file
 
+# Where Onika's own files are: every use of ONIKA_HOME in the build is here.
 RUNTIME = ONIKA_HOME / "runtime"
-C_FLAGS = ["-std=c11", "-Wall", "-Wextra", "-Werror", "-O2"]
-CXX_FLAGS = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-O2"]
+LIBRARY = ONIKA_HOME / "modules"          # Onika's own modules: always -Werror (E172)
+OBJCACHE = Path(__file__).resolve().parent / "objcache.py"   # run by build.ninja, as a script
+
+WARNINGS = ["-Wall", "-Wextra", "-Werror"]
+C_STD, CXX_STD = "c11", "c++17"            # a module's build: std replaces its language's
+C_FLAGS = [f"-std={C_STD}", *WARNINGS, "-O2"]
+CXX_FLAGS = [f"-std={CXX_STD}", *WARNINGS, "-O2"]
 # What the runtime itself links against: the operator's endpoint parses and
 # writes JSON with Jansson (Debian libjansson-dev).
 RUNTIME_LIBS = ["-ljansson", "-lpthread", "-lm"]
@@ -111,6 +131,10 @@ class Output:
         self._folder(rel)
         target = self.path(rel)
         data = text.encode("utf-8")
+        digest = hashlib.sha256(data).hexdigest()
+        if _sha256(target) == digest:   # the same bytes: left alone, so its mtime rebuilds nothing
+            self.files[rel] = digest
+            return target
         try:
             fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=".onika-")
             try:
@@ -123,21 +147,19 @@ class Output:
                 raise
         except OSError as e:
             raise OutputError(f"cannot write {short_path(target)}: {e.strerror or e}")
-        self.files[rel] = hashlib.sha256(data).hexdigest()
+        self.files[rel] = digest
         return target
 
-    def clear(self, rel: str) -> Path:
-        """Make room for a file that a compiler writes: the old one (onika's,
-        or prepare would have refused the folder) is removed, so that the
-        compiler never writes through a link."""
-        self._folder(rel)
+    def clear_link(self, rel: str) -> None:
+        """A file that ninja's commands write: a link there (not onika's:
+        prepare refuses one it recorded) is removed, never written through."""
         target = self.path(rel)
+        self._folder(rel)
         try:
-            if os.path.lexists(target):
+            if os.path.islink(target):
                 os.unlink(target)
         except OSError as e:
             raise OutputError(f"cannot replace {short_path(target)}: {e.strerror or e}")
-        return target
 
     def written(self, rel: str) -> None:
         self.files[rel] = _sha256(self.path(rel))
@@ -330,10 +352,195 @@ SANITIZERS = {
 }
 
 
-def build(plan: Plan, out: Path, rep: Reporter, sanitize: Optional[str] = None) -> Optional[Path]:
+@dataclass(frozen=True)
+class Compile:
+    """One compiler run of the build: a module source, or the generated program."""
+    obj: str                  # the object, relative to the output folder (where ninja runs)
+    source: str               # the source's real path, or the generated file's relative one
+    argv: tuple[str, ...]     # the compiler's command, without the depfile's options
+    what: str                 # for a diagnostic: "compiling x.c of module 'm'"
+    module: Optional[Module]  # None for the generated program (not cached)
+
+
+@dataclass
+class BuildStats:
+    """What ninja did, for the command line to say: compiles run, objects
+    taken from the cache, and whether anything at all was out of date."""
+    compiled: int = 0
+    cached: int = 0
+    linked: bool = False
+    up_to_date: bool = False
+
+
+def _library_module(m: Module) -> bool:
+    folder, lib = os.path.realpath(m.dir), os.path.realpath(LIBRARY)
+    return folder == lib or folder.startswith(lib + os.sep)
+
+
+def _turns_werror_off(flag: str) -> bool:
+    return flag == "-w" or flag.startswith("-Wno-error")
+
+
+def module_flags(m: Module, cxx: bool, rep: Reporter) -> tuple[list[str], list[str]]:
+    """The compile flags of one of m's sources, as (before, after) the
+    build's own (sanitizers, include folders, pkg-config): before, the
+    default standard (or the descriptor's 'std' for the source's language),
+    -Wall -Wextra -Werror -O2, the descriptor's 'include' folders and
+    'defines'; after, its 'flags', so that they win. A module of Onika's own
+    library gets -Werror once more after them, and may not turn warnings
+    off (E172)."""
+    std = C_STD if not cxx else CXX_STD
+    if m.std and ("++" in m.std) == cxx:
+        std = m.std
+    before = [f"-std={std}", *WARNINGS, "-O2"]
+    for inc in m.include:
+        before += ["-I", os.path.normpath(os.path.join(m.dir, inc))]
+    before += [f"-D{d}" for d in m.defines]
+    after = list(m.flags)
+    if _library_module(m):
+        for i, f in enumerate(m.flags):
+            if _turns_werror_off(f):
+                rep.error("E172", m.flags_pos[i] if i < len(m.flags_pos) else m.pos,
+                          f"module '{m.name}' of Onika's own library turns warnings as errors off ({f})",
+                          help="the library's modules build with -Wall -Wextra -Werror: fix the warning in the "
+                               "source, or move the module out of modules/ (a module of your own may use -Wno-error)")
+        after.append("-Werror")
+    return before, after
+
+
+def _ninja_path(path: str) -> str:
+    """A path on a build line of build.ninja."""
+    return path.replace("$", "$$").replace(" ", "$ ").replace(":", "$:")
+
+
+def _ninja_command(argv) -> str:
+    """A command as a ninja variable's value: shell-quoted, '$' escaped."""
+    return " ".join(shlex.quote(a) for a in argv).replace("$", "$$")
+
+
+def ninja_file(name: str, compiles: list[Compile], link_inputs: list[str], link: list[str]) -> str:
+    """build.ninja: each compile (module sources through the object cache,
+    objcache.py), and the link; dependencies on headers from the
+    compiler's depfiles. Deterministic: the same plan gives the same bytes."""
+    objcache = _ninja_command([sys.executable, "-S", str(OBJCACHE)])
+    lines = [f"# build.ninja - generated by onika {__version__} for application '{name}'; do not edit",
+             "# (onika build rewrites it; run ninja here only through onika build)",
+             "ninja_required_version = 1.7", "",
+             "rule module_cc",
+             f"  command = {objcache} $out -- $cmd -MD -MF $out.d -c $src -o $out",
+             "  depfile = $out.d", "  deps = gcc", "  description = CC module $module: $in", "",
+             "rule cc",
+             "  command = rm -f $out && $cmd -MD -MF $out.d -c $src -o $out",
+             "  depfile = $out.d", "  deps = gcc", "  description = CC $in", "",
+             "rule link", "  command = rm -f $out && $cmd", "  description = LINK $out", ""]
+    for c in compiles:
+        if c.module is not None:
+            lines += [f"build {_ninja_path(c.obj)}: module_cc {_ninja_path(c.source)}",
+                      f"  module = {c.module.name}"]
+        else:
+            lines.append(f"build {_ninja_path(c.obj)}: cc {_ninja_path(c.source)}")
+        lines += [f"  cmd = {_ninja_command(c.argv)}", f"  src = {_ninja_command([c.source])}"]
+    lines += [f"build {_ninja_path(name)}: link {' '.join(_ninja_path(i) for i in link_inputs)}",
+              f"  cmd = {_ninja_command(link)}", "", f"default {_ninja_path(name)}", ""]
+    return "\n".join(lines)
+
+
+def compile_commands(out: Path, compiles: list[Compile]) -> str:
+    """compile_commands.json, for editors (clangd): every compile with its
+    real command (the cache's wrapper and the depfile's options left out)."""
+    directory = str(out.resolve())
+    entries = [{"directory": directory, "file": c.source if os.path.isabs(c.source) else os.path.join(directory, c.source),
+                "arguments": [*c.argv, "-c", c.source, "-o", c.obj], "output": c.obj} for c in compiles]
+    return json.dumps(entries, indent=1) + "\n"
+
+
+def find_ninja() -> Optional[str]:
+    """Debian's ninja-build (ninja, or ninja-build on some systems), else
+    the PyPI package's, if either is there."""
+    for name in ("ninja", "ninja-build"):
+        found = shutil.which(name)
+        if found:
+            return found
+    try:
+        import ninja as pypi_ninja  # type: ignore[import-not-found]
+    except ImportError:
+        return None
+    found = os.path.join(pypi_ninja.BIN_DIR, "ninja")
+    return found if os.path.exists(found) else None
+
+
+STATUS = "@@onika "   # NINJA_STATUS: how onika tells ninja's status lines from a compiler's output
+_FAILED = re.compile(r"^FAILED: (?:\[code=\d+\] )?(.*?)\s*$")
+
+
+def read_ninja_output(text: str) -> tuple[BuildStats, list[tuple[list[str], str]], list[str]]:
+    """ninja's output as (what it did, [(outputs of a failed edge, the
+    edge's output)], ninja's own errors)."""
+    stats, failed, errors = BuildStats(), [], []
+    current: Optional[list[str]] = None
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        m = _FAILED.match(line)
+        if line.startswith(STATUS):
+            current = None
+            desc = line[len(STATUS):].split("] ", 1)[-1]
+            if desc.startswith("CC "):
+                stats.compiled += 1
+            elif desc.startswith("LINK "):
+                stats.linked = True
+        elif m:
+            failed.append((m.group(1).split(), []))
+            current = failed[-1][1]
+            i += 1  # the command ninja ran
+        elif line.startswith("onika-cache: hit "):
+            stats.cached += 1
+            stats.compiled -= 1
+        elif line.startswith("onika-cache: "):
+            pass
+        elif line.startswith("ninja: no work to do"):
+            stats.up_to_date = True
+        elif line.startswith("ninja: error: ") or line.startswith("ninja: fatal: "):
+            errors.append(line[len("ninja: "):])
+        elif line.startswith("ninja: "):
+            current = None
+        elif current is not None:
+            current.append(line)
+        i += 1
+    return stats, [(outs, "\n".join(o).strip()) for outs, o in failed], errors
+
+
+def _shown(output: str) -> str:
+    out = output.splitlines()
+    return "\n".join(out[:30]) + ("\n..." if len(out) > 30 else "")
+
+
+def missing_routines(plan: Plan, out: Path, compiles: list[Compile]) -> list[tuple[Module, str]]:
+    """After a failed link: the routines (module, routine) that a module
+    neither defines in its objects (nm) nor omits."""
+    found: list[tuple[Module, str]] = []
+    for m in plan.modules:
+        objs = [str(out / c.obj) for c in compiles if c.module is m and (out / c.obj).exists()]
+        if not objs:
+            continue
+        try:
+            r = subprocess.run(["nm", "-g", "--defined-only", *objs], capture_output=True, text=True)
+        except OSError:
+            return []
+        if r.returncode != 0:
+            continue
+        defined = {line.split()[-1] for line in r.stdout.splitlines() if len(line.split()) >= 2}
+        found += [(m, rt) for rt in ROUTINES if rt not in m.omit and f"onkm_{m.name}_{rt}" not in defined]
+    return found
+
+
+def build(plan: Plan, out: Path, rep: Reporter, sanitize: Optional[str] = None,
+          stats: Optional[BuildStats] = None) -> Optional[Path]:
     """Build the program into out/; returns the executable, or None after reporting.
     sanitize: None, "address" (AddressSanitizer with UndefinedBehaviorSanitizer) or
-    "thread" (ThreadSanitizer): everything, the runtime included, is built with it."""
+    "thread" (ThreadSanitizer): everything, the runtime included, is built with it.
+    stats, if given, is filled with what ninja did."""
     sources = {}
     for m in plan.modules:  # checked again: the files may have changed since they were checked
         found, problems = locate_sources(m)
@@ -343,13 +550,14 @@ def build(plan: Plan, out: Path, rep: Reporter, sanitize: Optional[str] = None) 
     if rep.error_count:
         return None
     objects = [obj for m in plan.modules for _, _, obj in sources[m.name]]
-    targets = source_targets(plan) + objects + [f"obj/{plan.name}.o", plan.name]
+    targets = (source_targets(plan) + objects + [f"obj/{plan.name}.o", plan.name] +
+               ["build.ninja", "compile_commands.json", ".ninja_log", ".ninja_deps"])
     output = prepare_output(out, targets, rep)
     if output is None:
         return None
     try:
         output.pending(targets)
-        return _build(plan, output, sources, rep, sanitize)
+        return _build(plan, output, sources, rep, sanitize, stats if stats is not None else BuildStats())
     except OutputError as e:
         _e140(rep, str(e))
         return None
@@ -360,7 +568,8 @@ def build(plan: Plan, out: Path, rep: Reporter, sanitize: Optional[str] = None) 
             pass  # said already, or the build failed for another reason that is said
 
 
-def _build(plan: Plan, output: Output, sources: dict, rep: Reporter, sanitize: Optional[str]) -> Optional[Path]:
+def _build(plan: Plan, output: Output, sources: dict, rep: Reporter, sanitize: Optional[str],
+           stats: BuildStats) -> Optional[Path]:
     out = output.root
     _write_sources(plan, output)
     cc = os.environ.get("CC", "cc")
@@ -372,8 +581,14 @@ def _build(plan: Plan, output: Output, sources: dict, rep: Reporter, sanitize: O
         make += [f"BUILD={rt_build.relative_to(RUNTIME)}", f"OPT=-O1 -g {' '.join(san)}", str(rt_build.relative_to(RUNTIME) / "libonika_rt.a")]
     if not _run(make, "building the runtime (make -C runtime)", rep):
         return None
-    include = ["-I", str(RUNTIME / "include"), "-I", str(out / "include")]
-    objs: list[str] = []
+    ninja = find_ninja()
+    if ninja is None:
+        rep.error("E084", None, "ninja is not installed",
+                  help="install Debian's ninja-build (make setup does), or the ninja package from PyPI")
+        return None
+    # relative to the output folder, where ninja runs: the same in every output folder (the cache's key)
+    include = ["-I", str(RUNTIME / "include"), "-I", "include"]
+    compiles: list[Compile] = []
     libs: list[str] = []
     pkgs: list[str] = []
     cplusplus = False
@@ -385,27 +600,59 @@ def _build(plan: Plan, output: Output, sources: dict, rep: Reporter, sanitize: O
         for src, real, rel in sources[m.name]:
             is_cxx = not src.endswith(".c")
             cplusplus |= is_cxx
-            obj = output.clear(rel)
-            cmd = [cxx if is_cxx else cc, *(CXX_FLAGS if is_cxx else C_FLAGS), *san, *include, *cflags,
-                   "-c", real, "-o", str(obj)]
-            if not _run(cmd, f"compiling {src} of module '{m.name}'", rep, m.pos):
-                return None
-            output.written(rel)
-            objs.append(str(obj))
+            before, after = module_flags(m, is_cxx, rep)
+            argv = (cxx if is_cxx else cc, *before, *san, *include, *cflags, *after)
+            compiles.append(Compile(rel, real, argv, f"compiling {src} of module '{m.name}'", m))
         libs += [f"-l{lib}" for lib in m.libraries if f"-l{lib}" not in libs]
         pkgs += [p for p in mpkgs if p not in pkgs]
-    prog_obj = output.clear(f"obj/{plan.name}.o")
-    if not _run([cc, *C_FLAGS, *san, *include, "-c", str(out / f"{plan.name}.c"), "-o", str(prog_obj)],
-                f"compiling the generated {plan.name}.c", rep):
+    if rep.error_count:
         return None
-    output.written(f"obj/{plan.name}.o")
+    program = Compile(f"obj/{plan.name}.o", f"{plan.name}.c", (cc, *C_FLAGS, *san, *include),
+                      f"compiling the generated {plan.name}.c", None)
+    compiles.append(program)
     plibs = _pkg_config(pkgs, "--libs", rep, None)
     if plibs is None:
         return None
-    exe = output.clear(plan.name)
-    link = [cxx if cplusplus else cc, *san, "-o", str(exe), str(prog_obj), *objs, str(rt_build / "libonika_rt.a"),
-            *libs, *plibs, *RUNTIME_LIBS]
-    if not _run(link, f"linking {exe.name}", rep):
+    objs = [program.obj] + [c.obj for c in compiles if c.module is not None]
+    link_inputs = [*objs, str(rt_build / "libonika_rt.a")]
+    link = [cxx if cplusplus else cc, *san, "-o", plan.name, *link_inputs, *libs, *plibs, *RUNTIME_LIBS]
+    output.write_text("build.ninja", ninja_file(plan.name, compiles, link_inputs, link))
+    output.write_text("compile_commands.json", compile_commands(out, compiles))
+    for rel in [c.obj for c in compiles] + [plan.name]:
+        output.clear_link(rel)   # ninja's commands never write through a link
+    try:
+        r = subprocess.run([ninja, "-C", str(out), "-k", "0"], capture_output=True, text=True,
+                           env={**os.environ, "NINJA_STATUS": STATUS + "[%f/%t] "})
+    except OSError as e:
+        rep.error("E084", None, f"cannot run {ninja}: {e.strerror}", help="install Debian's ninja-build")
         return None
-    output.written(plan.name)
-    return exe
+    for rel in [c.obj for c in compiles] + [plan.name, ".ninja_log", ".ninja_deps"]:
+        output.written(rel)
+    done, failed, errors = read_ninja_output(r.stdout + r.stderr)
+    for k, v in vars(done).items():
+        setattr(stats, k, v)
+    if r.returncode == 0:
+        return out / plan.name
+    by_obj = {c.obj: c for c in compiles}
+    for outs, text in failed:
+        c = next((by_obj[o] for o in outs if o in by_obj), None)
+        if c is not None:
+            rep.error("E084", c.module.pos if c.module else None, f"{c.what} failed:\n{_shown(text)}",
+                      help=f"the command was: {' '.join(shlex.quote(a) for a in (*c.argv, '-c', c.source, '-o', c.obj))}"
+                           f" (in {short_path(out)})")
+            continue
+        missing = missing_routines(plan, out, compiles)
+        for m, routine in missing:
+            rep.error("E170", m.pos, f"module '{m.name}' does not define its {routine} routine "
+                      f"({m.name}_{routine}), and its descriptor does not omit it",
+                      help=f"define int {m.name}_{routine}(onk_ctx *ctx) in the module's source, or, if it has "
+                           f"nothing to do, list it under 'build: omit' (the runtime's default then runs)")
+        if not missing:
+            rep.error("E084", None, f"linking {plan.name} failed:\n{_shown(text)}",
+                      help=f"the command was: {' '.join(shlex.quote(a) for a in link)} (in {short_path(out)})")
+    for e in errors:
+        rep.error("E084", None, f"ninja: {e}", help=f"the build file is {short_path(out / 'build.ninja')}")
+    if not failed and not errors:
+        rep.error("E084", None, f"ninja failed:\n{_shown(r.stdout + r.stderr)}",
+                  help=f"the build file is {short_path(out / 'build.ninja')}")
+    return None

@@ -443,7 +443,7 @@ def cmd_draw(args) -> int:
 
 def _build(app_arg: str, out_arg: Optional[str], sanitize: Optional[str] = None) -> tuple[int, Optional[Path]]:
     """Check, plan and build an application; (status, executable)."""
-    from .build import build
+    from .build import BuildStats, build
     from .plan import make_plan
     p = Path(app_arg)
     what, why = _what_is(app_arg)
@@ -466,16 +466,19 @@ def _build(app_arg: str, out_arg: Optional[str], sanitize: Optional[str] = None)
             return EXIT_USAGE, None
         app = ws.app_at(path)
     exe = None
+    done = BuildStats()
     if app is not None:
         name = app.name
         out = Path(out_arg) if out_arg else Path("build") / name
         plan = make_plan(app, ws.shown(path.resolve()), str(out.resolve()), ws.rep)
         if plan is not None:
-            exe = build(plan, out, ws.rep, sanitize)
+            exe = build(plan, out, ws.rep, sanitize, done)
     status = _print_diagnostics(ws, "text")
     if exe is None:
         return (status or EXIT_ERRORS), None
-    sys.stderr.write(f"onika: built {ws.shown(exe.resolve())}\n")
+    what = ("up to date" if done.up_to_date else
+            f"{done.compiled} compiled, {done.cached} from the object cache{', linked' if done.linked else ''}")
+    sys.stderr.write(f"onika: built {ws.shown(exe.resolve())} ({what})\n")
     return EXIT_OK, exe
 
 

@@ -634,6 +634,28 @@ scalar integer out-const, or the module does not have exactly one path
 modifier with a 'format' (the model file the count comes from). Make the
 port 'type: int32, mode: out-const' without a shape, and give one modifier
 'type: path, format: urdf'."""),
+    Code("E170", "a module routine is missing", """
+The program could not be linked because a module's sources do not define one
+of its routines (NAME_init, _on, _cycle, _off, _kill, _error, _clear) and its
+descriptor does not list that routine under 'build: omit'. onika build finds
+which one by reading the module's objects (nm), and names the module and the
+routine. Define the routine in the module's source, or, if it has nothing to
+do, list it under 'build: omit' (all but cycle), and the runtime's default
+runs instead: init, on, off and kill succeed doing nothing, clear succeeds
+(the task goes back to OFF) and error does not recover (the task stays
+suspended).""", "build"),
+    Code("E171", "cycle cannot be omitted", """
+A module descriptor lists 'cycle' under 'build: omit'. Cycle is what a task
+runs each period (or at each event, for an aperiodic module); a module
+without one has nothing to do in a job. Define NAME_cycle (it may just return
+ONK_OK); only init, on, off, kill, error and clear may be omitted."""),
+    Code("E172", "a library module turns warnings as errors off", """
+A module of Onika's own library (modules/) lists a flag under 'build: flags'
+that turns warnings off or stops them being errors (-w, -Wno-error,
+-Wno-error=...). The library's modules are built with -Wall -Wextra -Werror,
+and -Werror is put after their flags. Fix the warning in the source instead.
+A module of your own (outside modules/) may turn -Werror off: its flags come
+after the defaults.""", "build"),
 ]
 
 CODES: dict[str, Code] = {c.code: c for c in _CODES}

@@ -100,7 +100,10 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
                   resources=tuple((r.get("name").value, _text(r.get("summary"))) for r in res.value) if res else (),
                   sources=strings("sources"), libraries=strings("libraries"), pkg_config=strings("pkg-config"),
                   path=path, dir=folder, pos=root.get("name").pos, sources_outside=strings("sources_outside"),
-                  source_pos=places("sources") + places("sources_outside"))
+                  source_pos=places("sources") + places("sources_outside"),
+                  flags=strings("flags"), defines=strings("defines"), include=strings("include"),
+                  std=_text(build.get("std")) if build else "", omit=strings("omit"),
+                  flags_pos=places("flags"), omit_pos=places("omit"))
 
 
 def read_types(root: Node, file: str = "") -> tuple[ObjectType, ...]:

@@ -80,7 +80,8 @@ def program_c(plan: Plan) -> str:
     env = _environment()
     env.filters["task_name"] = lambda i: plan.tasks[i].name
     try:
-        return env.get_template("program.c.j2").render(plan=plan, version=__version__, types=C_TYPE, abi=ABI_VERSION)
+        return env.get_template("program.c.j2").render(plan=plan, version=__version__, types=C_TYPE, abi=ABI_VERSION,
+                                                          routines=ROUTINES)
     finally:
         # The environment and its template refer to each other, so they are
         # freed by the cycle collector, whenever it next runs; the filter

@@ -114,6 +114,13 @@ class Module:
     pos: Pos                  # the 'name' value
     sources_outside: tuple[str, ...] = ()  # sources the descriptor says lie outside its folder
     source_pos: tuple = field(default=(), compare=False)  # where each of sources, then sources_outside, is written
+    flags: tuple[str, ...] = ()    # build: flags, after the default compile flags
+    defines: tuple[str, ...] = ()  # build: defines, NAME or NAME=VALUE
+    include: tuple[str, ...] = ()  # build: include, as written (relative to dir, or absolute)
+    std: str = ""                  # build: std ("" = the default of each source's language)
+    omit: tuple[str, ...] = ()     # build: omit, the routines left out (the runtime's defaults)
+    flags_pos: tuple = field(default=(), compare=False)  # where each flag is written
+    omit_pos: tuple = field(default=(), compare=False)   # where each omitted routine is written
 
     def port(self, var: str) -> Optional[Port]:
         return next((p for p in self.ports if p.var == var), None)

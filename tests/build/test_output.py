@@ -59,7 +59,8 @@ def test_a_build_twice_into_its_folder_with_two_sources_of_one_name(project):
     run = subprocess.run([str(project / "b" / "out_mod")], capture_output=True, text=True, timeout=30)
     assert run.returncode == 0, run.stderr  # Init adds the two helpers' values
     files = json.loads((project / "b" / MANIFEST).read_text())["files"]
-    assert sorted(files) == sorted(objs + ["include/out_mod.ports.h", "out_mod", "out_mod.c"])
+    assert sorted(files) == sorted(objs + ["include/out_mod.ports.h", "out_mod", "out_mod.c", "build.ninja",
+                                           "compile_commands.json", ".ninja_log", ".ninja_deps"])
     assert all(files[f] == hashlib.sha256((project / "b" / f).read_bytes()).hexdigest() for f in files)
 
 

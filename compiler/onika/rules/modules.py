@@ -1,4 +1,4 @@
-"""Rules for module descriptors (E020-E024, E026, E027, E130-E132) and type files (E025)."""
+"""Rules for module descriptors (E020-E024, E026, E027, E130-E132, E171) and type files (E025)."""
 
 from __future__ import annotations
 
@@ -205,8 +205,19 @@ def model_ports(m: Module, rep: Reporter) -> None:
                       help="give exactly one path modifier 'format: urdf' (the robot's model file)")
 
 
+def omitted_routines(m: Module, rep: Reporter) -> None:
+    """E171: 'build: omit' may leave out every routine but Cycle, which is
+    what a task does each period (or at each event): a module without one
+    has nothing to run."""
+    for r, pos in zip(m.omit, m.omit_pos):
+        if r == "cycle":
+            rep.error("E171", pos, f"module '{m.name}' omits its cycle routine, which every task runs",
+                      help=f"define {m.name}_cycle (it may just return ONK_OK); only init, on, off, kill, "
+                           "error and clear can be omitted")
+
+
 MODULE_RULES = (module_name, unique_ports, unique_modifiers, modifier_declarations, live_modifiers, timing,
-                sources_placed, port_accessor_names, model_ports)
+                sources_placed, port_accessor_names, model_ports, omitted_routines)
 
 
 def object_types(types: tuple[ObjectType, ...], rep: Reporter) -> None:
