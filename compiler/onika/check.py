@@ -288,6 +288,10 @@ class Workspace:
         self._modules[path] = m if ok else None
         return self._modules[path]
 
+    def checked_modules(self) -> list[Module]:
+        """The modules checked so far without an error, by name."""
+        return sorted((m for m in self._modules.values() if m is not None), key=lambda m: m.name)
+
     def _with_object_types(self, m: Module) -> Optional[Module]:
         """Object-filled modifiers take their element type and shape from the object type."""
         if not any(mod.object_type for mod in m.modifiers):

@@ -1,6 +1,7 @@
 """The command line: the only layer that reads arguments, prints and exits.
 
-    onika check FILE|DIR...   check documents and everything they use
+    onika check FILE|DIR...   check documents and everything they use;
+                              --emit-headers DIR: also write the modules' NAME.ports.h there
     onika explain [CODE]      what a diagnostic code means, and how to fix it
     onika lexicon JOB         the modules that can be added to a job, and why not the others
     onika draw DOC -o FILE    a module, job or application as the paper's icons (.svg, .png, .pdf);
@@ -57,6 +58,8 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--format", choices=("text", "json"), default="text", help="output format (default: text)")
     c.add_argument("--explain-transitions", action="store_true",
                    help="for each application, print each job switch: the tasks that go off, come on and carry on")
+    c.add_argument("--emit-headers", metavar="DIR",
+                   help="write NAME.ports.h of every module the documents use into DIR (for editors; no build)")
     e = sub.add_parser("explain", help="explain a diagnostic code")
     e.add_argument("code", nargs="?", metavar="CODE", help="for example E030; without it, list every code")
     lx = sub.add_parser("lexicon", help="list the modules that can be added to a job")
@@ -303,6 +306,11 @@ def cmd_check(args) -> int:
     status = _print_diagnostics(ws, args.format)
     if status == EXIT_OK and args.format == "text":
         sys.stderr.write(f"onika: {len(files)} document{'s' if len(files) != 1 else ''} checked, no errors\n")
+    if args.emit_headers is not None:
+        written = _emit_headers(Path(args.emit_headers), ws.checked_modules())
+        if written is None:
+            return EXIT_ERRORS
+        sys.stderr.write(f"onika: {written} ports header{'s' if written != 1 else ''} in {args.emit_headers}\n")
     if status == EXIT_OK and args.explain_transitions:
         from .plan import check_program
         from .rules.program import transitions_text
@@ -317,6 +325,27 @@ def cmd_check(args) -> int:
             if plan is not None:
                 sys.stdout.write(transitions_text(plan))
     return status
+
+
+def _emit_headers(folder: Path, modules) -> Optional[int]:
+    """NAME.ports.h of each module into folder, each written only when its
+    bytes change; the count, or None after saying why not."""
+    from .emit import module_header
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        for m in modules:
+            target = folder / f"{m.name}.ports.h"
+            text = module_header(m)
+            if target.is_file() and not target.is_symlink() and target.read_text(encoding="utf-8") == text:
+                continue
+            tmp = folder / f".{m.name}.ports.h.onika-tmp"
+            tmp.write_text(text, encoding="utf-8")
+            os.replace(tmp, target)
+    except (OSError, UnicodeDecodeError) as e:
+        sys.stderr.write(f"onika: error: cannot write the ports headers into {short_path(folder)}: "
+                         f"{getattr(e, 'strerror', None) or e}\n")
+        return None
+    return len(modules)
 
 
 def _normal_code(text: str) -> str:
