@@ -25,3 +25,20 @@ def run_onika(args, cwd=ROOT, env_extra=None, timeout=60, input_bytes=None):
 @pytest.fixture
 def onika():
     return run_onika
+
+
+def pytest_configure(config):
+    """onika build's object cache (ONIKA_CACHE) is the session's own: one
+    temporary folder for every build of the run, never the user's
+    ~/.cache/onika (tests that count cache hits give theirs)."""
+    if "ONIKA_CACHE" not in os.environ:
+        import tempfile
+        os.environ["ONIKA_CACHE"] = config._onika_cache = tempfile.mkdtemp(prefix="onika-test-cache-")
+
+
+def pytest_unconfigure(config):
+    made = getattr(config, "_onika_cache", None)
+    if made:
+        import shutil
+        shutil.rmtree(made, ignore_errors=True)
+        os.environ.pop("ONIKA_CACHE", None)

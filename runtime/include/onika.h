@@ -595,8 +595,12 @@ typedef struct {
  *   kill   free what init allocated (return value only reported)
  *   error  after an error in on/cycle/off: ONK_OK = recovered, else not
  *   clear  check the problem is fixed: ONK_OK = back to OFF, else stays ERROR
- * A NULL routine is a no-op returning ONK_OK, except error (NULL = not
- * recovered). */
+ * A NULL routine is the runtime's default: init, on, off and kill do
+ * nothing and return ONK_OK (init leaves ctx->state NULL), clear returns
+ * ONK_OK (the task goes back to OFF), error returns ONK_ERR (not recovered:
+ * the task stays suspended), and cycle does nothing.  A module leaves a
+ * routine out by listing it under its descriptor's `build: omit` (all but
+ * cycle); the generated table then holds NULL for it. */
 struct onk_ctx;
 typedef int (*onk_fn)(struct onk_ctx *ctx);
 

@@ -564,11 +564,89 @@ def fig6(build, q):
            f"({CC} -O2 -c, medians of {len(tg)})")
 
 
+def fig8_project(build: Path) -> tuple[Path, Path]:
+    """A project of its own holding copies of the Simbody reach application
+    (reach_arm6) and its job, the robot models named by absolute path:
+    (the application file, the job file, whose traj duration the rebuild
+    changes)."""
+    proj = build / "fig8" / "project"
+    if proj.exists():
+        shutil.rmtree(proj)
+    proj.mkdir(parents=True)
+    robots = ROOT / "examples" / "robots"
+    (proj / "onika.yaml").write_text("kind: project\nsearch: [.]\n")
+    job = (ROOT / "examples/jobs/reach.job.yaml").read_text()
+    app = (ROOT / "examples/apps/reach_arm6.app.yaml").read_text()
+    assert "../robots/arm3.urdf" in job and "../robots/arm6.urdf" in app and "duration: 1.5" in job
+    (proj / "reach.job.yaml").write_text(job.replace("../robots/arm3.urdf", str(robots / "arm3.urdf")))
+    (proj / "reach_arm6.app.yaml").write_text(app.replace("../robots/arm6.urdf", str(robots / "arm6.urdf")))
+    return proj / "reach_arm6.app.yaml", proj / "reach.job.yaml"
+
+
+def onika_build(app: Path, out: Path, cache: Path) -> tuple[float, str]:
+    """One `onika build` as a user runs it (a process of its own): (wall seconds, what it says it did)."""
+    env = {**os.environ, "ONIKA_CACHE": str(cache)}
+    env.pop("ONIKA_PATH", None)
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, "-m", "onika.cli", "build", str(app), "-o", str(out)], cwd=app.parent,
+                       env=env, capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    if r.returncode != 0:
+        raise SystemExit(f"bench: onika build {app} failed:\n{r.stderr}")
+    m = re.search(r"onika: built \S+ \((.*)\)", r.stderr)
+    return dt, m.group(1) if m else "?"
+
+
+def fig8(build, q):
+    """Figure 8: the Simbody reach application's cold build (an empty
+    object cache, a new output folder) against a rebuild after one modifier
+    value of its job changed, against a no-op rebuild; in one run, the
+    rebuilds and no-ops alternating."""
+    print("\n== 8. Building fast: cold build, rebuild after a modifier change, no-op", flush=True)
+    app, job = fig8_project(build)
+    run(["make", "-s", "-C", str(RUNTIME)])   # the runtime's library is not part of any of the three
+    n_cold, n_re = (1, 1) if q else (3, 7)
+    colds, rebuilds, noops, said = [], [], [], {}
+    for i in range(n_cold):
+        cache, out = build / "fig8" / f"cache{i}", build / "fig8" / f"out{i}"
+        for d in (cache, out):
+            if d.exists():
+                shutil.rmtree(d)
+        dt, said["cold"] = onika_build(app, out, cache)
+        colds.append(dt)
+    text = job.read_text()
+    for i in range(n_re):
+        value = "1.6" if i % 2 == 0 else "1.5"
+        job.write_text(text.replace("duration: 1.5", f"duration: {value}"))
+        dt, said["rebuild"] = onika_build(app, out, cache)
+        rebuilds.append(dt)
+        dt, said["no-op"] = onika_build(app, out, cache)
+        noops.append(dt)
+    # where a no-op's time goes: ninja alone, and onika check alone (the documents and the robot model)
+    t0 = time.perf_counter()
+    run(["ninja", "-C", str(out)])
+    t_ninja = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    run([sys.executable, "-m", "onika.cli", "check", str(app)], cwd=app.parent)
+    t_check = time.perf_counter() - t0
+    cold, re_, noop = statistics.median(colds), statistics.median(rebuilds), statistics.median(noops)
+    figure("8a rebuild after one modifier changed vs cold build", re_ / cold, 0.1)
+    detail(f"cold {cold:.2f} s (median of {len(colds)}: {', '.join(f'{x:.2f}' for x in colds)}; "
+           f"onika said: {said['cold']}); rebuild {re_:.2f} s (median of {len(rebuilds)}; {said['rebuild']}); "
+           f"no-op {noop:.3f} s (median of {len(noops)}; {said['no-op']})")
+    figure("8b rebuild after one modifier changed, seconds", re_, 1.0)
+    figure("8c no-op rebuild, seconds", noop, 0.3)
+    detail(f"of a no-op: ninja alone {t_ninja * 1000:.0f} ms, `onika check` of the application alone "
+           f"{t_check * 1000:.0f} ms (loading the documents and the robot model; each build checks first)")
+    detail(f"each an `onika build` process, wall time; the modifier is traj's duration in the job "
+           f"({job.relative_to(build)}), 1.5 and 1.6 in turn")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="tiny sizes: checks that every benchmark works")
     ap.add_argument("--build", default=str(BENCH / "build"), help="build folder (default tests/bench/build)")
-    ap.add_argument("--only", default="1234567", help="figures to run, e.g. 13")
+    ap.add_argument("--only", default="12345678", help="figures to run, e.g. 13")
     args = ap.parse_args(argv)
     build = Path(args.build).resolve()
     n_switches = 1000   # also in quick mode: the no-cycle-lost check is the point of figure 3
@@ -583,6 +661,7 @@ def main(argv=None) -> int:
     if "5" in args.only: fig5(exe, args.quick)
     if "6" in args.only: fig6(build, args.quick)
     if "7" in args.only: fig7(exe, args.quick)
+    if "8" in args.only: fig8(build, args.quick)
     print(f"\n== Summary ({time.perf_counter() - t0:.0f} s{', quick: ratios not meaningful' if args.quick else ''})")
     for name, v, g, op in FIGURES:
         ok = v <= g if op == "<=" else v >= g

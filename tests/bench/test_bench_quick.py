@@ -22,7 +22,7 @@ def test_bench_quick(tmp_path_factory):
     figures = re.findall(r"^FIGURE (\S+) .*: measured ratio [0-9.]+ \((goal (<=|>=) [0-9.]+\) (PASS|MISS)|no goal\))$",
                          r.stdout, re.M)
     numbers = {f[0] for f in figures}
-    for want in ("1a", "1b", "2a", "2b", "3", "4", "5", "6a", "6b", "6c"):
+    for want in ("1a", "1b", "2a", "2b", "3", "4", "5", "6a", "6b", "6c", "8a", "8b", "8c"):
         assert want in numbers, f"figure {want} missing:\n{r.stdout}"
     assert "no cycle lost" in r.stdout
     assert re.search(r"^    per process \(3 processes, one after the other\): [0-9.]+, [0-9.]+, [0-9.]+$", r.stdout, re.M)
