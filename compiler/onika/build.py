@@ -408,6 +408,37 @@ def module_flags(m: Module, cxx: bool, rep: Reporter) -> tuple[list[str], list[s
     return before, after
 
 
+def _unwritable(path: str) -> bool:
+    """A path that build.ninja cannot hold (ninja has no escape for a line break)."""
+    return "\n" in path or "\r" in path
+
+
+def _linked(output: "Output", m: Module, real: str, what: str) -> str:
+    """The path under which the build names real, a file or folder of
+    module m whose path build.ninja cannot hold: through a link that the
+    build makes in the output folder, src/MODULE to the module's folder (so
+    that a source's #include "x.h" still finds its neighbours), or
+    src/MODULE@WHAT to the folder of something outside it."""
+    folder = os.path.realpath(m.dir)
+    inside = real == folder or real.startswith(folder + os.sep)
+    rel = f"src/{m.name}" if inside else f"src/{m.name}@{what}"
+    target = folder if inside else (real if os.path.isdir(real) else os.path.dirname(real))
+    link = output.path(rel)
+    output._folder(rel)
+    try:
+        if os.path.islink(link) and os.readlink(link) == target:
+            pass
+        else:
+            if os.path.lexists(link):
+                os.unlink(link)
+            os.symlink(target, link)
+    except OSError as e:
+        raise OutputError(f"cannot make the link {short_path(link)}: {e.strerror or e}")
+    output.files[rel] = None
+    rest = os.path.relpath(real, target)
+    return rel if rest == "." else f"{rel}/{rest}"
+
+
 def _ninja_path(path: str) -> str:
     """A path on a build line of build.ninja."""
     return path.replace("$", "$$").replace(" ", "$ ").replace(":", "$:")
@@ -597,10 +628,14 @@ def _build(plan: Plan, output: Output, sources: dict, rep: Reporter, sanitize: O
         cflags = _pkg_config(mpkgs, "--cflags", rep, m.pos)
         if cflags is None:
             return None
-        for src, real, rel in sources[m.name]:
+        for i, (src, real, rel) in enumerate(sources[m.name]):
             is_cxx = not src.endswith(".c")
             cplusplus |= is_cxx
             before, after = module_flags(m, is_cxx, rep)
+            before = [_linked(output, m, os.path.realpath(a), f"inc{j}") if _unwritable(a) else a
+                      for j, a in enumerate(before)]
+            if _unwritable(real):
+                real = _linked(output, m, real, str(i))
             argv = (cxx if is_cxx else cc, *before, *san, *include, *cflags, *after)
             compiles.append(Compile(rel, real, argv, f"compiling {src} of module '{m.name}'", m))
         libs += [f"-l{lib}" for lib in m.libraries if f"-l{lib}" not in libs]
