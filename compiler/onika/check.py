@@ -14,7 +14,7 @@ import stat
 from pathlib import Path
 from typing import Optional, Union
 
-from . import documents, robot_model, schema
+from . import documents, model_cache, robot_model, schema
 from .diagnostics import Note, Pos, Reporter, short_path, suggest
 from .model import AppDecl, Application, Gap, Job, JobDecl, Module, ObjectType
 from .rules import apps as app_rules
@@ -114,7 +114,7 @@ class Workspace:
         key = (path, tip)
         if key in self._models:
             return self._models[key]
-        model, problems = robot_model.read_model(path, self._env, tip)
+        model, problems = model_cache.read_model(path, self._env, tip)  # robot_model's, kept across runs
         shown = self.shown(Path(path))
         if problems:
             try:
