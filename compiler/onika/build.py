@@ -59,6 +59,7 @@ CXX_FLAGS = [f"-std={CXX_STD}", *WARNINGS, "-O2"]
 RUNTIME_LIBS = ["-ljansson", "-lpthread", "-lm"]
 
 MANIFEST = ".onika-build"   # in the output folder: what onika wrote there
+NINJA_LOGS = (".ninja_log", ".ninja_deps")   # ninja's own files there: listed, their digests not kept
 SOURCE_SUFFIXES = (".c", ".cc", ".cpp", ".cxx", ".h", ".hh", ".hpp")
 
 
@@ -582,7 +583,7 @@ def build(plan: Plan, out: Path, rep: Reporter, sanitize: Optional[str] = None,
         return None
     objects = [obj for m in plan.modules for _, _, obj in sources[m.name]]
     targets = (source_targets(plan) + objects + [f"obj/{plan.name}.o", plan.name] +
-               ["build.ninja", "compile_commands.json", ".ninja_log", ".ninja_deps"])
+               ["build.ninja", "compile_commands.json", *NINJA_LOGS])
     output = prepare_output(out, targets, rep)
     if output is None:
         return None
@@ -661,8 +662,10 @@ def _build(plan: Plan, output: Output, sources: dict, rep: Reporter, sanitize: O
     except OSError as e:
         rep.error("E084", None, f"cannot run {ninja}: {e.strerror}", help="install Debian's ninja-build")
         return None
-    for rel in [c.obj for c in compiles] + [plan.name, ".ninja_log", ".ninja_deps"]:
+    for rel in [c.obj for c in compiles] + [plan.name]:
         output.written(rel)
+    for rel in NINJA_LOGS:   # onika's, but their bytes are ninja's to change (a `ninja -t` here, say)
+        output.files[rel] = None
     done, failed, errors = read_ninja_output(r.stdout + r.stderr)
     for k, v in vars(done).items():
         setattr(stats, k, v)

@@ -103,6 +103,11 @@ def test_a_rebuild_with_nothing_changed_does_nothing(project, cache):
     assert "ninja: no work to do." in _ninja_explain(out)
     # nothing was rewritten: the generated sources, build.ninja, the objects and the program keep their mtimes
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
+    os.utime(out / "nb_app.c")
+    subprocess.run(["ninja", "-C", str(out)], check=True, capture_output=True)
+    # ninja run by hand changed its own logs (and rebuilt): the folder is still onika's
+    assert _built(run_onika(["build", "nb_app.app.yaml", "-o", out], cwd=project, env_extra=cache,
+                            timeout=300)) == "up to date"
     assert subprocess.run([str(out / "nb_app")], capture_output=True, timeout=30).returncode == 0
 
 

@@ -61,7 +61,9 @@ def test_a_build_twice_into_its_folder_with_two_sources_of_one_name(project):
     files = json.loads((project / "b" / MANIFEST).read_text())["files"]
     assert sorted(files) == sorted(objs + ["include/out_mod.ports.h", "out_mod", "out_mod.c", "build.ninja",
                                            "compile_commands.json", ".ninja_log", ".ninja_deps"])
-    assert all(files[f] == hashlib.sha256((project / "b" / f).read_bytes()).hexdigest() for f in files)
+    assert all(files[f] == hashlib.sha256((project / "b" / f).read_bytes()).hexdigest() for f in files
+               if not f.startswith(".ninja_"))   # ninja's logs: listed, digests not kept
+    assert files[".ninja_log"] is None and files[".ninja_deps"] is None
 
 
 def test_object_names_are_distinct():
