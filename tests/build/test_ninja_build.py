@@ -308,3 +308,26 @@ def test_ninja_output_is_read_into_failures():
     stats, failed, errors = read_ninja_output(text)
     assert (stats.compiled, stats.cached, stats.linked) == (2, 1, False)
     assert failed == [(["obj/app.o"], "app.c:1:1: error: oops")] and errors == []
+
+
+def test_concurrent_builds_share_one_cache(project, cache):
+    """Two builds at once, of two applications sharing both modules, into
+    two folders and one empty cache: each object is written under a
+    temporary name and renamed, so both programs link and run, and a third
+    build finds every module object in the cache."""
+    _app(project, "nb_two", [("x", "nb_b"), ("y", "nb_a")], "b_done")
+    env = {**os.environ, **cache}
+    env.pop("ONIKA_PATH", None)
+    from conftest import ONIKA
+    procs = [subprocess.Popen(ONIKA + ["build", f"{app}.app.yaml", "-o", str(project / out)], cwd=project, env=env,
+                              stderr=subprocess.PIPE, text=True)
+             for app, out in (("nb_app", "c1"), ("nb_two", "c2"))]
+    for p in procs:
+        assert p.wait(timeout=300) == 0, p.stderr.read()
+        p.stderr.close()
+    for exe in (project / "c1" / "nb_app", project / "c2" / "nb_two"):
+        assert subprocess.run([str(exe)], capture_output=True, timeout=30).returncode == 0
+    assert not list(Path(cache["ONIKA_CACHE"]).rglob(".onika-*"))   # no temporary file left
+    third = _built(run_onika(["build", "nb_two.app.yaml", "-o", project / "c3"], cwd=project, env_extra=cache,
+                             timeout=300))
+    assert third == "1 compiled, 2 from the object cache, linked"
