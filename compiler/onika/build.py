@@ -29,9 +29,10 @@ from .emit import module_header, program_c
 from .model import Module
 from .plan import Plan
 from .rules.modules import locate_sources
-from .search import ONIKA_HOME, kind_of_file
+from . import resources
+from .search import kind_of_file
 
-RUNTIME = ONIKA_HOME / "runtime"
+RUNTIME = resources.RUNTIME
 C_FLAGS = ["-std=c11", "-Wall", "-Wextra", "-Werror", "-O2"]
 CXX_FLAGS = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-O2"]
 # What the runtime itself links against: the operator's endpoint parses and
@@ -366,10 +367,10 @@ def _build(plan: Plan, output: Output, sources: dict, rep: Reporter, sanitize: O
     cc = os.environ.get("CC", "cc")
     cxx = os.environ.get("CXX", "c++")
     san = SANITIZERS[sanitize] if sanitize else []
-    rt_build = RUNTIME / "build" / (f"san-{sanitize}" if sanitize else "")
-    make = ["make", "-s", "-C", str(RUNTIME)]
+    rt_build = resources.runtime_build(sanitize)  # writable: runtime/build in a clone, a cache folder installed
+    make = ["make", "-s", "-C", str(RUNTIME), f"BUILD={rt_build}"]
     if sanitize:
-        make += [f"BUILD={rt_build.relative_to(RUNTIME)}", f"OPT=-O1 -g {' '.join(san)}", str(rt_build.relative_to(RUNTIME) / "libonika_rt.a")]
+        make += [f"OPT=-O1 -g {' '.join(san)}", str(rt_build / "libonika_rt.a")]
     if not _run(make, "building the runtime (make -C runtime)", rep):
         return None
     include = ["-I", str(RUNTIME / "include"), "-I", str(out / "include")]

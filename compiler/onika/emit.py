@@ -8,11 +8,10 @@ and every comment made safe.
 from __future__ import annotations
 
 from fractions import Fraction
-from pathlib import Path
 
 import jinja2
 
-from . import __version__
+from . import __version__, resources
 from .cnames import ROUTINES, port_accessors
 from .model import INPUTS, Module
 from .plan import C_TYPE, Plan
@@ -68,7 +67,7 @@ def c_hz(q: Fraction) -> str:
 
 
 def _environment() -> jinja2.Environment:
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(Path(__file__).parent / "templates")),
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(resources.TEMPLATES)),
                              autoescape=False, trim_blocks=True, lstrip_blocks=True,
                              keep_trailing_newline=True, undefined=jinja2.StrictUndefined)
     env.filters.update(c_str=c_str, c_comment=c_comment, c_num=c_num, c_hz=c_hz)

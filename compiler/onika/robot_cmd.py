@@ -31,9 +31,9 @@ from typing import Optional
 
 from .diagnostics import Diagnostic, Note, Pos, render_text, summary
 from .robot_model import TIP_MODIFIER, Problem, RobotModel, read_model
-from .search import ONIKA_HOME
+from . import resources
 
-COMMON = ONIKA_HOME / "modules" / "common"
+COMMON = resources.COMMON
 HARNESS = COMMON / "tools" / "crosscheck.cpp"
 SOURCES = (HARNESS, COMMON / "onika_kin_urdf.cpp", COMMON / "onika_kin.h", COMMON / "onika_kin_math.h",
            COMMON / "onika_simbody.h")

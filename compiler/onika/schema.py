@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 from functools import lru_cache
-from pathlib import Path
 from typing import Optional
 
 from jsonschema import Draft7Validator
@@ -19,10 +18,11 @@ from jsonschema.exceptions import ValidationError, best_match
 from referencing import Registry, Resource
 from referencing.jsonschema import DRAFT7
 
+from . import resources
 from .diagnostics import Reporter, suggest
 from .source import Node
 
-SCHEMA_DIR = Path(__file__).resolve().parent.parent.parent / "schemas"
+SCHEMA_DIR = resources.SCHEMAS
 
 # document kind -> (schema file, file-name suffix)
 KINDS = {

@@ -31,7 +31,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Optional
 
-ONIKA_HOME = Path(__file__).resolve().parent.parent.parent
+from . import resources
+
+ONIKA_HOME = resources.HOME  # its modules/ is the library (a clone's root, or the installed package's data)
 SUFFIXES = {".module.yaml": "module", ".module.yml": "module", ".job.yaml": "job", ".job.yml": "job",
             ".app.yaml": "application", ".app.yml": "application",
             ".types.yaml": "types", ".types.yml": "types"}
