@@ -162,7 +162,38 @@ def _parser() -> argparse.ArgumentParser:
                          "instead of 1e-6, shown in the table: only for a disagreement you have explained, such "
                          "as MuJoCo 2.2's diagonalization of the published Panda's inertias (mass, bias: 1e-3, "
                          "tests/models/test_crosscheck.py)")
+    _new_parsers(sub)
     return p
+
+
+def _new_parsers(sub) -> None:
+    """onika init, onika new, onika test (new.py)."""
+    it = sub.add_parser("init", help="write onika.yaml (if missing) and the editor setting for the schemas",
+                        description="Write onika.yaml if the folder has none, and merge into .vscode/settings.json "
+                                    "the 'yaml.schemas' setting (read by yaml-language-server) that maps "
+                                    "*.module.yaml, *.job.yaml, *.app.yaml, *.types.yaml and onika.yaml to this "
+                                    "installation's schemas: documents then need no schema line.")
+    it.add_argument("dir", nargs="?", default=".", metavar="DIR", help="the project's folder (default: here)")
+    nw = sub.add_parser("new", help="write the skeleton of a module, a job or an application",
+                        description="Write a skeleton that passes onika check and builds as it is, into the "
+                                    "current folder (or -C DIR); never overwrites a file. Without an onika.yaml "
+                                    "here or above, also does what onika init does.")
+    nsub = nw.add_subparsers(dest="what", metavar="WHAT", parser_class=_Parser, required=True)
+    nm = nsub.add_parser("module", help="NAME/NAME.module.yaml, NAME/NAME.c (or .cpp) and its unit test")
+    nm.add_argument("--lang", choices=("c", "c++"), default="c", help="the source's language (default: c)")
+    nj = nsub.add_parser("job", help="NAME.job.yaml: a module's task and the library's timer")
+    nj.add_argument("--module", metavar="MODULE", help="a module for the job's first task (say, one made with "
+                    "onika new module)")
+    na = nsub.add_parser("app", help="NAME.app.yaml: one subsystem running a job")
+    na.add_argument("--job", required=True, metavar="JOB", help="the job it runs")
+    for q in (nm, nj, na):
+        q.add_argument("name", metavar="NAME", help="its name: a letter, then letters, digits or '_'")
+        q.add_argument("-C", dest="dir", default=".", metavar="DIR", help="write into DIR (default: here)")
+    ts = sub.add_parser("test", help="build and run a module's unit test (test_NAME.c beside its descriptor)",
+                        description="Generate the module's NAME.ports.h, compile its sources and test_NAME.c (or "
+                                    ".cpp) with onika_fake.h (the runtime's include folder) into the module's "
+                                    "build/test folder, and run it: exit 0 when every check passed.")
+    ts.add_argument("module", metavar="MODULE", help="a descriptor (NAME.module.yaml), its folder, or a module name")
 
 
 def _positive_int(text: str) -> int:
@@ -655,6 +686,78 @@ def cmd_view(args) -> int:
     return serve(bench, args.port)
 
 
+def _said(paths) -> None:
+    for p in paths:
+        sys.stderr.write(f"onika: wrote {p}\n")
+
+
+def cmd_init(args) -> int:
+    from .new import NewError, init_files, write
+    folder = Path(args.dir)
+    if not folder.is_dir():
+        sys.stderr.write(f"onika: error: {args.dir} is not a folder\n")
+        return EXIT_USAGE
+    try:
+        files = init_files(folder)
+        _said(write(folder, files, replace=tuple(files)))
+    except (NewError, OSError) as e:
+        sys.stderr.write(f"onika: error: {e}\n")
+        return EXIT_ERRORS
+    if not files:
+        sys.stderr.write(f"onika: {folder} is set up already\n")
+    return EXIT_OK
+
+
+def cmd_new(args) -> int:
+    from .new import NewError, app_files, init_files, job_files, module_files, write
+    from .search import find_project_file
+    folder = Path(args.dir)
+    if not folder.is_dir():
+        sys.stderr.write(f"onika: error: {args.dir} is not a folder\n")
+        return EXIT_USAGE
+    try:
+        files = (module_files(args.name, args.lang) if args.what == "module" else
+                 job_files(args.name, args.module) if args.what == "job" else app_files(args.name, args.job))
+        setup = init_files(folder) if find_project_file(folder) is None else {}
+        _said(write(folder, {**setup, **files}, replace=tuple(setup)))
+    except (NewError, OSError) as e:
+        sys.stderr.write(f"onika: error: {e}\n")
+        return EXIT_ERRORS
+    if args.what == "module":
+        sys.stderr.write(f"onika: use it in a job: onika new job JOB --module {args.name}; "
+                         f"run its unit test: onika test {Path(args.dir) / args.name}\n")
+    return EXIT_OK
+
+
+def cmd_test(args) -> int:
+    import subprocess
+    from .new import build_unit_test, unit_test_source
+    p = Path(args.module)
+    if p.is_dir():
+        found = sorted(p.glob("*.module.yaml"))
+        if len(found) != 1:
+            sys.stderr.write(f"onika: error: {p} holds {len(found)} module descriptors; name one\n")
+            return EXIT_USAGE
+        p = found[0]
+    ws = Workspace([p] if p.exists() else [])
+    path = p if p.exists() else ws.resolve("module", args.module, None)
+    m = ws.module_at(path) if path is not None else None
+    if m is None:
+        return _print_diagnostics(ws, "text") or EXIT_ERRORS
+    test = unit_test_source(Path(m.dir), m.name)
+    if test is None:
+        sys.stderr.write(f"onika: error: module '{m.name}' has no unit test: no test_{m.name}.c or "
+                         f"test_{m.name}.cpp in {ws.shown(Path(m.dir))}\n")
+        return EXIT_ERRORS
+    exe, why = build_unit_test(m, test, Path(m.dir) / "build" / "test")
+    if exe is None:
+        sys.stderr.write(f"onika: error: building the unit test of module '{m.name}' failed:\n{why}\n")
+        return EXIT_ERRORS
+    sys.stdout.flush()
+    r = subprocess.run([str(exe)], cwd=m.dir)
+    return EXIT_OK if r.returncode == 0 else EXIT_ERRORS
+
+
 def tune_gc() -> None:
     """A run is short and builds many objects without cycles (a node per YAML
     value): collect cycles less often. On a 1000-task job this saves about
@@ -678,7 +781,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     try:
         return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "draw": cmd_draw,
                 "build": cmd_build, "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach, "plot": cmd_plot,
-                "video": cmd_video, "view": cmd_view, "robot": cmd_robot}[args.command](args)
+                "video": cmd_video, "view": cmd_view, "robot": cmd_robot, "init": cmd_init, "new": cmd_new,
+                "test": cmd_test}[args.command](args)
     except BrokenPipeError:
         return EXIT_OK
     except KeyboardInterrupt:
