@@ -14,15 +14,15 @@ is the installed one.
 
 from __future__ import annotations
 
-import os
 import shutil
-import subprocess
-import sys
-import sysconfig
 import zipfile
 from pathlib import Path
 
-import pytest
+import subprocess
+
+
+def _run(cmd, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=300, **kw)
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 
@@ -67,27 +67,13 @@ post:
 """
 
 
-def _run(cmd, **kw) -> subprocess.CompletedProcess:
-    return subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=300, **kw)
-
-
-@pytest.fixture(scope="module")
-def wheel(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("wheel")
-    r = _run([sys.executable, "-m", "pip", "wheel", ROOT, "--no-deps", "--no-build-isolation", "-q", "-w", out],
-             cwd=out)
-    assert r.returncode == 0, r.stdout + r.stderr
-    wheels = list(out.glob("onika-*.whl"))
-    assert len(wheels) == 1, wheels
-    return wheels[0]
-
-
 def test_wheel_holds_the_sources_and_nothing_built(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
-    for needed in ["onika/cli.py", "onika/resources.py", "onika/templates/program.c.j2",
+    for needed in ["onika/cli.py", "onika/resources.py", "onika/new.py", "onika/templates/program.c.j2",
+                   "onika/templates/new/module.c.j2", "onika/templates/new/test.c.j2",
                    "onika/_home/schemas/job.schema.json", "onika/_home/schemas/common.schema.json",
                    "onika/_home/runtime/Makefile", "onika/_home/runtime/README.md",
-                   "onika/_home/runtime/include/onika.h",
+                   "onika/_home/runtime/include/onika.h", "onika/_home/runtime/include/onika_fake.h",
                    "onika/_home/runtime/src/onk_exec.c",
                    "onika/_home/modules/core.types.yaml", "onika/_home/modules/timer/timer.module.yaml",
                    "onika/_home/modules/timer/timer.c", "onika/_home/modules/common/onika_kin.h",
@@ -102,27 +88,6 @@ def test_wheel_holds_the_sources_and_nothing_built(wheel):
     built = [n for n in names if n.endswith((".o", ".a", ".so")) or "/build/" in n or "__pycache__" in n]
     assert built == []
     assert not any(n.startswith("onika/_home/runtime/tests/") for n in names)
-
-
-@pytest.fixture(scope="module")
-def installed(wheel, tmp_path_factory) -> dict:
-    """A fresh venv holding the wheel; the environment to run its onika in."""
-    base = tmp_path_factory.mktemp("fresh")
-    venv = base / "venv"
-    r = _run([sys.executable, "-m", "venv", "--without-pip", venv])
-    assert r.returncode == 0, r.stderr
-    py = venv / "bin" / "python"
-    site = Path(_run([py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"]).stdout.strip())
-    r = _run([sys.executable, "-m", "pip", "--python", py, "install", "-q", "--no-deps", "--no-index", wheel])
-    assert r.returncode == 0, r.stdout + r.stderr
-    (site / "onika_deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
-    env = {k: v for k, v in os.environ.items() if k not in ("ONIKA_PATH", "PYTHONPATH", "VIRTUAL_ENV")}
-    env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}"
-    env["XDG_CACHE_HOME"] = str(base / "cache")
-    where = _run([py, "-c", "import onika.resources as r; print(r.__file__); print(r.installed())"], env=env, cwd=base)
-    assert where.returncode == 0, where.stderr
-    assert where.stdout.split() == [str(site / "onika" / "resources.py"), "True"]
-    return {"env": env, "bin": venv / "bin", "site": site, "base": base}
 
 
 def test_installed_onika_checks_builds_and_runs_a_project_of_its_own(installed):

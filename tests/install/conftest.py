@@ -1,0 +1,53 @@
+"""The wheel, built once per session, and a fresh virtual environment
+holding it, outside the clone (test_wheel.py says how its dependencies are
+reached without a download)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import sysconfig
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent.parent
+
+
+def run(cmd, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=300, **kw)
+
+
+@pytest.fixture(scope="session")
+def wheel(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("wheel")
+    r = run([sys.executable, "-m", "pip", "wheel", ROOT, "--no-deps", "--no-build-isolation", "-q", "-w", out],
+            cwd=out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    wheels = list(out.glob("onika-*.whl"))
+    assert len(wheels) == 1, wheels
+    return wheels[0]
+
+
+@pytest.fixture(scope="session")
+def installed(wheel, tmp_path_factory) -> dict:
+    """A fresh venv holding the wheel; the environment to run its onika in."""
+    base = tmp_path_factory.mktemp("fresh")
+    venv = base / "venv"
+    r = run([sys.executable, "-m", "venv", "--without-pip", venv])
+    assert r.returncode == 0, r.stderr
+    py = venv / "bin" / "python"
+    site = Path(run([py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"]).stdout.strip())
+    r = run([sys.executable, "-m", "pip", "--python", py, "install", "-q", "--no-deps", "--no-index", wheel])
+    assert r.returncode == 0, r.stdout + r.stderr
+    (site / "onika_deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    env = {k: v for k, v in os.environ.items() if k not in ("ONIKA_PATH", "PYTHONPATH", "VIRTUAL_ENV")}
+    env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}"
+    env["XDG_CACHE_HOME"] = str(base / "cache")
+    where = run([py, "-c", "import onika.resources as r; print(r.__file__); print(r.installed())"], env=env, cwd=base)
+    assert where.returncode == 0, where.stderr
+    assert where.stdout.split() == [str(site / "onika" / "resources.py"), "True"]
+    return {"env": env, "bin": venv / "bin", "site": site, "base": base}
+
+
