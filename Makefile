@@ -13,7 +13,7 @@ DEB_PACKAGES := gcc g++ make pkg-config valgrind libmujoco-dev libsimbody-dev li
 APP          := examples/apps/tour.app.yaml
 SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all run test test-python test-runtime fuzz bench quality setup deps venv clean
+.PHONY: all run test test-python test-runtime fuzz bench quality setup deps venv editor clean
 
 all: run
 
@@ -48,7 +48,7 @@ quality: setup
 fuzz: setup
 	ONIKA_FUZZ_EXAMPLES=20000 $(VENV)/bin/python -m pytest -q tests/fuzz
 
-setup: deps venv
+setup: deps venv editor
 
 # Debian packages: install the missing ones (apt-get needs root or sudo).
 deps:
@@ -68,6 +68,17 @@ $(VENV)/.installed: pyproject.toml
 	$(VENV)/bin/pip install -q -e '.[test]'
 	touch $@
 
+# yaml-language-server for tests/editor, from its package-lock.json (npm ci:
+# the locked versions, nothing resolved anew); npm from Debian if missing.
+EDITOR_LS := tests/editor/node_modules/.package-lock.json
+editor: $(EDITOR_LS)
+
+$(EDITOR_LS): tests/editor/package.json tests/editor/package-lock.json
+	@command -v npm >/dev/null 2>&1 || { echo "installing Debian packages: nodejs npm"; \
+	  $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q nodejs npm; }
+	cd tests/editor && npm ci --no-audit --no-fund --loglevel=error
+	touch $@
+
 clean:
 	$(MAKE) -C runtime clean
-	rm -rf build $(VENV) .pytest_cache .hypothesis
+	rm -rf build $(VENV) .pytest_cache .hypothesis tests/editor/node_modules

@@ -34,13 +34,19 @@ KINDS = {
 }
 
 
+ID_BASE = "https://onika.invalid/schemas/"  # each schema's $id is ID_BASE + its file name: stable, never fetched
+
+
 @lru_cache(maxsize=None)
 def _registry() -> Registry:
-    resources = []
+    """Every schema, under its file name and under its $id (a $ref between
+    schemas, 'common.schema.json#/...', resolves against either)."""
+    pairs = []
     for path in sorted(SCHEMA_DIR.glob("*.schema.json")):
         contents = json.loads(path.read_text(encoding="utf-8"))
-        resources.append((path.name, Resource.from_contents(contents, default_specification=DRAFT7)))
-    return Registry().with_resources(resources)
+        resource = Resource.from_contents(contents, default_specification=DRAFT7)
+        pairs += [(path.name, resource), (resource.id() or ID_BASE + path.name, resource)]
+    return Registry().with_resources(pairs)
 
 
 @lru_cache(maxsize=None)
