@@ -87,8 +87,8 @@ def test_explain_transitions_of_the_tour():
         "    move_to -> home (tour.app.yaml:20): off traj; on home, log; carry on ctl, robot, watch",
         "    home -> done: off ctl, home, log, robot, watch",
     ]
-    # the split of traj is a note, shown to the user, not a fault
-    assert "note[N001]: task 'traj' of job 'home' is configured otherwise than in job 'move_to'" in r.stderr
+    # home's move is a task of its own module (joint_home): no task is split (N001, its case folder), no fault
+    assert "note[" not in r.stderr
     assert "error[" not in r.stderr and "warning[" not in r.stderr
 
 

@@ -70,7 +70,7 @@ def test_job_canvas_names_tasks_and_labels_every_wire():
     for v in job.variables:
         if v.readers:
             assert v.name in edge_labels, f"the wire of {v.name} is not labelled"
-    assert "until: traj_done \u00b7 timeout: 10 s" in [" ".join(x.split()) for x in t]
+    assert "until: traj_done and q_err < 0.001 \u00b7 timeout: 10 s" in [" ".join(x.split()) for x in t]
     assert any("critical" in x for x in t)
     assert "set duration = 1.5" in t and "rate 500 Hz (default)" in t
     # const wires are dashed, var wires are not

@@ -88,6 +88,7 @@ def test_status_watch_set_and_stop(tour):
             assert {m["name"]: m["live"] for m in ctl["modifiers"]} == {"omega": True, "zeta": True,
                                                                        "feedforward": False,
                                                                        "implicit_damping": False,
+                                                                       "friction_band": True,
                                                                        "effort_scale": True}
             st = c.status()
             assert st["subsystems"][0]["name"] == "arm" and st["subsystems"][0]["job"] in ("move_to", "hold")
