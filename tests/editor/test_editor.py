@@ -216,3 +216,25 @@ def test_hover_shows_the_schemas_descriptions(project):
 def test_each_schema_has_its_stable_id():
     for path in sorted((ROOT / "schemas").glob("*.schema.json")):
         assert json.loads(path.read_text())["$id"] == f"https://onika.invalid/schemas/{path.name}"
+
+
+def _undescribed(node, path, skip):
+    """The paths of properties without a description of their own."""
+    if isinstance(node, dict):
+        props = node.get("properties")
+        if isinstance(props, dict) and path not in skip:
+            for key, sub in props.items():
+                if isinstance(sub, dict) and "description" not in sub:
+                    yield "/".join([*path, "properties", key])
+        for key, sub in node.items():
+            yield from _undescribed(sub, [*path, key], skip)
+    elif isinstance(node, list):
+        for i, sub in enumerate(node):
+            yield from _undescribed(sub, [*path, str(i)], skip)
+
+
+@pytest.mark.parametrize("name", ["module", "job", "application", "types", "project", "common"])
+def test_every_field_has_a_description_for_the_hover(name):
+    schema = json.loads((ROOT / "schemas" / f"{name}.schema.json").read_text())
+    skip = [["properties", "build"]]  # the build's keys are described with the build's own work
+    assert list(_undescribed(schema, [], skip)) == []
