@@ -14,7 +14,15 @@ import subprocess
 
 import pytest
 
+import wheel_env
+
 from onika import new
+
+
+
+@pytest.fixture(scope="session")
+def installed(tmp_path_factory):
+    return wheel_env.installed(tmp_path_factory)
 
 
 def _onika(installed, *args, cwd):

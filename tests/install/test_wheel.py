@@ -15,16 +15,30 @@ is the installed one.
 from __future__ import annotations
 
 import shutil
+import subprocess
 import zipfile
 from pathlib import Path
 
-import subprocess
+import pytest
+
+import wheel_env
+
+ROOT = Path(__file__).resolve().parent.parent.parent
+
+
+@pytest.fixture(scope="session")
+def wheel(tmp_path_factory):
+    return wheel_env.wheel(tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def installed(tmp_path_factory):
+    return wheel_env.installed(tmp_path_factory)
 
 
 def _run(cmd, **kw) -> subprocess.CompletedProcess:
     return subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=300, **kw)
 
-ROOT = Path(__file__).resolve().parent.parent.parent
 
 JOB = """\
 kind: job
