@@ -14,6 +14,7 @@ is the installed one.
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import zipfile
@@ -134,6 +135,15 @@ def test_installed_onika_checks_builds_and_runs_a_project_of_its_own(installed):
     assert "visit: application complete" in out
     q_err = float(out.split("final q_err = ")[1].split()[0])
     assert q_err < 1e-3
+
+    # onika init maps the documents to the installed schemas (its onika.yaml kept)
+    r = _run([onika, "init"], cwd=proj, env=env)
+    assert r.returncode == 0 and r.stderr == "onika: wrote .vscode/settings.json\n", r.stderr
+    schemas = json.loads((proj / ".vscode" / "settings.json").read_text())["yaml.schemas"]
+    installed_schemas = installed["site"] / "onika" / "_home" / "schemas"
+    assert schemas[(installed_schemas / "job.schema.json").as_uri()] == ["*.job.yaml", "*.job.yml"]
+    assert all(Path(k.removeprefix("file://")).is_file() for k in schemas) and len(schemas) == 5
+    assert (proj / "onika.yaml").read_text() == "kind: project\nsearch: [.]\n"
 
     # a library module's unknown name is still told with the installed library's names
     (proj / "bad.job.yaml").write_text(JOB.replace("joint_ctpd", "joint_ctdp").replace("go_to", "bad"))
