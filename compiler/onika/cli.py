@@ -723,6 +723,12 @@ def cmd_new(args) -> int:
     except (NewError, OSError) as e:
         sys.stderr.write(f"onika: error: {e}\n")
         return EXIT_ERRORS
+    here = folder.resolve()
+    dirs = [d.path for d in Workspace([], cwd=here).search_dirs if d.recursive and d.origin != "library"]
+    if not any(here == d or d in here.parents for d in dirs):
+        project = find_project_file(here)
+        sys.stderr.write(f"onika: note: {args.dir} is not on the search path of {project}: add it to its "
+                         "'search' list, or the documents here will not find each other\n")
     if args.what == "module":
         sys.stderr.write(f"onika: use it in a job: onika new job JOB --module {args.name}; "
                          f"run its unit test: onika test {Path(args.dir) / args.name}\n")

@@ -134,3 +134,13 @@ def test_init_merges_into_existing_editor_settings(tmp_path):
     assert job == [(new.resources.SCHEMAS / "job.schema.json").resolve().as_uri()]
     with pytest.raises(new.NewError, match="not plain JSON"):
         new.editor_settings('{"a": 1, // a comment\n}')
+
+
+def test_a_folder_off_the_projects_search_path_is_said(installed, tmp_path):
+    (tmp_path / "onika.yaml").write_text("kind: project\nsearch: [jobs]\n")
+    out = _ok(installed, "new", "module", "m", cwd=tmp_path)
+    assert f"onika: note: . is not on the search path of {tmp_path / 'onika.yaml'}" in out
+    assert not (tmp_path / ".vscode").exists()  # a project exists: onika new leaves its setting alone
+    (tmp_path / "jobs").mkdir()
+    out = _ok(installed, "new", "job", "j", "-C", "jobs", cwd=tmp_path)
+    assert out == "onika: wrote jobs/j.job.yaml\n"
