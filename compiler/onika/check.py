@@ -14,7 +14,7 @@ import stat
 from pathlib import Path
 from typing import Optional, Union
 
-from . import documents, robot_model, schema
+from . import documents, libraries, robot_model, schema
 from .diagnostics import Note, Pos, Reporter, short_path, suggest
 from .model import AppDecl, Application, Gap, Job, JobDecl, Module, ObjectType
 from .rules import apps as app_rules
@@ -47,7 +47,11 @@ class _Frame:
 
 
 class Workspace:
-    def __init__(self, inputs: list[Path], env: Optional[dict] = None, cwd: Optional[Path] = None):
+    def __init__(self, inputs: list[Path], env: Optional[dict] = None, cwd: Optional[Path] = None,
+                 use_lock: bool = True):
+        """use_lock: put the project's locked libraries on the search path
+        (checking each against onika.lock); onika fetch, which writes the
+        lock, reads only the libraries' entries (self.library_entries)."""
         env = os.environ if env is None else env
         self.cwd = (cwd or Path.cwd()).resolve()
         self.rep = Reporter()
@@ -63,7 +67,11 @@ class Workspace:
         self._models: dict[tuple, Optional[robot_model.RobotModel]] = {}
         self._model_lines: dict[str, list[str]] = {}
         self.project_file = find_project_file(inputs[0] if inputs else self.cwd)
+        self.library_entries: list[libraries.Library] = []
+        self.libraries: list[libraries.Use] = []   # the locked libraries on the search path
         project_dirs = self._project_dirs()
+        if use_lock and self.library_entries:
+            self.libraries = self._locked_libraries()
         env_dirs = []
         for part in (env.get("ONIKA_PATH") or "").split(os.pathsep):
             why = folder_problem(part.strip())
@@ -73,8 +81,9 @@ class Workspace:
             elif part.strip():
                 env_dirs.append(part)
         problems: list[Problem] = []
-        self.search_dirs: tuple[SearchDir, ...] = build_search_path(inputs, project_dirs, os.pathsep.join(env_dirs),
-                                                                    problems)
+        self.search_dirs: tuple[SearchDir, ...] = build_search_path(
+            inputs, project_dirs, os.pathsep.join(env_dirs), problems,
+            locked=[(u.library.name, u.folder) for u in self.libraries])
         for pr in problems:
             self._search_problem(pr)
 
@@ -136,6 +145,8 @@ class Workspace:
             return []
         loaded = self.load(self.project_file, expected="project")
         root = loaded.source.root
+        if loaded.kind == "project" and root is not None:
+            self.library_entries = libraries.read_entries(root, self.rep)
         search = root.get("search") if loaded.kind == "project" and root is not None else None
         if search is None or not search.is_seq:
             return []  # the schema said why (E004, E005)
@@ -150,6 +161,48 @@ class Workspace:
                 continue
             out.append(self.project_file.parent / n.value)
         return out
+
+    def lock_file(self) -> Optional[Path]:
+        return libraries.lock_path(self.project_file) if self.project_file else None
+
+    def read_lock(self) -> Optional[dict]:
+        """onika.lock's entries by name, or None (no lock, or one that
+        cannot be read: E186, said here)."""
+        path = self.lock_file()
+        if path is None:
+            return None
+        lock, src = libraries.read_lock(path, self.shown(path), self.rep)
+        if src is not None:
+            self._shown[src.path] = src
+        return lock
+
+    def _locked_libraries(self) -> list[libraries.Use]:
+        """The libraries of onika.yaml at their locked commits in the cache,
+        each checked against onika.lock (E181-E183); offline."""
+        lock_path = self.lock_file()
+        lock = self.read_lock()
+        if lock is None and lock_path is not None and os.path.lexists(lock_path):
+            return []  # it could not be read (E186)
+        return libraries.locked_folders(self.library_entries, lock, self.shown(lock_path),
+                                        libraries.cache_root(self._env), self.rep)
+
+    def origin(self, path: Path) -> str:
+        """Where a document on the search path comes from: 'project',
+        'library NAME (URL at COMMIT)', 'ONIKA_PATH' or 'onika' (Onika's own
+        module library)."""
+        path = self.real_path(path)
+        for u in self.libraries:
+            if path.is_relative_to(real_path(u.folder)):
+                return f"library {u.library.name} ({u.locked.url} at {u.locked.commit[:12]})"
+        for d in self.search_dirs:
+            if path.parent == d.path or (d.recursive and path.is_relative_to(d.path)):
+                return {"input": "project", "project": "project", "library": "onika"}.get(d.origin, d.origin)
+        return "project"
+
+    def library_of(self, path: Path) -> Optional[libraries.Use]:
+        """The locked library a document comes from, or None."""
+        path = self.real_path(path)
+        return next((u for u in self.libraries if path.is_relative_to(real_path(u.folder))), None)
 
     def load(self, path: Path, expected: Optional[str] = None) -> Loaded:
         path = self.real_path(path)
@@ -202,6 +255,7 @@ class Workspace:
         """E122, E123, E124: a part of the search path that could not be searched."""
         shown = self.shown(pr.path)
         where = {"input": "the folder of a file you named", "project": f"'search' in {self._project_shown()}",
+                 "locked": f"'libraries' in {self._project_shown()}",
                  "ONIKA_PATH": "ONIKA_PATH", "library": "Onika's module library"}.get(pr.origin, pr.origin)
         if pr.code == "E122":
             link_loop(self.rep, shown, pr.why, help=f"it is on the search path through {where}: remove the link, "
@@ -237,9 +291,14 @@ class Workspace:
                            help=self._where_looked() + f" for '{documents.expected_file_name(kind, name)}'")
             return None
         self.rep.error("E011", pos, f"{KIND_WORDS[kind]} name '{name}' is ambiguous: {len(files)} files define it",
-                       notes=[Note(Pos(self.shown(f), 1, 1), "defined here") for f in files],
+                       notes=[Note(Pos(self.shown(f), 1, 1), self._defined_here(f)) for f in files],
                        help="rename one of them, or take one folder off the search path (onika.yaml, ONIKA_PATH)")
         return None
+
+    def _defined_here(self, f: Path) -> str:
+        use = self.library_of(f) if self.libraries else None
+        return f"defined here (library '{use.library.name}', {use.locked.url} at {use.locked.commit[:12]})" \
+            if use else "defined here"
 
     def types(self) -> dict[str, list[tuple[ObjectType, Path]]]:
         if self._types is None:
@@ -263,7 +322,7 @@ class Workspace:
                            help=self._where_looked() + " (object types are read from every *.types.yaml file)")
             return None
         self.rep.error("E011", pos, f"object type name '{name}' is ambiguous: {len(found)} type files define it",
-                       notes=[Note(t.pos, "defined here") for t, _ in found],
+                       notes=[Note(t.pos, self._defined_here(f)) for t, f in found],
                        help="rename one of them, or take one folder off the search path (onika.yaml, ONIKA_PATH)")
         return None
 

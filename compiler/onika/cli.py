@@ -12,6 +12,10 @@
     onika attach PROGRAM|SOCKET         the operator's console on a running program
     onika plot RUN.csv [VAR...] -o FILE.png|.svg|.pdf [RUN2.csv...]   a run log as a figure,
                               with warnings (saturation, chatter, a growing error) on stderr
+    onika fetch [DIR] [--update]   retrieve onika.yaml's libraries (git) into the cache, and
+                              write onika.lock; --update: take revisions that moved upstream
+    onika libraries [APP|DIR] the project's libraries and their state; for APP, every module,
+                              job, application and object type it uses, and where it comes from
     onika robot URDF [--tip LINK] [--crosscheck N [--seed S] [--tolerance QUANTITY=X]]
                               the joints, limits, NDOF and tip the robot interface will use;
                               --crosscheck: Simbody and Onika's kinematics against MuJoCo's
@@ -136,6 +140,17 @@ def _parser() -> argparse.ArgumentParser:
     vw.add_argument("--token", metavar="FILE", help="the token file given to the program's --serve-token")
     vw.add_argument("--frames", metavar="DIR", help="with RUN.csv: the folder of the run's --render frames")
     vw.add_argument("--port", type=int, default=0, metavar="N", help="the port on 127.0.0.1 (default: any free one)")
+    fe = sub.add_parser("fetch", help="retrieve the project's libraries into the cache and write onika.lock",
+                        description="Retrieve each library of onika.yaml's 'libraries' with git into the cache "
+                                    "(ONIKA_CACHE, else $XDG_CACHE_HOME/onika/libraries) and write onika.lock: "
+                                    "each library's URL, revision, commit and content hash. A library already "
+                                    "locked stays at its commit; a revision that moved upstream is refused "
+                                    "(E184) until --update.")
+    fe.add_argument("dir", nargs="?", default=".", metavar="DIR", help="the project (default: the current folder)")
+    fe.add_argument("--update", action="store_true", help="lock the commits the revisions name now")
+    li = sub.add_parser("libraries", help="the project's libraries, or where each part of an application comes from")
+    li.add_argument("target", nargs="?", default=".", metavar="APP|DIR",
+                    help="an application (file or name), or a project folder (default: the current one)")
     rb = sub.add_parser("robot", help="a robot's URDF as the robot interface will use it; --crosscheck N",
                         description="Check a URDF as onika check does, and print what the robot interface "
                                     "(robot_mujoco) will use: the driven joints root to tip with their limits, "
@@ -243,6 +258,56 @@ def cmd_robot(args) -> int:
         return EXIT_ERRORS
     sys.stderr.write(f"onika: crosscheck passed: {len(result.findings)} quantities within tolerance\n")
     return EXIT_OK
+
+
+def cmd_fetch(args) -> int:
+    from .libraries import cache_root, fetch, lock_text
+    what, why = _what_is(args.dir)
+    if why or what != "folder":
+        sys.stderr.write(f"onika: error: {why or f'{args.dir} is not a folder'}\n")
+        return EXIT_USAGE
+    ws = Workspace([Path(args.dir)], use_lock=False)
+    if ws.project_file is None:
+        sys.stderr.write(f"onika: error: no onika.yaml in {args.dir} or above it\n")
+        return EXIT_USAGE
+    lock = ws.read_lock()
+    if ws.rep.error_count:
+        return _print_diagnostics(ws, "text")
+    lock_file = ws.lock_file()
+    entries = fetch(ws.library_entries, lock, ws.shown(lock_file), cache_root(os.environ), args.update, ws.rep,
+                    lambda m: sys.stderr.write(f"onika: {m}\n"))
+    text = lock_text(entries)
+    try:
+        if not lock_file.exists() or lock_file.read_text(encoding="utf-8") != text:
+            lock_file.write_text(text, encoding="utf-8")
+    except OSError as e:
+        sys.stderr.write(f"onika: error: cannot write {ws.shown(lock_file)}: {e.strerror}\n")
+        return EXIT_ERRORS
+    status = _print_diagnostics(ws, "text")
+    sys.stderr.write(f"onika: {ws.shown(lock_file)}: {len(entries)} librar{'y' if len(entries) == 1 else 'ies'} "
+                     "locked\n")
+    return status
+
+
+def cmd_libraries(args) -> int:
+    from .libraries_cmd import describe_app, describe_project
+    what, why = _what_is(args.target)
+    if why:
+        sys.stderr.write(f"onika: error: {why}\n")
+        return EXIT_USAGE
+    p = Path(args.target)
+    ws = Workspace([p] if what else [])
+    if what == "folder":
+        status = _print_diagnostics(ws, "text")
+        sys.stdout.write(describe_project(ws))
+        return status
+    path = p if what == "file" else ws.resolve("application", args.target, None)
+    app = ws.app_at(path) if path is not None else None
+    status = _print_diagnostics(ws, "text")
+    if app is None:
+        return status or EXIT_ERRORS
+    sys.stdout.write(describe_app(ws, path, app))
+    return status
 
 
 def cmd_plot(args) -> int:
@@ -678,7 +743,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     try:
         return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "draw": cmd_draw,
                 "build": cmd_build, "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach, "plot": cmd_plot,
-                "video": cmd_video, "view": cmd_view, "robot": cmd_robot}[args.command](args)
+                "video": cmd_video, "view": cmd_view, "robot": cmd_robot, "fetch": cmd_fetch,
+                "libraries": cmd_libraries}[args.command](args)
     except BrokenPipeError:
         return EXIT_OK
     except KeyboardInterrupt:

@@ -634,6 +634,57 @@ scalar integer out-const, or the module does not have exactly one path
 modifier with a 'format' (the model file the count comes from). Make the
 port 'type: int32, mode: out-const' without a shape, and give one modifier
 'type: path, format: urdf'."""),
+    Code("E180", "library entry cannot be fetched", """
+An entry of onika.yaml's 'libraries' names something Onika will not fetch:
+a URL that is not https://, ssh://, git:// or file:// (git's other
+transports, such as ext::, can run programs), a revision that git would
+read as an option or a range (a leading '-', '..', spaces), or a library
+name given twice. Reported at the value. Give a git repository URL and a
+branch, tag or commit, and each library once."""),
+    Code("E181", "library not locked", """
+onika.yaml lists a library, but onika.lock (beside it) does not lock it:
+there is no onika.lock, it has no entry of that name, or its entry is for
+another URL or revision than onika.yaml now asks for. check, build and run
+never contact a site: they use the commit that onika.lock names. Run
+'onika fetch', which retrieves the libraries into the cache and writes
+onika.lock; commit onika.lock with the project, so that everyone builds
+the same commits."""),
+    Code("E182", "locked library not in the cache", """
+onika.lock names a commit of the library that the cache (ONIKA_CACHE,
+else $XDG_CACHE_HOME/onika/libraries, else ~/.cache/onika/libraries) does
+not hold: a fresh machine, or a cleared cache. Run 'onika fetch': it
+retrieves exactly the locked commits (it does not move them)."""),
+    Code("E183", "cached library does not match its lock", """
+The files of a library in the cache are not those that onika.lock
+locked: their content hash (SHA-256 over the files' paths, kinds and
+bytes, in sorted order of the paths) differs from the lock's. A file in
+the cache was edited, added or removed, or the lock was edited. Onika
+refuses to use it, naming both hashes. Run 'onika fetch', which checks the
+locked commit out again and compares it with the lock; change a library
+in its own repository, never in the cache. At 'onika fetch' this is
+also the error for a locked commit whose files do not have the locked
+hash (the lock, or the repository, was changed by hand)."""),
+    Code("E184", "library revision moved upstream", """
+'onika fetch' found that a library's revision (a branch, or a tag that
+was moved) now names another commit than the one onika.lock locked. The
+new commit is not taken without a word: the library stays at its locked
+commit, and check, build and run go on using it. Read what changed, then
+run 'onika fetch --update' to lock the new commits. (check, build and run
+do not see this: they work offline, from the lock.) A commit given as the
+revision never moves."""),
+    Code("E185", "library cannot be fetched", """
+'onika fetch' could not retrieve a library: git failed (the site cannot
+be reached, the repository does not exist, access was refused: the
+message gives git's words), the repository has no branch, tag or commit of
+the revision's name, or the cache cannot be written. The lock keeps its
+entry for the library. Check the URL with 'git ls-remote URL', and the
+revision."""),
+    Code("E186", "onika.lock cannot be read", """
+onika.lock, beside onika.yaml, is not a lock that this Onika reads: it
+does not start with 'kind: lock', its version is another, or an entry
+lacks its name, url, revision, commit (40 hex digits) or content
+('sha256:' and 64 hex digits). onika.lock is written by 'onika fetch':
+remove it and run 'onika fetch' again."""),
 ]
 
 CODES: dict[str, Code] = {c.code: c for c in _CODES}

@@ -4,6 +4,11 @@ The search path, in order:
   1. the folder of each file named on the command line;
   2. the project's folders: the 'search' list of the nearest onika.yaml
      above the first input (or the current folder);
+  2b. the project's libraries from other sites (onika.yaml's 'libraries'),
+     each the folder of its locked commit in the cache (libraries.py), in
+     the order onika.yaml lists them: after the project's own folders,
+     which are what the user is working on, and before ONIKA_PATH, which
+     differs from machine to machine while the lock does not;
   3. each folder in the ONIKA_PATH environment variable (':'-separated),
      the counterpart of the seed's remote file systems;
   4. Onika's own module library (modules/ beside the compiler).
@@ -51,8 +56,9 @@ def kind_of_file(name: str) -> Optional[tuple[str, str]]:
 @dataclass(frozen=True)
 class SearchDir:
     path: Path
-    origin: str        # "input", "project", "ONIKA_PATH" or "library"
+    origin: str        # "input", "project", "locked", "ONIKA_PATH" or "library"
     recursive: bool
+    locked: str = ""   # origin "locked": the library's name in onika.yaml
 
 
 @dataclass(frozen=True)
@@ -83,14 +89,15 @@ def find_project_file(start: Path) -> Optional[Path]:
 
 
 def build_search_path(inputs: Iterable[Path], project_dirs: Iterable[Path], env: Optional[str],
-                      problems: Optional[list] = None) -> tuple[SearchDir, ...]:
+                      problems: Optional[list] = None,
+                      locked: Iterable[tuple[str, Path]] = ()) -> tuple[SearchDir, ...]:
     """The search folders, each once; a folder that does not exist is left
     out without a word (as in PATH), one that is a loop of symbolic links or
     cannot be looked at goes into `problems`."""
     dirs: list[SearchDir] = []
     seen: set = set()
 
-    def add(p: Path, origin: str, recursive: bool) -> None:
+    def add(p: Path, origin: str, recursive: bool, library: str = "") -> None:
         rp = real_path(p)
         try:
             is_dir = stat.S_ISDIR(os.stat(rp).st_mode)
@@ -104,12 +111,14 @@ def build_search_path(inputs: Iterable[Path], project_dirs: Iterable[Path], env:
         if key in seen or (rp, True) in seen or not is_dir:
             return
         seen.add(key)
-        dirs.append(SearchDir(rp, origin, recursive))
+        dirs.append(SearchDir(rp, origin, recursive, library))
 
     for p in inputs:
         add(p if os.path.isdir(p) else p.parent, "input", os.path.isdir(p))  # isdir never raises
     for p in project_dirs:
         add(p, "project", True)
+    for name, p in locked:     # the libraries of onika.lock (2b above)
+        add(p, "locked", True, name)
     for part in (env or "").split(os.pathsep):
         if part.strip():
             add(Path(part.strip()), "ONIKA_PATH", True)
@@ -181,4 +190,4 @@ def scan(dirs: tuple[SearchDir, ...]) -> tuple[dict[tuple[str, str], list[Path]]
 
 
 def describe(dirs: tuple[SearchDir, ...], shown) -> str:
-    return "; ".join(f"{shown(d.path)}/ ({d.origin})" for d in dirs)
+    return "; ".join(f"{shown(d.path)}/ ({f'library {d.locked}' if d.locked else d.origin})" for d in dirs)
