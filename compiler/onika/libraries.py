@@ -106,6 +106,8 @@ def read_entries(root: Optional[Node], rep: Reporter) -> list[Library]:
         if name is None or url is None or rev is None or any(
                 x.bad or not isinstance(x.value, str) for x in (name, url, rev)):
             continue  # the schema said why (E004, E005)
+        if not _NAME.match(name.value):
+            continue  # the schema's pattern said why (E005)
         ok = True
         if not url.value.startswith(SCHEMES) or len(url.value) <= len(url.value.split("://")[0]) + 3:
             rep.error("E180", url.pos, f"library '{name.value}': URL '{url.value}' is not a git repository URL "

@@ -59,6 +59,10 @@ ELSEWHERE = {
     "E122": "test_file_system.py",  # a loop of symbolic links on the search path
     "E123": "test_file_system.py",  # a folder on the search path that cannot be listed
     "E124": "test_file_system.py",  # a search path past its limits (lowered for the test)
+    # a library's cache and its site (a git repository made by the test)
+    "E183": "../libraries/test_libraries.py",  # a cached library that no longer matches its lock
+    "E184": "../libraries/test_libraries.py",  # a branch that moved upstream since it was locked
+    "E185": "../libraries/test_libraries.py",  # a site that cannot be reached, a revision it lacks
 }
 
 
