@@ -67,6 +67,7 @@ class Workspace:
         self._models: dict[tuple, Optional[robot_model.RobotModel]] = {}
         self._model_lines: dict[str, list[str]] = {}
         self.project_file = find_project_file(inputs[0] if inputs else self.cwd)
+        self.use_lock = use_lock
         self.library_entries: list[libraries.Library] = []
         self.libraries: list[libraries.Use] = []   # the locked libraries on the search path
         project_dirs = self._project_dirs()
@@ -287,8 +288,11 @@ class Workspace:
         if not files:
             here = pos.file if pos else None  # never suggest the document that makes the reference
             names = [n for (k, n), fs in self.index().items() if k == kind and not any(self.shown(f) == here for f in fs)]
+            unused = len(self.library_entries) - len(self.libraries) if self.use_lock else 0
             self.rep.error("E010", pos, f"no {KIND_WORDS[kind]} named '{name}'{suggest(name, names)}",
-                           help=self._where_looked() + f" for '{documents.expected_file_name(kind, name)}'")
+                           help=self._where_looked() + f" for '{documents.expected_file_name(kind, name)}'"
+                           + (f"; {unused} of the project's libraries could not be used (see the error at "
+                              f"{self._project_shown()})" if unused else ""))
             return None
         self.rep.error("E011", pos, f"{KIND_WORDS[kind]} name '{name}' is ambiguous: {len(files)} files define it",
                        notes=[Note(Pos(self.shown(f), 1, 1), self._defined_here(f)) for f in files],

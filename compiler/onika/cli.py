@@ -423,7 +423,7 @@ def _what_is(arg: str) -> tuple[Optional[str], Optional[str]]:
 
 
 def cmd_lexicon(args) -> int:
-    from .lexicon import lexicon, render, search_modules
+    from .lexicon import lexicon, module_source, render, search_modules
     p = Path(args.job)
     what, why = _what_is(args.job)
     if why:
@@ -445,7 +445,7 @@ def cmd_lexicon(args) -> int:
         return _print_diagnostics(ws, "text") or EXIT_ERRORS
     modules = search_modules(ws)
     entries = lexicon(loaded.decl, modules, ws.module)
-    sys.stdout.write(render(loaded.decl.name, entries))
+    sys.stdout.write(render(loaded.decl.name, entries, {m.name: module_source(ws, m) for m in modules}))
     return EXIT_OK
 
 

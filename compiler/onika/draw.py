@@ -387,6 +387,7 @@ class Drawer:
     # the lexicon -------------------------------------------------------------------
 
     def draw_lexicon(self, job: JobDecl, entries, columns: int = 4) -> str:
+        from .lexicon import module_source
         g = Graph()
         names = []
         for e in entries:
@@ -399,7 +400,8 @@ class Drawer:
             elif e.needs:
                 extra = (f'<TR><TD COLSPAN="3" ALIGN="LEFT"><FONT POINT-SIZE="9">'
                          f"{wrap('needs a writer for: ' + ', '.join(e.needs), 52)}</FONT></TD></TR>")
-            g.node(node, label=module_table(e.module, modifiers=False, dim=bool(e.reasons), extra=extra))
+            g.node(node, label=module_table(e.module, modifiers=False, dim=bool(e.reasons), extra=extra,
+                                            source=module_source(self.ws, e.module)))
         for i in range(0, len(names), columns):
             g.add("{rank=same; " + " ".join(q(n) for n in names[i:i + columns]) + "}")
             if i + columns < len(names):

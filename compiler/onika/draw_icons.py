@@ -145,9 +145,11 @@ def pin_cell(p: Port, side: str, var: Optional[str] = None, dim: bool = False, r
 
 def module_table(m: Module, *, title: Optional[str] = None, lines: tuple = (), renames: Optional[dict] = None,
                  modifiers: bool = True, dim: bool = False, red: bool = False, critical_mark: bool = True,
-                 extra: str = "") -> str:
+                 extra: str = "", source: str = "") -> str:
     """A module's block icon: a title bar, its summary, its pins (inputs on the
-    left, outputs on the right), then lines (rate, set:) and its modifiers."""
+    left, outputs on the right), then lines (rate, set:) and its modifiers.
+    source: where the module comes from when it is not the project or Onika
+    ('library NAME at COMMIT'), a small label under the title."""
     renames = renames or {}
     border = RED if red else (DIM if dim else (CRITICAL if (m.critical and critical_mark) else "black"))
     head = DIM if dim else (RED if red else HEAD)
@@ -155,7 +157,8 @@ def module_table(m: Module, *, title: Optional[str] = None, lines: tuple = (), r
     ins = [p for p in m.ports if p.mode in INPUTS]
     outs = [p for p in m.ports if p.mode in OUTPUTS]
     under = ([f"module {m.name}"] if title and title != m.name else []) + \
-        (["\u2605 critical"] if m.critical and critical_mark else [])
+        (["\u2605 critical"] if m.critical and critical_mark else []) + \
+        ([f"\u2913 {source}"] if source else [])
     sep = "  \u00b7  "
     sub_title = f'<BR/><FONT POINT-SIZE="8">{esc(sep.join(under))}</FONT>' if under else ""
     rows = [f'<TR><TD COLSPAN="3" BGCOLOR="{head}"><FONT COLOR="white"><B>{esc(title or m.name)}</B>'

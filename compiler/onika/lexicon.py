@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Optional
 
 from .diagnostics import Pos, Reporter
@@ -53,12 +54,25 @@ def lexicon(job: JobDecl, modules: list[Module], lookup) -> list[Entry]:
     return out
 
 
-def render(job_name: str, entries: list[Entry]) -> str:
+def module_source(ws, m: Module) -> str:
+    """Where a module comes from, for the lexicon: 'library NAME at COMMIT'
+    (12 digits) for one of the project's locked libraries (libraries.py),
+    '' for the project's own, ONIKA_PATH's and Onika's."""
+    use = ws.library_of(Path(m.dir)) if ws.libraries else None
+    return f"library {use.library.name} at {use.locked.commit[:12]}" if use else ""
+
+
+def render(job_name: str, entries: list[Entry], sources: Optional[dict[str, str]] = None) -> str:
+    """The lexicon as text; sources: module name -> module_source, shown
+    in brackets after the summary where it is not ''."""
+    sources = sources or {}
     lines = [f"modules for job '{job_name}' ({sum(1 for e in entries if not e.reasons)} of {len(entries)} can be added):"]
     width = max((len(e.module.name) for e in entries), default=0)
     for e in entries:
         mark = "  " if not e.reasons else "x "
-        lines.append(f"{mark}{e.module.name.ljust(width)}  {e.module.summary.strip().splitlines()[0] if e.module.summary.strip() else ''}")
+        summary = e.module.summary.strip().splitlines()[0] if e.module.summary.strip() else ""
+        source = f"  [{sources[e.module.name]}]" if sources.get(e.module.name) else ""
+        lines.append(f"{mark}{e.module.name.ljust(width)}  {summary}{source}")
         for r in e.reasons:
             lines.append(f"{' ' * (width + 4)}dimmed: {r}")
         if not e.reasons and e.needs:

@@ -270,7 +270,10 @@ def locked_folders(libs: list[Library], lock: Optional[dict[str, Locked]], lock_
                       f"({folder})", help="run 'onika fetch' (the cache is ONIKA_CACHE, else "
                       "$XDG_CACHE_HOME/onika/libraries)")
             continue
-        got = tree_hash(folder)
+        try:
+            got = tree_hash(folder)
+        except OSError as e:
+            got = f"unreadable ({e.strerror or e}: {e.filename})"
         if got != lk.content:
             rep.error("E183", lib.pos, f"library '{lib.name}': the cached copy ({folder}) does not match "
                       f"{lock_shown}: its content is {got}, the lock says {lk.content}",

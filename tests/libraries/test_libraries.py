@@ -336,3 +336,35 @@ def test_a_tag_and_a_commit_are_revisions(tmp_path, upstream):
     r = onika(["fetch"], proj, cache)
     assert r.returncode == 0, r.stderr
     assert lock(proj)["commit"] == first and lock(proj)["revision"] == first
+
+
+def test_the_lexicon_shows_where_a_library_module_comes_from(tmp_path, upstream):
+    proj = project(tmp_path, ("pulse", upstream.file_url, "main"))
+    cache = tmp_path / "cache"
+    assert onika(["fetch"], proj, cache).returncode == 0
+    commit = lock(proj)["commit"][:12]
+    r = onika(["lexicon", "pulse"], proj, cache)
+    assert r.returncode == 0, r.stderr
+    labelled = [ln for ln in r.stdout.splitlines() if "[library " in ln]
+    assert len(labelled) == 1 and labelled[0].split()[:2] == ["x", "lib_pulse"], r.stdout
+    assert labelled[0].endswith(f"[library pulse at {commit}]")
+    r = onika(["draw", "--lexicon", "pulse", "-o", tmp_path / "lex.svg"], proj, cache)
+    assert r.returncode == 0, r.stderr
+    svg = (tmp_path / "lex.svg").read_text()
+    assert svg.count(f"\u2913 library pulse at {commit}") == 1 and svg.count("\u2913") == 1
+    title = svg.index(">lib_pulse</text>")
+    assert title < svg.index("\u2913 library pulse") < title + 400, "the label sits under the module's title"
+
+
+def test_onika_libraries_lists_the_project_s_libraries_and_their_state(tmp_path, upstream):
+    proj = project(tmp_path, ("pulse", upstream.file_url, "main"))
+    cache = tmp_path / "cache"
+    r = onika(["libraries"], proj, cache)
+    assert r.returncode == 1 and "error[E181]" in r.stderr
+    assert "pulse  " + upstream.file_url + "  revision main\n      not usable" in r.stdout, r.stdout
+    assert onika(["fetch"], proj, cache).returncode == 0
+    r = onika(["libraries", "."], proj, cache)
+    assert r.returncode == 0, r.stderr
+    got = lock(proj)
+    assert f"commit {got['commit']}, content {got['content']} (matches the cache)" in r.stdout, r.stdout
+    assert r.stdout.rstrip().endswith(": 1 job, 1 module"), r.stdout
