@@ -368,3 +368,22 @@ def test_onika_libraries_lists_the_project_s_libraries_and_their_state(tmp_path,
     got = lock(proj)
     assert f"commit {got['commit']}, content {got['content']} (matches the cache)" in r.stdout, r.stdout
     assert r.stdout.rstrip().endswith(": 1 job, 1 module"), r.stdout
+
+
+def test_onika_libraries_app_names_each_origin(tmp_path, upstream):
+    proj = project(tmp_path, ("pulse", upstream.file_url, "main"))
+    cache = tmp_path / "cache"
+    assert onika(["fetch"], proj, cache).returncode == 0
+    (proj / "apps" / "tick.job.yaml").write_text("kind: job\nname: tick\nsummary: Wait.\ntasks:\n"
+                                                 "  - {task: t, module: timer}\npost:\n  until: timer_done\n"
+                                                 "  timeout: 1\n")
+    (proj / "apps" / "both.app.yaml").write_text("kind: application\nname: both\nsubsystems:\n  - name: main\n"
+                                                 "    icons:\n      - job: pulse\n      - job: tick\n"
+                                                 "      - {object: duration, value: 0.1}\n")
+    r = onika(["libraries", "both"], proj, cache)
+    assert r.returncode == 0, r.stderr
+    rows = {tuple(ln.split()[:3]) for ln in r.stdout.splitlines()[1:]}
+    assert rows == {("application", "both", "project"), ("job", "tick", "project"), ("job", "pulse", "library"),
+                    ("module", "lib_pulse", "library"), ("module", "timer", "onika"),
+                    ("object", "type", "duration")}, r.stdout
+    assert re.search(r"object type\s+duration\s+onika\s+\S+core\.types\.yaml$", r.stdout, re.M), r.stdout
