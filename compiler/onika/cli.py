@@ -274,6 +274,9 @@ def cmd_fetch(args) -> int:
     if ws.rep.error_count:
         return _print_diagnostics(ws, "text")
     lock_file = ws.lock_file()
+    if not ws.library_entries and lock is None:
+        sys.stderr.write(f"onika: {ws.shown(ws.project_file)} lists no libraries: nothing to fetch\n")
+        return EXIT_OK
     entries = fetch(ws.library_entries, lock, ws.shown(lock_file), cache_root(os.environ), args.update, ws.rep,
                     lambda m: sys.stderr.write(f"onika: {m}\n"))
     text = lock_text(entries)

@@ -387,3 +387,10 @@ def test_onika_libraries_app_names_each_origin(tmp_path, upstream):
                     ("module", "lib_pulse", "library"), ("module", "timer", "onika"),
                     ("object", "type", "duration")}, r.stdout
     assert re.search(r"object type\s+duration\s+onika\s+\S+core\.types\.yaml$", r.stdout, re.M), r.stdout
+
+
+def test_fetch_without_libraries_writes_no_lock(tmp_path):
+    (tmp_path / "onika.yaml").write_text("kind: project\nsearch: []\n")
+    r = onika(["fetch"], tmp_path, tmp_path / "cache")
+    assert r.returncode == 0 and "lists no libraries: nothing to fetch" in r.stderr, r.stderr
+    assert not (tmp_path / "onika.lock").exists() and not (tmp_path / "cache").exists()
