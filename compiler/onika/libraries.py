@@ -342,7 +342,12 @@ def _check_out(mirror: Path, commit: str, dest: Path) -> None:
         tree = [f"--work-tree={tmp}"]   # a work tree of the bare mirror, for these two commands only
         _git(tree + ["read-tree", commit], git_dir=mirror, env_extra=env)
         _git(tree + ["checkout-index", "--all", "--force"], git_dir=mirror, env_extra=env)
-        os.rename(tmp, dest)
+        try:
+            os.rename(tmp, dest)
+        except OSError:
+            if not dest.is_dir():
+                raise
+            # another onika fetch checked the same commit out meanwhile: its folder is checked by the caller
     finally:
         if index.exists():
             index.unlink()
