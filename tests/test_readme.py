@@ -13,7 +13,8 @@ def test_readme_documents_the_commands_and_exit_codes():
     assert "make run" in text and "make test" in text
     ci = (ROOT / ".ci" / "run").read_text()
     assert "make test" in ci
-    for command in ("check", "explain", "lexicon", "build", "run", "ctl", "attach", "plot", "draw", "video", "view", "robot"):
+    for command in ("check", "explain", "lexicon", "build", "run", "ctl", "attach", "plot", "draw", "video", "view", "robot",
+                    "fetch", "libraries"):
         assert f"onika {command}" in text, command
     header = (ROOT / "runtime" / "include" / "onika.h").read_text()
     codes = sorted({int(c) for c in re.findall(r"#define ONK_EXIT_\w+\s+(\d+)", header)})
