@@ -1395,13 +1395,25 @@ static void test_fault_init_and_cycle_kinds(void)
     CHECK_HAS(g_err, "(not recovered, task suspended)");
 }
 
+/* The number printed right after the first occurrence of `prefix` in text (-1: none). */
+static double number_after(const char *text, const char *prefix)
+{
+    const char *at = strstr(text, prefix);
+    double v = -1;
+    if (!at || sscanf(at + strlen(prefix), "%lf", &v) != 1) return -1;
+    return v;
+}
+
 static void test_overrun_reported_in_real_time(void)
 {
     CHECK_INT(run_main(&prog_fault, "--realtime --set fault.kind=overrun --set fault.at_cycle=2 --set fault.times=3 "
                                     "--set fault.busy=1.5"), ONK_EXIT_DONE);
-    CHECK_HAS(g_err, "[t=0.020000 s, cycle 2] arm: task fault: overrun: its Cycle took 1");
+    /* the busy Cycle takes at least 15 ms; a loaded machine may stretch it, never shorten it */
+    CHECK_HAS(g_err, "[t=0.020000 s, cycle 2] arm: task fault: overrun: its Cycle took ");
     CHECK_HAS(g_err, "longer than its period 10.000 ms");
-    CHECK_HAS(g_err, "onika: realtime: task fault: 3 overruns (Cycle longer than its period 10.000 ms), longest Cycle 1");
+    CHECK_HAS(g_err, "onika: realtime: task fault: 3 overruns (Cycle longer than its period 10.000 ms), longest Cycle ");
+    CHECK(number_after(g_err, "its Cycle took ") >= 15.0);
+    CHECK(number_after(g_err, "longest Cycle ") >= 15.0);
     CHECK_LACKS(g_err, "task guard: ");
     /* simulated: it only costs time */
     CHECK_INT(run_main(&prog_fault, "--set fault.kind=overrun --set fault.at_cycle=2 --set fault.times=3"), ONK_EXIT_DONE);
