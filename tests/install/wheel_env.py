@@ -8,6 +8,7 @@ wheel() and installed(), which build once per process."""
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -27,7 +28,14 @@ def wheel(tmp_path_factory) -> Path:
     if "wheel" in _MADE:
         return _MADE["wheel"]
     out = tmp_path_factory.mktemp("wheel")
-    r = run([sys.executable, "-m", "pip", "wheel", ROOT, "--no-deps", "--no-build-isolation", "-q", "-w", out],
+    # from a copy of what the wheel is made of, so that setuptools' build/ is not left in the clone (a stale
+    # build/lib would go into later wheels); runtime/build is copied too, to show that the wheel leaves it out
+    src = tmp_path_factory.mktemp("source")
+    for f in ("pyproject.toml", "README.md"):
+        shutil.copy(ROOT / f, src / f)
+    for d in ("compiler", "schemas", "runtime", "modules"):
+        shutil.copytree(ROOT / d, src / d, symlinks=True, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    r = run([sys.executable, "-m", "pip", "wheel", src, "--no-deps", "--no-build-isolation", "-q", "-w", out],
             cwd=out)
     assert r.returncode == 0, r.stdout + r.stderr
     wheels = list(out.glob("onika-*.whl"))
