@@ -43,11 +43,12 @@ from .emit import module_header, program_c
 from .model import Module
 from .plan import Plan
 from .rules.modules import locate_sources
-from .search import ONIKA_HOME, kind_of_file
+from . import resources
+from .search import kind_of_file
 
-# Where Onika's own files are: every use of ONIKA_HOME in the build is here.
-RUNTIME = ONIKA_HOME / "runtime"
-LIBRARY = ONIKA_HOME / "modules"          # Onika's own modules: always -Werror (E172)
+# Where Onika's own files are (resources.py): every use of them in the build is here.
+RUNTIME = resources.RUNTIME
+LIBRARY = resources.MODULES               # Onika's own modules: always -Werror (E172)
 OBJCACHE = Path(__file__).resolve().parent / "objcache.py"   # run by build.ninja, as a script
 
 WARNINGS = ["-Wall", "-Wextra", "-Werror"]
@@ -607,10 +608,10 @@ def _build(plan: Plan, output: Output, sources: dict, rep: Reporter, sanitize: O
     cc = os.environ.get("CC", "cc")
     cxx = os.environ.get("CXX", "c++")
     san = SANITIZERS[sanitize] if sanitize else []
-    rt_build = RUNTIME / "build" / (f"san-{sanitize}" if sanitize else "")
-    make = ["make", "-s", "-C", str(RUNTIME)]
+    rt_build = resources.runtime_build(sanitize)  # writable: runtime/build in a clone, a cache folder installed
+    make = ["make", "-s", "-C", str(RUNTIME), f"BUILD={rt_build}"]
     if sanitize:
-        make += [f"BUILD={rt_build.relative_to(RUNTIME)}", f"OPT=-O1 -g {' '.join(san)}", str(rt_build.relative_to(RUNTIME) / "libonika_rt.a")]
+        make += [f"OPT=-O1 -g {' '.join(san)}", str(rt_build / "libonika_rt.a")]
     if not _run(make, "building the runtime (make -C runtime)", rep):
         return None
     ninja = find_ninja()

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 from functools import lru_cache
-from pathlib import Path
 from typing import Optional
 
 from jsonschema import Draft7Validator
@@ -19,10 +18,11 @@ from jsonschema.exceptions import ValidationError, best_match
 from referencing import Registry, Resource
 from referencing.jsonschema import DRAFT7
 
+from . import resources
 from .diagnostics import Reporter, suggest
 from .source import Node
 
-SCHEMA_DIR = Path(__file__).resolve().parent.parent.parent / "schemas"
+SCHEMA_DIR = resources.SCHEMAS
 
 # document kind -> (schema file, file-name suffix)
 KINDS = {
@@ -34,13 +34,19 @@ KINDS = {
 }
 
 
+ID_BASE = "https://onika.invalid/schemas/"  # each schema's $id is ID_BASE + its file name: stable, never fetched
+
+
 @lru_cache(maxsize=None)
 def _registry() -> Registry:
-    resources = []
+    """Every schema, under its file name and under its $id (a $ref between
+    schemas, 'common.schema.json#/...', resolves against either)."""
+    pairs = []
     for path in sorted(SCHEMA_DIR.glob("*.schema.json")):
         contents = json.loads(path.read_text(encoding="utf-8"))
-        resources.append((path.name, Resource.from_contents(contents, default_specification=DRAFT7)))
-    return Registry().with_resources(resources)
+        resource = Resource.from_contents(contents, default_specification=DRAFT7)
+        pairs += [(path.name, resource), (resource.id() or ID_BASE + path.name, resource)]
+    return Registry().with_resources(pairs)
 
 
 @lru_cache(maxsize=None)
