@@ -44,6 +44,7 @@ from .model import Module
 from .plan import Plan
 from .rules.modules import locate_sources
 from . import resources
+from .fastbuild import FILE as FAST_FILE
 from .search import kind_of_file
 
 # Where Onika's own files are (resources.py): every use of them in the build is here.
@@ -569,11 +570,13 @@ def missing_routines(plan: Plan, out: Path, compiles: list[Compile]) -> list[tup
 
 
 def build(plan: Plan, out: Path, rep: Reporter, sanitize: Optional[str] = None,
-          stats: Optional[BuildStats] = None) -> Optional[Path]:
+          stats: Optional[BuildStats] = None, fast=None) -> Optional[Path]:
     """Build the program into out/; returns the executable, or None after reporting.
     sanitize: None, "address" (AddressSanitizer with UndefinedBehaviorSanitizer) or
     "thread" (ThreadSanitizer): everything, the runtime included, is built with it.
-    stats, if given, is filled with what ninja did."""
+    stats, if given, is filled with what ninja did.  fast, if given, is a
+    function giving the text of fastbuild.FILE, written once the program is
+    built (fastbuild.py: the next no-op build's short way)."""
     sources = {}
     for m in plan.modules:  # checked again: the files may have changed since they were checked
         found, problems = locate_sources(m)
@@ -584,13 +587,16 @@ def build(plan: Plan, out: Path, rep: Reporter, sanitize: Optional[str] = None,
         return None
     objects = [obj for m in plan.modules for _, _, obj in sources[m.name]]
     targets = (source_targets(plan) + objects + [f"obj/{plan.name}.o", plan.name] +
-               ["build.ninja", "compile_commands.json", *NINJA_LOGS])
+               ["build.ninja", "compile_commands.json", *NINJA_LOGS] + ([FAST_FILE] if fast else []))
     output = prepare_output(out, targets, rep)
     if output is None:
         return None
     try:
         output.pending(targets)
-        return _build(plan, output, sources, rep, sanitize, stats if stats is not None else BuildStats())
+        exe = _build(plan, output, sources, rep, sanitize, stats if stats is not None else BuildStats())
+        if fast:  # the short way for the next no-op build, or none after a failure
+            output.write_text(FAST_FILE, fast() if exe is not None else "{}\n")
+        return exe
     except OutputError as e:
         _e140(rep, str(e))
         return None

@@ -39,10 +39,21 @@ import traceback
 from pathlib import Path
 from typing import Optional
 
-from .codes import CODES, explain
-from .diagnostics import render_text, short_path, summary, to_json, did_you_mean
-from .check import Workspace, collect_inputs
 from .cli_args import _parser  # the grammar of every command; this file runs them
+from . import fastbuild        # standard library only: the no-op build's short way
+
+# The checker, imported by _load() once the short way of a no-op build
+# (fastbuild.py) is not taken: jsonschema, the rules and the rest are most
+# of a no-op build's time.
+CODES = explain = render_text = short_path = summary = to_json = did_you_mean = None
+Workspace = collect_inputs = None
+
+
+def _load() -> None:
+    global CODES, explain, render_text, short_path, summary, to_json, did_you_mean, Workspace, collect_inputs
+    from .codes import CODES, explain
+    from .diagnostics import render_text, short_path, summary, to_json, did_you_mean
+    from .check import Workspace, collect_inputs
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -405,8 +416,14 @@ def _build(app_arg: str, out_arg: Optional[str], sanitize: Optional[str] = None)
         name = app.name
         out = Path(out_arg) if out_arg else Path("build") / name
         plan = make_plan(app, ws.shown(path.resolve()), str(out.resolve()), ws.rep)
-        if plan is not None:
-            exe = build(plan, out, ws.rep, sanitize, done)
+        if plan is not None and not ws.rep.error_count:
+            from . import resources
+            inp = fastbuild.inputs(app_arg, out, sanitize, [(str(d.path), d.recursive) for d in ws.search_dirs],
+                                   [os.path.normpath(os.path.join(path.resolve().parent, s.path))
+                                    for s in plan.sources],
+                                   str(ws.project_file) if ws.project_file else None,
+                                   str(resources.runtime_build(sanitize) / "libonika_rt.a"))
+            exe = build(plan, out, ws.rep, sanitize, done, fast=lambda: fastbuild.record(inp, plan.name))
     status = _print_diagnostics(ws, "text")
     if exe is None:
         return (status or EXIT_ERRORS), None
@@ -690,6 +707,18 @@ def main(argv: Optional[list[str]] = None) -> int:
     if args.command is None:
         _parser().print_help(sys.stderr)
         return EXIT_USAGE
+    if args.command in ("build", "run"):
+        exe = fastbuild.up_to_date(args.app, args.output, getattr(args, "sanitize", None))
+        if exe is not None:
+            if os.environ.get("ONIKA_FAST_REPORT") == "1":
+                sys.stderr.write("onika: the last build's inputs are unchanged: not checked again (fastbuild.py)\n")
+            sys.stderr.write(f"onika: built {fastbuild.shown(exe)} (up to date)\n")
+            if args.command == "build":
+                return EXIT_OK
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os.execv(str(exe), [str(exe), *program_args])
+    _load()
     try:
         return {"check": cmd_check, "explain": cmd_explain, "lexicon": cmd_lexicon, "draw": cmd_draw,
                 "build": cmd_build, "run": cmd_run, "ctl": cmd_ctl, "attach": cmd_attach, "plot": cmd_plot,

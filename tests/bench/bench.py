@@ -583,9 +583,9 @@ def fig8_project(build: Path) -> tuple[Path, Path]:
     return proj / "reach_arm6.app.yaml", proj / "reach.job.yaml"
 
 
-def onika_build(app: Path, out: Path, cache: Path) -> tuple[float, str]:
+def onika_build(app: Path, out: Path, cache: Path, **extra) -> tuple[float, str]:
     """One `onika build` as a user runs it (a process of its own): (wall seconds, what it says it did)."""
-    env = {**os.environ, "ONIKA_CACHE": str(cache)}
+    env = {**os.environ, "ONIKA_CACHE": str(cache), **extra}
     env.pop("ONIKA_PATH", None)
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, "-m", "onika.cli", "build", str(app), "-o", str(out)], cwd=app.parent,
@@ -606,7 +606,7 @@ def fig8(build, q):
     app, job = fig8_project(build)
     run(["make", "-s", "-C", str(RUNTIME)])   # the runtime's library is not part of any of the three
     n_cold, n_re = (1, 1) if q else (3, 7)
-    colds, rebuilds, noops, said = [], [], [], {}
+    colds, rebuilds, noops, full_noops, said = [], [], [], [], {}
     for i in range(n_cold):
         cache, out = build / "fig8" / f"cache{i}", build / "fig8" / f"out{i}"
         for d in (cache, out):
@@ -622,6 +622,8 @@ def fig8(build, q):
         rebuilds.append(dt)
         dt, said["no-op"] = onika_build(app, out, cache)
         noops.append(dt)
+        dt, said["full no-op"] = onika_build(app, out, cache, ONIKA_NO_FAST="1")  # checked again
+        full_noops.append(dt)
     # where a no-op's time goes: ninja alone, and onika check alone (the documents and the robot model)
     t0 = time.perf_counter()
     run(["ninja", "-C", str(out)])
@@ -636,8 +638,11 @@ def fig8(build, q):
            f"no-op {noop:.3f} s (median of {len(noops)}; {said['no-op']})")
     figure("8b rebuild after one modifier changed, seconds", re_, 1.0)
     figure("8c no-op rebuild, seconds", noop, 0.3)
-    detail(f"of a no-op: ninja alone {t_ninja * 1000:.0f} ms, `onika check` of the application alone "
-           f"{t_check * 1000:.0f} ms (loading the documents and the robot model; each build checks first)")
+    detail(f"a no-op takes the short way (fastbuild.py: the last build's inputs unchanged, not checked "
+           f"again); with ONIKA_NO_FAST=1, the full no-op (checked again, ninja finds nothing to do): "
+           f"{statistics.median(full_noops):.3f} s (median of {len(full_noops)}; {said['full no-op']})")
+    detail(f"of a full no-op: ninja alone {t_ninja * 1000:.0f} ms, `onika check` of the application alone "
+           f"{t_check * 1000:.0f} ms (loading the documents and the robot model)")
     detail(f"each an `onika build` process, wall time; the modifier is traj's duration in the job "
            f"({job.relative_to(build)}), 1.5 and 1.6 in turn")
 

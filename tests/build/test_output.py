@@ -60,7 +60,7 @@ def test_a_build_twice_into_its_folder_with_two_sources_of_one_name(project):
     assert run.returncode == 0, run.stderr  # Init adds the two helpers' values
     files = json.loads((project / "b" / MANIFEST).read_text())["files"]
     assert sorted(files) == sorted(objs + ["include/out_mod.ports.h", "out_mod", "out_mod.c", "build.ninja",
-                                           "compile_commands.json", ".ninja_log", ".ninja_deps"])
+                                           "compile_commands.json", ".ninja_log", ".ninja_deps", ".onika-fast"])
     assert all(files[f] == hashlib.sha256((project / "b" / f).read_bytes()).hexdigest() for f in files
                if not f.startswith(".ninja_"))   # ninja's logs: listed, digests not kept
     assert files[".ninja_log"] is None and files[".ninja_deps"] is None
