@@ -633,7 +633,18 @@ A module descriptor's port says 'from_model: joint_count', but it is not a
 scalar integer out-const, or the module does not have exactly one path
 modifier with a 'format' (the model file the count comes from). Make the
 port 'type: int32, mode: out-const' without a shape, and give one modifier
-'type: path, format: urdf'."""),
+'type: path, format: urdf'. Likewise a modifier 'from_model: start_pose'
+(joint positions, E162) must be 'type: double' with the shape of the joint
+count, in a module with exactly one such model modifier."""),
+    Code("E162", "start pose outside the joint limits", """
+A modifier that holds the robot's start pose ('from_model: start_pose' in its
+descriptor: robot_mujoco's q0) gives a joint a position outside that joint's
+limits in the robot model (the URDF named by the same task's model
+modifier). The program would refuse it at start-up (exit 4); onika check
+says so first, naming each joint, its value and its limits. All zeros is
+the model's own initial pose and is not judged. Give each joint a position
+within its limits (onika robot URDF --q0 V,V,... judges a pose, and says
+whether it is singular)."""),
     Code("E170", "a module routine is missing", """
 The program could not be linked because a module's sources do not define one
 of its routines (NAME_init, _on, _cycle, _off, _kill, _error, _clear) and its

@@ -79,7 +79,9 @@ def read_module(root: Node, path: str, folder: str, rep: Reporter) -> Module:
                              live=bool(m.get("live").value) if m.get("live") else False,
                              live_pos=m.key_pos("live") if m.get("live") else None,
                              format=_text(m.get("format")),
-                             format_pos=m.get("format").pos if m.get("format") else None))
+                             format_pos=m.get("format").pos if m.get("format") else None,
+                             from_model=_text(m.get("from_model")),
+                             from_model_pos=m.get("from_model").pos if m.get("from_model") else None))
     build = root.get("build")
 
     def strings(key: str) -> tuple[str, ...]:

@@ -92,6 +92,8 @@ class Modifier:
     live_pos: Optional[Pos] = None  # the 'live' key, when written
     format: str = ""          # path modifiers: the model format of the file it names ("urdf"), read at check time
     format_pos: Optional[Pos] = None
+    from_model: str = ""      # "start_pose": joint positions judged against the model's limits (E162)
+    from_model_pos: Optional[Pos] = None
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ ports:
 modifiers:
   - {name: model, type: path, format: urdf, summary: "The robot's URDF file (or an MJCF file with one motor per joint), read by onika check too."}
   - {name: tip, type: string, default: "", summary: "A URDF's chain ends at this link (its flange, hand or tool frame): the driven joints are the moving joints from the root to it, root to tip; the rest of the tree hangs rigidly from the chain, its moving joints (a hand's fingers) held at their zero (clamped into their range) by this task, not part of NDOF. Empty: the URDF's only chain (a tree whose moving joints are on one path from the root; fixed branches allowed). Read by onika check too."}
-  - {name: q0, type: double, shape: NDOF, default: 0, min: -1000, max: 1000, unit: rad, summary: "The joint positions at Init (rad, or m for a prismatic joint), each within its limits. All zero (the default): the model's own initial pose (a URDF's zero)."}
+  - {name: q0, type: double, shape: NDOF, default: 0, from_model: start_pose, min: -1000, max: 1000, unit: rad, summary: "The joint positions at Init (rad, or m for a prismatic joint), each within its limits. All zero (the default): the model's own initial pose (a URDF's zero)."}
   - {name: hold_kp, type: double, default: 200, min: 0, max: 100000, unit: N*m/rad, live: true, summary: Stiffness of the locally stable hold.}
   - {name: hold_kd, type: double, default: 20, min: 0, max: 10000, unit: N*m*s/rad, live: true, summary: Damping of the locally stable hold.}
 resources:

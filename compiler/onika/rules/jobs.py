@@ -198,7 +198,34 @@ def model_length_settings(tasks, lengths: dict, rep: Reporter, overrides: Option
             if shape.kind != "symbolic" or mv.value is None or (only is not None and (t.name, x.modifier.name)
                                                                   not in only):
                 continue
-            length_problem(mv.value, shape.symbol, lengths, f"modifier '{t.name}.{x.modifier.name}'", rep)
+            if not length_problem(mv.value, shape.symbol, lengths, f"modifier '{t.name}.{x.modifier.name}'", rep):
+                start_pose_problem(t, mv, overrides, rep)
+
+
+def start_pose_problem(t, mv, overrides: dict, rep: Reporter) -> None:
+    """E162: a modifier 'from_model: start_pose' (robot_mujoco's q0) holds
+    positions within the joint limits of the task's own robot model; all
+    zero is the model's own pose, not judged (as the program does)."""
+    if mv.modifier.from_model != "start_pose" or mv.value is None:
+        return
+    fmt = next((overrides.get((t.name, x.modifier.name), x) for x in t.modifiers if x.modifier.format), None)
+    model = fmt.model if fmt is not None else None
+    if model is None or not model.joints:
+        return
+    data = mv.value.data if isinstance(mv.value.data, tuple) else (mv.value.data,) * len(model.joints)
+    if len(data) != len(model.joints) or not all(isinstance(v, (int, float)) for v in data) or \
+            all(v == 0 for v in data):
+        return
+    bad = [(j, v) for j, v in zip(model.joints, data) if not j.lower <= v <= j.upper]
+    if not bad:
+        return
+    unit = {"prismatic": "m"}
+    what = "; ".join(f"{j.name} {v:g} {unit.get(j.type, 'rad')}, outside [{j.lower:g}, {j.upper:g}]" for j, v in bad)
+    rep.error("E162", mv.value.pos, f"modifier '{t.name}.{mv.modifier.name}' is a start pose outside the joint limits "
+              f"of the robot model '{fmt.value.data}': {what}",
+              notes=[Note(fmt.value.pos, f"the model of task '{t.name}' ({model.path}) is given here")],
+              help="give each joint a position within its limits (the program refuses this pose at start-up), "
+                   "or all zeros for the model's own initial pose")
 
 
 def renames(t: TaskDecl, m: Module, rep: Reporter) -> dict[str, str]:

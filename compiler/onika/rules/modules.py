@@ -188,6 +188,19 @@ def model_ports(m: Module, rep: Reporter) -> None:
                       f"is not a path ({mod.type or 'an object'})",
                       help="only a path modifier names a model file: remove 'format', or make it 'type: path'")
     models = [mod for mod in m.modifiers if mod.format and mod.type == "path"]
+    for mod in m.modifiers:
+        if not mod.from_model:
+            continue
+        if mod.type != "double" or mod.shape.kind != "symbolic":
+            rep.error("E161", mod.from_model_pos or mod.pos, f"modifier '{mod.name}' is 'from_model: {mod.from_model}', "
+                      f"but it is {mod.type or 'an object'} {mod.shape}, not joint positions",
+                      help="joint positions are 'type: double' with the shape of the joint count (shape: NDOF)")
+        elif len(models) != 1:
+            rep.error("E161", mod.from_model_pos or mod.pos, f"modifier '{mod.name}' is 'from_model: {mod.from_model}', "
+                      f"but module '{m.name}' has {len(models) or 'no'} modifier{'s' if len(models) != 1 else ''} "
+                      "with a 'format', so the model it comes from is "
+                      f"{'ambiguous' if models else 'unknown'}",
+                      help="give exactly one path modifier 'format: urdf' (the robot's model file)")
     for p in m.ports:
         if not p.from_model:
             continue

@@ -333,7 +333,7 @@ static const onk_source sources[] = {
     { .path = "../../modules/joint_supervisor/joint_supervisor.module.yaml", .sha256 = "30552d544dd216a6629ed810bea6908b24c8ae7835a82d4c62dc7f1b5bcc95ca" },
     { .path = "../../modules/joint_traj/joint_traj.module.yaml", .sha256 = "5af6d4ef43c58732a0ddf5dd65a6c2a4aba4818628257411eb55b0ee29086b24" },
     { .path = "../../modules/logger/logger.module.yaml", .sha256 = "d097918bad74fed067637318a43465ca374dc541b999401b79b50b02a5701f39" },
-    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "909107461c56cb3c7ecd52cc3e65ab873a993ccd217446a419be30a5ca0dd62a" },
+    { .path = "../../modules/robot_mujoco/robot_mujoco.module.yaml", .sha256 = "5967b6e4d4d064b226fe9540501a0f0f51d18ea4b0aedf91f1e009e6d3d10d68" },
     { .path = "../../modules/timer/timer.module.yaml", .sha256 = "cbdcdd6db4f4e324283e02fb519c40e8c3be9a2bf637ebd2bec5634a0a645150" },
     { .path = "../jobs/hold.job.yaml", .sha256 = "1362d21f426a7d8dc9f0e51f491b78d2bffeae0a7f7ead393c492c9dc118f27f" },
     { .path = "../jobs/home.job.yaml", .sha256 = "8c27d8e196aca1bb29780fe461bd77390d61e576f3e1aa54c2b2b5b62c78f794" },
